@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.18)
+project(mdvae VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: every speed figure in the README assumes an optimised build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MDVAE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MDVAE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MDVAE_USE_PCH "Precompile the LibTorch/Eigen headers" ON)
+
+# find_package(Torch) so that a CUDA LibTorch can replace Debian's CPU one
+# (-DCMAKE_PREFIX_PATH=/path/to/libtorch).
+find_package(Torch REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(gflags REQUIRED)
+find_package(glog REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/MdvaeTargets.cmake)
+
+# Modules, leaves first. Each is src/<name>/*.cc as one static library.
+mdvae_module(common DEPS)
+mdvae_module(io DEPS mdvae_common ZLIB::ZLIB)
+mdvae_module(geometry DEPS mdvae_common)
+mdvae_module(smpl DEPS mdvae_io mdvae_geometry)
+mdvae_module(bvh DEPS mdvae_common mdvae_geometry)
+mdvae_module(motion DEPS mdvae_io mdvae_geometry mdvae_smpl mdvae_bvh)
+mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion Ceres::ceres)
+mdvae_module(prior DEPS mdvae_motion mdvae_smpl)
+mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
+mdvae_module(denoise DEPS mdvae_prior mdvae_fitting mdvae_eval)
+
+# One library target for users of the project.
+add_library(mdvae_lib INTERFACE)
+target_link_libraries(mdvae_lib INTERFACE
+  mdvae_common mdvae_io mdvae_geometry mdvae_smpl mdvae_bvh mdvae_motion
+  mdvae_fitting mdvae_prior mdvae_eval mdvae_denoise)
+
+file(GLOB MDVAE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/mdvae/*.cc)
+add_executable(mdvae ${MDVAE_APP_SOURCES})
+target_link_libraries(mdvae PRIVATE mdvae_lib)
+mdvae_apply_defaults(mdvae)
+set_target_properties(mdvae PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(MDVAE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  foreach(m common io geometry smpl bvh motion fitting prior eval denoise apps)
+    mdvae_test_suite(${m})
+  endforeach()
+endif()
+
+if(MDVAE_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    file(GLOB MDVAE_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*_bench.cc)
+    foreach(src ${MDVAE_BENCH_SOURCES})
+      get_filename_component(name ${src} NAME_WE)
+      add_executable(${name} ${src})
+      target_link_libraries(${name} PRIVATE mdvae_lib benchmark::benchmark)
+      mdvae_apply_defaults(${name})
+      set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+    endforeach()
+  endif()
+endif()

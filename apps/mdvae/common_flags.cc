@@ -1,0 +1,37 @@
+#include "common_flags.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "common/error.h"
+
+DEFINE_string(o, "", "Output file (or folder, where the command says so)");
+DEFINE_string(body, "", "SMPL-family body model .npz (default: data/body/neutral.npz or $MDVAE_BODY)");
+DEFINE_string(joint_map, "", "JSON joint map: BVH joint name -> body joint name (see README)");
+DEFINE_string(model, "", "Trained model folder");
+DEFINE_string(config, "cpu", "Network config: 'cpu', 'paper', 'tiny' or a config file");
+DEFINE_int32(seed, 0, "Random seed");
+DEFINE_int32(threads, 0, "Intra-op threads for LibTorch (0: all cores)");
+DEFINE_bool(progress, true, "Show progress bars on stderr");
+
+namespace mdvae::app {
+
+std::string DefaultBodyPath() {
+  if (const char* env = std::getenv("MDVAE_BODY")) return env;
+  return std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz";
+}
+
+std::string BodyPathFromFlags() {
+  const std::string path = FLAGS_body.empty() ? DefaultBodyPath() : FLAGS_body;
+  if (!std::filesystem::exists(path)) {
+    throw Error(path, "body model not found (run `mdvae make-body` or pass --body)");
+  }
+  return path;
+}
+
+std::string RequireOutputFlag(const std::string& command) {
+  if (FLAGS_o.empty()) throw Error(command, "-o OUTPUT is required");
+  return FLAGS_o;
+}
+
+}  // namespace mdvae::app

@@ -1,0 +1,24 @@
+// Flags shared by several sub-commands (defined once in common_flags.cc).
+// A flag used by one command only is defined in that command's file.
+#pragma once
+
+#include <gflags/gflags.h>
+
+DECLARE_string(o);          // output file or folder
+DECLARE_string(body);       // SMPL-family body model .npz (default data/body/neutral.npz)
+DECLARE_string(joint_map);  // JSON joint map for BVH rigs
+DECLARE_string(model);      // trained model folder
+DECLARE_string(config);     // network config name or file
+DECLARE_int32(seed);        // RNG seed
+DECLARE_int32(threads);     // intra-op threads (0: all cores)
+DECLARE_bool(progress);     // progress bars on stderr
+
+namespace mdvae::app {
+// Default body model: data/body/neutral.npz beside the executable's source
+// tree, or $MDVAE_BODY.
+std::string DefaultBodyPath();
+// Resolves FLAGS_body (or the default) and checks it exists.
+std::string BodyPathFromFlags();
+// Requires FLAGS_o to be set; names the command in the error.
+std::string RequireOutputFlag(const std::string& command);
+}  // namespace mdvae::app

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Configures and builds mdvae (Release) in build/. Extra args go to cmake.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=${MDVAE_BUILD_DIR:-build}
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake --build "$BUILD_DIR" -j "${MDVAE_JOBS:-$(nproc)}"

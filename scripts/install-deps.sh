@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages mdvae needs (idempotent).
+#   libtorch-dev         LibTorch 1.13 (CPU): networks, autograd
+#   libceres-dev         Ceres: retargeting and latent optimisation (pulls Eigen, glog, gflags)
+#   libeigen3-dev libgflags-dev libgoogle-glog-dev
+#   libgtest-dev libgmock-dev   tests;  libbenchmark-dev  bench/
+#   libopenblas0-pthread the BLAS every speed figure assumes (4.7x ATLAS here), selected below
+#   libgloo-dev          c10d ProcessGroupGloo for multi-process training
+#   zlib1g-dev           deflate for .npz (zip) entries
+#   python3-numpy        regenerates the numpy-written test fixtures (optional at test time)
+#   cmake ninja-build g++
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+PACKAGES=(cmake ninja-build g++ libtorch-dev libceres-dev libeigen3-dev libgflags-dev
+  libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev libopenblas0-pthread
+  libgloo-dev zlib1g-dev python3-numpy)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+fi
+# LibTorch calls whatever libblas.so.3 the alternatives system selects; ATLAS
+# (pulled in by Ceres) is 4.7x slower here than OpenBLAS.
+arch=$(dpkg-architecture -qDEB_HOST_MULTIARCH 2>/dev/null || echo x86_64-linux-gnu)
+for lib in libblas.so.3 liblapack.so.3; do
+  target=/usr/lib/$arch/openblas-pthread/$lib
+  if [ -e "$target" ]; then
+    $SUDO update-alternatives --set "$lib-$arch" "$target" >/dev/null
+  fi
+done
+echo "install-deps: libblas.so.3 -> $(readlink -f /usr/lib/$arch/libblas.so.3)"
