@@ -1,0 +1,65 @@
+// Forward kinematics of a BodySkeleton's 22 joints for any scalar type, so that
+// ceres::AutoDiffCostFunction can differentiate it (T = double or ceres::Jet).
+// Matches BodyModel::Forward's joints (SMPL): the root rotates about its own rest
+// joint, G_j = G_parent(j) * [R_j | J_j - J_parent(j)], world joint = G_j.t + trans.
+// pose[0..2] is the world root orientation (it carries the y-up model -> z-up world turn).
+#pragma once
+
+#include <ceres/rotation.h>
+
+#include "fitting/body_skeleton.h"
+
+namespace mdvae {
+
+// rest: [kFitJoints*3] rest joints (scalar R: double or T); pose: [kPoseParams]
+// axis-angle; trans: [3]; joints: [kFitJoints*3] world positions out.
+template <typename T, typename R>
+void PoseSkeletonJoints(const std::vector<int>& parents, const R* rest, const T* pose,
+                        const T* trans, T* joints) {
+  T global[kFitJoints][9];  // row-major world rotation of each joint
+  for (int j = 0; j < kFitJoints; ++j) {
+    T local[9];
+    ceres::AngleAxisToRotationMatrix(pose + 3 * j, ceres::RowMajorAdapter3x3(local));
+    const int p = parents[j];
+    if (p < 0) {
+      for (int k = 0; k < 9; ++k) global[j][k] = local[k];
+      for (int k = 0; k < 3; ++k) joints[3 * j + k] = T(rest[3 * j + k]) + trans[k];
+      continue;
+    }
+    const T* gp = global[p];
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        global[j][3 * r + c] =
+            gp[3 * r] * local[c] + gp[3 * r + 1] * local[3 + c] + gp[3 * r + 2] * local[6 + c];
+      }
+    }
+    const T ox = T(rest[3 * j] - rest[3 * p]);
+    const T oy = T(rest[3 * j + 1] - rest[3 * p + 1]);
+    const T oz = T(rest[3 * j + 2] - rest[3 * p + 2]);
+    for (int r = 0; r < 3; ++r) {
+      joints[3 * j + r] = joints[3 * p + r] + gp[3 * r] * ox + gp[3 * r + 1] * oy + gp[3 * r + 2] * oz;
+    }
+  }
+}
+
+// Rest joints [kFitJoints*3] = template + shapedirs . betas ([kFitBetas]).
+template <typename T>
+void SkeletonRestJointsT(const BodySkeleton& s, const T* betas, T* rest) {
+  for (int i = 0; i < kFitJoints * 3; ++i) {
+    T v = T(s.joint_template[i]);
+    const double* dir = &s.joint_shapedirs[i * kFitBetas];
+    for (int b = 0; b < kFitBetas; ++b) v += dir[b] * betas[b];
+    rest[i] = v;
+  }
+}
+
+// The whole chain: betas -> rest joints -> posed world joints.
+template <typename T>
+void BodySkeletonForward(const BodySkeleton& s, const T* betas, const T* pose, const T* trans,
+                         T* joints) {
+  T rest[kFitJoints * 3];
+  SkeletonRestJointsT(s, betas, rest);
+  PoseSkeletonJoints(s.parents, rest, pose, trans, joints);
+}
+
+}  // namespace mdvae

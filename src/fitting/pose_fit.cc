@@ -1,0 +1,101 @@
+#include "fitting/pose_fit.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <sstream>
+#include <thread>
+
+#include "fitting/joint_fit_cost.h"
+
+namespace mdvae {
+namespace {
+
+struct ChunkStats {
+  std::string first_report;
+  int iterations = 0;
+  int frames = 0;
+};
+
+// Frames [begin, end), frame `begin` started from `start`.
+void FitChunk(const JointFitTerms& terms, const double* rest, const FitTargets& targets,
+              int begin, int end, const FrameParams& start, const FitOptions& options,
+              std::vector<FrameParams>* out, ChunkStats* stats) {
+  FrameParams params = start;
+  std::vector<double> target(3 * targets.num_targets());
+  ceres::Problem problem;
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<PoseFrameCost, ceres::DYNAMIC, kFrameParams>(
+          new PoseFrameCost{&terms, target.data(), rest}, terms.num_residuals()),
+      nullptr, params.data());
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  solver.num_threads = 1;
+  solver.function_tolerance = 1e-10;
+  solver.gradient_tolerance = 1e-12;
+  solver.parameter_tolerance = 1e-10;
+  solver.logging_type = ceres::SILENT;
+  for (int f = begin; f < end; ++f) {
+    const Eigen::Matrix3Xd& t = targets.frames[f];
+    std::copy(t.data(), t.data() + t.size(), target.begin());
+    solver.max_num_iterations = options.frame_max_iterations * (f == begin ? 2 : 1);
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem, &summary);
+    if (f == begin) stats->first_report = summary.BriefReport();
+    stats->iterations += static_cast<int>(summary.iterations.size());
+    ++stats->frames;
+    (*out)[f] = params;
+  }
+}
+
+}  // namespace
+
+PoseFitResult FitPoses(const BodySkeleton& skeleton, const double* betas,
+                       const FitTargets& targets, const ShapeFitResult& shape,
+                       const FitOptions& options) {
+  const int n = targets.num_frames();
+  PoseFitResult result;
+  result.params.resize(n);
+  if (n == 0) return result;
+  const JointFitTerms terms = MakeJointFitTerms(skeleton, targets, options);
+  const std::vector<double> rest = SkeletonRestJoints(skeleton, betas);
+
+  // Chunk starts: the shape frame nearest to c * n / threads (distinct, first = 0).
+  std::vector<int> starts_slot = {0};
+  const int chunks = std::max(1, std::min<int>(options.num_threads, shape.frames.size()));
+  for (int c = 1; c < chunks; ++c) {
+    const double want = static_cast<double>(c) * n / chunks;
+    int best = 0;
+    for (size_t i = 0; i < shape.frames.size(); ++i) {
+      if (std::abs(shape.frames[i] - want) < std::abs(shape.frames[best] - want)) best = static_cast<int>(i);
+    }
+    if (shape.frames[best] > shape.frames[starts_slot.back()]) starts_slot.push_back(best);
+  }
+  std::vector<ChunkStats> stats(starts_slot.size());
+  std::vector<std::thread> workers;
+  for (size_t c = 0; c < starts_slot.size(); ++c) {
+    const int begin = shape.frames[starts_slot[c]];
+    const int end = c + 1 < starts_slot.size() ? shape.frames[starts_slot[c + 1]] : n;
+    const FrameParams& start = shape.params[starts_slot[c]];
+    auto run = [&, begin, end, c, start] {
+      FitChunk(terms, rest.data(), targets, begin, end, start, options, &result.params, &stats[c]);
+    };
+    if (c + 1 == starts_slot.size()) {
+      run();  // the last chunk on this thread
+    } else {
+      workers.emplace_back(run);
+    }
+  }
+  for (auto& w : workers) w.join();
+  int iterations = 0;
+  for (const auto& s : stats) iterations += s.iterations;
+  std::ostringstream report;
+  report << stats[0].first_report << " | " << n << " frames in " << stats.size()
+         << " chunks, " << iterations << " iterations";
+  result.report = report.str();
+  if (options.log_summaries) LOG(INFO) << "pose fit: " << result.report;
+  return result;
+}
+
+}  // namespace mdvae

@@ -1,0 +1,25 @@
+// Stage 2 of retargeting: every frame's pose (axis-angle of joints 0..21, joint 0
+// the world root orientation) and translation with the betas fixed. Each frame is
+// warm-started from the previous one. The frames are split into chunks that
+// start at shape-stage frames (whose fitted poses start them) and run on
+// separate threads.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fitting/fit_targets.h"
+#include "fitting/shape_fit.h"
+
+namespace mdvae {
+
+struct PoseFitResult {
+  std::vector<FrameParams> params;  // [N]
+  std::string report;               // BriefReport of the first frame + totals
+};
+
+PoseFitResult FitPoses(const BodySkeleton& skeleton, const double* betas,
+                       const FitTargets& targets, const ShapeFitResult& shape,
+                       const FitOptions& options);
+
+}  // namespace mdvae

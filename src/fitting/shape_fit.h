@@ -1,0 +1,26 @@
+// Stage 1 of retargeting: the body shape. Betas are fitted jointly with the pose
+// and translation of a few evenly spaced frames (each started from a rigid
+// alignment), with a small Gaussian prior on the betas.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fitting/fit_targets.h"
+
+namespace mdvae {
+
+struct ShapeFitResult {
+  std::array<double, kFitBetas> betas{};
+  std::vector<int> frames;           // frame indices used, ascending, first 0 and last N-1
+  std::vector<FrameParams> params;   // fitted pose|trans of each of those frames
+  std::string report;                // Ceres BriefReport
+};
+
+// Indices of `count` evenly spaced frames of `num_frames` (all if fewer).
+std::vector<int> EvenlySpacedFrames(int num_frames, int count);
+
+ShapeFitResult FitShape(const BodySkeleton& skeleton, const FitTargets& targets,
+                        const FitOptions& options);
+
+}  // namespace mdvae

@@ -1,0 +1,83 @@
+#include "motion/resample.h"
+
+#include <cmath>
+#include <vector>
+
+#include "common/error.h"
+#include "geometry/rotations.h"
+
+namespace mdvae {
+namespace {
+
+// Input coordinates of the output frames: s_k = k * fps / target_fps.
+struct SampleGrid {
+  torch::Tensor lo;     // [M] int64, floor(s)
+  torch::Tensor hi;     // [M] int64, min(lo + 1, N - 1)
+  torch::Tensor alpha;  // [M] float64, s - lo (exactly 0 on input frames)
+};
+
+SampleGrid MakeGrid(int64_t num_frames, double fps, double target_fps) {
+  constexpr double kSnap = 1e-9;  // input-frame units; removes k*fps/target rounding
+  const double last = static_cast<double>(num_frames - 1);
+  std::vector<int64_t> lo, hi;
+  std::vector<double> alpha;
+  for (int64_t k = 0;; ++k) {
+    // k * fps is exact for integer rates, so s is the correctly rounded quotient.
+    double s = static_cast<double>(k) * fps / target_fps;
+    if (s > last + kSnap) break;
+    const double nearest = std::round(s);
+    if (std::abs(s - nearest) < kSnap) s = nearest;
+    const int64_t i = std::min(static_cast<int64_t>(std::floor(s)), num_frames - 1);
+    lo.push_back(i);
+    hi.push_back(std::min(i + 1, num_frames - 1));
+    alpha.push_back(s - static_cast<double>(i));
+  }
+  const int64_t m = static_cast<int64_t>(lo.size());
+  SampleGrid g;
+  g.lo = torch::tensor(lo, torch::kInt64);
+  g.hi = torch::tensor(hi, torch::kInt64);
+  g.alpha = torch::tensor(alpha, torch::kFloat64).reshape({m});
+  return g;
+}
+
+// Axis-angle [N, 3*J] -> [M, 3*J] by shortest-path slerp per joint; exact copies where alpha = 0.
+torch::Tensor ResampleRotations(const torch::Tensor& aa, const SampleGrid& g) {
+  const int64_t n = aa.size(0);
+  const int64_t joints = aa.size(1) / 3;
+  const torch::Tensor q = AxisAngleToQuaternion(aa.reshape({n, joints, 3}));
+  const torch::Tensor q0 = q.index_select(0, g.lo);
+  const torch::Tensor q1 = q.index_select(0, g.hi);
+  const torch::Tensor t = g.alpha.to(q.scalar_type()).reshape({-1, 1, 1}).expand({-1, joints, 1});
+  const int64_t m = g.lo.size(0);
+  torch::Tensor out = QuaternionToAxisAngle(QuaternionSlerp(q0, q1, t)).reshape({m, joints * 3});
+  const torch::Tensor exact = (g.alpha == 0).reshape({m, 1});
+  return torch::where(exact, aa.index_select(0, g.lo), out).contiguous();
+}
+
+torch::Tensor ResampleLinear(const torch::Tensor& x, const SampleGrid& g) {
+  const torch::Tensor a = g.alpha.to(x.scalar_type()).reshape({-1, 1});
+  const torch::Tensor x0 = x.index_select(0, g.lo);
+  const torch::Tensor x1 = x.index_select(0, g.hi);
+  return torch::where(a == 0, x0, x0 + a * (x1 - x0)).contiguous();
+}
+
+}  // namespace
+
+MotionSequence ResampleSequence(const MotionSequence& seq, double target_fps) {
+  if (!std::isfinite(target_fps) || target_fps <= 0.0) {
+    throw MakeError("target_fps", "must be positive, got ", target_fps);
+  }
+  ValidateSequence(seq, "sequence");
+  const SampleGrid grid = MakeGrid(seq.num_frames(), seq.fps, target_fps);
+  MotionSequence out;
+  out.root_orient = ResampleRotations(seq.root_orient, grid);
+  out.pose_body = ResampleRotations(seq.pose_body, grid);
+  if (seq.has_hands()) out.pose_hand = ResampleRotations(seq.pose_hand, grid);
+  out.trans = ResampleLinear(seq.trans, grid);
+  out.betas = seq.betas;
+  out.gender = seq.gender;
+  out.fps = target_fps;
+  return out;
+}
+
+}  // namespace mdvae

@@ -1,0 +1,121 @@
+#include "motion/windows.h"
+
+#include <algorithm>
+
+#include "common/error.h"
+#include "motion/motion_state.h"
+
+namespace mdvae {
+
+std::vector<int64_t> WindowStarts(int64_t num_frames, const WindowOptions& options) {
+  if (options.frames < 1) throw MakeError("windows", "window length T must be >= 1, got ", options.frames);
+  if (options.stride < 1) throw MakeError("windows", "stride must be >= 1, got ", options.stride);
+  const int64_t length = options.frames + 1;
+  std::vector<int64_t> starts;
+  for (int64_t s = 0; s + length <= num_frames; s += options.stride) starts.push_back(s);
+  if (options.cover_end && !starts.empty() && starts.back() + length < num_frames) {
+    starts.push_back(num_frames - length);
+  }
+  return starts;
+}
+
+StateWindows MakeStateWindows(const torch::Tensor& x, const WindowOptions& options) {
+  if (!x.defined() || x.dim() != 2 || x.size(1) != StateLayout::kDim) {
+    throw MakeError("windows", "states must be [N,", StateLayout::kDim, "]");
+  }
+  StateWindows w;
+  w.starts = WindowStarts(x.size(0), options);
+  const int64_t length = options.frames + 1;
+  std::vector<torch::Tensor> parts;
+  for (int64_t s : w.starts) {
+    CanonicalState c = CanonicalizeState(x.narrow(0, s, length));
+    parts.push_back(c.x);
+    w.transforms.push_back(c.transform);
+  }
+  w.x = parts.empty() ? torch::zeros({0, length, StateLayout::kDim}, x.options())
+                      : torch::stack(parts, 0);
+  return w;
+}
+
+std::vector<SequenceWindow> MakeSequenceWindows(const MotionSequence& seq,
+                                                const torch::Tensor& rest_pelvis,
+                                                const WindowOptions& options) {
+  ValidateSequence(seq, "sequence");
+  std::vector<SequenceWindow> out;
+  for (int64_t s : WindowStarts(seq.num_frames(), options)) {
+    CanonicalSequence c =
+        CanonicalizeSequence(SliceSequence(seq, s, s + options.frames + 1), rest_pelvis);
+    out.push_back({s, std::move(c.seq), c.transform});
+  }
+  return out;
+}
+
+torch::Tensor CrossFadeWeights(const std::vector<int64_t>& starts, int64_t window_length) {
+  const int64_t w = static_cast<int64_t>(starts.size());
+  torch::Tensor weights = torch::ones({w, window_length}, torch::kFloat64);
+  auto acc = weights.accessor<double, 2>();
+  for (int64_t k = 0; k < w; ++k) {
+    const int64_t prev = k > 0 ? std::max<int64_t>(0, starts[k - 1] + window_length - starts[k]) : 0;
+    const int64_t next =
+        k + 1 < w ? std::max<int64_t>(0, starts[k] + window_length - starts[k + 1]) : 0;
+    for (int64_t i = 0; i < window_length; ++i) {
+      double v = 1.0;
+      if (prev > 0) v = std::min(v, static_cast<double>(i + 1) / static_cast<double>(prev + 1));
+      if (next > 0) {
+        v = std::min(v, static_cast<double>(window_length - i) / static_cast<double>(next + 1));
+      }
+      acc[k][i] = v;
+    }
+  }
+  return weights;
+}
+
+torch::Tensor StitchWindows(const torch::Tensor& values, const std::vector<int64_t>& starts,
+                            int64_t num_frames) {
+  if (!values.defined() || values.dim() < 2 ||
+      values.size(0) != static_cast<int64_t>(starts.size())) {
+    throw MakeError("stitch", "values must be [W, L, ...] with W = ", starts.size(), " windows");
+  }
+  if (!std::is_sorted(starts.begin(), starts.end())) throw MakeError("stitch", "window starts must be sorted");
+  const int64_t length = values.size(1);
+  const auto dtype = values.scalar_type();
+  std::vector<int64_t> out_shape = values.sizes().slice(1).vec();
+  out_shape[0] = num_frames;
+  torch::Tensor sum = torch::zeros(out_shape, values.options());
+  torch::Tensor total = torch::zeros({num_frames}, torch::kFloat64);
+  const torch::Tensor weights = CrossFadeWeights(starts, length);
+  std::vector<int64_t> wshape(values.dim() - 1, 1);
+  wshape[0] = length;
+  for (size_t k = 0; k < starts.size(); ++k) {
+    const int64_t s = starts[k];
+    if (s < 0 || s + length > num_frames) {
+      throw MakeError("stitch", "window ", k, " (frames ", s, "..", s + length - 1,
+                      ") runs past the ", num_frames, " frames");
+    }
+    sum.narrow(0, s, length).add_(values[k] * weights[k].to(dtype).reshape(wshape));
+    total.narrow(0, s, length).add_(weights[k]);
+  }
+  if ((total == 0).any().item<bool>()) {
+    const int64_t f = (total == 0).nonzero()[0][0].item<int64_t>();
+    throw MakeError("stitch", "frame ", f, " is covered by no window");
+  }
+  std::vector<int64_t> tshape(values.dim() - 1, 1);
+  tshape[0] = num_frames;
+  return sum / total.to(dtype).reshape(tshape);
+}
+
+torch::Tensor StitchStateWindows(const torch::Tensor& x, const std::vector<int64_t>& starts,
+                                 const std::vector<CanonicalTransform>& transforms,
+                                 int64_t num_frames) {
+  if (!x.defined() || x.dim() != 3 || x.size(2) != StateLayout::kDim ||
+      x.size(0) != static_cast<int64_t>(transforms.size())) {
+    throw MakeError("stitch", "states must be [W, L, ", StateLayout::kDim, "] with one transform per window");
+  }
+  std::vector<torch::Tensor> world;
+  for (size_t k = 0; k < transforms.size(); ++k) {
+    world.push_back(TransformState(transforms[k].Inverse(), x[static_cast<int64_t>(k)]));
+  }
+  return StitchWindows(torch::stack(world, 0), starts, num_frames);
+}
+
+}  // namespace mdvae

@@ -1,0 +1,39 @@
+// Hyper-parameters of a Motion-DVAE model (network sizes) and of its training
+// (batch, epochs, learning rate), stored as a flat JSON file. Named configs
+// ("paper", "cpu", "tiny") are configs/<name>.json in the source tree.
+#pragma once
+
+#include <string>
+
+namespace mdvae {
+
+struct DvaeConfig {
+  std::string name = "paper";
+  std::string comment;     // free text: why these sizes
+  int state_dim = 201;     // D, the size of one frame's state x_t (motion/motion_state.h)
+  int latent_dim = 48;     // Z, the size of z_t
+  int lstm_hidden = 1024;  // H, every LSTM's hidden (and cell) size
+  int mlp_hidden = 1024;   // hidden width of every MLP; divisible by 16 (GroupNorm groups)
+  int window = 30;         // T, frames after x0 in a training window (windows hold T+1 frames)
+  int batch_size = 64;
+  int epochs = 200;
+  double learning_rate = 1e-4;  // Adamax, as HuMoR
+
+  // Throws mdvae::Error("<where>: ...") on non-positive sizes or an mlp_hidden
+  // that is not a multiple of the 16 GroupNorm groups.
+  void Validate(const std::string& where) const;
+};
+
+// Parses the flat JSON object; keys absent keep their defaults, unknown keys
+// are an error (a typo would otherwise silently train the wrong model).
+DvaeConfig DvaeConfigFromJson(const std::string& text, const std::string& where);
+std::string DvaeConfigToJson(const DvaeConfig& config);
+
+// "paper" -> <source>/configs/paper.json where <source> is $MDVAE_SOURCE_DIR
+// or else the compiled-in source directory; anything containing '/' or
+// ending in ".json" is a path. Throws "<name>: unknown config ..." otherwise.
+std::string ResolveDvaeConfigPath(const std::string& name_or_path);
+DvaeConfig LoadDvaeConfig(const std::string& name_or_path);
+void SaveDvaeConfig(const std::string& path, const DvaeConfig& config);  // atomic
+
+}  // namespace mdvae

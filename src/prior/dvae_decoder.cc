@@ -1,0 +1,30 @@
+#include "prior/dvae_decoder.h"
+
+namespace mdvae {
+
+DvaeDecoderImpl::DvaeDecoderImpl(const DvaeConfig& c) {
+  initial_state_ = register_module(
+      "initial_state", DecoderInitialState(c.state_dim, c.mlp_hidden, c.lstm_hidden));
+  lstm_ = register_module("lstm", torch::nn::LSTMCell(c.latent_dim, c.lstm_hidden));
+  output_ = register_module("output", Mlp(c.lstm_hidden, c.mlp_hidden, c.state_dim));
+}
+
+LstmState DvaeDecoderImpl::Initial(const torch::Tensor& x0) { return initial_state_(x0); }
+
+LstmState DvaeDecoderImpl::Step(const torch::Tensor& z_t, const LstmState& state) {
+  auto [h, c] = lstm_(z_t, std::make_tuple(state.h, state.c));
+  return {h, c};
+}
+
+torch::Tensor DvaeDecoderImpl::Mean(const torch::Tensor& h) { return output_(h); }
+
+LatentPriorImpl::LatentPriorImpl(const DvaeConfig& c) : latent_dim_(c.latent_dim) {
+  head_ = register_module("head", Mlp(c.lstm_hidden, c.mlp_hidden, 2 * c.latent_dim));
+}
+
+GaussianParams LatentPriorImpl::forward(const torch::Tensor& h) {
+  auto p = head_(h).split(latent_dim_, -1);
+  return {p[0], p[1]};
+}
+
+}  // namespace mdvae

@@ -1,0 +1,53 @@
+// The generative half of Motion-DVAE (seed Sec. 1.1, Eq. 1):
+//   h_0 = d_ini(x0)                     (both LSTM states h0 and c0)
+//   h_t = d_h(h_{t-1}, z_t)             (one LSTM, shared by the two heads)
+//   mu_x(t) = d_x(h_t)                  p(x_t | z_{1:t}, x0) = N(mu_x, I)
+//   [mu_z, logvar_z](t+1) = d_z(h_t)    p(z_{t+1} | z_{1:t}, x0); z_1's prior is d_z(h_0)
+// DvaeDecoder holds d_ini, d_h and d_x; LatentPrior holds d_z.
+#pragma once
+
+#include <torch/torch.h>
+
+#include "prior/dvae_config.h"
+#include "prior/mlp.h"
+
+namespace mdvae {
+
+class DvaeDecoderImpl : public torch::nn::Module {
+ public:
+  explicit DvaeDecoderImpl(const DvaeConfig& config);
+
+  LstmState Initial(const torch::Tensor& x0);                         // [B,D] -> h0, c0 [B,H]
+  LstmState Step(const torch::Tensor& z_t, const LstmState& state);   // z_t [B,Z]
+  torch::Tensor Mean(const torch::Tensor& h);                         // [...,H] -> mu_x [...,D]
+
+  DecoderInitialState initial_state() const { return initial_state_; }
+  torch::nn::LSTMCell lstm() const { return lstm_; }
+  Mlp output() const { return output_; }
+
+ private:
+  // Parameter names: initial_state.mlp.*, lstm.{weight_ih,weight_hh,bias_ih,bias_hh}, output.*
+  DecoderInitialState initial_state_{nullptr};
+  torch::nn::LSTMCell lstm_{nullptr};
+  Mlp output_{nullptr};
+};
+TORCH_MODULE(DvaeDecoder);
+
+struct GaussianParams {
+  torch::Tensor mu;
+  torch::Tensor logvar;  // log of the (diagonal) variance
+};
+
+// d_z: the prior of the next latent from a decoder hidden state.
+class LatentPriorImpl : public torch::nn::Module {
+ public:
+  explicit LatentPriorImpl(const DvaeConfig& config);
+  GaussianParams forward(const torch::Tensor& h);  // [...,H] -> mu, logvar [...,Z]
+
+ private:
+  int64_t latent_dim_;
+  Mlp head_{nullptr};  // "head.*"
+};
+TORCH_MODULE(LatentPrior);
+
+}  // namespace mdvae

@@ -1,0 +1,39 @@
+// The inference half of Motion-DVAE (seed Sec. 1.2, Eq. 2):
+//   h^lat_0 = e_ini(x0)                           (h and c of the latent LSTM)
+//   h^lat_t = e_lat(h^lat_{t-1}, z_t)
+//   h^data_t = e_data(h^data_{t+1}, x_t)          anti-causal over x_{t:T}, zero initial state
+//   [mu_phi, logvar_phi](t) = e_glob([h^lat_{t-1}, h^data_t])
+#pragma once
+
+#include <torch/torch.h>
+
+#include "prior/dvae_config.h"
+#include "prior/dvae_decoder.h"
+#include "prior/mlp.h"
+
+namespace mdvae {
+
+class DvaeEncoderImpl : public torch::nn::Module {
+ public:
+  explicit DvaeEncoderImpl(const DvaeConfig& config);
+
+  LstmState Initial(const torch::Tensor& x0);                        // e_ini
+  // x_{1:T} [B,T,D] -> h^data [B,T,H]; row t summarises x_{t..T} only.
+  torch::Tensor DataStates(const torch::Tensor& x);
+  // e_glob on [h^lat_{t-1} (B,H), h^data_t (B,H)].
+  GaussianParams Posterior(const torch::Tensor& h_lat_prev, const torch::Tensor& h_data_t);
+  LstmState Step(const torch::Tensor& z_t, const LstmState& state);  // e_lat
+
+  EncoderInitialState initial_state() const { return initial_state_; }
+
+ private:
+  // Parameter names: initial_state.mlp.*, latent_lstm.*, data_lstm.*_l0, posterior.*
+  int64_t latent_dim_;
+  EncoderInitialState initial_state_{nullptr};
+  torch::nn::LSTMCell latent_lstm_{nullptr};
+  torch::nn::LSTM data_lstm_{nullptr};
+  Mlp posterior_{nullptr};
+};
+TORCH_MODULE(DvaeEncoder);
+
+}  // namespace mdvae

@@ -1,0 +1,56 @@
+// The seed's MLP (Sec. 1.1): two hidden layers, each Linear -> GroupNorm(16)
+// -> ReLU, then a linear output layer. Used for d_ini, d_x, d_z, e_ini, e_glob.
+#pragma once
+
+#include <torch/torch.h>
+
+namespace mdvae {
+
+constexpr int64_t kMlpGroupNormGroups = 16;
+
+class MlpImpl : public torch::nn::Module {
+ public:
+  // hidden must be divisible by kMlpGroupNormGroups (throws mdvae::Error otherwise).
+  MlpImpl(int64_t in, int64_t hidden, int64_t out);
+
+  // x: [..., in] (any leading dims, e.g. [B,C] or [B,T,C]) -> [..., out].
+  // Leading dims are flattened: GroupNorm normalises each row on its own.
+  torch::Tensor forward(const torch::Tensor& x);
+
+  int64_t in_features() const { return in_; }
+  int64_t out_features() const { return out_; }
+
+ private:
+  int64_t in_, out_;
+  // Parameter names (checkpoint keys): hidden1.*, norm1.*, hidden2.*, norm2.*, output.*
+  torch::nn::Linear hidden1_{nullptr}, hidden2_{nullptr}, output_{nullptr};
+  torch::nn::GroupNorm norm1_{nullptr}, norm2_{nullptr};
+};
+TORCH_MODULE(Mlp);
+
+// An LSTM state (hidden, cell), each [B, H].
+struct LstmState {
+  torch::Tensor h;
+  torch::Tensor c;
+};
+
+// An MLP that maps x0 [B,D] to BOTH initial states (h0, c0) of an LSTM: its
+// output of size 2H is split as [h0 | c0]. The decoder's d_ini and the
+// encoder's e_ini are two separate instances (DecoderInitialState,
+// EncoderInitialState); the denoiser's q_omega(x0|y) is a different thing.
+class LstmInitialStateImpl : public torch::nn::Module {
+ public:
+  LstmInitialStateImpl(int64_t state_dim, int64_t mlp_hidden, int64_t lstm_hidden);
+  LstmState forward(const torch::Tensor& x0);
+  int64_t lstm_hidden() const { return lstm_hidden_; }
+
+ private:
+  int64_t lstm_hidden_;
+  Mlp mlp_{nullptr};  // "mlp.*"
+};
+TORCH_MODULE(LstmInitialState);
+
+using DecoderInitialState = LstmInitialState;  // d_ini (Eq. 1)
+using EncoderInitialState = LstmInitialState;  // e_ini (Eq. 2)
+
+}  // namespace mdvae

@@ -1,0 +1,107 @@
+#include "prior/motion_dvae.h"
+
+#include "common/error.h"
+
+namespace mdvae {
+
+torch::Tensor ReparameterisedSample(const GaussianParams& p,
+                                    c10::optional<at::Generator> generator) {
+  auto eps = torch::randn(p.mu.sizes(), generator, p.mu.options());
+  return p.mu + torch::exp(0.5 * p.logvar) * eps;
+}
+
+MotionDvaeImpl::MotionDvaeImpl(const DvaeConfig& config) : config_(config) {
+  config_.Validate("config '" + config.name + "'");
+  decoder_ = register_module("decoder", DvaeDecoder(config_));
+  prior_ = register_module("prior", LatentPrior(config_));
+  encoder_ = register_module("encoder", DvaeEncoder(config_));
+}
+
+void MotionDvaeImpl::CheckState(const torch::Tensor& x, int64_t dims, const char* what) const {
+  if (!x.defined() || x.dim() != dims || x.size(-1) != config_.state_dim) {
+    throw MakeError("MotionDvae", what, " must be ", dims, "-d with last dimension ",
+                    config_.state_dim, ", got ", x.defined() ? x.sizes() : c10::IntArrayRef{});
+  }
+}
+
+DvaeOutput MotionDvaeImpl::Forward(const torch::Tensor& window, bool sample,
+                                   c10::optional<at::Generator> generator) {
+  CheckState(window, 3, "window [B,T+1,D]");
+  const int64_t T = window.size(1) - 1;
+  if (T < 1) throw MakeError("MotionDvae", "window needs at least 2 frames, got ", T + 1);
+  const auto x0 = window.select(1, 0);
+  const auto x = window.slice(1, 1);
+
+  // The data LSTM runs over whole sequences at once; the latent LSTM depends
+  // on sampled z and so steps one frame at a time.
+  const auto h_data = encoder_->DataStates(x);
+  LstmState lat = encoder_->Initial(x0);
+  std::vector<torch::Tensor> zs, mus, logvars;
+  for (int64_t t = 0; t < T; ++t) {
+    GaussianParams q = encoder_->Posterior(lat.h, h_data.select(1, t));
+    auto z_t = sample ? ReparameterisedSample(q, generator) : q.mu;
+    if (t + 1 < T) lat = encoder_->Step(z_t, lat);  // h^lat_T is never used
+    zs.push_back(z_t);
+    mus.push_back(q.mu);
+    logvars.push_back(q.logvar);
+  }
+  DvaeOutput out;
+  out.z = torch::stack(zs, 1);
+  out.mu_q = torch::stack(mus, 1);
+  out.logvar_q = torch::stack(logvars, 1);
+  DecoderOutput dec = Decode(x0, out.z);
+  out.mu_x = dec.mu_x;
+  out.mu_p = dec.mu_p;
+  out.logvar_p = dec.logvar_p;
+  out.h = dec.h;
+  return out;
+}
+
+DecoderOutput MotionDvaeImpl::Decode(const torch::Tensor& x0, const torch::Tensor& z) {
+  CheckState(x0, 2, "x0 [B,D]");
+  if (z.dim() != 3 || z.size(0) != x0.size(0) || z.size(2) != config_.latent_dim) {
+    throw MakeError("MotionDvae", "z must be [", x0.size(0), ",T,", config_.latent_dim, "], got ",
+                    z.sizes());
+  }
+  const int64_t T = z.size(1);
+  LstmState s = decoder_->Initial(x0);
+  std::vector<torch::Tensor> hs{s.h};  // h_0 .. h_T
+  for (int64_t t = 0; t < T; ++t) {
+    s = decoder_->Step(z.select(1, t), s);
+    hs.push_back(s.h);
+  }
+  const auto h_all = torch::stack(hs, 1);  // [B,T+1,H]
+  DecoderOutput out;
+  out.h = h_all.slice(1, 1);
+  out.mu_x = decoder_->Mean(out.h);
+  GaussianParams p = prior_(h_all.slice(1, 0, T));  // prior of z_t from h_{t-1}
+  out.mu_p = p.mu;
+  out.logvar_p = p.logvar;
+  return out;
+}
+
+PriorRollout MotionDvaeImpl::SamplePrior(const torch::Tensor& x0, int64_t T,
+                                         c10::optional<at::Generator> generator) {
+  CheckState(x0, 2, "x0 [B,D]");
+  if (T < 1) throw MakeError("MotionDvae", "SamplePrior needs T >= 1, got ", T);
+  LstmState s = decoder_->Initial(x0);
+  std::vector<torch::Tensor> zs, hs, mus, logvars;
+  for (int64_t t = 0; t < T; ++t) {
+    GaussianParams p = prior_(s.h);
+    auto z_t = ReparameterisedSample(p, generator);
+    s = decoder_->Step(z_t, s);
+    zs.push_back(z_t);
+    hs.push_back(s.h);
+    mus.push_back(p.mu);
+    logvars.push_back(p.logvar);
+  }
+  PriorRollout out;
+  out.z = torch::stack(zs, 1);
+  out.decoded.h = torch::stack(hs, 1);
+  out.decoded.mu_x = decoder_->Mean(out.decoded.h);
+  out.decoded.mu_p = torch::stack(mus, 1);
+  out.decoded.logvar_p = torch::stack(logvars, 1);
+  return out;
+}
+
+}  // namespace mdvae

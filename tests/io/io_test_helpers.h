@@ -1,0 +1,58 @@
+// Shared by the io tests: fixture paths, byte-level file helpers, and
+// capturing the message of the mdvae::Error a call throws.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include "common/error.h"
+#include "test_support.h"
+
+namespace mdvae::testing {
+
+// tests/fixtures/npy/NAME, written by tests/fixtures/make_numpy_fixtures.py.
+inline std::string NpyFixture(const std::string& name) {
+  return SourceDir() + "/tests/fixtures/npy/" + name;
+}
+
+inline std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Writes `bytes` to a fresh temporary file called `name`; returns its path.
+inline std::string WriteTemp(const std::string& name, const std::string& bytes) {
+  const std::string path = TempDir() + "/" + name;
+  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return path;
+}
+
+// The what() of the mdvae::Error `f` throws ("" and a failure if none).
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an mdvae::Error";
+  return "";
+}
+
+template <typename T>
+T Load(const std::string& bytes, size_t offset) {
+  T v;
+  std::memcpy(&v, bytes.data() + offset, sizeof(T));
+  return v;
+}
+
+// Replaces the little-endian integer of sizeof(T) bytes at `offset`.
+template <typename T>
+void Store(std::string& bytes, size_t offset, T v) {
+  std::memcpy(bytes.data() + offset, &v, sizeof(T));
+}
+
+}  // namespace mdvae::testing

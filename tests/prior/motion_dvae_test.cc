@@ -1,0 +1,222 @@
+#include "prior/motion_dvae.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "prior/dvae_loss.h"
+#include "prior_test_util.h"
+
+namespace mdvae {
+namespace {
+
+using prior_test::FiniteDifferences;
+using prior_test::TinyConfig;
+
+TEST(MotionDvae, ForwardShapes) {
+  torch::manual_seed(0);
+  const DvaeConfig c = TinyConfig();
+  MotionDvae model(c);
+  const auto window = torch::randn({2, c.window + 1, c.state_dim});
+  const DvaeOutput out = model->Forward(window, /*sample=*/true);
+  const std::vector<int64_t> bt_d{2, c.window, c.state_dim}, bt_z{2, c.window, c.latent_dim};
+  EXPECT_EQ(out.mu_x.sizes(), bt_d);
+  EXPECT_EQ(out.z.sizes(), bt_z);
+  EXPECT_EQ(out.mu_q.sizes(), bt_z);
+  EXPECT_EQ(out.logvar_q.sizes(), bt_z);
+  EXPECT_EQ(out.mu_p.sizes(), bt_z);
+  EXPECT_EQ(out.logvar_p.sizes(), bt_z);
+  EXPECT_EQ(out.h.sizes(), (std::vector<int64_t>{2, c.window, c.lstm_hidden}));
+}
+
+TEST(MotionDvae, ParameterNamesAreStableCheckpointKeys) {
+  MotionDvae model(TinyConfig());
+  std::vector<std::string> names;
+  for (const auto& p : model->named_parameters()) names.push_back(p.key());
+  using ::testing::Contains;
+  EXPECT_THAT(names, Contains("decoder.initial_state.mlp.hidden1.weight"));
+  EXPECT_THAT(names, Contains("decoder.lstm.weight_ih"));
+  EXPECT_THAT(names, Contains("decoder.lstm.bias_hh"));
+  EXPECT_THAT(names, Contains("decoder.output.output.bias"));
+  EXPECT_THAT(names, Contains("prior.head.norm2.weight"));
+  EXPECT_THAT(names, Contains("encoder.initial_state.mlp.output.weight"));
+  EXPECT_THAT(names, Contains("encoder.latent_lstm.weight_hh"));
+  EXPECT_THAT(names, Contains("encoder.data_lstm.weight_ih_l0"));
+  EXPECT_THAT(names, Contains("encoder.posterior.hidden1.weight"));
+  // 3 + 1 + 2 MLPs of 10 tensors, 2 LSTM cells and 1 LSTM of 4 tensors each.
+  EXPECT_EQ(names.size(), 5u * 10 + 3 * 4);
+  // The sub-modules hold disjoint parameter sets that cover the whole model.
+  EXPECT_EQ(model->decoder()->parameters().size() + model->prior()->parameters().size() +
+                model->encoder()->parameters().size(),
+            names.size());
+}
+
+TEST(MotionDvae, ForwardWithoutSamplingUsesPosteriorMeansAndDecodeAgrees) {
+  torch::manual_seed(1);
+  const DvaeConfig c = TinyConfig();
+  MotionDvae model(c);
+  const auto window = torch::randn({3, c.window + 1, c.state_dim});
+  const DvaeOutput out = model->Forward(window, /*sample=*/false);
+  EXPECT_TRUE(torch::equal(out.z, out.mu_q));
+  const DecoderOutput dec = model->Decode(window.select(1, 0), out.z);
+  EXPECT_TRUE(torch::allclose(dec.mu_x, out.mu_x));
+  EXPECT_TRUE(torch::allclose(dec.mu_p, out.mu_p));
+  EXPECT_TRUE(torch::allclose(dec.logvar_p, out.logvar_p));
+  EXPECT_TRUE(torch::allclose(dec.h, out.h));
+}
+
+TEST(MotionDvae, SamplingIsReproducibleWithAGenerator) {
+  torch::manual_seed(2);
+  const DvaeConfig c = TinyConfig();
+  MotionDvae model(c);
+  const auto window = torch::randn({2, c.window + 1, c.state_dim});
+  const auto a = model->Forward(window, true, at::detail::createCPUGenerator(7));
+  const auto b = model->Forward(window, true, at::detail::createCPUGenerator(7));
+  const auto d = model->Forward(window, true, at::detail::createCPUGenerator(8));
+  EXPECT_TRUE(torch::equal(a.z, b.z));
+  EXPECT_FALSE(torch::allclose(a.z, d.z));
+  EXPECT_FALSE(torch::allclose(a.z, a.mu_q));
+}
+
+TEST(MotionDvae, DecoderIsCausalInZ) {
+  torch::manual_seed(3);
+  const DvaeConfig c = TinyConfig();
+  MotionDvae model(c);
+  const auto x0 = torch::randn({2, c.state_dim});
+  const auto z = torch::randn({2, c.window, c.latent_dim});
+  const int64_t k = 3;
+  auto z2 = z.clone();
+  z2.select(1, k) += 1.0;
+  const auto a = model->Decode(x0, z), b = model->Decode(x0, z2);
+  // mu_x(t) depends on z_{1..t}; the prior of z_t on z_{1..t-1}.
+  EXPECT_TRUE(torch::equal(a.mu_x.slice(1, 0, k), b.mu_x.slice(1, 0, k)));
+  EXPECT_FALSE(torch::allclose(a.mu_x.select(1, k), b.mu_x.select(1, k)));
+  EXPECT_TRUE(torch::equal(a.mu_p.slice(1, 0, k + 1), b.mu_p.slice(1, 0, k + 1)));
+  EXPECT_FALSE(torch::allclose(a.mu_p.select(1, k + 1), b.mu_p.select(1, k + 1)));
+}
+
+TEST(MotionDvae, FirstPriorComesFromInitialStateOnly) {
+  torch::manual_seed(4);
+  const DvaeConfig c = TinyConfig();
+  MotionDvae model(c);
+  const auto x0 = torch::randn({2, c.state_dim});
+  const auto dec = model->Decode(x0, torch::randn({2, 4, c.latent_dim}));
+  const GaussianParams p1 = model->prior()(model->decoder()->Initial(x0).h);
+  EXPECT_TRUE(torch::allclose(dec.mu_p.select(1, 0), p1.mu));
+  EXPECT_TRUE(torch::allclose(dec.logvar_p.select(1, 0), p1.logvar));
+}
+
+TEST(MotionDvae, DataLstmIsAntiCausal) {
+  torch::manual_seed(5);
+  const DvaeConfig c = TinyConfig();
+  MotionDvae model(c);
+  const auto x = torch::randn({2, c.window, c.state_dim});
+  const int64_t k = 2;
+  auto x2 = x.clone();
+  x2.select(1, k) += 1.0;
+  const auto a = model->encoder()->DataStates(x), b = model->encoder()->DataStates(x2);
+  // h^data_t summarises x_{t..T}: frames after k are untouched.
+  EXPECT_TRUE(torch::allclose(a.slice(1, k + 1), b.slice(1, k + 1)));
+  EXPECT_FALSE(torch::allclose(a.slice(1, 0, k + 1), b.slice(1, 0, k + 1)));
+  // The last row has seen x_T alone: equal to running the LSTM on that one frame.
+  const auto last = model->encoder()->DataStates(x.slice(1, c.window - 1));
+  EXPECT_TRUE(torch::allclose(a.select(1, c.window - 1), last.select(1, 0), 1e-5, 1e-6));
+}
+
+TEST(MotionDvae, SamplePriorDecodesItsOwnLatents) {
+  torch::manual_seed(6);
+  const DvaeConfig c = TinyConfig();
+  MotionDvae model(c);
+  const auto x0 = torch::randn({2, c.state_dim});
+  const PriorRollout r = model->SamplePrior(x0, 5, at::detail::createCPUGenerator(3));
+  ASSERT_EQ(r.z.sizes(), (std::vector<int64_t>{2, 5, c.latent_dim}));
+  const DecoderOutput dec = model->Decode(x0, r.z);
+  EXPECT_TRUE(torch::allclose(r.decoded.mu_x, dec.mu_x));
+  EXPECT_TRUE(torch::allclose(r.decoded.mu_p, dec.mu_p));
+  const PriorRollout again = model->SamplePrior(x0, 5, at::detail::createCPUGenerator(3));
+  EXPECT_TRUE(torch::equal(r.z, again.z));
+}
+
+TEST(MotionDvae, BadShapesAreErrors) {
+  const DvaeConfig c = TinyConfig();
+  MotionDvae model(c);
+  try {
+    model->Forward(torch::zeros({2, 4, c.state_dim + 1}), false);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "MotionDvae: window [B,T+1,D] must be 3-d with last dimension 5, got [2, 4, 6]");
+  }
+  EXPECT_THROW(model->Forward(torch::zeros({2, 1, c.state_dim}), false), Error);
+  EXPECT_THROW(model->Decode(torch::zeros({2, c.state_dim}), torch::zeros({3, 4, c.latent_dim})), Error);
+}
+
+// The ELBO of a whole Forward pass (sampling with a re-seeded generator, so the
+// noise is a fixed function) against central differences, in double.
+TEST(MotionDvae, ForwardGradientMatchesFiniteDifferences) {
+  torch::manual_seed(7);
+  const DvaeConfig c = TinyConfig(4);
+  MotionDvae model(c);
+  model->to(torch::kDouble);
+  auto window = torch::randn({2, 5, c.state_dim}, torch::kDouble);
+  auto loss_of = [&](const torch::Tensor& w) {
+    const DvaeOutput out = model->Forward(w, true, at::detail::createCPUGenerator(11));
+    DvaeLossOptions o;
+    o.kl_weight = 0.7;
+    return DvaeLoss(out, w, o).total;
+  };
+  auto w = window.clone().requires_grad_(true);
+  model->zero_grad();
+  loss_of(w).backward();
+  const auto grad_w = w.grad().clone();
+  auto f = [&] { return loss_of(window).item<double>(); };
+  const std::vector<int64_t> idx{0, 3, 5, 17, 22, 39};  // x0 and later frames
+  const auto fd = FiniteDifferences(f, window, idx);
+  for (size_t i = 0; i < idx.size(); ++i) {
+    EXPECT_NEAR(grad_w.view({-1})[idx[i]].item<double>(), fd[i], 1e-6 * (1 + std::fabs(fd[i])))
+        << "window[" << idx[i] << "]";
+  }
+  // A few parameters of each part.
+  auto params = model->named_parameters();
+  for (const char* name : {"decoder.lstm.weight_ih", "decoder.initial_state.mlp.hidden1.weight",
+                           "prior.head.output.weight", "encoder.data_lstm.weight_hh_l0",
+                           "encoder.posterior.hidden2.weight", "encoder.latent_lstm.bias_ih"}) {
+    torch::Tensor p = params[name];
+    const auto analytic = p.grad().clone();
+    const std::vector<int64_t> pidx{0, 5};
+    const auto fdp = FiniteDifferences(f, p, pidx);
+    for (size_t i = 0; i < pidx.size(); ++i) {
+      EXPECT_NEAR(analytic.view({-1})[pidx[i]].item<double>(), fdp[i],
+                  1e-6 * (1 + std::fabs(fdp[i])))
+          << name << "[" << pidx[i] << "]";
+    }
+  }
+}
+
+TEST(MotionDvae, DecodeIsDifferentiableInZAndX0) {
+  torch::manual_seed(8);
+  const DvaeConfig c = TinyConfig(4);
+  MotionDvae model(c);
+  model->to(torch::kDouble);
+  auto x0 = torch::randn({1, c.state_dim}, torch::kDouble);
+  auto z = torch::randn({1, 4, c.latent_dim}, torch::kDouble);
+  const auto target = torch::randn({1, 4, c.state_dim}, torch::kDouble);
+  auto loss_of = [&](const torch::Tensor& a, const torch::Tensor& b) {
+    const DecoderOutput d = model->Decode(a, b);
+    return ReconstructionLoss(d.mu_x, target) +
+           GaussianKl(b, torch::zeros_like(b), d.mu_p, d.logvar_p);
+  };
+  auto xg = x0.clone().requires_grad_(true), zg = z.clone().requires_grad_(true);
+  loss_of(xg, zg).backward();
+  auto f = [&] { return loss_of(x0, z).item<double>(); };
+  const auto fdz = FiniteDifferences(f, z, {0, 4, 11});
+  const auto fdx = FiniteDifferences(f, x0, {0, 3});
+  EXPECT_NEAR(zg.grad().view({-1})[0].item<double>(), fdz[0], 1e-6 * (1 + std::fabs(fdz[0])));
+  EXPECT_NEAR(zg.grad().view({-1})[4].item<double>(), fdz[1], 1e-6 * (1 + std::fabs(fdz[1])));
+  EXPECT_NEAR(zg.grad().view({-1})[11].item<double>(), fdz[2], 1e-6 * (1 + std::fabs(fdz[2])));
+  EXPECT_NEAR(xg.grad().view({-1})[0].item<double>(), fdx[0], 1e-6 * (1 + std::fabs(fdx[0])));
+  EXPECT_NEAR(xg.grad().view({-1})[3].item<double>(), fdx[1], 1e-6 * (1 + std::fabs(fdx[1])));
+}
+
+}  // namespace
+}  // namespace mdvae
