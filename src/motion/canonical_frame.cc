@@ -128,7 +128,7 @@ torch::Tensor TransformState(const CanonicalTransform& t, const torch::Tensor& x
 }
 
 torch::Tensor RestPelvis(const BodyModel& body_model, const torch::Tensor& betas) {
-  const auto dtype = body_model.joint_template().scalar_type();
+  const auto dtype = body_model.dtype();
   torch::Tensor b = betas.defined() && betas.numel() > 0
                         ? betas.reshape({-1}).to(dtype)
                         : torch::zeros({1}, torch::TensorOptions().dtype(dtype));

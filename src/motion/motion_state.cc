@@ -75,7 +75,7 @@ torch::Tensor SequenceJoints(const MotionSequence& seq, const BodyModel& body_mo
                              int64_t batch_frames) {
   ValidateSequence(seq, "sequence");
   const int64_t n = seq.num_frames();
-  const auto dtype = body_model.joint_template().scalar_type();
+  const auto dtype = body_model.dtype();
   const torch::Tensor pose = BodyPose(seq, body_model.num_joints()).to(dtype);
   const torch::Tensor trans = seq.trans.to(dtype);
   torch::Tensor betas = seq.betas.defined() && seq.betas.numel() > 0

@@ -60,7 +60,7 @@ DvaeLossTerms DvaeLoss(const DvaeOutput& out, const torch::Tensor& window,
   terms.reconstruction = ReconstructionLoss(out.mu_x, x);
   terms.kl = GaussianKl(out.mu_q, out.logvar_q, out.mu_p, out.logvar_p);
   terms.regulariser = options.body ? SmplRegulariserLoss(out.mu_x, x, options.body)
-                                   : torch::zeros({}, out.mu_x.options());
+                                   : torch::zeros(std::vector<int64_t>{}, out.mu_x.options());
   terms.total = terms.reconstruction + options.kl_weight * terms.kl +
                 options.reg_weight * terms.regulariser;
   return terms;

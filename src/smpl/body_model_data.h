@@ -30,6 +30,11 @@ struct BodyModelData {
 // mdvae::Error naming the file and the missing or inconsistent key.
 BodyModelData LoadBodyModelData(const std::string& path);
 
+// Checks every array's shape against the others (V from v_template, J from
+// parents) and that parents precede their children; throws
+// "<where>: key 'posedirs' has shape [...], expected [V,3,9*(J-1)=207] (V=.., J=..)".
+void ValidateBodyModelData(const BodyModelData& data, const std::string& where);
+
 // Writes the standard SMPL-format .npz keys (v_template, shapedirs, posedirs,
 // J_regressor, weights, kintree_table with the 4294967295 sentinel, f, gender).
 void WriteBodyModelData(const std::string& path, const BodyModelData& data);

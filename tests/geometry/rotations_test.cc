@@ -44,12 +44,17 @@ TEST(AxisAngleToMatrix, ZeroIsIdentityAndTinyAnglesAreFirstOrder) {
   EXPECT_EQ(MaxAbsDiff(AxisAngleToMatrix(torch::zeros({3}, torch::kFloat64)),
                        torch::eye(3, torch::kFloat64)),
             0.0);
-  const torch::Tensor aa = torch::tensor({1e-5, -2e-5, 3e-5}, torch::kFloat64);
-  const torch::Tensor R = AxisAngleToMatrix(aa);
-  // R ~ I + [aa]x to first order.
-  EXPECT_NEAR(R[2][1].item<double>(), 1e-5, 1e-14);
-  EXPECT_NEAR(R[0][2].item<double>(), -2e-5, 1e-14);
-  EXPECT_NEAR(R[1][0].item<double>(), 3e-5, 1e-14);
+  // The Taylor branch (theta^2 < 1e-6) agrees with Rodrigues evaluated directly.
+  for (double scale : {1e-6, 2.6e-4, 2.7e-4}) {
+    const double x = 1 * scale, y = -2 * scale, z = 3 * scale;
+    const double t = std::sqrt(x * x + y * y + z * z);
+    const double a = std::sin(t) / t, b = (1 - std::cos(t)) / (t * t);
+    const torch::Tensor K = Mat({0, -z, y, z, 0, -x, -y, x, 0});
+    const torch::Tensor expected =
+        torch::eye(3, torch::kFloat64) + a * K + b * torch::matmul(K, K);
+    const torch::Tensor R = AxisAngleToMatrix(torch::tensor({x, y, z}, torch::kFloat64));
+    EXPECT_LT(MaxAbsDiff(R, expected), 1e-15) << scale;
+  }
 }
 
 TEST(AxisAngleToMatrix, ResultIsOrthonormalForAnyLeadingShape) {
@@ -168,7 +173,7 @@ TEST(QuaternionSlerp, BatchedTAndTinyAngleFallback) {
   const torch::Tensor t = torch::full({8}, 0.5, torch::kFloat64);
   const torch::Tensor mid = QuaternionSlerp(q0, q1, t);
   EXPECT_LT(MaxAbsDiff(QuaternionToAxisAngle(mid), aa * 1.25), 1e-12);
-  EXPECT_LT(MaxAbsDiff(QuaternionSlerp(q0, q1, t.unsqueeze(-1)), mid), 0.0 + 1e-300);
+  EXPECT_TRUE(torch::equal(QuaternionSlerp(q0, q1, t.unsqueeze(-1)), mid));
   // Identical inputs: no NaN, and the gradient through t is finite.
   torch::Tensor tt = torch::tensor({0.3}, torch::kFloat64).requires_grad_(true);
   const torch::Tensor same = QuaternionSlerp(q0[0], q0[0], tt);
@@ -191,7 +196,7 @@ TEST(Euler, NinetyDegreesAndComposition) {
   const torch::Tensor expected =
       torch::matmul(torch::matmul(about(0, 0, 0.3), about(-0.7, 0, 0)), about(0, 1.1, 0));
   EXPECT_LT(MaxAbsDiff(EulerToMatrix(angles, "ZXY"), expected), 1e-15);
-  EXPECT_LT(MaxAbsDiff(EulerToMatrix(angles, "zxy"), expected), 0.0 + 1e-300);
+  EXPECT_TRUE(torch::equal(EulerToMatrix(angles, "zxy"), EulerToMatrix(angles, "ZXY")));
 }
 
 TEST(Euler, RoundTripInAllSixOrders) {

@@ -1,0 +1,59 @@
+#include "fitting/take_split.h"
+
+#include <cctype>
+#include <filesystem>
+
+namespace mdvae {
+namespace {
+
+// "131_02" -> "131"; "walk" -> "walk"; "_07" -> "_07" (never empty).
+std::string StripTrailingNumber(const std::string& stem) {
+  size_t end = stem.size();
+  while (end > 0 && std::isdigit(static_cast<unsigned char>(stem[end - 1]))) --end;
+  if (end < stem.size() && end > 1 && stem[end - 1] == '_') return stem.substr(0, end - 1);
+  return stem;
+}
+
+bool IsBandaiStem(const std::string& stem) {
+  if (stem.rfind("dataset-", 0) != 0) return false;
+  size_t i = 8;
+  if (i >= stem.size() || !std::isdigit(static_cast<unsigned char>(stem[i]))) return false;
+  while (i < stem.size() && std::isdigit(static_cast<unsigned char>(stem[i]))) ++i;
+  return i < stem.size() && stem[i] == '_';
+}
+
+}  // namespace
+
+const char* DatasetSplitName(DatasetSplit split) {
+  switch (split) {
+    case DatasetSplit::kTrain: return "train";
+    case DatasetSplit::kVal: return "val";
+    case DatasetSplit::kTest: return "test";
+  }
+  return "train";
+}
+
+std::string TakeGroup(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string stem = p.stem().string();
+  if (IsBandaiStem(stem)) return StripTrailingNumber(stem);
+  const std::string parent = p.parent_path().filename().string();
+  return (parent.empty() ? std::string() : parent + "/") + StripTrailingNumber(stem);
+}
+
+uint64_t Fnv1a64(const std::string& text) {
+  uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+DatasetSplit SplitForGroup(const std::string& group) {
+  const uint64_t bucket = Fnv1a64(group) % 10;
+  if (bucket < 8) return DatasetSplit::kTrain;
+  return bucket == 8 ? DatasetSplit::kVal : DatasetSplit::kTest;
+}
+
+}  // namespace mdvae
