@@ -39,7 +39,7 @@ struct BvhClip {
   int num_frames() const { return static_cast<int>(frames.rows()); }
   double fps() const { return frame_time > 0.0 ? 1.0 / frame_time : 0.0; }
   // fps() rounded to the nearest integer when it is within 0.1% of it (files
-  // store 1/30 as 0.0333333, so fps() is 30.0003); fps() otherwise.
+  // store 1/30 as 0.0333333, so fps() is 30.00003); fps() otherwise.
   double nominal_fps() const;
   int num_joints() const { return static_cast<int>(joints.size()); }
   // Total channels over all joints (= frames.cols() in a valid clip).

@@ -29,9 +29,9 @@ void FillJointsAndResiduals(const BodySkeleton& skeleton, RetargetResult* r) {
   const int64_t m = static_cast<int64_t>(r->target_body_joint.size());
   r->fit_joints = torch::zeros({n, kFitJoints, 3}, kF64);
   r->joint_residuals = torch::zeros({n, m}, kF64);
-  const torch::Tensor ro = r->sequence.root_orient.contiguous();
-  const torch::Tensor pb = r->sequence.pose_body.contiguous();
-  const torch::Tensor tr = r->sequence.trans.contiguous();
+  const torch::Tensor ro = r->sequence.root_orient.to(torch::kFloat64).contiguous();
+  const torch::Tensor pb = r->sequence.pose_body.to(torch::kFloat64).contiguous();
+  const torch::Tensor tr = r->sequence.trans.to(torch::kFloat64).contiguous();
   const torch::Tensor tj = r->target_joints.contiguous();
   const double* ro_p = ro.data_ptr<double>();
   const double* pb_p = pb.data_ptr<double>();

@@ -60,7 +60,8 @@ class PickleMachine {
         case 0x95: Take(8); break;  // FRAME
         case 'c': {                 // GLOBAL "module\nname\n"
           auto g = Make(PyValue::kGlobal);
-          g->text = Line() + "." + Line();
+          const std::string module = Line();  // two statements: operand order is unspecified
+          g->text = module + "." + Line();
           Push(g);
           break;
         }
@@ -267,11 +268,15 @@ std::string ExtractPickledString(const std::string& pickle, const std::string& w
                                          " elements, expected one str");
   }
   const Value& e = elements[0];
-  if (e->kind != PyValue::kStr && e->kind != PyValue::kBytes) {
-    throw UnsupportedNpyError(where, std::string("unsupported object array: holds a ") + KindName(e->kind) +
-                                         ", expected a str");
+  if (e->kind == PyValue::kStr || e->kind == PyValue::kBytes) return e->text;
+  // Protocol 2 spells bytes as _codecs.encode(str, 'latin1').
+  if (e->kind == PyValue::kCall && e->items[0]->kind == PyValue::kGlobal && e->items[0]->text == "_codecs.encode" &&
+      e->items[1]->kind == PyValue::kTuple && !e->items[1]->items.empty() &&
+      e->items[1]->items[0]->kind == PyValue::kStr) {
+    return e->items[1]->items[0]->text;
   }
-  return e->text;
+  throw UnsupportedNpyError(where, std::string("unsupported object array: holds a Python ") + KindName(e->kind) +
+                                       ", expected a str");
 }
 
 }  // namespace mdvae

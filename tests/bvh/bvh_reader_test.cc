@@ -114,12 +114,28 @@ TEST(BvhReaderTest, NamesWithSpacesAndBraceOnTheNameLine) {
 TEST(BvhReaderTest, NominalFpsRoundsFileFrameTimes) {
   BvhClip clip;
   clip.frame_time = 0.0333333;
-  EXPECT_NEAR(clip.fps(), 30.0003, 1e-4);
+  EXPECT_NEAR(clip.fps(), 30.00003, 1e-6);
   EXPECT_EQ(clip.nominal_fps(), 30.0);
   clip.frame_time = 0.0083333;
   EXPECT_EQ(clip.nominal_fps(), 120.0);
   clip.frame_time = 1.0 / 29.97;
   EXPECT_NEAR(clip.nominal_fps(), 29.97, 1e-9);  // not an integer rate: kept
+}
+
+TEST(BvhReaderTest, ReadsTheSampleTakesInTheRepository) {
+  // data/mocap ships with the repository (see its README for the licences).
+  const std::string dir = testing::SourceDir() + "/data/mocap/";
+  const BvhClip walk = ReadBvh(dir + "dataset-1_walk_normal_001.bvh");
+  EXPECT_EQ(walk.num_frames(), 195);
+  EXPECT_EQ(walk.num_joints(), 27);
+  EXPECT_EQ(walk.nominal_fps(), 30.0);
+  const BvhClip cmu = ReadBvh(dir + "131_01.bvh");  // CRLF line ends
+  EXPECT_EQ(cmu.num_frames(), 994);
+  EXPECT_EQ(cmu.nominal_fps(), 120.0);
+  EXPECT_EQ(cmu.joints[0].name, "Hips");
+  EXPECT_EQ(cmu.joints[cmu.JointIndex("LeftShoulder")].channels,
+            (std::vector<BvhChannel>{BvhChannel::kZrotation, BvhChannel::kXrotation,
+                                     BvhChannel::kYrotation}));
 }
 
 }  // namespace

@@ -104,6 +104,10 @@ TEST(NpyFixtures, Strings) {
   const NpyArray o = ReadNpy(NpyFixture("object_str.npy"));
   EXPECT_EQ(o.dtype, DType::kUnicode);
   EXPECT_EQ(o.text, "male");
+  // Pickle protocols 2 and 4 (1-element object arrays, UTF-8 out).
+  EXPECT_EQ(ReadNpy(NpyFixture("object_str_protocol2.npy")).text, "f\xc3\xa9male");
+  EXPECT_EQ(ReadNpy(NpyFixture("object_bytes_protocol2.npy")).text, "male");
+  EXPECT_EQ(ReadNpy(NpyFixture("object_str_protocol4.npy")).text, "f\xc3\xa9male");
 }
 
 TEST(NpyFixtures, HeaderVersions2And3) {

@@ -67,7 +67,7 @@ TEST(Adamax, FirstStepMovesEachCoordinateByLr) {
   // t = 1: m = (1-b1) g, u = |g| + eps, step = lr/(1-b1) * m/u = lr * g/(|g|+eps).
   auto p = torch::tensor({1.0, -2.0}, torch::kDouble).requires_grad_(true);
   Adamax opt({p}, AdamaxOptions(1e-4));
-  p.grad() = torch::tensor({3.0, -0.5}, torch::kDouble);
+  p.mutable_grad() = torch::tensor({3.0, -0.5}, torch::kDouble);
   opt.step();
   EXPECT_NEAR(p[0].item<double>(), 1.0 - 1e-4 * 3.0 / (3.0 + 1e-8), 1e-15);
   EXPECT_NEAR(p[1].item<double>(), -2.0 + 1e-4 * 0.5 / (0.5 + 1e-8), 1e-15);
