@@ -2,6 +2,7 @@
 // weights, batch 64, windows of T+1 frames) for the "cpu" and "paper" configs.
 // Counters: seq/s (items_per_second) and GFLOP/s from a multiply-add count of
 // the LSTM and MLP layers (2 FLOP per multiply-add; backward counted as 2x forward).
+// Rates are per wall-clock second (LibTorch runs intra-op threads).
 #include <benchmark/benchmark.h>
 
 #include <torch/torch.h>
@@ -53,10 +54,10 @@ void BM_ForwardBackward_Cpu(benchmark::State& s) { Run(s, "cpu", true); }
 void BM_Forward_Paper(benchmark::State& s) { Run(s, "paper", false); }
 void BM_ForwardBackward_Paper(benchmark::State& s) { Run(s, "paper", true); }
 
-BENCHMARK(BM_Forward_Cpu)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_ForwardBackward_Cpu)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Forward_Paper)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_ForwardBackward_Paper)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Forward_Cpu)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_ForwardBackward_Cpu)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_Forward_Paper)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_ForwardBackward_Paper)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 }  // namespace
 }  // namespace mdvae

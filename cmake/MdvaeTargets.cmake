@@ -4,7 +4,7 @@
 add_library(mdvae_build_flags INTERFACE)
 target_compile_options(mdvae_build_flags INTERFACE -Wall -Wextra -Wno-unused-parameter)
 target_link_libraries(mdvae_build_flags INTERFACE
-  ${TORCH_LIBRARIES} Eigen3::Eigen gflags glog::glog Threads::Threads)
+  ${TORCH_LIBRARIES} Eigen3::Eigen gflags glog::glog Threads::Threads nlohmann_json::nlohmann_json)
 target_include_directories(mdvae_build_flags INTERFACE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(mdvae_build_flags INTERFACE
   MDVAE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,6 +7,7 @@
 #   libopenblas0-pthread the BLAS every speed figure assumes (4.7x ATLAS here), selected below
 #   libgloo-dev          c10d ProcessGroupGloo for multi-process training
 #   zlib1g-dev           deflate for .npz (zip) entries
+#   nlohmann-json3-dev   JSON for configs, joint maps and provenance files
 #   python3-numpy        regenerates the numpy-written test fixtures (optional at test time)
 #   cmake ninja-build g++
 set -euo pipefail
@@ -14,7 +15,7 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 PACKAGES=(cmake ninja-build g++ libtorch-dev libceres-dev libeigen3-dev libgflags-dev
   libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev libopenblas0-pthread
-  libgloo-dev zlib1g-dev python3-numpy)
+  libgloo-dev zlib1g-dev nlohmann-json3-dev python3-numpy)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -64,8 +64,8 @@ std::array<double, kJoints> VertexWeights(const open_body::Tube& tube, double s,
   if (tube.torso) {
     const bool left = lateral > 0;
     const double q = std::abs(lateral);
-    const double to_hip = 0.6 * Smooth01((q - 0.3) / 0.6) * (1.0 - Smooth01((s - 0.8) / 1.0));
-    const double to_collar = 0.5 * Smooth01((q - 0.4) / 0.55) * Smooth01((s - 4.2) / 1.3);
+    const double to_hip = 0.5 * Smooth01((q - 0.2) / 0.8) * (1.0 - Smooth01((s - 0.8) / 1.0));
+    const double to_collar = 0.5 * Smooth01((q - 0.3) / 0.7) * Smooth01((s - 4.2) / 1.3);
     for (auto [f, joint] : {std::pair<double, int>{to_hip, left ? 1 : 2},
                             std::pair<double, int>{to_collar, left ? 13 : 14}}) {
       if (f <= 0) continue;

@@ -84,7 +84,7 @@ struct TubeMesh {
   std::vector<std::array<int64_t, 3>> faces;
   std::vector<int> tube;                  // tube index of each vertex
   std::vector<double> s;                  // station coordinate of each vertex
-  std::vector<double> lateral;            // sin(angle): coefficient along w
+  std::vector<double> lateral;            // sin(angle) (x cos(phi) on caps): along w
   std::array<std::vector<int64_t>, kJoints> joint_rings;
 };
 

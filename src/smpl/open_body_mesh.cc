@@ -16,6 +16,7 @@ using Eigen::Vector3d;
 struct Ring {
   Vector3d center, u, w;
   double ru, rw, s;
+  double lateral_scale = 1;  // cos(phi) on cap rings: flank blends fade to the pole
   int joint;  // >= 0 only for a ring exactly at a joint station
 };
 
@@ -103,6 +104,7 @@ TubeMesh BuildTubeMesh(const std::vector<Tube>& tubes, int ring_segments, int ca
       r.center = end.center + dir * (length * std::sin(phi));
       r.ru = end.ru * std::cos(phi);
       r.rw = end.rw * std::cos(phi);
+      r.lateral_scale = std::cos(phi);
       r.s = s0 + sign * 0.5 * std::sin(phi);
       r.joint = -1;
       return r;
@@ -135,7 +137,7 @@ TubeMesh BuildTubeMesh(const std::vector<Tube>& tubes, int ring_segments, int ca
         const double c = std::cos(a), s = std::sin(a);
         const Vector3d v = r.center + r.ru * c * r.u + r.rw * s * r.w;
         const Vector3d normal = (c / r.ru * r.u + s / r.rw * r.w).normalized();
-        ids.push_back(add_vertex(v, normal, r.s, s));
+        ids.push_back(add_vertex(v, normal, r.s, s * r.lateral_scale));
       }
       if (r.joint >= 0) mesh.joint_rings[r.joint] = ids;
     }

@@ -168,7 +168,7 @@ BodyParams BaseParams() {
   const std::vector<std::pair<int, Vector3d>> left = {
       {kLHip, {0.068, -0.315, 0.020}},       {kLKnee, {0.100, -0.690, 0.012}},
       {kLAnkle, {0.088, -1.085, -0.025}},    {kLFoot, {0.115, -1.130, 0.100}},
-      {kLCollar, {0.075, 0.190, -0.005}},    {kLShoulder, {0.170, 0.212, -0.012}},
+      {kLCollar, {0.075, 0.190, -0.005}},    {kLShoulder, {0.172, 0.212, -0.012}},
       {kLElbow, {0.425, 0.190, -0.025}},     {kLWrist, {0.675, 0.195, -0.025}},
       {kLHand, {0.760, 0.188, -0.035}}};
   BodyParams p;

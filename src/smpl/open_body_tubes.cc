@@ -85,7 +85,7 @@ Tube Leg(const BodyParams& p, double side) {
                 {J[ankle], 0.036 * g, 0.034 * g, ankle}};
   t.cap_start = 0.03 * s;
   t.cap_end = 0.05 * s;
-  t.knots = {Knot2(0, kPelvis, 0.5, hip), Knot(1.0, hip), Knot(3.4, hip), Knot(4.5, knee),
+  t.knots = {Knot2(0, kPelvis, 0.5, hip), Knot(1.0, hip), Knot(3.2, hip), Knot(4.6, knee),
              Knot(6.3, knee), Knot(7.4, ankle)};
   return t;
 }
@@ -115,7 +115,7 @@ Tube Foot(const BodyParams& p, double side) {
       {on_sole(b + f * Vector3d(side * 0.004, 0, 0.045), 0.022 * g), 0.022 * g, 0.042 * g}};
   t.cap_start = 0.025 * f;
   t.cap_end = 0.025 * f;
-  t.knots = {Knot(2.4, ankle), Knot(3.3, foot)};
+  t.knots = {Knot(2.0, ankle), Knot(3.4, foot)};
   return t;
 }
 
@@ -137,7 +137,7 @@ Tube Arm(const BodyParams& p, double side) {
   t.cap_start = 0.03 * s;
   t.cap_end = 0.015 * s;
   t.knots = {Knot2(0, kSpine3, 0.3, collar), Knot(0.4, collar), Knot(1.2, shoulder),
-             Knot(2.5, shoulder), Knot(3.4, elbow), Knot(4.6, elbow), Knot(5.4, wrist)};
+             Knot(2.4, shoulder), Knot(3.6, elbow), Knot(4.6, elbow), Knot(5.4, wrist)};
   return t;
 }
 
@@ -154,7 +154,7 @@ Tube Hand(const BodyParams& p, double side) {
                 {J[hand] + h * Vector3d(side * 0.090, -0.005, 0), 0.009 * g, 0.032 * g}};
   t.cap_start = 0.01 * h;
   t.cap_end = 0.015 * h;
-  t.knots = {Knot(0.5, wrist), Knot(1.3, hand)};
+  t.knots = {Knot(0.3, wrist), Knot(1.4, hand)};
   return t;
 }
 
@@ -176,7 +176,8 @@ void AssignRingCounts(std::vector<Tube>* tubes, double spacing) {
     t.rings.clear();
     for (size_t i = 0; i + 1 < t.stations.size(); ++i) {
       const double len = (t.stations[i + 1].center - t.stations[i].center).norm();
-      t.rings.push_back(std::max(1, static_cast<int>(std::lround(len / spacing))));
+      // At least 3 rings per segment so that weight blends span several rings.
+      t.rings.push_back(std::max(3, static_cast<int>(std::lround(len / spacing))));
     }
   }
 }

@@ -44,6 +44,9 @@ TEST(MotionDvaeTraining, OverfitsAFewSmoothWindows) {
   torch::NoGradGuard g;
   DvaeLossOptions o;
   const DvaeLossTerms eval = DvaeLoss(model->Forward(windows, false), windows, o);
+  RecordProperty("first_loss", std::to_string(first));
+  RecordProperty("last_loss", std::to_string(last));
+  RecordProperty("eval_loss", std::to_string(eval.total.item<double>()));
   EXPECT_LT(last, first / 10) << "first " << first << " last " << last;
   EXPECT_LT(eval.total.item<double>(), first / 10) << "eval " << eval.total.item<double>();
 }

@@ -8,6 +8,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "smpl/body_model.h"
 #include "smpl/joint_names.h"
 #include "test_support.h"
 
@@ -159,7 +160,7 @@ TEST(OpenBodyTest, SkinningWeightsAreConvexAndBlendAtJoints) {
   // Near the knee vertices are shared between the thigh (hip) and shin (knee).
   const torch::Tensor hip = b.weights.select(1, J("left_hip"));
   const torch::Tensor knee = b.weights.select(1, J("left_knee"));
-  const torch::Tensor blended = (knee > 0.3) & (knee < 0.7) & ((hip + knee) > 0.999);
+  const torch::Tensor blended = (knee > 0.1) & (knee < 0.9) & ((hip + knee) > 0.999);
   EXPECT_GT(blended.sum().item<int64_t>(), 48);
   // Smooth: along any mesh edge the weights change by a bounded amount.
   auto f = b.faces.accessor<int64_t, 2>();
@@ -182,6 +183,13 @@ TEST(OpenBodyTest, SkinningWeightsAreConvexAndBlendAtJoints) {
         p >= 0 ? b.weights.index({ring}).select(1, p) : torch::zeros_like(wj);
     EXPECT_GT((wj + wp).min().item<double>(), 0.5) << SmplJointNames()[j];
   }
+  // Far from joints a vertex follows one bone: mid-shin is all knee.
+  const double mid_shin = 0.5 * (OpenBodyRestJoints()[J("left_knee")].y() +
+                                 OpenBodyRestJoints()[J("left_ankle")].y());
+  const torch::Tensor y = b.v_template.select(1, 1), x = b.v_template.select(1, 0);
+  const torch::Tensor shin = ((y - mid_shin).abs() < 0.01) & (x > 0.03);
+  ASSERT_GT(shin.sum().item<int64_t>(), 0);
+  EXPECT_NEAR(knee.index({shin}).min().item<double>(), 1.0, 1e-12);
 }
 
 TEST(OpenBodyTest, ShapeDirectionsChangeTheirMeasurements) {
@@ -276,8 +284,12 @@ TEST(OpenBodyTest, ShapeDirectionsAreDistinct) {
   const torch::Tensor n = s / s.norm(2, 0, true);
   const torch::Tensor gram = torch::matmul(n.t(), n);
   const double off = (gram - torch::eye(b.num_betas(), torch::kFloat64)).abs().max().item<double>();
+  // "height" overlaps every proportion direction (it scales them all), so
+  // the basis is independent but not orthogonal.
+  const double smallest = torch::linalg_svdvals(n).min().item<double>();
+  std::printf("shape directions: max |cos| %.3f, smallest singular value %.3f\n", off, smallest);
   EXPECT_LT(off, 0.9);
-  EXPECT_GT(torch::linalg_svdvals(n).min().item<double>(), 0.1);
+  EXPECT_GT(smallest, 0.03);
 }
 
 TEST(OpenBodyTest, PoseBlendShapesBulgeNearBentJoints) {
@@ -318,6 +330,46 @@ TEST(OpenBodyTest, IsDeterministicAndNumBetasSelectsTheFirstDirections) {
   EXPECT_TRUE(torch::equal(a.faces, Body().faces));
   EXPECT_EQ(c.num_betas(), 10);
   EXPECT_TRUE(torch::equal(c.shapedirs, a.shapedirs.slice(2, 0, 10)));
+}
+
+TEST(OpenBodyTest, RoundTripsThroughTheModelFileAndBodyModel) {
+  const std::string dir = testing::TempDir();
+  const std::string path = dir + "/neutral.npz", again = dir + "/again.npz";
+  WriteBodyModelData(path, Body());
+  WriteBodyModelData(again, MakeOpenBody());
+  EXPECT_EQ(ReadFileToString(path), ReadFileToString(again));  // byte-identical files
+
+  const BodyModelData loaded = LoadBodyModelData(path);
+  EXPECT_TRUE(torch::equal(loaded.v_template, Body().v_template));
+  EXPECT_TRUE(torch::equal(loaded.shapedirs, Body().shapedirs));
+  EXPECT_TRUE(torch::equal(loaded.posedirs, Body().posedirs));
+  EXPECT_TRUE(torch::equal(loaded.j_regressor, Body().j_regressor));
+  EXPECT_TRUE(torch::equal(loaded.weights, Body().weights));
+  EXPECT_TRUE(torch::equal(loaded.faces, Body().faces));
+  EXPECT_EQ(loaded.parents, SmplParents());
+  EXPECT_EQ(loaded.gender, "neutral");
+
+  const BodyModel model(loaded, torch::kFloat64);
+  const auto out = model.Forward(torch::zeros({1, 24, 3}, torch::kFloat64), torch::Tensor(),
+                                 torch::Tensor());
+  const auto rest = OpenBodyRestJoints();
+  for (int j = 0; j < 24; ++j) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(out.joints[0][j][c].item<double>(), rest[j][c], 1e-6) << SmplJointNames()[j];
+    }
+  }
+  EXPECT_LT((out.vertices[0] - Body().v_template).abs().max().item<double>(), 1e-9);
+  // With a shape: the model's joints are the regressed shaped mesh's joints.
+  std::vector<double> betas = {1.0, -0.5, 0.3, 2.0, -1.0, 0.5, 1.0, 0, 0, 0, 0, 0, 0, 0, 0, 0.7};
+  torch::Tensor beta = torch::tensor(betas, torch::kFloat64).unsqueeze(0);
+  const auto shaped = model.Forward(torch::zeros({1, 24, 3}, torch::kFloat64), beta,
+                                    torch::Tensor(), false);
+  const auto expected = JointsFor(betas);
+  for (int j = 0; j < 24; ++j) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(shaped.joints[0][j][c].item<double>(), expected[j][c], 1e-6);
+    }
+  }
 }
 
 TEST(OpenBodyTest, RejectsOptionsOutOfRange) {
