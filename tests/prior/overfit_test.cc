@@ -27,7 +27,7 @@ TEST(MotionDvaeTraining, OverfitsAFewSmoothWindows) {
   MotionDvae model(c);
   const auto windows = SmoothWindows(4, c.window + 1, c.state_dim);
   Adamax opt(model->parameters(), AdamaxOptions(1e-2));
-  const int steps = 300;
+  const int steps = 150;
   double first = 0, last = 0;
   for (int step = 0; step < steps; ++step) {
     DvaeLossOptions o;

@@ -1,0 +1,103 @@
+// Motion-DVAE training (seed Sec. 1.3-1.4): Adamax with HuMoR's step schedule scaled
+// to the run's epochs, KL annealing 0 -> 1 over the first quarter, loss = DvaeLoss
+// (reconstruction + KL + SMPL regulariser), per-epoch validation with posterior means,
+// metrics.csv, checkpoints every epoch and on a stop request, exact resume, and
+// optional data parallelism (prior/distributed.h).
+//
+// Exact resume: epoch e's data order is randperm from a generator seeded with seed + e;
+// the sampling generator, Adamax state, epoch/batch position and the partial epoch sums
+// are checkpointed, so on one thread a run stopped anywhere and resumed ends with
+// bit-identical weights to one that never stopped.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "prior/adamax.h"
+#include "prior/checkpoint.h"
+#include "prior/distributed.h"
+#include "prior/dvae_config.h"
+#include "prior/dvae_loss.h"
+#include "prior/motion_dvae.h"
+#include "prior/trainer_options.h"
+#include "smpl/body_model_data.h"
+
+namespace mdvae {
+
+// The SMPL regulariser's M_beta on states [N,D] (mean shape, since windows carry no
+// betas; the same body is applied to prediction and target): joints 0..21 and, with
+// vertex_stride > 0, every vertex_stride-th mesh vertex, in centimetres (state units).
+// The vertices come from a reduced copy of the model (the chosen vertices plus one
+// vertex on each joint whose regressor is one-hot), which poses those vertices exactly
+// as the full model does at a fraction of its cost. vertex_stride 0: joints only.
+StateToBody MakeBodyRegulariser(const BodyModelData& body, int64_t vertex_stride,
+                                torch::Dtype dtype = torch::kFloat32);
+constexpr int64_t kDefaultRegulariserVertexStride = 10;
+
+struct EpochMetrics {
+  int64_t epoch = 0;  // 0-based
+  double lr = 0, kl_weight = 0;  // kl_weight at the end of the epoch
+  double train_rec = 0, train_kl = 0, train_reg = 0, train_total = 0;  // means per window
+  double val_total = NAN, val_joint_error_mm = NAN;  // NaN without validation data
+  double seconds = 0;
+};
+// The metrics.csv header and one row.
+std::string MetricsCsvHeader();
+std::string MetricsCsvRow(const EpochMetrics& m);
+
+struct ValidationResult {
+  double total = 0;           // DvaeLoss with kl_weight 1, per window
+  double joint_error_mm = 0;  // mean distance of the decoded joint slots, frames 1..T
+};
+// Posterior means (no sampling), no gradients. windows [W,T+1,D], W >= 1.
+ValidationResult Validate(MotionDvae& model, const torch::Tensor& windows,
+                          const DvaeLossOptions& loss_options, int64_t batch_size);
+
+struct TrainResult {
+  bool finished = false;       // all epochs done (false: stopped early, checkpoint saved)
+  std::string stop_reason;     // "finished", "signal", "time budget", "max_steps"
+  TrainingProgress progress;   // where it stands now
+  std::vector<EpochMetrics> epochs;  // epochs completed in this invocation
+};
+
+// SIGINT / SIGTERM ask a running Train to stop after its current step (a second
+// signal terminates at once). RequestTrainingStop does the same from code.
+void InstallTrainingSignalHandlers();
+void RequestTrainingStop();
+void ClearTrainingStop();
+
+class Trainer {
+ public:
+  // body: the regulariser's M_beta (empty: no regulariser). dist: null for one process.
+  Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody body = {},
+          DistributedContext* dist = nullptr);
+
+  // train [W,T+1,D] float32; val may be undefined or empty (no validation, no best.npz).
+  // Throws mdvae::Error for mismatched data, an existing RUN_DIR/checkpoint.npz without
+  // resume, or a checkpoint that does not fit (nothing in RUN_DIR is written then).
+  TrainResult Train(const torch::Tensor& train, const torch::Tensor& val);
+
+  MotionDvae model() const { return model_; }
+  const DvaeConfig& config() const { return config_; }  // with the effective epochs/batch/lr
+
+ private:
+  bool is_main() const { return dist_ == nullptr || dist_->is_main(); }
+  int rank() const { return dist_ ? dist_->rank() : 0; }
+  int world() const { return dist_ ? dist_->world_size() : 1; }
+  void SaveLatest(const TrainingProgress& p);
+  void AppendMetrics(const EpochMetrics& m);
+
+  DvaeConfig config_;
+  TrainerOptions options_;
+  StateToBody body_;
+  DistributedContext* dist_;
+  MotionDvae model_{nullptr};
+  std::unique_ptr<Adamax> optimizer_;
+  at::Generator rng_;  // reparameterisation noise
+};
+
+}  // namespace mdvae
