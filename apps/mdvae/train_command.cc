@@ -1,0 +1,119 @@
+// mdvae train: trains the Motion-DVAE prior on a dataset folder written by
+// `mdvae build-dataset` (prior/trainer.h). Data-parallel when WORLD_SIZE > 1
+// (MASTER_ADDR, MASTER_PORT, RANK, WORLD_SIZE; one process per rank).
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "common/error.h"
+#include "common_flags.h"
+#include "prior/distributed.h"
+#include "prior/dvae_config.h"
+#include "prior/motion_dataset.h"
+#include "prior/trainer.h"
+#include "smpl/body_model_data.h"
+
+DEFINE_string(data, "", "train: dataset folder (manifest.csv + one .npz per take)");
+DEFINE_string(out, "", "train: run folder (checkpoint.npz, best.npz, metrics.csv, config.json)");
+DEFINE_bool(resume, false, "train: continue RUN_DIR/checkpoint.npz exactly");
+DEFINE_int32(epochs, 0, "train: epochs (0: the config's)");
+DEFINE_int32(batch_size, 0, "train: windows per step over all ranks (0: the config's)");
+DEFINE_double(lr, 0.0, "train: base learning rate (0: the config's)");
+DEFINE_int32(stride, 10, "train: frames between the starts of training windows");
+DEFINE_int64(max_windows, 0, "train: use at most this many training windows (0: all)");
+DEFINE_double(time_budget_minutes, 0.0,
+              "train: stop cleanly with a checkpoint after this wall time (0: no limit)");
+DEFINE_int64(train_max_steps, 0, "train: stop after this many steps in this invocation (0: no limit)");
+DEFINE_double(train_reg_weight, 1.0, "train: weight of the SMPL regulariser (0: off)");
+DEFINE_int32(train_vertex_stride, 10,
+             "train: regularise every Nth mesh vertex besides the joints (0: joints only)");
+
+namespace mdvae::app {
+namespace {
+
+bool SplitHasTakes(const std::string& dataset_dir, const std::string& split) {
+  for (const auto& row : ReadManifest((std::filesystem::path(dataset_dir) / "manifest.csv").string())) {
+    if (row.split == split) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+MDVAE_COMMAND(train, "train",
+              "--data DATASET_DIR --out RUN_DIR [--config cpu] [--resume] [--epochs N]",
+              "Train the Motion-DVAE prior on a dataset folder") {
+  if (FLAGS_data.empty()) throw Error("--data", "a dataset folder is required");
+  if (FLAGS_out.empty()) throw Error("--out", "a run folder is required");
+  if (FLAGS_stride < 1) throw MakeError("--stride", "must be >= 1, got ", FLAGS_stride);
+  // Resuming without --config continues with the run's own config.
+  const std::filesystem::path run_config = std::filesystem::path(FLAGS_out) / "config.json";
+  const bool config_given = !gflags::GetCommandLineFlagInfoOrDie("config").is_default;
+  const DvaeConfig config = (FLAGS_resume && !config_given && std::filesystem::exists(run_config))
+                                ? LoadDvaeConfig(run_config.string())
+                                : LoadDvaeConfig(FLAGS_config);
+
+  const DistributedOptions dist_options = DistributedOptionsFromEnvironment();
+  std::unique_ptr<DistributedContext> dist;
+  if (dist_options.world_size > 1) dist = std::make_unique<DistributedContext>(dist_options);
+  const bool main_rank = dist_options.rank == 0;
+
+  MotionDatasetOptions data_options;
+  data_options.body_path = BodyPathFromFlags();
+  data_options.window = config.window;
+  data_options.stride = FLAGS_stride;
+  data_options.max_windows = FLAGS_max_windows;
+  // Rank 0 builds the window caches; the others read them afterwards.
+  auto load = [&](const std::string& split) {
+    MotionDatasetOptions o = data_options;
+    o.split = split;
+    if (split != "train") o.max_windows = 0;
+    return LoadMotionDataset(FLAGS_data, o);
+  };
+  MotionDataset train, val;
+  const bool has_val = SplitHasTakes(FLAGS_data, "val");
+  for (int pass = 0; pass < 2; ++pass) {
+    if ((pass == 0) == main_rank) {
+      train = load("train");
+      if (has_val) val = load("val");
+    }
+    if (pass == 0 && dist) dist->Barrier();
+  }
+  if (main_rank) {
+    std::cerr << "train: " << train.size() << " windows from " << train.takes.size() << " takes"
+              << (train.from_cache ? " (cached)" : "") << ", val: " << val.size() << " windows\n";
+    if (!has_val) LOG(WARNING) << FLAGS_data << ": no 'val' takes; no validation and no best.npz";
+  }
+
+  StateToBody body;
+  if (FLAGS_train_reg_weight > 0) {
+    body = MakeBodyRegulariser(LoadBodyModelData(data_options.body_path), FLAGS_train_vertex_stride);
+  }
+  TrainerOptions options;
+  options.run_dir = FLAGS_out;
+  options.epochs = FLAGS_epochs;
+  options.batch_size = FLAGS_batch_size;
+  options.learning_rate = FLAGS_lr;
+  options.seed = FLAGS_seed;
+  options.resume = FLAGS_resume;
+  options.progress = FLAGS_progress;
+  options.time_budget_minutes = FLAGS_time_budget_minutes;
+  options.max_steps = FLAGS_train_max_steps;
+  options.reg_weight = FLAGS_train_reg_weight;
+
+  InstallTrainingSignalHandlers();
+  Trainer trainer(config, options, body, dist.get());
+  const TrainResult r = trainer.Train(train.windows, val.windows);
+  if (main_rank) {
+    std::cout << "train: " << r.stop_reason << " at epoch " << r.progress.epoch << "/"
+              << trainer.config().epochs << " (step " << r.progress.step << "); best val loss "
+              << r.progress.best_val_loss << "; run folder " << FLAGS_out << "\n";
+  }
+  return 0;
+}
+
+}  // namespace mdvae::app

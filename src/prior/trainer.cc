@@ -1,0 +1,347 @@
+#include "prior/trainer.h"
+
+#include <glog/logging.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "motion/motion_state.h"
+#include "motion/state_units.h"
+#include "prior/progress_bar.h"
+#include "prior/training_schedule.h"
+#include "smpl/body_model.h"
+
+namespace mdvae {
+namespace {
+
+std::atomic<int> g_stop_signals{0};
+
+void OnStopSignal(int sig) {
+  if (g_stop_signals.fetch_add(1) >= 1) {  // second signal: the user insists
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
+
+// Sums kept per epoch (and in checkpoints): window-weighted loss terms and the count.
+enum EpochSum { kRec, kKl, kReg, kTotal, kWindows, kNumSums };
+
+std::string Fields(const std::vector<double>& sums) {
+  const double n = std::max(1.0, sums[kWindows]);
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "rec %.2f kl %.2f reg %.2f total %.2f", sums[kRec] / n,
+                sums[kKl] / n, sums[kReg] / n, sums[kTotal] / n);
+  return buf;
+}
+
+std::string Num(double v) {
+  if (std::isnan(v)) return "nan";
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+void InstallTrainingSignalHandlers() {
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+}
+void RequestTrainingStop() { g_stop_signals.store(1); }
+void ClearTrainingStop() { g_stop_signals.store(0); }
+
+StateToBody MakeBodyRegulariser(const BodyModelData& data, int64_t vertex_stride,
+                                torch::Dtype dtype) {
+  std::shared_ptr<BodyModel> model;
+  int64_t num_vertices = 0;
+  if (vertex_stride <= 0) {
+    model = std::make_shared<BodyModel>(data, dtype);
+  } else {
+    const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
+    const int64_t V = data.v_template.size(0), J = data.j_regressor.size(0);
+    const auto idx = torch::arange(0, V, vertex_stride, torch::kInt64);
+    num_vertices = idx.numel();
+    const auto jreg = data.j_regressor.to(torch::kFloat64);
+    BodyModelData r = data;
+    // Appended "joint vertices": rest position and shape directions of each joint, no
+    // pose blend shapes, skinned rigidly to that joint; the regressor picks them alone,
+    // so the rest joints (and hence every transform) equal the full model's.
+    r.v_template = torch::cat({data.v_template.index_select(0, idx).to(torch::kFloat64),
+                               jreg.matmul(data.v_template.to(torch::kFloat64))});
+    r.shapedirs = torch::cat({data.shapedirs.index_select(0, idx).to(torch::kFloat64),
+                              torch::einsum("jv,vkb->jkb", {jreg, data.shapedirs.to(torch::kFloat64)})});
+    r.posedirs = torch::cat({data.posedirs.index_select(0, idx).to(torch::kFloat64),
+                             torch::zeros({J, 3, data.posedirs.size(2)}, f64)});
+    r.j_regressor = torch::cat({torch::zeros({J, num_vertices}, f64), torch::eye(J, f64)}, 1);
+    r.weights = torch::cat({data.weights.index_select(0, idx).to(torch::kFloat64), torch::eye(J, f64)});
+    r.faces = torch::zeros({0, 3}, torch::kInt64);
+    model = std::make_shared<BodyModel>(r, dtype);
+  }
+  return [model, num_vertices](const torch::Tensor& states) {
+    const UnpackedState u = UnpackState(states);
+    const int64_t n = states.size(0), J = model->num_joints();
+    const int64_t nb = StateLayout::kNumJoints;  // root + 21 posed body joints
+    std::vector<torch::Tensor> rot{u.root_orient_mat.unsqueeze(1), u.pose_body_mat};
+    if (J > nb) rot.push_back(torch::eye(3, u.root_orient_mat.options()).expand({n, J - nb, 3, 3}));
+    const auto out = model->ForwardRotations(torch::cat(rot, 1), torch::Tensor(), u.trans,
+                                             /*with_vertices=*/num_vertices > 0);
+    BodyPoints p;
+    p.joints = out.joints.narrow(1, 0, nb) * kStateUnitsPerMetre;
+    if (num_vertices > 0) p.vertices = out.vertices.narrow(1, 0, num_vertices) * kStateUnitsPerMetre;
+    return p;
+  };
+}
+
+std::string MetricsCsvHeader() {
+  return "epoch,lr,kl_weight,train_rec,train_kl,train_reg,train_total,val_total,val_joint_error_mm,"
+         "seconds";
+}
+
+std::string MetricsCsvRow(const EpochMetrics& m) {
+  std::ostringstream s;
+  s << m.epoch << "," << Num(m.lr) << "," << Num(m.kl_weight) << "," << Num(m.train_rec) << ","
+    << Num(m.train_kl) << "," << Num(m.train_reg) << "," << Num(m.train_total) << ","
+    << Num(m.val_total) << "," << Num(m.val_joint_error_mm) << "," << Num(m.seconds);
+  return s.str();
+}
+
+ValidationResult Validate(MotionDvae& model, const torch::Tensor& windows,
+                          const DvaeLossOptions& loss_options, int64_t batch_size) {
+  torch::NoGradGuard no_grad;
+  const int64_t W = windows.size(0);
+  double total = 0, joint_error = 0;
+  for (int64_t b = 0; b < W; b += batch_size) {
+    const auto batch = windows.slice(0, b, std::min(W, b + batch_size));
+    const DvaeOutput out = model->Forward(batch, /*sample=*/false);
+    const DvaeLossTerms t = DvaeLoss(out, batch, loss_options);
+    const double n = static_cast<double>(batch.size(0));
+    total += t.total.item<double>() * n;
+    // Joint slots [B,T,22,3] in cm; mean per-joint distance per window, in mm.
+    const auto d = (StateLayout::kJoints.Of(out.mu_x) - StateLayout::kJoints.Of(batch.slice(1, 1)))
+                       .reshape({batch.size(0), -1, StateLayout::kNumJoints, 3})
+                       .norm(2, -1);
+    joint_error += d.mean({1, 2}).sum().item<double>() * (1000.0 / kStateUnitsPerMetre);
+  }
+  return {total / W, joint_error / W};
+}
+
+Trainer::Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody body,
+                 DistributedContext* dist)
+    : config_(config), options_(std::move(options)), body_(std::move(body)), dist_(dist),
+      rng_(at::make_generator<at::CPUGeneratorImpl>(0)) {
+  if (options_.epochs > 0) config_.epochs = options_.epochs;
+  if (options_.batch_size > 0) config_.batch_size = options_.batch_size;
+  if (options_.learning_rate > 0) config_.learning_rate = options_.learning_rate;
+  config_.Validate("config '" + config_.name + "'");
+  if (config_.batch_size < world()) {
+    throw MakeError("--batch_size", config_.batch_size, " is smaller than WORLD_SIZE ", world());
+  }
+  torch::manual_seed(static_cast<uint64_t>(options_.seed));
+  model_ = MotionDvae(config_);
+  if (dist_) dist_->Broadcast(model_->parameters());
+  optimizer_ = std::make_unique<Adamax>(model_->parameters(), AdamaxOptions(config_.learning_rate));
+  // Each rank draws its own noise (its shard differs anyway).
+  rng_ = at::make_generator<at::CPUGeneratorImpl>(
+      static_cast<uint64_t>(options_.seed) * 1000003ull + 17ull * static_cast<uint64_t>(rank()) + 1);
+}
+
+void Trainer::SaveLatest(const TrainingProgress& p) {
+  if (!is_main()) return;
+  SaveCheckpoint((std::filesystem::path(options_.run_dir) / "checkpoint.npz").string(), model_,
+                 optimizer_.get(), &rng_, p);
+}
+
+void Trainer::AppendMetrics(const EpochMetrics& m) {
+  if (!is_main()) return;
+  const std::string path = (std::filesystem::path(options_.run_dir) / "metrics.csv").string();
+  // Rows of earlier epochs survive (a resumed run), later ones are replaced.
+  std::string text = MetricsCsvHeader() + "\n";
+  if (std::filesystem::exists(path)) {
+    std::istringstream in(ReadFileToString(path));
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      try {
+        if (std::stoll(line.substr(0, line.find(','))) < m.epoch) text += line + "\n";
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  text += MetricsCsvRow(m) + "\n";
+  WriteFileAtomically(path, text);
+}
+
+TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val) {
+  const std::string where = options_.run_dir.empty() ? "--out" : options_.run_dir;
+  if (options_.run_dir.empty()) throw Error("--out", "a run folder is required");
+  if (!train.defined() || train.dim() != 3 || train.size(0) == 0 || train.size(1) < 2 ||
+      train.size(2) != config_.state_dim) {
+    throw MakeError(where, "training windows must be [W>0, T+1>=2, ", config_.state_dim, "], got ",
+                    train.defined() ? train.sizes() : c10::IntArrayRef{});
+  }
+  const bool has_val = val.defined() && val.numel() > 0;
+  if (has_val && (val.dim() != 3 || val.size(2) != config_.state_dim)) {
+    throw MakeError(where, "validation windows must be [V, T+1, ", config_.state_dim, "], got ",
+                    val.sizes());
+  }
+  const auto latest = std::filesystem::path(options_.run_dir) / "checkpoint.npz";
+  const int64_t W = train.size(0);
+  TrainingProgress p;
+  p.seed = options_.seed;
+  p.num_windows = W;
+  if (std::filesystem::exists(latest)) {
+    if (!options_.resume) {
+      throw Error(latest.string(), "exists; pass --resume to continue it or choose another --out");
+    }
+    LoadCheckpoint(latest.string(), model_, optimizer_.get(), &rng_, &p);
+    if (p.num_windows != W) {
+      throw MakeError(latest.string(), "was trained on ", p.num_windows,
+                      " windows but the data gives ", W, " (exact resume needs the same data)");
+    }
+    if (rank() != 0) {  // only rank 0's generator is saved; others restart theirs
+      rng_ = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(p.seed) * 7919ull +
+                                                      static_cast<uint64_t>(p.step) * 31ull + rank());
+    }
+    if (is_main()) LOG(INFO) << "resuming " << latest.string() << " at epoch " << p.epoch << " batch " << p.batch;
+  } else if (options_.resume && is_main()) {
+    LOG(INFO) << latest.string() << " not found; starting a new run";
+  }
+  if (p.epoch_sums.size() != kNumSums) p.epoch_sums.assign(kNumSums, 0.0);
+  if (is_main()) {
+    std::filesystem::create_directories(options_.run_dir);
+    SaveDvaeConfig((std::filesystem::path(options_.run_dir) / "config.json").string(), config_);
+  }
+
+  MultiStepSchedule schedule;
+  schedule.base_lr = config_.learning_rate;
+  schedule.total_epochs = config_.epochs;
+  DvaeLossOptions loss_options;
+  loss_options.reg_weight = options_.reg_weight;
+  loss_options.body = body_;
+  DvaeLossOptions val_options = loss_options;
+  val_options.kl_weight = 1.0;
+
+  const int64_t B = config_.batch_size;
+  const int64_t num_batches = (W + B - 1) / B;
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<torch::Tensor> params = model_->parameters();
+  int64_t steps_here = 0;
+  TrainResult result;
+
+  while (p.epoch < config_.epochs) {
+    const int e = static_cast<int>(p.epoch);
+    const double lr = schedule.LearningRate(e);
+    SetLearningRate(*optimizer_, lr);
+    auto order_rng = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(p.seed + e));
+    const auto order = torch::randperm(W, order_rng, torch::kInt64);
+    ProgressBar bar("epoch " + std::to_string(e + 1) + "/" + std::to_string(config_.epochs),
+                    num_batches, options_.progress && is_main());
+    const auto epoch_start = std::chrono::steady_clock::now();
+    const double seconds_before = p.epoch_seconds;
+    double kl_weight = 0;
+    model_->train();
+    while (p.batch < num_batches) {
+      const int64_t b0 = p.batch * B, n = std::min(W, b0 + B) - b0;
+      const auto [s0, s1] = ShardOfBatch(n, rank(), world());
+      kl_weight = KlAnnealingWeight(e + static_cast<double>(p.batch) / num_batches, config_.epochs);
+      loss_options.kl_weight = kl_weight;
+      optimizer_->zero_grad();
+      if (s1 > s0) {
+        const auto window = train.index_select(0, order.slice(0, b0 + s0, b0 + s1));
+        const DvaeOutput out = model_->Forward(window, /*sample=*/true, rng_);
+        const DvaeLossTerms t = DvaeLoss(out, window, loss_options);
+        // Each rank's loss is a mean over its shard; weigh it so that the averaged
+        // gradient is the mean over the whole batch, whatever the shard sizes.
+        (t.total * (static_cast<double>((s1 - s0) * world()) / n)).backward();
+        const double m = static_cast<double>(s1 - s0);
+        p.epoch_sums[kRec] += t.reconstruction.item<double>() * m;
+        p.epoch_sums[kKl] += t.kl.item<double>() * m;
+        p.epoch_sums[kReg] += t.regulariser.item<double>() * m;
+        p.epoch_sums[kTotal] += t.total.item<double>() * m;
+        p.epoch_sums[kWindows] += m;
+      }
+      if (dist_) dist_->AverageGradients(params);
+      optimizer_->step();
+      ++p.batch;
+      ++p.step;
+      ++steps_here;
+      bar.Update(p.batch, p.batch * B, Fields(p.epoch_sums));
+
+      std::string reason;
+      const double minutes =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
+      if (g_stop_signals.load() > 0) reason = "signal";
+      else if (options_.time_budget_minutes > 0 && minutes >= options_.time_budget_minutes) reason = "time budget";
+      else if (options_.max_steps > 0 && steps_here >= options_.max_steps) reason = "max_steps";
+      const bool stop = dist_ ? dist_->AnyRank(!reason.empty()) : !reason.empty();
+      if (stop && p.batch < num_batches) {
+        p.epoch_seconds = seconds_before +
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
+        SaveLatest(p);
+        bar.Finish(Fields(p.epoch_sums));
+        result.stop_reason = reason.empty() ? "signal" : reason;
+        result.progress = p;
+        return result;
+      }
+      if (stop) result.stop_reason = reason.empty() ? "signal" : reason;
+    }
+    bar.Finish(Fields(p.epoch_sums));
+
+    // End of epoch: reduce the sums, validate, write metrics and checkpoints.
+    const std::vector<double> sums = dist_ ? dist_->SumOverRanks(p.epoch_sums) : p.epoch_sums;
+    EpochMetrics m;
+    m.epoch = e;
+    m.lr = lr;
+    m.kl_weight = kl_weight;
+    const double nw = std::max(1.0, sums[kWindows]);
+    m.train_rec = sums[kRec] / nw;
+    m.train_kl = sums[kKl] / nw;
+    m.train_reg = sums[kReg] / nw;
+    m.train_total = sums[kTotal] / nw;
+    bool improved = false;
+    if (has_val && is_main()) {
+      model_->eval();
+      const ValidationResult v = Validate(model_, val, val_options, options_.eval_batch_size);
+      m.val_total = v.total;
+      m.val_joint_error_mm = v.joint_error_mm;
+      improved = v.total < p.best_val_loss;
+      if (improved) p.best_val_loss = v.total;
+    }
+    m.seconds = seconds_before +
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
+    ++p.epoch;
+    p.batch = 0;
+    p.epoch_sums.assign(kNumSums, 0.0);
+    p.epoch_seconds = 0;
+    AppendMetrics(m);
+    SaveLatest(p);
+    if (improved) {
+      SaveCheckpoint((std::filesystem::path(options_.run_dir) / "best.npz").string(), model_,
+                     optimizer_.get(), &rng_, p);
+    }
+    if (is_main()) {
+      LOG(INFO) << "epoch " << e + 1 << "/" << config_.epochs << ": train " << m.train_total
+                << ", val " << m.val_total << ", val joints " << m.val_joint_error_mm << " mm, "
+                << m.seconds << " s";
+    }
+    result.epochs.push_back(m);
+    if (!result.stop_reason.empty() && p.epoch < config_.epochs) {
+      result.progress = p;
+      return result;
+    }
+  }
+  result.finished = true;
+  result.stop_reason = "finished";
+  result.progress = p;
+  return result;
+}
+
+}  // namespace mdvae

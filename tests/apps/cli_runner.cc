@@ -1,0 +1,54 @@
+#include "apps/cli_runner.h"
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "test_support.h"
+
+namespace mdvae::testing {
+namespace {
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+std::vector<std::string> CliResult::ErrorLines() const {
+  std::vector<std::string> lines;
+  std::istringstream in(err);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    // glog prefixes: I1214 12:00:00.000000 ... / W1214 ...
+    if (line.size() > 5 && (line[0] == 'I' || line[0] == 'W') && isdigit(line[1]) && isdigit(line[2])) continue;
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+CliResult RunMdvae(const std::vector<std::string>& args) {
+  const std::string dir = TempDir();
+  std::string cmd = "cd " + Quote(SourceDir()) + " && " + Quote(MDVAE_BINARY) + " ";
+  for (const auto& a : args) cmd += Quote(a) + " ";
+  cmd += "--progress=false > " + Quote(dir + "/out") + " 2> " + Quote(dir + "/err") + " < /dev/null";
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  r.out = Slurp(dir + "/out");
+  r.err = Slurp(dir + "/err");
+  return r;
+}
+
+}  // namespace mdvae::testing

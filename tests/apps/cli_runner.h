@@ -1,0 +1,20 @@
+// Runs the built `mdvae` program as a user would and captures what it prints.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mdvae::testing {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+  // Non-empty lines of stderr that are not glog's INFO/WARNING chatter.
+  std::vector<std::string> ErrorLines() const;
+};
+
+// args are shell-quoted here; cwd is the repository root.
+CliResult RunMdvae(const std::vector<std::string>& args);
+
+}  // namespace mdvae::testing
