@@ -3,7 +3,10 @@
 // plus the decoded joint slots as `joints` [N,22,3] (metres, world).
 // Rollouts longer than the model's window T continue from the last generated frame
 // as a new x0, canonicalised from that frame.
+#include <ATen/CPUGeneratorImpl.h>
 #include <gflags/gflags.h>
+
+#include <cmath>
 
 #include <iostream>
 

@@ -18,12 +18,16 @@ struct DescrInfo {
   DType dtype = DType::kFloat64;
   size_t itemsize = 0;
   bool big_endian = false;
+  // Unsigned integers without a torch twin (uint16/32/64), widened to int64
+  // on load: SMPL conversions often store faces and kintree_table as uint32.
+  bool widen_to_int64 = false;
+  bool widen_unsigned = false;
 };
 
 DescrInfo InterpretDescr(const std::string& descr, const std::string& where) {
   const auto unsupported = [&]() -> UnsupportedNpyError {
     return UnsupportedNpyError(where, "unsupported dtype '" + descr +
-                                          "' (supported: <f4 <f8 <i4 <i8 |u1 |b1, big-endian "
+                                          "' (supported: <f4 <f8 <i4 <i8 |u1 |b1, <u2 <u4 <u8 read as int64, big-endian "
                                           "numerics, <U, |S, pickled str objects)");
   };
   std::string rest = descr;
@@ -58,7 +62,11 @@ DescrInfo InterpretDescr(const std::string& descr, const std::string& where) {
   else if (code == "i8") info.dtype = DType::kInt64;
   else if (code == "u1") info.dtype = DType::kUInt8;
   else if (code == "b1") info.dtype = DType::kBool;
-  else throw unsupported();
+  else if (code == "u2" || code == "u4" || code == "u8") {
+    info.dtype = DType::kInt64;
+    info.widen_to_int64 = true;
+    info.widen_unsigned = kind == 'u';
+  } else throw unsupported();
   info.itemsize = n;
   return info;
 }
@@ -117,6 +125,27 @@ std::string DecodeText(const DescrInfo& info, const uint8_t* p, const std::strin
   for (uint32_t cp : cps) {
     if (cp > 0x10FFFF || (cp >= 0xD800 && cp < 0xE000)) throw Error(where, "string holds an invalid code point");
     AppendUtf8(cp, out);
+  }
+  return out;
+}
+
+// Little-endian u2/u4/u8 elements -> int64 (values above INT64_MAX refused).
+std::vector<uint8_t> WidenToInt64(const std::vector<uint8_t>& in, const DescrInfo& info, const std::string& where) {
+  const size_t n = in.size() / info.itemsize;
+  std::vector<uint8_t> out(n * 8);
+  for (size_t i = 0; i < n; ++i) {
+    uint64_t u = 0;
+    for (size_t k = 0; k < info.itemsize; ++k) u |= uint64_t{in[i * info.itemsize + k]} << (8 * k);
+    int64_t v;
+    if (info.widen_unsigned) {
+      if (u > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
+        throw Error(where, "uint64 value " + std::to_string(u) + " does not fit int64");
+      }
+      v = static_cast<int64_t>(u);
+    } else {
+      v = static_cast<int64_t>(u);
+    }
+    std::memcpy(out.data() + 8 * i, &v, 8);
   }
   return out;
 }
@@ -243,6 +272,7 @@ NpyArray ParseNpy(const std::string& bytes, const std::string& where) {
   if (a.dtype == DType::kBool) {
     for (uint8_t& b : a.data) b = b != 0;  // torch bools must be exactly 0 or 1
   }
+  if (info.widen_to_int64) a.data = WidenToInt64(a.data, info, where);
   return a;
 }
 

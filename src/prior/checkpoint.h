@@ -13,6 +13,7 @@
 // changes the model, so a refused checkpoint leaves the model untouched.
 #pragma once
 
+#include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
 
 #include <limits>

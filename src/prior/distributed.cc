@@ -11,7 +11,7 @@
 #endif
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
-#if defined(USE_C10D_NCCL) && defined(MDVAE_PREFER_NCCL)
+#if defined(USE_C10D_NCCL)  // a CUDA LibTorch: NCCL for CUDA tensors
 #include <torch/csrc/distributed/c10d/ProcessGroupNCCL.hpp>
 #endif
 
@@ -67,6 +67,13 @@ DistributedContext::DistributedContext(const DistributedOptions& options)
     so.waitWorkers = true;
     so.timeout = options_.timeout;
     impl_->store = c10::make_intrusive<c10d::TCPStore>(options_.master_addr, so);
+#if defined(USE_C10D_NCCL)
+    if (torch::cuda::is_available()) {  // untested here: Debian's LibTorch is CPU-only
+      impl_->group = c10::make_intrusive<c10d::ProcessGroupNCCL>(impl_->store, options_.rank,
+                                                                 options_.world_size);
+      return;
+    }
+#endif
     auto go = c10d::ProcessGroupGloo::Options::create(options_.timeout);
     // A loopback master means a one-machine job: bind Gloo there too. Otherwise
     // GLOO_SOCKET_IFNAME picks the interface, or the hostname's address is used.

@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>

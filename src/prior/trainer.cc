@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -126,7 +127,9 @@ ValidationResult Validate(MotionDvae& model, const torch::Tensor& windows,
     // Joint slots [B,T,22,3] in cm; mean per-joint distance per window, in mm.
     const auto d = (StateLayout::kJoints.Of(out.mu_x) - StateLayout::kJoints.Of(batch.slice(1, 1)))
                        .reshape({batch.size(0), -1, StateLayout::kNumJoints, 3})
-                       .norm(2, -1);
+                       .square()
+                       .sum(-1)
+                       .sqrt();
     joint_error += d.mean({1, 2}).sum().item<double>() * (1000.0 / kStateUnitsPerMetre);
   }
   return {total / W, joint_error / W};

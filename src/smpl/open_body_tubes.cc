@@ -60,8 +60,8 @@ Tube NeckHead(const BodyParams& p) {
                 {J[kHead] + h * Vector3d(0, 0.145, -0.020), 0.075 * h, 0.060 * h}};
   t.cap_start = 0.02 * s;
   t.cap_end = 0.045 * h;
-  t.knots = {Knot2(0, kSpine3, 0.6, kNeck), Knot(0.8, kNeck), Knot(1.6, kNeck),
-             Knot(2.3, kHead)};
+  t.knots = {Knot2(0, kSpine3, 0.6, kNeck), Knot(0.8, kNeck), Knot(1.3, kNeck),
+             Knot(2.7, kHead)};
   return t;
 }
 
@@ -86,7 +86,7 @@ Tube Leg(const BodyParams& p, double side) {
   t.cap_start = 0.03 * s;
   t.cap_end = 0.05 * s;
   t.knots = {Knot2(0, kPelvis, 0.5, hip), Knot(1.0, hip), Knot(3.2, hip), Knot(4.6, knee),
-             Knot(6.3, knee), Knot(7.4, ankle)};
+             Knot(6.0, knee), Knot(7.5, ankle)};
   return t;
 }
 
@@ -136,7 +136,7 @@ Tube Arm(const BodyParams& p, double side) {
                 {J[wrist], 0.022 * g, 0.030 * g, wrist}};
   t.cap_start = 0.03 * s;
   t.cap_end = 0.015 * s;
-  t.knots = {Knot2(0, kSpine3, 0.3, collar), Knot(0.4, collar), Knot(1.2, shoulder),
+  t.knots = {Knot2(0, kSpine3, 0.3, collar), Knot(0.2, collar), Knot(1.6, shoulder),
              Knot(2.4, shoulder), Knot(3.6, elbow), Knot(4.6, elbow), Knot(5.4, wrist)};
   return t;
 }

@@ -111,7 +111,7 @@ TEST(BadNpy, MalformedHeaderDict) {
 }
 
 TEST(BadNpy, UnsupportedDtypes) {
-  for (const std::string descr : {"|i1", "<i2", "<u2", "<u4", "<u8", "<f2", "<c16", "<M8[ns]", "<U0"}) {
+  for (const std::string descr : {"|i1", "<i2", "<f2", "<c16", "<M8[ns]", "<U0"}) {
     EXPECT_THAT(NpyError(RawNpy("{'descr': '" + descr + "', 'fortran_order': False, 'shape': (3,), }", "")),
                 StartsWith("unsupported dtype '" + descr + "'"));
   }
@@ -219,5 +219,27 @@ TEST(BadNpz, LocalHeaderMissing) {
   EXPECT_EQ(NpzError(zip), "entry 'x.npy' has no local header where the central directory says");
 }
 
+}  // namespace
+}  // namespace mdvae
+
+namespace mdvae {
+namespace {
+// SMPL conversions often store faces/kintree_table as uint32 (with the
+// 4294967295 sentinel): such arrays load, widened to int64.
+TEST(NpyUnsignedWidening, Uint32AndUint64BecomeInt64) {
+  std::string u4;
+  for (uint32_t v : {0u, 7u, 4294967295u}) u4.append(reinterpret_cast<const char*>(&v), 4);
+  const NpyArray a = ParseNpy(RawNpy("{'descr': '<u4', 'fortran_order': False, 'shape': (3,), }", u4), "u4");
+  ASSERT_EQ(a.dtype, DType::kInt64);
+  const torch::Tensor t = a.ToTensor();
+  EXPECT_EQ(t[0].item<int64_t>(), 0);
+  EXPECT_EQ(t[1].item<int64_t>(), 7);
+  EXPECT_EQ(t[2].item<int64_t>(), 4294967295LL);
+  std::string u8(8, '\xff');
+  EXPECT_THAT(testing::ErrorOf([&] {
+                ParseNpy(RawNpy("{'descr': '<u8', 'fortran_order': False, 'shape': (1,), }", u8), "u8");
+              }),
+              ::testing::HasSubstr("u8: uint64 value 18446744073709551615 does not fit int64"));
+}
 }  // namespace
 }  // namespace mdvae

@@ -1,0 +1,56 @@
+#include "denoise/denoiser_checkpoint.h"
+
+#include <filesystem>
+
+#include "common/error.h"
+#include "io/npz.h"
+#include "prior/dvae_config.h"
+
+namespace mdvae {
+
+void SaveDenoiser(const std::string& path, MotionDenoiser& model, int64_t epoch) {
+  Npz npz;
+  npz.Set("config", NpyArray::FromString(DenoiserConfigToJson(model->config())));
+  npz.Set("prior_config", NpyArray::FromString(DvaeConfigToJson(model->dvae()->config())));
+  npz.Set("epoch", torch::tensor(epoch, torch::kInt64));
+  for (const auto& item : model->named_parameters()) {
+    npz.Set("model/" + item.key(), item.value().detach().to(torch::kFloat32).contiguous());
+  }
+  for (const auto& item : model->named_buffers()) {
+    npz.Set("model/" + item.key(), item.value().detach().contiguous());
+  }
+  WriteNpz(path, npz);
+}
+
+MotionDenoiser LoadDenoiser(const std::string& path) {
+  const Npz npz = ReadNpz(path);
+  const DvaeConfig prior = DvaeConfigFromJson(npz.Get("prior_config").text, path + ": 'prior_config'");
+  const DenoiserConfig config = DenoiserConfigFromJson(npz.Get("config").text, path + ": 'config'");
+  MotionDenoiser model(MotionDvae(prior), config);
+  torch::NoGradGuard no_grad;
+  auto load = [&](const torch::OrderedDict<std::string, torch::Tensor>& named) {
+    for (const auto& item : named) {
+      const std::string key = "model/" + item.key();
+      if (!npz.Has(key)) throw MakeError(path, "missing key '", key, "'");
+      const torch::Tensor t = npz.Tensor(key);
+      if (t.sizes() != item.value().sizes()) {
+        throw MakeError(path, "'", key, "' has shape ", t.sizes(), ", expected ", item.value().sizes());
+      }
+      item.value().copy_(t);
+    }
+  };
+  load(model->named_parameters());
+  load(model->named_buffers());
+  model->eval();
+  return model;
+}
+
+std::string FindDenoiserCheckpoint(const std::string& model_dir) {
+  for (const char* name : {"best.npz", "checkpoint.npz"}) {
+    const auto p = std::filesystem::path(model_dir) / name;
+    if (std::filesystem::exists(p)) return p.string();
+  }
+  throw MakeError(model_dir, "no best.npz or checkpoint.npz (not a denoiser model folder?)");
+}
+
+}  // namespace mdvae

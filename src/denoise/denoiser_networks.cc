@@ -1,0 +1,41 @@
+#include "denoise/denoiser_networks.h"
+
+namespace mdvae {
+
+InitialStatePredictorImpl::InitialStatePredictorImpl(int64_t state_dim, int64_t lstm_hidden,
+                                                     int64_t mlp_hidden)
+    : state_dim_(state_dim) {
+  lstm_ = register_module(
+      "lstm", torch::nn::LSTM(torch::nn::LSTMOptions(state_dim, lstm_hidden).batch_first(true)));
+  head_ = register_module("head", Mlp(lstm_hidden, mlp_hidden, 2 * state_dim));
+}
+
+GaussianParams InitialStatePredictorImpl::forward(const torch::Tensor& states) {
+  // Reversed in time, the LSTM's last output is h_0, which has read s_T .. s_0.
+  const auto reversed = states.flip({1});
+  const auto out = std::get<0>(lstm_->forward(reversed));
+  const auto h0 = out.select(1, out.size(1) - 1);
+  const auto head = head_->forward(h0);
+  GaussianParams p;
+  p.mu = states.select(1, 0) + head.narrow(-1, 0, state_dim_);
+  p.logvar = head.narrow(-1, state_dim_, state_dim_);
+  return p;
+}
+
+NoisePredictorImpl::NoisePredictorImpl(int64_t decoder_hidden, int64_t observation_dim,
+                                       int64_t mlp_hidden, double floor)
+    : observation_dim_(observation_dim), floor_(floor) {
+  head_ = register_module("head", Mlp(decoder_hidden + 2 * observation_dim, mlp_hidden,
+                                      2 * observation_dim));
+}
+
+InverseGammaParams NoisePredictorImpl::forward(const torch::Tensor& h, const torch::Tensor& y,
+                                               const torch::Tensor& mask) {
+  const auto out = head_->forward(torch::cat({h, y, mask}, -1));
+  InverseGammaParams p;
+  p.alpha = 1.0 + floor_ + torch::softplus(out.narrow(-1, 0, observation_dim_));
+  p.beta = floor_ + torch::softplus(out.narrow(-1, observation_dim_, observation_dim_));
+  return p;
+}
+
+}  // namespace mdvae

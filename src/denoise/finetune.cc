@@ -1,0 +1,162 @@
+#include "denoise/finetune.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "denoise/denoiser_checkpoint.h"
+#include "denoise/elbo_terms.h"
+#include "prior/adamax.h"
+#include "prior/progress_bar.h"
+#include "smpl/body_model.h"
+
+namespace mdvae {
+namespace {
+
+int64_t Windows(const DenoiserBatch& b) { return b.states.defined() ? b.states.size(0) : 0; }
+
+void Split(std::vector<ClipWindows>& windows, int val_every, DenoiserBatch* train, DenoiserBatch* val) {
+  std::vector<DenoiserBatch> tr, va;
+  const size_t n = windows.size();
+  for (size_t i = 0; i < n; ++i) {
+    const bool is_val = n >= static_cast<size_t>(val_every)
+                            ? (static_cast<int>(i % val_every) == val_every - 1)
+                            : (n >= 2 && i == n - 1);
+    (is_val ? va : tr).push_back(windows[i].batch);
+  }
+  if (n == 1) {  // one clip: its last 20% of windows validate
+    const DenoiserBatch& b = windows[0].batch;
+    const int64_t w = Windows(b);
+    if (w < 2) throw MakeError("finetune", "one clip with ", w, " window(s): need >= 2 windows");
+    const int64_t nv = std::max<int64_t>(1, w / 5);
+    *train = SelectBatch(b, torch::arange(w - nv));
+    *val = SelectBatch(b, torch::arange(w - nv, w));
+    return;
+  }
+  *train = ConcatBatches(tr);
+  *val = ConcatBatches(va);
+}
+
+std::string Format(double v) {
+  std::ostringstream s;
+  s << std::setprecision(8) << v;
+  return s.str();
+}
+
+}  // namespace
+
+double EvaluateDenoiserLoss(MotionDenoiser& model, const BodyModel& body, const DenoiserBatch& batch,
+                            int batch_size, std::vector<double>* terms) {
+  torch::NoGradGuard no_grad;
+  model->eval();
+  const int64_t n = Windows(batch);
+  double total = 0, data = 0, mkl = 0, nkl = 0;
+  for (int64_t s = 0; s < n; s += batch_size) {
+    const int64_t len = std::min<int64_t>(batch_size, n - s);
+    const DenoiserBatch b = SelectBatch(batch, torch::arange(s, s + len));
+    const auto out = model->Forward(b, false);
+    const auto t = DenoiserLoss(out, b, body, model->config(), 1.0);
+    total += t.total.item<double>() * len;
+    data += (t.data_initial + t.data_motion).item<double>() * len;
+    mkl += t.motion_kl.item<double>() * len;
+    nkl += t.noise_kl.item<double>() * len;
+  }
+  if (terms) *terms = {data / n, mkl / n, nkl / n};
+  return total / n;
+}
+
+FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
+                                std::vector<ObservationClip> clips, const FinetuneOptions& options) {
+  if (clips.empty()) throw MakeError("finetune", "no noisy clips");
+  std::sort(clips.begin(), clips.end(),
+            [](const ObservationClip& a, const ObservationClip& b) { return a.name < b.name; });
+  const int64_t T = model->config().window;
+  std::vector<ClipWindows> windows;
+  for (const auto& clip : clips) {
+    if (clip.num_frames() < T + 1) {
+      throw MakeError(clip.name, "clip has ", clip.num_frames(), " frames at 30 Hz, fine-tuning needs >= ", T + 1);
+    }
+    windows.push_back(MakeClipWindows(clip, T, options.stride, false));
+  }
+  DenoiserBatch train, val;
+  Split(windows, std::max(1, options.val_every), &train, &val);
+  FinetuneResult result;
+  result.train_windows = Windows(train);
+  result.val_windows = Windows(val);
+
+  Adamax optimizer(model->TrainableParameters(), AdamaxOptions(options.learning_rate));
+  auto rng = at::make_generator<at::CPUGeneratorImpl>(options.seed);
+  std::ostringstream metrics;
+  metrics << "epoch,kl_weight,train_loss,val_loss,val_data,val_motion_kl,val_noise_kl,seconds\n";
+  if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
+
+  const int64_t n = result.train_windows;
+  const int64_t batches = (n + options.batch_size - 1) / options.batch_size;
+  double best = std::numeric_limits<double>::infinity();
+  int since_best = 0;
+  for (int epoch = 0; epoch < options.max_epochs; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    model->train(true);
+    const auto perm = torch::randperm(n, rng, torch::kLong);
+    ProgressBar bar("finetune " + std::to_string(epoch + 1), batches, options.progress);
+    double sum = 0;
+    for (int64_t b = 0; b < batches; ++b) {
+      const int64_t s = b * options.batch_size, len = std::min<int64_t>(options.batch_size, n - s);
+      const DenoiserBatch batch = SelectBatch(train, perm.narrow(0, s, len));
+      const double progress = epoch + static_cast<double>(b) / batches;
+      const double klw = options.anneal_epochs > 0 ? std::min(1.0, progress / options.anneal_epochs) : 1.0;
+      optimizer.zero_grad();
+      const auto out = model->Forward(batch, true, rng);
+      const auto terms = DenoiserLoss(out, batch, body, model->config(), klw);
+      terms.total.backward();
+      optimizer.step();
+      sum += terms.total.item<double>() * len;
+      bar.Update(b + 1, s + len, "loss " + Format(terms.total.item<double>()));
+    }
+    bar.Finish("loss " + Format(sum / n));
+    FinetuneEpoch e;
+    e.epoch = epoch;
+    e.kl_weight = options.anneal_epochs > 0 ? std::min(1.0, (epoch + 1.0) / options.anneal_epochs) : 1.0;
+    e.train_loss = sum / n;
+    std::vector<double> terms;
+    e.val_loss = EvaluateDenoiserLoss(model, body, val, options.batch_size, &terms);
+    e.data = terms[0];
+    e.motion_kl = terms[1];
+    e.noise_kl = terms[2];
+    e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!std::isfinite(e.val_loss)) throw MakeError("finetune", "validation loss is not finite at epoch ", epoch + 1);
+    result.epochs.push_back(e);
+    metrics << epoch + 1 << ',' << Format(e.kl_weight) << ',' << Format(e.train_loss) << ','
+            << Format(e.val_loss) << ',' << Format(e.data) << ',' << Format(e.motion_kl) << ','
+            << Format(e.noise_kl) << ',' << Format(e.seconds) << '\n';
+    const bool improved = e.val_loss < best;
+    if (improved) {
+      best = e.val_loss;
+      result.best_epoch = epoch;
+      since_best = 0;
+    } else {
+      ++since_best;
+    }
+    if (!options.out_dir.empty()) {
+      const std::filesystem::path dir(options.out_dir);
+      SaveDenoiser((dir / "checkpoint.npz").string(), model, epoch + 1);
+      if (improved) SaveDenoiser((dir / "best.npz").string(), model, epoch + 1);
+      WriteFileAtomically((dir / "metrics.csv").string(), metrics.str());
+    }
+    if (since_best >= options.patience) break;
+  }
+  result.best_val_loss = best;
+  if (!options.out_dir.empty()) {
+    WriteFileAtomically((std::filesystem::path(options.out_dir) / "denoiser.json").string(),
+                        DenoiserConfigToJson(model->config()));
+  }
+  model->eval();
+  return result;
+}
+
+}  // namespace mdvae

@@ -1,0 +1,55 @@
+// Unsupervised fine-tuning of the denoiser on noisy clips only (seed Sec. 5.2): the encoder,
+// initial-state and noise predictors are trained by Adamax on the negative ELBO
+// (denoise/elbo_terms.h), the decoder and prior stay frozen. Windows of T+1 frames are cut
+// with a stride from every clip; clips (never windows of one clip) are split into train and
+// validation deterministically: clip i of the name-sorted list is validation when
+// i % val_every == val_every - 1 (with fewer clips, the last clip; one clip: its last 20% of
+// windows). Early stopping on the validation loss (full KL weight).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "denoise/motion_denoiser.h"
+#include "denoise/observation_clip.h"
+
+namespace mdvae {
+
+class BodyModel;
+
+struct FinetuneOptions {
+  int max_epochs = 500;
+  int patience = 10;          // epochs without a validation improvement before stopping
+  int batch_size = 64;
+  double learning_rate = 1e-4;
+  int anneal_epochs = 20;     // motion-KL weight rises linearly 0 -> 1 over these epochs
+  int stride = 10;
+  int val_every = 10;
+  uint64_t seed = 0;
+  bool progress = false;
+  std::string out_dir;        // empty: no files (tests)
+};
+
+struct FinetuneEpoch {
+  int epoch = 0;
+  double kl_weight = 0, train_loss = 0, val_loss = 0;
+  double data = 0, motion_kl = 0, noise_kl = 0;  // validation terms
+  double seconds = 0;
+};
+
+struct FinetuneResult {
+  std::vector<FinetuneEpoch> epochs;
+  int best_epoch = -1;
+  double best_val_loss = 0;
+  int64_t train_windows = 0, val_windows = 0;
+};
+
+// clips sorted by name by the caller or not: the split sorts by name itself.
+FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
+                                std::vector<ObservationClip> clips, const FinetuneOptions& options);
+
+// Validation loss (posterior-mean pass, KL weight 1) over a batch, in chunks.
+double EvaluateDenoiserLoss(MotionDenoiser& model, const BodyModel& body, const DenoiserBatch& batch,
+                            int batch_size, std::vector<double>* terms = nullptr);
+
+}  // namespace mdvae

@@ -1,0 +1,79 @@
+#include "denoise/motion_denoiser.h"
+
+#include "common/error.h"
+
+namespace mdvae {
+
+MotionDenoiserImpl::MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& config)
+    : config_(config) {
+  config_.Validate("denoiser config");
+  const DvaeConfig& c = dvae->config();
+  const int64_t hidden = config_.predictor_hidden > 0 ? config_.predictor_hidden : c.lstm_hidden;
+  dvae_ = register_module("dvae", dvae);
+  initial_state_ = register_module("initial_state",
+                                   InitialStatePredictor(c.state_dim, hidden, c.mlp_hidden));
+  noise_ = register_module("noise", NoisePredictor(c.lstm_hidden, config_.observation_dim,
+                                                   c.mlp_hidden, config_.alpha_floor));
+  for (auto& p : dvae_->decoder()->parameters()) p.set_requires_grad(false);
+  for (auto& p : dvae_->prior()->parameters()) p.set_requires_grad(false);
+  train(true);
+}
+
+void MotionDenoiserImpl::train(bool on) {
+  torch::nn::Module::train(on);
+  dvae_->decoder()->eval();
+  dvae_->prior()->eval();
+}
+
+std::vector<torch::Tensor> MotionDenoiserImpl::TrainableParameters() const {
+  std::vector<torch::Tensor> out = dvae_->encoder()->parameters();
+  for (const auto& p : initial_state_->parameters()) out.push_back(p);
+  for (const auto& p : noise_->parameters()) out.push_back(p);
+  return out;
+}
+
+DenoiserOutput MotionDenoiserImpl::Forward(const DenoiserBatch& batch, bool sample,
+                                           c10::optional<at::Generator> generator) {
+  const DvaeConfig& c = dvae_->config();
+  const auto& s = batch.states;
+  if (!s.defined() || s.dim() != 3 || s.size(2) != c.state_dim || s.size(1) < 2) {
+    throw MakeError("MotionDenoiser", "states must be [B,T+1,", c.state_dim, "] with T >= 1, got ",
+                    s.defined() ? s.sizes() : c10::IntArrayRef{});
+  }
+  const std::vector<int64_t> obs_shape{s.size(0), s.size(1), config_.observation_dim};
+  if (batch.y.sizes() != c10::IntArrayRef(obs_shape) || batch.mask.sizes() != c10::IntArrayRef(obs_shape)) {
+    throw MakeError("MotionDenoiser", "y and mask must be ", c10::IntArrayRef(obs_shape), ", got ",
+                    batch.y.sizes(), " and ", batch.mask.sizes());
+  }
+  const int64_t T = s.size(1) - 1;
+  DenoiserOutput out;
+  out.x0 = initial_state_->forward(s);
+  out.x0_sample = sample ? ReparameterisedSample(out.x0, generator) : out.x0.mu;
+
+  // q_phi(z_t | z_{<t}, s_{t:T}, x0): the prior's encoder, with x0 from q_omega.
+  auto encoder = dvae_->encoder();
+  const auto h_data = encoder->DataStates(s.slice(1, 1));
+  LstmState lat = encoder->Initial(out.x0_sample);
+  std::vector<torch::Tensor> zs, mus, logvars;
+  for (int64_t t = 0; t < T; ++t) {
+    GaussianParams q = encoder->Posterior(lat.h, h_data.select(1, t));
+    auto z_t = sample ? ReparameterisedSample(q, generator) : q.mu;
+    if (t + 1 < T) lat = encoder->Step(z_t, lat);
+    zs.push_back(z_t);
+    mus.push_back(q.mu);
+    logvars.push_back(q.logvar);
+  }
+  out.z = torch::stack(zs, 1);
+  out.mu_q = torch::stack(mus, 1);
+  out.logvar_q = torch::stack(logvars, 1);
+  const DecoderOutput dec = dvae_->Decode(out.x0_sample, out.z);
+  out.mu_x = dec.mu_x;
+  out.mu_p = dec.mu_p;
+  out.logvar_p = dec.logvar_p;
+  const auto h0 = dvae_->decoder()->Initial(out.x0_sample).h;
+  out.h = torch::cat({h0.unsqueeze(1), dec.h}, 1);
+  out.noise = noise_->forward(out.h, batch.y, batch.mask);
+  return out;
+}
+
+}  // namespace mdvae

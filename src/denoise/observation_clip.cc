@@ -1,0 +1,125 @@
+#include "denoise/observation_clip.h"
+
+#include <cmath>
+
+#include "common/error.h"
+#include "motion/motion_state.h"
+#include "motion/resample.h"
+#include "motion/windows.h"
+#include "smpl/body_model.h"
+
+namespace mdvae {
+
+torch::Tensor ResampleLinear(const torch::Tensor& values, double src_fps, double dst_fps,
+                             int64_t n_out) {
+  const int64_t n = values.size(0);
+  if (n_out < 0) n_out = static_cast<int64_t>(std::floor((n - 1) * dst_fps / src_fps + 1e-9)) + 1;
+  if (std::abs(src_fps - dst_fps) < 1e-9 && n_out == n) return values;
+  std::vector<int64_t> lo(n_out), hi(n_out);
+  std::vector<double> a(n_out);
+  for (int64_t k = 0; k < n_out; ++k) {
+    double s = std::min<double>(k * src_fps / dst_fps, static_cast<double>(n - 1));
+    if (std::abs(s - std::round(s)) < 1e-9) s = std::round(s);
+    lo[k] = static_cast<int64_t>(std::floor(s));
+    hi[k] = std::min<int64_t>(lo[k] + 1, n - 1);
+    a[k] = s - lo[k];
+  }
+  std::vector<int64_t> wshape(values.dim(), 1);
+  wshape[0] = n_out;
+  const auto w = torch::tensor(a, torch::kFloat64).to(values.scalar_type()).view(wshape);
+  const auto v0 = values.index_select(0, torch::tensor(lo));
+  const auto v1 = values.index_select(0, torch::tensor(hi));
+  return v0 + w * (v1 - v0);
+}
+
+namespace {
+
+// Observed only if every frame blended in (with weight > 0) is observed.
+torch::Tensor ResampleMask(const torch::Tensor& mask, double src_fps, double dst_fps) {
+  return ResampleLinear(mask.to(torch::kFloat64), src_fps, dst_fps).ge(1.0 - 1e-9);
+}
+
+}  // namespace
+
+ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& body,
+                                    const std::string& where, const JointIkOptions& ik) {
+  const Observation prepared = PrepareObservation(obs, where);
+  ObservationClip clip;
+  clip.name = where;
+  clip.joints = ResampleLinear(prepared.joints, prepared.fps, kDefaultTargetFps);
+  clip.mask = ResampleMask(prepared.mask, prepared.fps, kDefaultTargetFps);
+  if (clip.joints.size(0) < 2) {
+    throw MakeError(where, "clip too short: ", clip.joints.size(0), " frame(s) at 30 Hz, need >= 2");
+  }
+  clip.betas = prepared.betas.defined() ? prepared.betas : torch::zeros({0}, torch::kFloat64);
+  const MotionSequence seq = FitJointsIk(body, clip.joints, clip.mask, clip.betas, kDefaultTargetFps, ik);
+  clip.states = StateFromSequence(seq, body, torch::kFloat32);
+  return clip;
+}
+
+ObservationClip ClipFromSequence(const MotionSequence& input, const BodyModel& body,
+                                 const std::string& where) {
+  ValidateSequence(input, where);
+  const MotionSequence seq = std::abs(input.fps - kDefaultTargetFps) > 1e-9
+                                 ? ResampleSequence(input, kDefaultTargetFps)
+                                 : input;
+  if (seq.num_frames() < 2) {
+    throw MakeError(where, "clip too short: ", seq.num_frames(), " frame(s) at 30 Hz, need >= 2");
+  }
+  ObservationClip clip;
+  clip.name = where;
+  clip.states = StateFromSequence(seq, body, torch::kFloat32);
+  clip.joints = UnpackState(clip.states.to(torch::kFloat64)).joints;
+  clip.mask = torch::ones({seq.num_frames(), 22}, torch::kBool);
+  clip.betas = seq.betas.defined() ? seq.betas : torch::zeros({0}, torch::kFloat64);
+  return clip;
+}
+
+ClipWindows MakeClipWindows(const ObservationClip& clip, int64_t T, int64_t stride, bool cover_end) {
+  const int64_t n = clip.num_frames();
+  if (n < 2) throw MakeError(clip.name, "clip too short: ", n, " frame(s), need >= 2");
+  WindowOptions options;
+  options.frames = std::min<int64_t>(T, n - 1);
+  options.stride = stride;
+  options.cover_end = cover_end;
+  const StateWindows w = MakeStateWindows(clip.states, options);
+  ClipWindows out;
+  out.length = options.frames + 1;
+  out.starts = w.starts;
+  out.transforms = w.transforms;
+  std::vector<torch::Tensor> ys, masks;
+  for (size_t k = 0; k < w.starts.size(); ++k) {
+    const auto world = clip.joints.narrow(0, w.starts[k], out.length);
+    ys.push_back((TransformPoints(w.transforms[k], world) * kStateUnitsPerMetre).reshape({out.length, 66}));
+    masks.push_back(clip.mask.narrow(0, w.starts[k], out.length).unsqueeze(-1).expand({out.length, 22, 3})
+                        .reshape({out.length, 66}));
+  }
+  const int64_t count = static_cast<int64_t>(w.starts.size());
+  out.batch.states = w.x.to(torch::kFloat32);
+  out.batch.y = torch::stack(ys).to(torch::kFloat32);
+  out.batch.mask = torch::stack(masks).to(torch::kFloat32);
+  out.batch.betas = clip.betas.numel() > 0
+                        ? clip.betas.to(torch::kFloat32).view({1, -1}).expand({count, -1}).contiguous()
+                        : torch::zeros({count, 1}, torch::kFloat32);
+  return out;
+}
+
+DenoiserBatch ConcatBatches(const std::vector<DenoiserBatch>& batches) {
+  std::vector<torch::Tensor> s, y, m, b;
+  int64_t k = 1;
+  for (const auto& x : batches) k = std::max<int64_t>(k, x.betas.size(1));
+  for (const auto& x : batches) {
+    s.push_back(x.states);
+    y.push_back(x.y);
+    m.push_back(x.mask);
+    b.push_back(torch::constant_pad_nd(x.betas, {0, k - x.betas.size(1)}));
+  }
+  return {torch::cat(s), torch::cat(y), torch::cat(m), torch::cat(b)};
+}
+
+DenoiserBatch SelectBatch(const DenoiserBatch& batch, const torch::Tensor& index) {
+  return {batch.states.index_select(0, index), batch.y.index_select(0, index),
+          batch.mask.index_select(0, index), batch.betas.index_select(0, index)};
+}
+
+}  // namespace mdvae

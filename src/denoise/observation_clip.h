@@ -1,0 +1,62 @@
+// An observed clip ready for the denoiser: at the network's 30 Hz, missing entries filled,
+// with world DVAE states (per-frame IK of the joints, or the observed SMPL parameters), and
+// its windows canonicalised from the NOISY states by the training rule (frame 0 of each
+// window, motion/canonical_frame.h).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+#include "denoise/joint_ik.h"
+#include "denoise/motion_denoiser.h"
+#include "denoise/observation.h"
+#include "motion/canonical_frame.h"
+#include "motion/motion_sequence.h"
+
+namespace mdvae {
+
+class BodyModel;
+
+struct ObservationClip {
+  std::string name;      // file it came from (error messages, output names)
+  torch::Tensor states;  // [N,D] float32 world states at 30 Hz
+  torch::Tensor joints;  // [N,22,3] float64 metres world, filled
+  torch::Tensor mask;    // [N,22] bool
+  torch::Tensor betas;   // [K] float64 (K may be 0: mean shape)
+  int64_t num_frames() const { return states.size(0); }
+};
+
+// Linear resampling along dimension 0 from src_fps to dst_fps onto n_out frames (frame k at
+// time k / dst_fps, clamped to the last input frame). n_out < 0: every frame whose time is
+// within the input's span.
+torch::Tensor ResampleLinear(const torch::Tensor& values, double src_fps, double dst_fps,
+                             int64_t n_out = -1);
+
+// Prepares (PrepareObservation), resamples to 30 Hz (a resampled entry is observed only if
+// every input frame it blends is), runs the joint IK and packs states. Betas: the
+// observation's `betas` when present (the mean observed shape), else the mean shape.
+// Throws "<where>: ..." for an empty, all-missing or single-frame clip.
+ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& body,
+                                    const std::string& where, const JointIkOptions& ik = {});
+// SMPL-parameter observations: states via StateFromSequence, joints = their FK, mask all 1.
+ObservationClip ClipFromSequence(const MotionSequence& seq, const BodyModel& body,
+                                 const std::string& where);
+
+struct ClipWindows {
+  DenoiserBatch batch;                         // [W,L,...] canonical, float32
+  std::vector<int64_t> starts;                 // [W]
+  std::vector<CanonicalTransform> transforms;  // [W] world -> window canonical
+  int64_t length = 0;                          // L = min(T+1, N)
+};
+
+// Windows of T+1 frames (one window of N frames when N < T+1). cover_end adds a last window
+// ending at frame N-1 (inference). Throws for N < 2.
+ClipWindows MakeClipWindows(const ObservationClip& clip, int64_t T, int64_t stride, bool cover_end);
+
+// Concatenates the batches of several clips along dimension 0 (same L).
+DenoiserBatch ConcatBatches(const std::vector<DenoiserBatch>& batches);
+DenoiserBatch SelectBatch(const DenoiserBatch& batch, const torch::Tensor& index);
+
+}  // namespace mdvae

@@ -1,0 +1,56 @@
+// Regression-mode denoising (seed Sec. 4): one forward pass of the fine-tuned denoiser per
+// window (posterior means of x0 and z), the final estimate fused per coordinate with the
+// observation by variance (denoise/variance_fusion.h), windows cross-faded onto the clip
+// (motion/windows.h StitchWindows) and brought back to the input's frame rate.
+// (`--mode optimize`, test-time optimisation of z, will be a sibling OptimizeDenoise.)
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+
+#include "denoise/motion_denoiser.h"
+#include "denoise/observation.h"
+#include "denoise/observation_clip.h"
+#include "motion/motion_sequence.h"
+
+namespace mdvae {
+
+class BodyModel;
+
+struct DenoiseOptions {
+  int64_t stride = 15;      // window stride (frames at 30 Hz); overlaps are cross-faded
+  int64_t batch_size = 256; // windows per forward pass
+  JointIkOptions ik;
+};
+
+struct DenoiseResult {
+  torch::Tensor joints;          // [N,22,3] fused estimate, metres world
+  torch::Tensor decoded_joints;  // [N,22,3] M_beta(decoded states), metres world
+  torch::Tensor noise_variance;  // [N,22] E[v] averaged over x,y,z, m^2 (large = unreliable)
+  torch::Tensor mask;            // [N,22] bool, the observation's (after PrepareObservation)
+  MotionSequence motion;         // decoded SMPL parameters (root_orient, pose_body, trans, betas)
+  double fps = 30.0;             // the input's rate
+};
+
+// Denoises a prepared 30 Hz clip; results at 30 Hz.
+DenoiseResult DenoiseClip(MotionDenoiser& model, const BodyModel& body, const ObservationClip& clip,
+                          const DenoiseOptions& options = {});
+
+// Joint observations (the .npz schema of denoise/observation.h) at any frame rate; results
+// at the input's rate and frame count. Throws "<where>: ..." for unusable input.
+DenoiseResult RegressionDenoise(MotionDenoiser& model, const BodyModel& body, const Observation& obs,
+                                const std::string& where, const DenoiseOptions& options = {});
+// SMPL-parameter observations (AMASS .npz); hands are passed through from the input.
+DenoiseResult RegressionDenoiseSequence(MotionDenoiser& model, const BodyModel& body,
+                                        const MotionSequence& seq, const std::string& where,
+                                        const DenoiseOptions& options = {});
+
+// Throws "<where>: ..." when the model and the body disagree (state size, joint count).
+void CheckModelMatchesBody(const MotionDenoiser& model, const BodyModel& body, const std::string& where);
+
+// The output .npz (docs/denoising.md): AMASS keys poses/trans/betas/mocap_framerate plus
+// joints, decoded_joints, noise_variance, mask, fps. Atomic.
+void WriteDenoiseResult(const std::string& path, const DenoiseResult& result);
+
+}  // namespace mdvae

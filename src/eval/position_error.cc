@@ -1,0 +1,25 @@
+#include "eval/position_error.h"
+
+#include "eval/finite_points.h"
+#include "smpl/joint_names.h"
+
+namespace mdvae {
+
+double MeanPointError(const torch::Tensor& pred, const torch::Tensor& gt) {
+  CheckSamePointShape(pred, gt, "point error");
+  const torch::Tensor p = pred.to(torch::kFloat64), g = gt.to(torch::kFloat64);
+  const torch::Tensor valid = FinitePoints(p) & FinitePoints(g);
+  const torch::Tensor dist = (p - g).norm(2, -1);
+  return MaskedMean(dist, valid);
+}
+
+double MpjpeMm(const torch::Tensor& pred_joints, const torch::Tensor& gt_joints) {
+  return 1000.0 * MeanPointError(pred_joints.narrow(1, 0, kNumBodyJoints),
+                                 gt_joints.narrow(1, 0, kNumBodyJoints));
+}
+
+double V2vMm(const torch::Tensor& pred_vertices, const torch::Tensor& gt_vertices) {
+  return 1000.0 * MeanPointError(pred_vertices, gt_vertices);
+}
+
+}  // namespace mdvae

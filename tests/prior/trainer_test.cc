@@ -1,0 +1,222 @@
+#include "prior/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "motion/motion_state.h"
+#include "motion/motion_test_helpers.h"
+#include "prior/prior_test_util.h"
+#include "prior/progress_bar.h"
+#include "smpl/body_model.h"
+#include "test_support.h"
+
+namespace mdvae {
+namespace {
+
+using testing::ErrorOf;
+
+// Single-threaded so that every reduction happens in the same order.
+class TrainerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    threads_ = torch::get_num_threads();
+    torch::set_num_threads(1);
+    ClearTrainingStop();
+  }
+  void TearDown() override { torch::set_num_threads(threads_); }
+  int threads_ = 1;
+};
+
+DvaeConfig Config() {
+  DvaeConfig c = prior_test::TinyConfig();  // D = 5, T = 6
+  c.batch_size = 8;
+  c.epochs = 3;
+  c.learning_rate = 1e-2;
+  return c;
+}
+
+// 20 windows: 3 batches (8, 8, 4) per epoch.
+torch::Tensor Windows(int64_t n, uint64_t seed) {
+  torch::manual_seed(seed);
+  return torch::randn({n, 7, 5});
+}
+
+TrainerOptions Options(const std::string& dir) {
+  TrainerOptions o;
+  o.run_dir = dir;
+  o.seed = 5;
+  o.progress = false;
+  return o;
+}
+
+std::vector<std::string> Lines(const std::string& path) {
+  std::vector<std::string> out;
+  std::istringstream in(ReadFileToString(path));
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+void ExpectSameWeights(MotionDvae a, MotionDvae b) {
+  const auto pb = b->named_parameters();
+  for (const auto& item : a->named_parameters()) {
+    EXPECT_TRUE(torch::equal(item.value(), pb[item.key()])) << item.key();
+  }
+}
+
+TEST_F(TrainerTest, KillAndResumeGivesBitIdenticalWeights) {
+  const auto train = Windows(20, 1), val = Windows(5, 2);
+  const std::string full_dir = testing::TempDir();
+  Trainer full(Config(), Options(full_dir));
+  const TrainResult r = full.Train(train, val);
+  EXPECT_TRUE(r.finished);
+  EXPECT_EQ(r.progress.step, 9);
+
+  // Stopped at the end of epoch 2, resumed by a fresh trainer.
+  const std::string two_dir = testing::TempDir();
+  TrainerOptions o = Options(two_dir);
+  o.max_steps = 6;
+  const TrainResult first = Trainer(Config(), o).Train(train, val);
+  EXPECT_FALSE(first.finished);
+  EXPECT_EQ(first.stop_reason, "max_steps");
+  EXPECT_EQ(first.progress.epoch, 2);
+  o.max_steps = 0;
+  o.resume = true;
+  Trainer resumed(Config(), o);
+  EXPECT_TRUE(resumed.Train(train, val).finished);
+  ExpectSameWeights(full.model(), resumed.model());
+
+  // Stopped in the middle of an epoch (after batch 2 of epoch 1), twice.
+  const std::string mid_dir = testing::TempDir();
+  o = Options(mid_dir);
+  o.max_steps = 5;
+  EXPECT_EQ(Trainer(Config(), o).Train(train, val).progress.batch, 2);
+  o.resume = true;
+  o.max_steps = 1;
+  EXPECT_EQ(Trainer(Config(), o).Train(train, val).progress.epoch, 2);
+  o.max_steps = 0;
+  Trainer mid(Config(), o);
+  mid.Train(train, val);
+  ExpectSameWeights(full.model(), mid.model());
+
+  // metrics.csv of the resumed runs matches the uninterrupted one except for the seconds.
+  auto strip_seconds = [](std::vector<std::string> lines) {
+    for (auto& l : lines) l = l.substr(0, l.rfind(','));
+    return lines;
+  };
+  EXPECT_EQ(strip_seconds(Lines(mid_dir + "/metrics.csv")),
+            strip_seconds(Lines(full_dir + "/metrics.csv")));
+}
+
+TEST_F(TrainerTest, WritesMetricsWithTheScaledScheduleAndCheckpoints) {
+  const std::string dir = testing::TempDir();
+  Trainer t(Config(), Options(dir));
+  const TrainResult r = t.Train(Windows(20, 1), Windows(5, 2));
+  const auto lines = Lines(dir + "/metrics.csv");
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], MetricsCsvHeader());
+  // 3 epochs: milestones 50, 80, 140 of 200 become epochs 1, 1, 2.
+  ASSERT_EQ(r.epochs.size(), 3u);
+  EXPECT_DOUBLE_EQ(r.epochs[0].lr, 1e-2);
+  EXPECT_DOUBLE_EQ(r.epochs[1].lr, 2.5e-3);
+  EXPECT_DOUBLE_EQ(r.epochs[2].lr, 1.25e-3);
+  // KL weight at the last batch of each epoch (0.75 epochs of annealing).
+  EXPECT_NEAR(r.epochs[0].kl_weight, (2.0 / 3.0) / 0.75, 1e-12);
+  EXPECT_EQ(r.epochs[1].kl_weight, 1.0);
+  for (const auto& m : r.epochs) {
+    EXPECT_TRUE(std::isfinite(m.train_total));
+    EXPECT_GT(m.train_rec, 0);
+    EXPECT_TRUE(std::isfinite(m.val_total));
+    EXPECT_GT(m.val_joint_error_mm, 0);
+  }
+  EXPECT_EQ(lines[1].substr(0, 2), "0,");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/checkpoint.npz"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/best.npz"));
+  EXPECT_EQ(LoadDvaeConfig(dir + "/config.json").epochs, 3);
+
+  // A second run into the same folder without resume is refused.
+  Trainer again(Config(), Options(dir));
+  EXPECT_EQ(ErrorOf([&] { again.Train(Windows(20, 1), Windows(5, 2)); }),
+            dir + "/checkpoint.npz: exists; pass --resume to continue it or choose another --out");
+  // Resuming on other data is refused too.
+  TrainerOptions o = Options(dir);
+  o.resume = true;
+  Trainer other(Config(), o);
+  EXPECT_EQ(ErrorOf([&] { other.Train(Windows(21, 1), Windows(5, 2)); }),
+            dir + "/checkpoint.npz: was trained on 20 windows but the data gives 21 (exact resume "
+                  "needs the same data)");
+}
+
+TEST_F(TrainerTest, StopRequestSavesAndReturns) {
+  const std::string dir = testing::TempDir();
+  RequestTrainingStop();
+  const TrainResult r = Trainer(Config(), Options(dir)).Train(Windows(20, 1), torch::Tensor());
+  ClearTrainingStop();
+  EXPECT_EQ(r.stop_reason, "signal");
+  EXPECT_EQ(r.progress.step, 1);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/checkpoint.npz"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/best.npz"));  // no validation data
+}
+
+TEST_F(TrainerTest, ValidationJointErrorIsTheMeanJointDistanceInMillimetres) {
+  // A model whose every output is zero: the error is the mean norm of the target joints.
+  DvaeConfig c = prior_test::TinyConfig(StateLayout::kDim);
+  MotionDvae m(c);
+  {
+    torch::NoGradGuard g;
+    m->decoder()->output()->named_parameters()["output.weight"].zero_();
+    m->decoder()->output()->named_parameters()["output.bias"].zero_();
+  }
+  torch::manual_seed(3);
+  const auto w = torch::randn({3, c.window + 1, c.state_dim});
+  const ValidationResult v = Validate(m, w, DvaeLossOptions{}, 2);
+  const auto joints = StateLayout::kJoints.Of(w.slice(1, 1)).reshape({3, c.window, 22, 3});
+  const double expected = joints.square().sum(-1).sqrt().mean().item<double>() * 10.0;  // cm -> mm
+  EXPECT_NEAR(v.joint_error_mm, expected, 1e-4 * expected);
+}
+
+TEST(BodyRegulariserTest, ReducedModelPosesTheChosenVerticesExactly) {
+  // A 24-joint model with 60 vertices, random skinning and pose blend shapes.
+  BodyModelData d = testing::TinyBodyModelData();
+  torch::manual_seed(4);
+  const int64_t V = 60, J = 24;
+  const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
+  d.v_template = torch::randn({V, 3}, f64) * 0.3;
+  d.shapedirs = torch::randn({V, 3, 4}, f64) * 0.01;
+  d.posedirs = torch::randn({V, 3, 9 * (J - 1)}, f64) * 0.01;
+  d.j_regressor = torch::softmax(torch::randn({J, V}, f64), 1);
+  d.weights = torch::softmax(torch::randn({V, J}, f64) * 3, 1);
+  d.faces = torch::zeros({0, 3}, torch::kInt64);
+  const StateToBody reg = MakeBodyRegulariser(d, 7, torch::kFloat64);
+  const StateToBody joints_only = MakeBodyRegulariser(d, 0, torch::kFloat64);
+
+  const MotionSequence s = testing::RandomSequence(4, 30, 0, 5, 0);
+  const BodyModel full(d, torch::kFloat64);
+  const auto x = StateFromSequence(s, full, torch::kFloat64);
+  const BodyPoints p = reg(x);
+  const auto ref = full.Forward(BodyPose(s, J), torch::Tensor(), s.trans, true);
+  const auto idx = torch::arange(0, V, 7, torch::kInt64);
+  ASSERT_EQ(p.vertices.sizes(), (std::vector<int64_t>{4, idx.numel(), 3}));
+  EXPECT_LT(testing::MaxAbsDiff(p.vertices, ref.vertices.index_select(1, idx) * 100), 1e-9);
+  EXPECT_LT(testing::MaxAbsDiff(p.joints, ref.joints.narrow(1, 0, 22) * 100), 1e-9);
+  const BodyPoints q = joints_only(x);
+  EXPECT_FALSE(q.vertices.defined());
+  EXPECT_LT(testing::MaxAbsDiff(q.joints, p.joints), 1e-9);
+}
+
+TEST(ProgressBarTest, RendersFieldsRateAndEta) {
+  EXPECT_EQ(RenderProgressLine("epoch 1/3", 5, 10, "rec 1.00", 12.34, "win", 65),
+            "epoch 1/3 [##########..........] 5/10 rec 1.00 | 12.3 win/s ETA 1:05");
+  EXPECT_EQ(FormatDuration(3725), "1:02:05");
+  EXPECT_EQ(FormatDuration(-1), "?");
+  std::ostringstream out;
+  ProgressBar off("x", 3, false, "win", &out);
+  off.Update(1, 8, "a");
+  off.Finish("a");
+  EXPECT_EQ(out.str(), "");
+}
+
+}  // namespace
+}  // namespace mdvae
