@@ -58,7 +58,7 @@ void FitChunk(const BodyModel& body, const torch::Tensor& target_cm, const torch
   };
   torch::optim::LBFGS lbfgs({root6, body6, tr}, torch::optim::LBFGSOptions(1.0)
                                                     .max_iter(options.iterations)
-                                                    .line_search_fn("strong_wolfe"));
+                                                    .line_search_fn(std::string("strong_wolfe")));
   lbfgs.step([&]() {
     lbfgs.zero_grad();
     auto loss = loss_fn();

@@ -124,6 +124,7 @@ ValidationResult Validate(MotionDvae& model, const torch::Tensor& windows,
     const DvaeLossTerms t = DvaeLoss(out, batch, loss_options);
     const double n = static_cast<double>(batch.size(0));
     total += t.total.item<double>() * n;
+    if (out.mu_x.size(-1) != StateLayout::kDim) continue;  // not the motion state: no joints
     // Joint slots [B,T,22,3] in cm; mean per-joint distance per window, in mm.
     const auto d = (StateLayout::kJoints.Of(out.mu_x) - StateLayout::kJoints.Of(batch.slice(1, 1)))
                        .reshape({batch.size(0), -1, StateLayout::kNumJoints, 3})
@@ -132,7 +133,8 @@ ValidationResult Validate(MotionDvae& model, const torch::Tensor& windows,
                        .sqrt();
     joint_error += d.mean({1, 2}).sum().item<double>() * (1000.0 / kStateUnitsPerMetre);
   }
-  return {total / W, joint_error / W};
+  const bool has_joints = windows.size(-1) == StateLayout::kDim;
+  return {total / W, has_joints ? joint_error / W : NAN};
 }
 
 Trainer::Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody body,

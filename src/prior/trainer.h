@@ -54,6 +54,7 @@ std::string MetricsCsvRow(const EpochMetrics& m);
 struct ValidationResult {
   double total = 0;           // DvaeLoss with kl_weight 1, per window
   double joint_error_mm = 0;  // mean distance of the decoded joint slots, frames 1..T
+                              // (NaN when the state is not the D = 201 motion state)
 };
 // Posterior means (no sampling), no gradients. windows [W,T+1,D], W >= 1.
 ValidationResult Validate(MotionDvae& model, const torch::Tensor& windows,

@@ -41,9 +41,9 @@ Tube Torso(const BodyParams& p) {
       {J[kNeck] + s * Vector3d(0, -0.005, 0.0), 0.065 * g, 0.095 * g * p.chest}};
   t.cap_start = 0.035 * s;
   t.cap_end = 0.03 * s;
-  t.knots = {Knot(1.5, kPelvis), Knot(2.4, kSpine1), Knot(2.6, kSpine1), Knot(3.4, kSpine2),
-             Knot(3.6, kSpine2), Knot(4.3, kSpine3), Knot(5.3, kSpine3),
-             Knot2(6.5, kSpine3, 0.6, kNeck)};
+  // Blends span about a segment: the spine2-spine3 segment holds only 3 rings.
+  t.knots = {Knot(1.4, kPelvis), Knot(2.4, kSpine1), Knot(3.35, kSpine2), Knot(4.5, kSpine3),
+             Knot(5.3, kSpine3), Knot2(6.5, kSpine3, 0.6, kNeck)};
   return t;
 }
 

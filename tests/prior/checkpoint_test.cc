@@ -7,6 +7,7 @@
 
 #include "common/atomic_file.h"
 #include "io/npz.h"
+#include "prior/dvae_loss.h"
 #include "motion/motion_test_helpers.h"
 #include "prior/prior_test_util.h"
 #include "test_support.h"
@@ -25,7 +26,7 @@ struct Trained {
     optim = std::make_unique<Adamax>(model->parameters(), AdamaxOptions(1e-2));
     const auto w = torch::randn({4, c.window + 1, c.state_dim});
     const auto out = model->Forward(w, true, rng);
-    (out.mu_x.square().sum() + out.mu_q.square().sum()).backward();
+    DvaeLoss(out, w, DvaeLossOptions{}).total.backward();
     optim->step();
   }
 };
@@ -58,16 +59,22 @@ TEST(CheckpointTest, RoundTripRestoresWeightsOptimiserGeneratorAndProgress) {
 
   const auto pa = a.model->named_parameters(), pb = b->named_parameters();
   ASSERT_EQ(pa.size(), pb.size());
+  int with_state = 0;
   for (const auto& item : pa) {
     EXPECT_TRUE(torch::equal(item.value(), pb[item.key()])) << item.key();
     const AdamaxParamState* sa = a.optim->StateOf(item.value());
     const AdamaxParamState* sb = optim.StateOf(pb[item.key()]);
-    ASSERT_NE(sa, nullptr);
+    if (sa == nullptr) {  // no gradient reached it (h^lat_T's LSTM step is never run)
+      EXPECT_EQ(sb, nullptr) << item.key();
+      continue;
+    }
+    ++with_state;
     ASSERT_NE(sb, nullptr) << item.key();
     EXPECT_EQ(sb->step(), 1);
     EXPECT_TRUE(torch::equal(sa->exp_avg(), sb->exp_avg()));
     EXPECT_TRUE(torch::equal(sa->exp_inf(), sb->exp_inf()));
   }
+  EXPECT_GT(with_state, static_cast<int>(pa.size()) - 4);
   // The generator continues where the saved one was.
   EXPECT_TRUE(torch::equal(torch::randn({5}, a.rng), torch::randn({5}, rng)));
   EXPECT_EQ(p.epoch, 3);

@@ -31,7 +31,7 @@ class TrainerTest : public ::testing::Test {
 };
 
 DvaeConfig Config() {
-  DvaeConfig c = prior_test::TinyConfig();  // D = 5, T = 6
+  DvaeConfig c = prior_test::TinyConfig(StateLayout::kDim);  // T = 6
   c.batch_size = 8;
   c.epochs = 3;
   c.learning_rate = 1e-2;
@@ -41,7 +41,7 @@ DvaeConfig Config() {
 // 20 windows: 3 batches (8, 8, 4) per epoch.
 torch::Tensor Windows(int64_t n, uint64_t seed) {
   torch::manual_seed(seed);
-  return torch::randn({n, 7, 5});
+  return torch::randn({n, 7, StateLayout::kDim});
 }
 
 TrainerOptions Options(const std::string& dir) {

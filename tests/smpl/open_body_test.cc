@@ -133,6 +133,10 @@ TEST(OpenBodyTest, MeshIsClosedAndOrientedOutward) {
   }
   EXPECT_GT(min_area, 1e-8);
   const double volume = SignedMeshVolume(b.v_template, b.faces);
+  const torch::Tensor y = b.v_template.select(1, 1);
+  std::printf("open body: %lld vertices, %lld faces, height %.4f m, volume %.5f m^3\n",
+              static_cast<long long>(b.num_vertices()), static_cast<long long>(b.faces.size(0)),
+              (y.max() - y.min()).item<double>(), volume);
   EXPECT_GT(volume, 0.06);
   EXPECT_LT(volume, 0.08);
   // Flipping every face flips the sign.
@@ -166,14 +170,22 @@ TEST(OpenBodyTest, SkinningWeightsAreConvexAndBlendAtJoints) {
   auto f = b.faces.accessor<int64_t, 2>();
   auto w = b.weights.accessor<double, 2>();
   double max_jump = 0;
+  std::string where;
   for (int64_t i = 0; i < b.faces.size(0); ++i) {
     for (int e = 0; e < 3; ++e) {
       const int64_t p = f[i][e], q = f[i][(e + 1) % 3];
-      for (int j = 0; j < 24; ++j) max_jump = std::max(max_jump, std::abs(w[p][j] - w[q][j]));
+      for (int j = 0; j < 24; ++j) {
+        const double jump = std::abs(w[p][j] - w[q][j]);
+        if (jump > max_jump) {
+          max_jump = jump;
+          where = SmplJointNames()[j] + " between vertices " + std::to_string(p) + " and " +
+                  std::to_string(q);
+        }
+      }
     }
   }
   // Short bones (neck, ankle) carry only a few rings inside their blend.
-  EXPECT_LT(max_jump, 0.45);
+  EXPECT_LT(max_jump, 0.45) << where;
   // Each joint's ring (the J_regressor support) is dominated by that joint or
   // its parent: the weights follow the skeleton.
   for (int j = 0; j < 24; ++j) {

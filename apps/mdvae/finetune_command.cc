@@ -1,0 +1,98 @@
+// mdvae finetune: unsupervised fine-tuning of the denoiser (regression mode, seed Sec. 5)
+// on noisy clips only. The prior run's decoder and latent prior stay frozen; the encoder,
+// the initial-state predictor and the noise predictor are trained on the negative ELBO.
+// Writes MODEL_DIR/{best.npz, checkpoint.npz, metrics.csv, denoiser.json}.
+#include <gflags/gflags.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+
+#include "command.h"
+#include "common/error.h"
+#include "common_flags.h"
+#include "denoise/finetune.h"
+#include "denoise/observation.h"
+#include "denoise/observation_clip.h"
+#include "prior/checkpoint.h"
+#include "smpl/body_model.h"
+
+DEFINE_string(prior, "", "finetune: prior training run folder (best.npz or checkpoint.npz)");
+DEFINE_string(noisy, "", "finetune: folder of noisy observation .npz files (docs/denoising.md)");
+DEFINE_string(finetune_observation, "joints3d",
+              "finetune: 'joints3d' (observation schema) or 'smpl' (AMASS .npz parameters)");
+DEFINE_int32(finetune_epochs, 500, "finetune: maximum epochs");
+DEFINE_int32(finetune_patience, 10, "finetune: stop after this many epochs without a better validation loss");
+DEFINE_int32(finetune_batch_size, 0, "finetune: windows per step (0: the prior config's)");
+DEFINE_double(finetune_lr, 1e-4, "finetune: Adamax learning rate");
+DEFINE_int32(finetune_stride, 10, "finetune: frames between window starts");
+DEFINE_int32(finetune_anneal_epochs, 20, "finetune: motion-KL annealing epochs (0: none)");
+DEFINE_int32(finetune_val_every, 10, "finetune: every Nth clip (by name) validates");
+DEFINE_double(noise_prior_lambda, 2.0, "finetune: noise prior IG(lambda/2, lambda/2 s^2)");
+DEFINE_double(noise_prior_scale_cm, 1.0, "finetune: noise prior scale s in cm");
+DEFINE_bool(full_elbo, true, "finetune: keep 0.5 E[log v] in the data term (the seed drops it)");
+
+namespace mdvae::app {
+namespace {
+
+std::vector<std::string> NpzFiles(const std::string& dir) {
+  if (!std::filesystem::is_directory(dir)) throw Error("--noisy", dir + " is not a folder");
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".npz") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw Error("--noisy", dir + " holds no .npz file");
+  return files;
+}
+
+}  // namespace
+
+MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [--finetune_epochs 500]",
+              "Fine-tune the unsupervised denoiser on noisy clips (no clean data)") {
+  if (FLAGS_prior.empty()) throw Error("--prior", "a prior training run folder is required");
+  if (FLAGS_noisy.empty()) throw Error("--noisy", "a folder of noisy clips is required");
+  const std::string out_dir = RequireOutputFlag("finetune");
+  const std::string checkpoint = FindModelCheckpoint(FLAGS_prior);
+  MotionDvae dvae = LoadModelFromCheckpoint(checkpoint);
+  const BodyModel body = BodyModel::Load(BodyPathFromFlags());
+
+  DenoiserConfig config;
+  config.observation = FLAGS_finetune_observation;
+  config.noise_prior_lambda = FLAGS_noise_prior_lambda;
+  config.noise_prior_scale_cm = FLAGS_noise_prior_scale_cm;
+  config.full_elbo = FLAGS_full_elbo;
+  config.window = dvae->config().window;
+  config.stride = FLAGS_finetune_stride;
+  config.prior_config = DvaeConfigToJson(dvae->config());
+  config.Validate("finetune flags");
+  if (FLAGS_seed >= 0) torch::manual_seed(FLAGS_seed);
+  MotionDenoiser model(dvae, config);
+  if (dvae->config().state_dim != 201) {
+    throw MakeError(checkpoint, "prior state_dim ", dvae->config().state_dim, " is not the body state's 201");
+  }
+
+  std::vector<ObservationClip> clips;
+  for (const std::string& file : NpzFiles(FLAGS_noisy)) {
+    clips.push_back(config.observation == "smpl" ? ClipFromSequence(ReadAmass(file), body, file)
+                                                 : ClipFromObservation(ReadObservation(file), body, file));
+  }
+  FinetuneOptions options;
+  options.max_epochs = FLAGS_finetune_epochs;
+  options.patience = FLAGS_finetune_patience;
+  options.batch_size = FLAGS_finetune_batch_size > 0 ? FLAGS_finetune_batch_size : dvae->config().batch_size;
+  options.learning_rate = FLAGS_finetune_lr;
+  options.anneal_epochs = FLAGS_finetune_anneal_epochs;
+  options.stride = FLAGS_finetune_stride;
+  options.val_every = FLAGS_finetune_val_every;
+  options.seed = static_cast<uint64_t>(std::max(0, FLAGS_seed));
+  options.progress = FLAGS_progress;
+  options.out_dir = out_dir;
+  const FinetuneResult r = FinetuneDenoiser(model, body, std::move(clips), options);
+  std::cout << "finetune: " << r.epochs.size() << " epochs, " << r.train_windows << " train / "
+            << r.val_windows << " val windows, best val loss " << r.best_val_loss << " (epoch "
+            << r.best_epoch + 1 << ") -> " << out_dir << "\n";
+  return 0;
+}
+
+}  // namespace mdvae::app

@@ -1,0 +1,82 @@
+#include "denoise/finetune.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "common/atomic_file.h"
+#include "denoise/denoise_test_util.h"
+#include "denoise/denoiser_checkpoint.h"
+#include "test_support.h"
+
+namespace mdvae {
+namespace {
+
+using namespace denoise_test;
+
+std::vector<ObservationClip> NoisyClips(const BodyModel& body, int count) {
+  JointIkOptions ik;
+  ik.iterations = 10;
+  std::vector<ObservationClip> clips;
+  for (int k = 0; k < count; ++k) {
+    const Observation o = NoisyObservation(SyntheticMotion(16, 30.0, 0.7 * k), body, 0.03, 10 + k);
+    clips.push_back(ClipFromObservation(o, body, "clip" + std::to_string(k) + ".npz", ik));
+  }
+  return clips;
+}
+
+TEST(Finetune, ReducesTheLossAndLeavesThePriorFrozen) {
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser(5);
+  const auto clips = NoisyClips(body, 3);
+  std::map<std::string, torch::Tensor> frozen;
+  for (const auto& item : model->dvae()->named_parameters()) {
+    if (item.key().rfind("encoder.", 0) != 0) frozen[item.key()] = item.value().clone();
+  }
+  const std::string dir = testing::TempDir() + "/model";
+  FinetuneOptions options;
+  options.max_epochs = 25;
+  options.patience = 100;
+  options.batch_size = 4;
+  options.learning_rate = 3e-3;
+  options.anneal_epochs = 0;
+  options.stride = 2;
+  options.out_dir = dir;
+  const FinetuneResult r = FinetuneDenoiser(model, body, clips, options);
+  ASSERT_EQ(r.epochs.size(), 25u);
+  EXPECT_GT(r.train_windows, 0);
+  EXPECT_GT(r.val_windows, 0);
+  EXPECT_LT(r.epochs.back().train_loss, 0.7 * r.epochs.front().train_loss);
+  EXPECT_LT(r.best_val_loss, r.epochs.front().val_loss);
+  for (const auto& item : model->dvae()->named_parameters()) {
+    if (frozen.count(item.key())) {
+      EXPECT_TRUE(torch::equal(item.value(), frozen[item.key()])) << item.key();
+    }
+  }
+  // Files: metrics with one row per epoch, the config, and a loadable best model.
+  const std::string csv = ReadFileToString(dir + "/metrics.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 26);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/denoiser.json"));
+  MotionDenoiser loaded = LoadDenoiser(FindDenoiserCheckpoint(dir));
+  SaveDenoiser(dir + "/again.npz", model, 0);
+  MotionDenoiser last = LoadDenoiser(dir + "/again.npz");
+  const auto a = model->named_parameters(), b = last->named_parameters();
+  for (const auto& item : a) EXPECT_TRUE(torch::equal(item.value(), b[item.key()])) << item.key();
+  EXPECT_EQ(loaded->config().window, 6);
+}
+
+TEST(Finetune, EarlyStoppingAndErrors) {
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser(6);
+  FinetuneOptions options;
+  options.max_epochs = 50;
+  options.patience = 1;
+  options.learning_rate = 0.0;  // nothing can improve: stops after patience epochs
+  const FinetuneResult r = FinetuneDenoiser(model, body, NoisyClips(body, 2), options);
+  EXPECT_EQ(r.epochs.size(), 2u);
+  EXPECT_EQ(r.best_epoch, 0);
+  EXPECT_THROW(FinetuneDenoiser(model, body, {}, options), Error);
+}
+
+}  // namespace
+}  // namespace mdvae

@@ -1,0 +1,72 @@
+#include "denoise/motion_denoiser.h"
+
+#include <gtest/gtest.h>
+
+#include "denoise/denoise_test_util.h"
+#include "denoise/elbo_terms.h"
+#include "denoise/observation_clip.h"
+
+namespace mdvae {
+namespace {
+
+using namespace denoise_test;
+
+TEST(MotionDenoiser, ShapesAndFrozenPrior) {
+  MotionDenoiser model = TinyDenoiser();
+  const int64_t B = 3, L = 7;
+  DenoiserBatch b{torch::randn({B, L, 201}), torch::randn({B, L, 66}), torch::ones({B, L, 66}),
+                  torch::Tensor()};
+  const DenoiserOutput out = model->Forward(b, true);
+  EXPECT_EQ(out.x0.mu.sizes(), (std::vector<int64_t>{B, 201}));
+  EXPECT_EQ(out.mu_x.sizes(), (std::vector<int64_t>{B, L - 1, 201}));
+  EXPECT_EQ(out.z.sizes(), (std::vector<int64_t>{B, L - 1, 4}));
+  EXPECT_EQ(out.h.sizes(), (std::vector<int64_t>{B, L, 16}));
+  EXPECT_EQ(out.noise.alpha.sizes(), (std::vector<int64_t>{B, L, 66}));
+  EXPECT_TRUE((out.noise.alpha > 1.0).all().item<bool>());
+  EXPECT_TRUE((out.noise.beta > 0.0).all().item<bool>());
+  for (const auto& p : model->dvae()->decoder()->parameters()) EXPECT_FALSE(p.requires_grad());
+  for (const auto& p : model->dvae()->prior()->parameters()) EXPECT_FALSE(p.requires_grad());
+  model->train(true);
+  EXPECT_FALSE(model->dvae()->decoder()->is_training());
+  EXPECT_TRUE(model->dvae()->encoder()->is_training());
+  // Encoder + predictors are what fine-tuning sees, all trainable.
+  const auto trainable = model->TrainableParameters();
+  EXPECT_EQ(trainable.size(), model->dvae()->encoder()->parameters().size() +
+                                  model->parameters().size() - model->dvae()->parameters().size());
+  EXPECT_THROW(model->Forward({torch::randn({B, L, 200}), b.y, b.mask, {}}, false), Error);
+}
+
+TEST(MotionDenoiser, MaskedEntriesHaveNoInfluence) {
+  // A masked joint in the raw observation is filled before any network sees it, so
+  // perturbing it changes neither the loss nor the outputs.
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser();
+  model->eval();
+  Observation obs = NoisyObservation(SyntheticMotion(10), body, 0.02);
+  obs.mask[4][6] = false;
+  JointIkOptions ik;
+  ik.iterations = 5;
+  auto run = [&](const Observation& o) {
+    torch::NoGradGuard g;
+    const ObservationClip clip = ClipFromObservation(o, body, "obs", ik);
+    const ClipWindows w = MakeClipWindows(clip, 6, 3, true);
+    const DenoiserOutput out = model->Forward(w.batch, false);
+    return std::make_pair(DenoiserLoss(out, w.batch, body, model->config()).total.item<double>(),
+                          torch::cat({out.mu_x.flatten(), out.noise.alpha.flatten()}));
+  };
+  const auto [loss0, out0] = run(obs);
+  Observation perturbed = obs;
+  perturbed.joints = obs.joints.clone();
+  perturbed.joints[4][6] = torch::tensor({5.0, -3.0, std::nan("")}, torch::kFloat64);
+  const auto [loss1, out1] = run(perturbed);
+  EXPECT_EQ(loss0, loss1);
+  EXPECT_TRUE(torch::equal(out0, out1));
+  // Whereas an observed joint does change them.
+  Observation moved = obs;
+  moved.joints = obs.joints.clone();
+  moved.joints[4][5][0] += 0.5;
+  EXPECT_NE(run(moved).first, loss0);
+}
+
+}  // namespace
+}  // namespace mdvae

@@ -1,0 +1,101 @@
+#include "denoise/observation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/error.h"
+#include "io/npz.h"
+#include "test_support.h"
+
+namespace mdvae {
+namespace {
+
+const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
+
+Observation Simple(int64_t n) {
+  Observation o;
+  o.joints = torch::arange(n * 66, f64).reshape({n, 22, 3});
+  o.mask = torch::ones({n, 22}, torch::kBool);
+  o.fps = 60.0;
+  return o;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Observation, WriteReadRoundTrip) {
+  Observation o = Simple(4);
+  o.mask[1][3] = false;
+  o.betas = torch::tensor({0.5, -0.25}, f64);
+  o.gt_joints = o.joints + 1.0;
+  o.protocol = "gaussian 0.04";
+  const std::string path = testing::TempDir() + "/obs.npz";
+  WriteObservation(path, o);
+  const Observation r = ReadObservation(path);
+  EXPECT_TRUE(torch::equal(r.joints, o.joints));
+  EXPECT_TRUE(torch::equal(r.mask, o.mask));
+  EXPECT_TRUE(torch::equal(r.betas, o.betas));
+  EXPECT_TRUE(torch::equal(r.gt_joints, o.gt_joints));
+  EXPECT_DOUBLE_EQ(r.fps, 60.0);
+  EXPECT_EQ(r.protocol, "gaussian 0.04");
+  EXPECT_EQ(ReadNpz(path).Get("mask").dtype, DType::kUInt8);
+}
+
+TEST(Observation, PrepareFillsFromNearestObservedFrame) {
+  Observation o = Simple(5);
+  o.mask[0][2] = false;                       // filled from frame 1
+  o.joints[3][4][1] = std::nan("");           // NaN: missing; frame 2 and 4 tie -> 2
+  o.mask[2][7] = false;
+  o.mask[3][7] = false;
+  o.mask[4][7] = false;                       // frames 2..4 from frame 1 (nearest)
+  const Observation p = PrepareObservation(o, "x.npz");
+  EXPECT_FALSE(p.mask[0][2].item<bool>());
+  EXPECT_FALSE(p.mask[3][4].item<bool>());
+  EXPECT_TRUE(torch::equal(p.joints[0][2], o.joints[1][2]));
+  EXPECT_TRUE(torch::equal(p.joints[3][4], o.joints[2][4]));
+  EXPECT_TRUE(torch::equal(p.joints[4][7], o.joints[1][7]));
+  EXPECT_TRUE(torch::isfinite(p.joints).all().item<bool>());
+}
+
+TEST(Observation, NeverObservedJointTakesFrameMean) {
+  Observation o = Simple(2);
+  o.mask.select(1, 5).fill_(false);
+  const Observation p = PrepareObservation(o, "x.npz");
+  std::vector<int64_t> others;
+  for (int64_t k = 0; k < 22; ++k) if (k != 5) others.push_back(k);
+  EXPECT_TRUE(torch::allclose(p.joints.select(1, 5),
+                              o.joints.index_select(1, torch::tensor(others)).mean(1)));
+}
+
+TEST(Observation, Errors) {
+  Observation o = Simple(3);
+  o.joints.fill_(std::nan(""));
+  EXPECT_EQ(ErrorOf([&] { PrepareObservation(o, "a.npz"); }), "a.npz: no observed joint in 3 frames");
+
+  const std::string dir = testing::TempDir();
+  Npz bad;
+  bad.Set("joints", torch::zeros({3, 24, 3}, f64));
+  bad.Set("fps", torch::tensor(30.0, f64));
+  WriteNpz(dir + "/bad.npz", bad);
+  EXPECT_EQ(ErrorOf([&] { ReadObservation(dir + "/bad.npz"); }),
+            dir + "/bad.npz: joints must be [N,22,3], got [3, 24, 3]");
+  Npz empty;
+  empty.Set("joints", torch::zeros({0, 22, 3}, f64));
+  empty.Set("fps", torch::tensor(30.0, f64));
+  WriteNpz(dir + "/empty.npz", empty);
+  EXPECT_EQ(ErrorOf([&] { ReadObservation(dir + "/empty.npz"); }), dir + "/empty.npz: empty clip (0 frames)");
+  Npz nofps;
+  nofps.Set("joints", torch::zeros({2, 22, 3}, f64));
+  WriteNpz(dir + "/nofps.npz", nofps);
+  EXPECT_EQ(ErrorOf([&] { ReadObservation(dir + "/nofps.npz"); }), dir + "/nofps.npz: missing key 'fps'");
+}
+
+}  // namespace
+}  // namespace mdvae

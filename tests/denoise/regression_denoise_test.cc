@@ -1,0 +1,114 @@
+#include "denoise/regression_denoise.h"
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "denoise/denoise_test_util.h"
+#include "io/npz.h"
+#include "motion/windows.h"
+#include "test_support.h"
+
+namespace mdvae {
+namespace {
+
+using namespace denoise_test;
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+DenoiseOptions FastOptions() {
+  DenoiseOptions o;
+  o.stride = 3;
+  o.ik.iterations = 5;
+  return o;
+}
+
+TEST(RegressionDenoise, RoundTripWritesTheDocumentedFile) {
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser();
+  Observation obs = NoisyObservation(SyntheticMotion(15), body, 0.02);
+  obs.mask[3][2] = false;
+  const DenoiseResult r = RegressionDenoise(model, body, obs, "obs.npz", FastOptions());
+  EXPECT_EQ(r.joints.sizes(), (std::vector<int64_t>{15, 22, 3}));
+  EXPECT_EQ(r.decoded_joints.sizes(), (std::vector<int64_t>{15, 22, 3}));
+  EXPECT_EQ(r.noise_variance.sizes(), (std::vector<int64_t>{15, 22}));
+  EXPECT_TRUE(torch::isfinite(r.joints).all().item<bool>());
+  EXPECT_TRUE((r.noise_variance > 0).all().item<bool>());
+  // A missing joint takes the decoded value (no observation to fuse).
+  EXPECT_TRUE(torch::allclose(r.joints[3][2], r.decoded_joints[3][2], 1e-6, 1e-9));
+  EXPECT_FALSE(r.mask[3][2].item<bool>());
+
+  const std::string path = testing::TempDir() + "/out.npz";
+  WriteDenoiseResult(path, r);
+  const Npz npz = ReadNpz(path);
+  for (const char* key : {"poses", "trans", "betas", "mocap_framerate", "joints", "decoded_joints",
+                          "noise_variance", "mask", "fps"}) {
+    EXPECT_TRUE(npz.Has(key)) << key;
+  }
+  EXPECT_EQ(npz.Tensor("poses").size(0), 15);
+  EXPECT_TRUE(torch::allclose(npz.Tensor("joints"), r.joints));
+}
+
+TEST(RegressionDenoise, WindowsAreStitchedAndFramesRateIsKept) {
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser();
+  const Observation obs = NoisyObservation(SyntheticMotion(40, 60.0), body, 0.02);  // 60 Hz
+  const DenoiseResult r = RegressionDenoise(model, body, obs, "obs.npz", FastOptions());
+  EXPECT_EQ(r.joints.size(0), 40);
+  EXPECT_DOUBLE_EQ(r.fps, 60.0);
+  EXPECT_EQ(r.motion.num_frames(), 40);
+
+  // At 30 Hz: the stitched result is the cross-fade of the per-window results.
+  const ObservationClip clip = ClipFromObservation(obs, body, "obs.npz", FastOptions().ik);
+  const DenoiseResult s = DenoiseClip(model, body, clip, FastOptions());
+  const ClipWindows w = MakeClipWindows(clip, 6, 3, true);
+  ASSERT_GT(w.starts.size(), 2u);
+  std::vector<torch::Tensor> per_window;
+  for (size_t k = 0; k < w.starts.size(); ++k) {
+    ObservationClip one = clip;
+    one.states = clip.states.narrow(0, w.starts[k], 7);
+    one.joints = clip.joints.narrow(0, w.starts[k], 7);
+    one.mask = clip.mask.narrow(0, w.starts[k], 7);
+    per_window.push_back(DenoiseClip(model, body, one, FastOptions()).decoded_joints);
+  }
+  const auto expected = StitchWindows(torch::stack(per_window), w.starts, clip.num_frames());
+  EXPECT_TRUE(torch::allclose(s.decoded_joints, expected, 1e-5, 1e-6));
+}
+
+TEST(RegressionDenoise, ErrorCases) {
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser();
+  Observation obs = NoisyObservation(SyntheticMotion(10), body, 0.02);
+  Observation nan = obs;
+  nan.joints = torch::full_like(obs.joints, std::nan(""));
+  EXPECT_EQ(ErrorOf([&] { RegressionDenoise(model, body, nan, "n.npz", FastOptions()); }),
+            "n.npz: no observed joint in 10 frames");
+  Observation one = obs;
+  one.joints = obs.joints.narrow(0, 0, 1);
+  one.mask = obs.mask.narrow(0, 0, 1);
+  EXPECT_EQ(ErrorOf([&] { RegressionDenoise(model, body, one, "o.npz", FastOptions()); }),
+            "o.npz: clip too short: 1 frame(s) at 30 Hz, need >= 2");
+  Observation empty = obs;
+  empty.joints = obs.joints.narrow(0, 0, 0);
+  empty.mask = obs.mask.narrow(0, 0, 0);
+  EXPECT_EQ(ErrorOf([&] { RegressionDenoise(model, body, empty, "e.npz", FastOptions()); }),
+            "e.npz: empty clip (0 frames)");
+  // A body with too few joints for the 22-joint state.
+  BodyModel small(mdvae::testing::TwoBoneModel());
+  EXPECT_EQ(ErrorOf([&] { RegressionDenoise(model, small, obs, "m.npz", FastOptions()); }),
+            "m.npz: body model has 3 joints, the denoiser needs >= 22");
+  DvaeConfig wrong = TinyDvaeConfig();
+  wrong.state_dim = 100;
+  MotionDenoiser other(MotionDvae(wrong), TinyDenoiserConfig());
+  EXPECT_EQ(ErrorOf([&] { RegressionDenoise(other, body, obs, "m.npz", FastOptions()); }),
+            "m.npz: model state_dim 100 does not match the body state size 201");
+}
+
+}  // namespace
+}  // namespace mdvae

@@ -1,0 +1,143 @@
+// Loading ground truth / predictions / noisy inputs and scoring them as `mdvae evaluate` does.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "common/atomic_file.h"
+#include "eval/eval_case.h"
+#include "eval/eval_report.h"
+#include "eval/noise_protocols.h"
+#include "eval_test_helpers.h"
+#include "io/npz.h"
+#include "test_support.h"
+
+namespace mdvae {
+namespace {
+
+using testing::ErrorOf;
+
+struct Fixture {
+  BodyModel body = testing::EvalBody();
+  BodyProvider provider = [this]() -> const BodyModel& { return body; };
+  std::string dir = testing::TempDir();
+};
+
+const MotionMetrics& Row(const std::vector<ReportRow>& rows, const std::string& label) {
+  for (const ReportRow& r : rows) {
+    if (r.label == label) return r.metrics;
+  }
+  ADD_FAILURE() << "no row " << label;
+  return rows.front().metrics;
+}
+
+TEST(EvalCase, ScoresNoisyFusedAndDecodedRowsOfAnObservation) {
+  Fixture f;
+  const MotionSequence seq = testing::WavySequence(50, 30.0);
+  const NoisyObservation obs = CorruptSequence(seq, f.body, NoiseProtocol::kPoseParams, {}, 1);
+  const std::string gt_path = f.dir + "/take.obs.npz", pred_path = f.dir + "/take.npz";
+  WriteNpz(gt_path, ObservationNpz(obs));
+  Npz pred;  // a denoise output: fused joints 1 cm off in x, the clean parameters decoded
+  pred.Set("joints", obs.gt_joints + torch::tensor({0.01, 0.0, 0.0}, torch::kFloat64));
+  pred.Set("poses", obs.gt.poses);
+  pred.Set("trans", obs.gt.trans);
+  pred.Set("betas", obs.gt.betas);
+  pred.Set("runtime_s", torch::tensor(2.5, torch::kFloat64));
+  WriteNpz(pred_path, pred);
+
+  const EvalCase c = LoadEvalCase(gt_path, pred_path, "", f.provider);
+  ASSERT_EQ(c.rows.size(), 3u);
+  EXPECT_EQ(c.rows[0].first, "noisy input");
+  EXPECT_EQ(c.rows[1].first, "fused joints");
+  EXPECT_EQ(c.rows[2].first, "decoded params");
+  const std::vector<ReportRow> rows = ScoreEvalCase(c, f.provider, {});
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0].label, "ground truth");
+  EXPECT_NEAR(Row(rows, "noisy input").mpjpe_mm, 129.0, 0.02 * 129.0);
+  EXPECT_GT(Row(rows, "noisy input").v2v_mm, 0.0);  // pose-params observations carry parameters
+  EXPECT_NEAR(Row(rows, "fused joints").mpjpe_mm, 10.0, 1e-9);
+  EXPECT_NEAR(Row(rows, "fused joints").accel_error_m_s2, 0.0, 1e-9);
+  EXPECT_TRUE(std::isnan(Row(rows, "fused joints").v2v_mm));
+  EXPECT_NEAR(Row(rows, "fused joints").runtime_ms_per_frame, 50.0, 1e-9);
+  EXPECT_NEAR(Row(rows, "decoded params").mpjpe_mm, 0.0, 1e-9);
+  EXPECT_NEAR(Row(rows, "decoded params").v2v_mm, 0.0, 1e-9);
+  EXPECT_TRUE(std::isnan(Row(rows, "noisy input").runtime_ms_per_frame));
+  EXPECT_NEAR(Row(rows, "ground truth").accel_m_s2, Row(rows, "decoded params").accel_m_s2, 1e-9);
+}
+
+TEST(EvalCase, AmassGroundTruthIsPosedThroughTheBody) {
+  Fixture f;
+  const MotionSequence seq = testing::WavySequence(20, 30.0);
+  const std::string gt_path = f.dir + "/clean.npz", pred_path = f.dir + "/pred.npz";
+  WriteAmass(gt_path, seq);
+  Npz pred;
+  pred.Set("joints", PosedJoints(ParamsFromSequence(seq), f.body));
+  WriteNpz(pred_path, pred);
+  const std::vector<ReportRow> rows = ScoreEvalCase(LoadEvalCase(gt_path, pred_path, "", f.provider), f.provider, {});
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_NEAR(Row(rows, "fused joints").mpjpe_mm, 0.0, 1e-6);
+}
+
+TEST(EvalCase, MismatchesAreOneClearLine) {
+  Fixture f;
+  const std::string gt_path = f.dir + "/gt.npz", pred_path = f.dir + "/p.npz", bad_path = f.dir + "/b.npz";
+  Npz gt, pred, bad;
+  gt.Set("joints", torch::zeros({10, 22, 3}, torch::kFloat64));
+  pred.Set("joints", torch::zeros({12, 22, 3}, torch::kFloat64));
+  bad.Set("joints", torch::zeros({10, 17, 3}, torch::kFloat64));
+  WriteNpz(gt_path, gt);
+  WriteNpz(pred_path, pred);
+  WriteNpz(bad_path, bad);
+  EXPECT_EQ(ErrorOf([&] { LoadEvalCase(gt_path, pred_path, "", f.provider); }),
+            pred_path + ": 'joints' has 12 frames but the ground truth " + gt_path + " has 10");
+  EXPECT_EQ(ErrorOf([&] { LoadEvalCase(gt_path, bad_path, "", f.provider); }),
+            bad_path + ": 'joints' has shape [10,17,3], expected [N,22,3] (or more joints in SMPL order)");
+  Npz empty;
+  empty.Set("x", torch::zeros({1}));
+  WriteNpz(bad_path, empty);
+  EXPECT_EQ(ErrorOf([&] { LoadEvalCase(gt_path, bad_path, "", f.provider); }),
+            bad_path + ": no prediction (expected 'joints', 'decoded_joints' or poses/trans)");
+}
+
+TEST(EvalCase, FolderFilesAreMatchedByName) {
+  Fixture f;
+  namespace fs = std::filesystem;
+  fs::create_directories(f.dir + "/gt");
+  fs::create_directories(f.dir + "/pred");
+  WriteFileAtomically(f.dir + "/gt/a.npz", "x");
+  WriteFileAtomically(f.dir + "/pred/a.npz", "x");
+  WriteFileAtomically(f.dir + "/pred/notes.txt", "x");
+  const std::vector<EvalFiles> files = MatchEvalFiles(f.dir + "/gt", f.dir + "/pred", "");
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_EQ(files[0].name, "a.npz");
+  WriteFileAtomically(f.dir + "/pred/b.npz", "x");
+  EXPECT_EQ(ErrorOf([&] { MatchEvalFiles(f.dir + "/gt", f.dir + "/pred", ""); }),
+            f.dir + "/gt: no ground truth 'b.npz' for " + f.dir + "/pred/b.npz (files are matched by name)");
+}
+
+TEST(EvalReport, MeanRowsSkipNotApplicableAndFilesAreWrittenTogether) {
+  MotionMetrics a{10, 1.0, 2.0, std::nan(""), 1, 2, 3, 0.1, std::nan("")};
+  MotionMetrics b{20, 3.0, 4.0, 6.0, 1, 2, 3, 0.3, std::nan("")};
+  const std::vector<ReportRow> rows = {{"x.npz", "fused joints", a}, {"y.npz", "fused joints", b}};
+  const std::vector<ReportRow> mean = MeanRows(rows);
+  ASSERT_EQ(mean.size(), 1u);
+  EXPECT_EQ(mean[0].file, "mean");
+  EXPECT_EQ(mean[0].metrics.frames, 30);
+  EXPECT_DOUBLE_EQ(mean[0].metrics.mpjpe_mm, 2.0);
+  EXPECT_DOUBLE_EQ(mean[0].metrics.v2v_mm, 6.0);
+  EXPECT_TRUE(std::isnan(mean[0].metrics.runtime_ms_per_frame));
+  const std::string md = FormatMarkdownReport(mean);
+  EXPECT_NE(md.find("| mean | fused joints | 30 | 2.0 | 3.0 | 6.0 | 1.00 | 2.00 | 3.00 | 0.200 | n/a |"),
+            std::string::npos)
+      << md;
+  const std::string csv = FormatCsvReport(rows);
+  EXPECT_NE(csv.find("x.npz,fused joints,10,1,2,,1,2,3,0.1,\n"), std::string::npos) << csv;
+  const std::string base = testing::TempDir() + "/report";
+  WriteReportFiles(base + ".md", rows);
+  EXPECT_EQ(ReadFileToString(base + ".csv"), csv);
+  EXPECT_EQ(ReadFileToString(base + ".md"), FormatMarkdownReport(rows));
+}
+
+}  // namespace
+}  // namespace mdvae
