@@ -1,7 +1,7 @@
 // Training throughput of Motion-DVAE: one full optimizer step (forward with
 // reparameterised sampling, DvaeLoss, backward, Adamax) at batch 64 on random
-// windows, for the "cpu" and "paper" configs, with and without the SMPL
-// regulariser (on the open stand-in body: joints + every 10th vertex).
+// windows, for the "cpu" and "paper" configs; for "cpu" also with the SMPL
+// regulariser on the open stand-in body (joints only; joints + every 10th vertex).
 // Counters: steps/s, sequences/s (wall clock) and the process's peak RSS in MiB
 // (getrusage; monotonic, so run one benchmark per process for a clean figure:
 // --benchmark_filter=cpu/).
@@ -29,7 +29,8 @@ double PeakRssMiB() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
-void TrainStep(benchmark::State& state, const std::string& name, bool regulariser) {
+// vertex_stride < 0: no regulariser; 0: joints only; k: joints + every k-th vertex.
+void TrainStep(benchmark::State& state, const std::string& name, int vertex_stride) {
   const DvaeConfig c = LoadDvaeConfig(name);
   torch::manual_seed(0);
   MotionDvae model(c);
@@ -38,7 +39,7 @@ void TrainStep(benchmark::State& state, const std::string& name, bool regularise
   // Centimetre-scale values like real states.
   const auto windows = torch::randn({kBatch, c.window + 1, c.state_dim}) * 10;
   DvaeLossOptions loss;
-  if (regulariser) loss.body = MakeBodyRegulariser(MakeOpenBody(), kDefaultRegulariserVertexStride);
+  if (vertex_stride >= 0) loss.body = MakeBodyRegulariser(MakeOpenBody(), vertex_stride);
   for (auto _ : state) {
     optim.zero_grad();
     const DvaeOutput out = model->Forward(windows, true, rng);
@@ -53,11 +54,13 @@ void TrainStep(benchmark::State& state, const std::string& name, bool regularise
   state.counters["peak_rss_MiB"] = PeakRssMiB();
 }
 
-BENCHMARK_CAPTURE(TrainStep, cpu, std::string("cpu"), false)
+BENCHMARK_CAPTURE(TrainStep, cpu, std::string("cpu"), -1)
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
-BENCHMARK_CAPTURE(TrainStep, cpu_reg, std::string("cpu"), true)
+BENCHMARK_CAPTURE(TrainStep, cpu_reg_joints, std::string("cpu"), 0)
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
-BENCHMARK_CAPTURE(TrainStep, paper, std::string("paper"), false)
+BENCHMARK_CAPTURE(TrainStep, cpu_reg_vertices10, std::string("cpu"), 10)
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
+BENCHMARK_CAPTURE(TrainStep, paper, std::string("paper"), -1)
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace

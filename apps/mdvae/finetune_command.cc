@@ -56,6 +56,9 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   const std::string checkpoint = FindModelCheckpoint(FLAGS_prior);
   MotionDvae dvae = LoadModelFromCheckpoint(checkpoint);
   const BodyModel body = BodyModel::Load(BodyPathFromFlags());
+  if (dvae->config().state_dim != 201) {
+    throw MakeError(checkpoint, "prior state_dim ", dvae->config().state_dim, " is not the body state's 201");
+  }
 
   DenoiserConfig config;
   config.observation = FLAGS_finetune_observation;
@@ -68,9 +71,6 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   config.Validate("finetune flags");
   if (FLAGS_seed >= 0) torch::manual_seed(FLAGS_seed);
   MotionDenoiser model(dvae, config);
-  if (dvae->config().state_dim != 201) {
-    throw MakeError(checkpoint, "prior state_dim ", dvae->config().state_dim, " is not the body state's 201");
-  }
 
   std::vector<ObservationClip> clips;
   for (const std::string& file : NpzFiles(FLAGS_noisy)) {

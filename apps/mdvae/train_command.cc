@@ -29,8 +29,9 @@ DEFINE_double(time_budget_minutes, 0.0,
               "train: stop cleanly with a checkpoint after this wall time (0: no limit)");
 DEFINE_int64(train_max_steps, 0, "train: stop after this many steps in this invocation (0: no limit)");
 DEFINE_double(train_reg_weight, 1.0, "train: weight of the SMPL regulariser (0: off)");
-DEFINE_int32(train_vertex_stride, 10,
-             "train: regularise every Nth mesh vertex besides the joints (0: joints only)");
+DEFINE_int32(train_vertex_stride, 0,
+             "train: also regularise every Nth mesh vertex, as the seed does with all of them "
+             "(0: joints only, the default: vertices make a step ~20x slower)");
 
 namespace mdvae::app {
 namespace {

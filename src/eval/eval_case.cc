@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <cmath>
 #include <limits>
 
 #include "common/error.h"
@@ -38,7 +39,7 @@ torch::Tensor ReadJoints(const Npz& npz, const std::string& key, bool apply_mask
       throw Error(npz.path(), "'mask' must be [N,22] like 'joints'");
     }
     j = torch::where(mask.narrow(1, 0, kNumBodyJoints).ne(0).unsqueeze(-1), j,
-                     torch::full({}, kNaN, torch::kFloat64));
+                     torch::scalar_tensor(kNaN, torch::kFloat64));
   }
   return j;
 }

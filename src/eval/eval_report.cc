@@ -85,14 +85,18 @@ std::string FormatCsvReport(const std::vector<ReportRow>& rows) {
   return s;
 }
 
-void WriteReportFiles(const std::string& base_in, const std::vector<ReportRow>& rows) {
-  std::string base = base_in;
-  for (const char* ext : {".csv", ".md"}) {
-    const std::string e(ext);
-    if (base.size() > e.size() && base.compare(base.size() - e.size(), e.size(), e) == 0) {
-      base.resize(base.size() - e.size());
+std::string ReportBasePath(const std::string& base) {
+  std::string out = base;
+  for (const std::string ext : {".csv", ".md"}) {
+    if (out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0) {
+      out.resize(out.size() - ext.size());
     }
   }
+  return out;
+}
+
+void WriteReportFiles(const std::string& base_in, const std::vector<ReportRow>& rows) {
+  const std::string base = ReportBasePath(base_in);
   AtomicFileWriter csv(base + ".csv"), md(base + ".md");
   csv.stream() << FormatCsvReport(rows);
   md.stream() << FormatMarkdownReport(rows);

@@ -20,6 +20,9 @@ std::string FormatMarkdownReport(const std::vector<ReportRow>& rows);
 // accel_m_s2,skate_m_s,runtime_ms_per_frame; empty fields for n/a.
 std::string FormatCsvReport(const std::vector<ReportRow>& rows);
 
+// `base` without a trailing .csv or .md: the stem both report files share.
+std::string ReportBasePath(const std::string& base);
+
 // Writes <base>.csv and <base>.md (a trailing .csv/.md on `base` is dropped), both
 // through temporary files renamed only once both are complete.
 void WriteReportFiles(const std::string& base, const std::vector<ReportRow>& rows);

@@ -24,7 +24,7 @@ torch::Tensor FootContacts(const torch::Tensor& joints, double fps, const FootCo
   const torch::Tensor finite = FinitePoints(feet);                              // [N,4]
   const torch::Tensor z = feet.select(2, 2);                                    // [N,4]
   const double inf = std::numeric_limits<double>::infinity();
-  const torch::Tensor floor = torch::where(finite, z, torch::full({}, inf, torch::kFloat64))
+  const torch::Tensor floor = torch::where(finite, z, torch::scalar_tensor(inf, torch::kFloat64))
                                   .amin(0, /*keepdim=*/true);                   // [1,4]
   const torch::Tensor low = finite & ((z - floor) <= options.height_margin);
   const torch::Tensor z0 = z.narrow(0, 0, n - 1), z1 = z.narrow(0, 1, n - 1);

@@ -1,5 +1,6 @@
 #include "eval/motion_metrics.h"
 
+#include <cmath>
 #include <limits>
 
 #include "eval/acceleration.h"

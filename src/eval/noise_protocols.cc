@@ -1,6 +1,8 @@
 #include "eval/noise_protocols.h"
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "common/error.h"
 #include "eval/position_error.h"
@@ -160,7 +162,7 @@ NoisyObservation CorruptSequence(const MotionSequence& clean, const BodyModel& b
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   obs.joints = torch::where(obs.mask.to(torch::kBool).unsqueeze(-1), obs.joints,
-                            torch::full({}, nan, kF64));
+                            torch::scalar_tensor(nan, kF64));
   return obs;
 }
 

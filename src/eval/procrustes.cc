@@ -11,8 +11,8 @@ SimilarityTransform UmeyamaAlign(const torch::Tensor& source, const torch::Tenso
   const auto f64 = torch::kFloat64;
   // Zero the unused points so NaNs cannot leak into the sums.
   const torch::Tensor w = (weights.to(f64) * (weights > 0).to(f64)).unsqueeze(-1);  // [N,P,1]
-  const torch::Tensor x = torch::where(w > 0, source.to(f64), torch::zeros({}, f64));
-  const torch::Tensor y = torch::where(w > 0, target.to(f64), torch::zeros({}, f64));
+  const torch::Tensor x = torch::where(w > 0, source.to(f64), torch::scalar_tensor(0.0, f64));
+  const torch::Tensor y = torch::where(w > 0, target.to(f64), torch::scalar_tensor(0.0, f64));
   const torch::Tensor count = (weights > 0).sum(-1);                                // [N]
   const torch::Tensor wsum = w.sum(1).clamp_min(1e-300);                           // [N,1]
   const torch::Tensor mu_x = (w * x).sum(1) / wsum, mu_y = (w * y).sum(1) / wsum;  // [N,3]
@@ -22,7 +22,7 @@ SimilarityTransform UmeyamaAlign(const torch::Tensor& source, const torch::Tenso
   // Cross-covariance Sigma = sum w (y - mu_y)(x - mu_x)^T / sum w.
   const torch::Tensor sigma =
       torch::matmul((w * yc).transpose(1, 2), xc) / wsum.unsqueeze(-1);            // [N,3,3]
-  auto [u, d, vh] = torch::linalg::svd(sigma, /*full_matrices=*/false);
+  auto [u, d, vh] = torch::linalg::svd(sigma, /*full_matrices=*/false, c10::nullopt);
   // Flip the last singular direction when U V^T would be a reflection.
   const torch::Tensor sign = torch::sign(torch::det(u) * torch::det(vh));
   torch::Tensor s_diag = torch::ones({sigma.size(0), 3}, f64);

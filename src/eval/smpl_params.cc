@@ -1,6 +1,7 @@
 #include "eval/smpl_params.h"
 
 #include <algorithm>
+#include <vector>
 
 #include "common/error.h"
 #include "io/npz.h"
@@ -66,6 +67,7 @@ torch::Tensor PosedJoints(const SmplParams& params, const BodyModel& body, torch
   if (j < kNumBodyJoints) throw MakeError("body model", "has ", j, " joints, need >= 22");
   torch::Tensor betas = params.betas.defined() ? params.betas : torch::zeros({0}, torch::kFloat64);
   betas = betas.narrow(0, 0, std::min<int64_t>(betas.size(0), body.num_betas()));
+  if (betas.size(0) == 0) betas = torch::Tensor();  // undefined: the mean shape
   torch::Tensor pose = torch::zeros({n, j, 3}, torch::kFloat64);
   pose.narrow(1, 0, kNumBodyJoints).copy_(params.poses.narrow(1, 0, 3 * kNumBodyJoints).view({n, -1, 3}));
   torch::NoGradGuard no_grad;

@@ -12,6 +12,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "geometry/rotations.h"
 #include "motion/motion_state.h"
 #include "motion/state_units.h"
 #include "prior/progress_bar.h"
@@ -86,12 +87,14 @@ StateToBody MakeBodyRegulariser(const BodyModelData& data, int64_t vertex_stride
     model = std::make_shared<BodyModel>(r, dtype);
   }
   return [model, num_vertices](const torch::Tensor& states) {
-    const UnpackedState u = UnpackState(states);
+    // Only the rotation matrices and trans (UnpackState would also build axis-angles).
     const int64_t n = states.size(0), J = model->num_joints();
     const int64_t nb = StateLayout::kNumJoints;  // root + 21 posed body joints
-    std::vector<torch::Tensor> rot{u.root_orient_mat.unsqueeze(1), u.pose_body_mat};
-    if (J > nb) rot.push_back(torch::eye(3, u.root_orient_mat.options()).expand({n, J - nb, 3, 3}));
-    const auto out = model->ForwardRotations(torch::cat(rot, 1), torch::Tensor(), u.trans,
+    const auto six = torch::cat({StateLayout::kRootOrient.Of(states), StateLayout::kPoseBody.Of(states)}, -1);
+    std::vector<torch::Tensor> rot{Rot6dToMatrix((six / kRotationScale).reshape({n, nb, 6}))};
+    if (J > nb) rot.push_back(torch::eye(3, states.options()).expand({n, J - nb, 3, 3}));
+    const auto trans = StateLayout::kTrans.Of(states) / kStateUnitsPerMetre;
+    const auto out = model->ForwardRotations(torch::cat(rot, 1), torch::Tensor(), trans,
                                              /*with_vertices=*/num_vertices > 0);
     BodyPoints p;
     p.joints = out.joints.narrow(1, 0, nb) * kStateUnitsPerMetre;

@@ -36,9 +36,11 @@ namespace mdvae {
 // The vertices come from a reduced copy of the model (the chosen vertices plus one
 // vertex on each joint whose regressor is one-hot), which poses those vertices exactly
 // as the full model does at a fraction of its cost. vertex_stride 0: joints only.
+// Cost (bench/train_bench, cpu config, batch 64): joints only adds little to a step;
+// joints + every 10th vertex of the open body made a step ~20x slower, so `mdvae train`
+// defaults to joints only (--train_vertex_stride 0) and the vertices are opt-in.
 StateToBody MakeBodyRegulariser(const BodyModelData& body, int64_t vertex_stride,
                                 torch::Dtype dtype = torch::kFloat32);
-constexpr int64_t kDefaultRegulariserVertexStride = 10;
 
 struct EpochMetrics {
   int64_t epoch = 0;  // 0-based

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error.h"
+
+#include <algorithm>
 #include <filesystem>
 
 #include "common/atomic_file.h"

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error.h"
+
 #include "denoise/denoise_test_util.h"
 #include "geometry/rotations.h"
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error.h"
+
 #include "denoise/denoise_test_util.h"
 #include "denoise/elbo_terms.h"
 #include "denoise/observation_clip.h"

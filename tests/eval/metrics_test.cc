@@ -152,7 +152,8 @@ TEST(FootSkating, RaisedOrVerticallyMovingFeetAreNotInContact) {
   // Right foot stays low (within 5 cm) but rises 3 cm in one frame: 0.9 m/s vertical.
   j[6][11][2] = 0.05;
   const torch::Tensor c = FootContacts(j, 30.0, {});
-  EXPECT_EQ(c.sizes(), (std::vector<int64_t>{10, 4}));
+  ASSERT_EQ(c.size(0), 10);
+  ASSERT_EQ(c.size(1), 4);
   EXPECT_EQ(c.select(1, 0).sum().item<int64_t>(), 4);   // steps 0..3
   EXPECT_EQ(c.select(1, 3).sum().item<int64_t>(), 8);   // steps 5 and 6 are excluded
   EXPECT_EQ(c.select(1, 1).sum().item<int64_t>(), 10);

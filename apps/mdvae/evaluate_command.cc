@@ -1,0 +1,84 @@
+// mdvae evaluate: scores denoised motions against ground truth (metrics in
+// docs/evaluation.md): rows "ground truth", "noisy input", "fused joints" and
+// "decoded params"; a markdown table on stdout, -o REPORT writes REPORT.csv + REPORT.md.
+#include <gflags/gflags.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "common_flags.h"
+#include "eval/eval_case.h"
+#include "eval/eval_report.h"
+#include "smpl/body_model.h"
+
+DEFINE_string(gt, "", "evaluate: ground truth .npz (observation, AMASS sequence or joints) or folder");
+DEFINE_string(pred, "", "evaluate: prediction .npz (denoise output or AMASS sequence) or folder");
+DEFINE_double(eval_contact_height, 0.05, "evaluate: foot contact: metres above the joint's lowest height");
+DEFINE_double(eval_contact_vspeed, 0.10, "evaluate: foot contact: largest vertical speed (m/s)");
+// --noisy is defined by finetune_command.cc (same name, a file or folder of observations).
+DECLARE_string(noisy);
+
+namespace mdvae::app {
+
+MDVAE_COMMAND(evaluate, "evaluate", "--gt GT.npz|DIR --pred PRED.npz|DIR [--noisy NOISY.npz|DIR] [-o REPORT]",
+              "Score predictions against ground truth (MPJPE, PA-MPJPE, V2V, accel, skating)") {
+  if (FLAGS_gt.empty()) throw Error("--gt", "a ground-truth file or folder is required");
+  if (FLAGS_pred.empty()) throw Error("--pred", "a prediction file or folder is required");
+  if (!args.empty()) throw Error("evaluate", "unexpected argument '" + args[0] + "'");
+  namespace fs = std::filesystem;
+  for (const std::string& p : {FLAGS_gt, FLAGS_pred, FLAGS_noisy}) {
+    if (!p.empty() && !fs::exists(p)) throw Error(p, "no such file or folder");
+  }
+  FootContactOptions contact;
+  contact.height_margin = FLAGS_eval_contact_height;
+  contact.max_vertical_speed = FLAGS_eval_contact_vspeed;
+  if (!(contact.height_margin > 0) || !(contact.max_vertical_speed > 0)) {
+    throw Error("--eval_contact_height", "contact thresholds must be positive");
+  }
+  std::unique_ptr<BodyModel> body;
+  const BodyProvider provider = [&body]() -> const BodyModel& {
+    if (!body) body = std::make_unique<BodyModel>(BodyModel::Load(BodyPathFromFlags()));
+    return *body;
+  };
+
+  const bool folders = fs::is_directory(FLAGS_pred);
+  if (folders != fs::is_directory(FLAGS_gt) || (!FLAGS_noisy.empty() && folders != fs::is_directory(FLAGS_noisy))) {
+    throw Error("--gt", "--gt, --pred (and --noisy) must be all files or all folders");
+  }
+  std::vector<EvalFiles> files;
+  if (folders) {
+    files = MatchEvalFiles(FLAGS_gt, FLAGS_pred, FLAGS_noisy);
+  } else {
+    files.push_back({fs::path(FLAGS_pred).filename().string(), FLAGS_gt, FLAGS_pred, FLAGS_noisy});
+  }
+  if (!FLAGS_o.empty()) {
+    const std::string base = ReportBasePath(FLAGS_o);
+    for (const EvalFiles& f : files) {
+      CheckNotAnInput(base + ".csv", {f.gt, f.pred, f.noisy});
+      CheckNotAnInput(base + ".md", {f.gt, f.pred, f.noisy});
+    }
+  }
+
+  torch::NoGradGuard no_grad;
+  std::vector<ReportRow> rows;
+  for (const EvalFiles& f : files) {
+    const std::vector<ReportRow> r = ScoreEvalCase(LoadEvalCase(f.gt, f.pred, f.noisy, provider), provider, contact);
+    rows.insert(rows.end(), r.begin(), r.end());
+  }
+  if (folders) {
+    const std::vector<ReportRow> mean = MeanRows(rows);
+    rows.insert(rows.end(), mean.begin(), mean.end());
+  }
+  std::cout << FormatMarkdownReport(rows);
+  if (!FLAGS_o.empty()) {
+    WriteReportFiles(FLAGS_o, rows);
+    std::cerr << "evaluate: wrote the report beside " << FLAGS_o << " (.csv, .md)\n";
+  }
+  return 0;
+}
+
+}  // namespace mdvae::app
