@@ -44,16 +44,21 @@ void FitChunk(const BodyModel& body, const torch::Tensor& target_cm, const torch
   RigidStart(rest, target_cm / 100.0, weights, &r0, &t0);
 
   const auto identity6 = MatrixToRot6d(torch::eye(3, opts));
-  auto root6 = MatrixToRot6d(r0).detach().clone().requires_grad_(true);                    // [n,6]
-  auto body6 = identity6.expand({n, 21, 6}).clone().requires_grad_(true);                // [n,21,6]
+  // 6D parameters are optimised x kScale (as in the DVAE state) so that one unit of any
+  // parameter moves the joints by about a centimetre, like trans in cm: a well-scaled
+  // problem converges in far fewer LBFGS iterations.
+  constexpr double kScale = 50.0;
+  auto root6 = (MatrixToRot6d(r0) * kScale).detach().clone().requires_grad_(true);       // [n,6]
+  auto body6 = (identity6 * kScale).expand({n, 21, 6}).clone().requires_grad_(true);    // [n,21,6]
   auto tr = (t0 * 100.0).detach().clone().requires_grad_(true);                           // cm
   const auto extra = torch::eye(3, opts).expand({n, num_joints - 22, 3, 3});
 
   auto loss_fn = [&]() {
-    const auto rot = torch::cat({Rot6dToMatrix(root6).unsqueeze(1), Rot6dToMatrix(body6), extra}, 1);
+    const auto rot = torch::cat(
+        {Rot6dToMatrix(root6 / kScale).unsqueeze(1), Rot6dToMatrix(body6 / kScale), extra}, 1);
     const auto fk = body.ForwardRotations(rot, beta_row, tr / 100.0, false).joints.slice(1, 0, 22);
     const auto data = (weights.unsqueeze(-1) * (fk * 100.0 - target_cm).square()).sum();
-    const auto prior = options.pose_prior_weight * (body6 - identity6).square().sum();
+    const auto prior = options.pose_prior_weight * (body6 / kScale - identity6).square().sum();
     return data + prior;
   };
   torch::optim::LBFGS lbfgs({root6, body6, tr}, torch::optim::LBFGSOptions(1.0)
@@ -66,8 +71,8 @@ void FitChunk(const BodyModel& body, const torch::Tensor& target_cm, const torch
     return loss;
   });
   torch::NoGradGuard no_grad;
-  *root_orient = MatrixToAxisAngle(Rot6dToMatrix(root6));
-  *pose_body = MatrixToAxisAngle(Rot6dToMatrix(body6)).reshape({n, 63});
+  *root_orient = MatrixToAxisAngle(Rot6dToMatrix(root6 / kScale));
+  *pose_body = MatrixToAxisAngle(Rot6dToMatrix(body6 / kScale)).reshape({n, 63});
   *trans = tr / 100.0;
 }
 

@@ -6,10 +6,64 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <thread>
 
 #include "fitting/joint_fit_cost.h"
 
 namespace mdvae {
+namespace {
+
+// Fits the pose|trans of shape frames [begin, end) alone, with the betas
+// fixed (rest joints `rest`), each from its current params.
+void FitFramePosesAlone(const JointFitTerms& terms, const double* rest,
+                        const std::vector<std::vector<double>>& flat_targets, size_t begin,
+                        size_t end, const FitOptions& options, std::vector<FrameParams>* params) {
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.num_threads = 1;
+  solver.max_num_iterations = 2 * options.frame_max_iterations;
+  solver.function_tolerance = 1e-10;
+  solver.gradient_tolerance = 1e-12;
+  solver.parameter_tolerance = 1e-10;
+  solver.logging_type = ceres::SILENT;
+  for (size_t i = begin; i < end; ++i) {
+    ceres::Problem problem;
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PoseFrameCost, ceres::DYNAMIC, kFrameParams>(
+            new PoseFrameCost{&terms, flat_targets[i].data(), rest}, terms.num_residuals()),
+        nullptr, (*params)[i].data());
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem, &summary);
+  }
+}
+
+// Warm start of the joint solve: every shape frame's pose fitted alone with
+// the current betas, on up to `threads` threads. A torso-only rigid start
+// leaves the limbs far from their targets; freed together with the betas they
+// can settle in wrong local minima and bias the shape.
+void WarmStartFramePoses(const BodySkeleton& skeleton, const JointFitTerms& terms,
+                         const double* betas,
+                         const std::vector<std::vector<double>>& flat_targets,
+                         const FitOptions& options, std::vector<FrameParams>* params) {
+  const std::vector<double> rest = SkeletonRestJoints(skeleton, betas);
+  const size_t n = params->size();
+  const size_t threads = std::max<size_t>(1, std::min<size_t>(options.num_threads, n));
+  std::vector<std::thread> workers;
+  for (size_t t = 0; t < threads; ++t) {
+    const size_t begin = n * t / threads, end = n * (t + 1) / threads;
+    auto run = [&, begin, end] {
+      FitFramePosesAlone(terms, rest.data(), flat_targets, begin, end, options, params);
+    };
+    if (t + 1 == threads) {
+      run();
+    } else {
+      workers.emplace_back(run);
+    }
+  }
+  for (auto& w : workers) w.join();
+}
+
+}  // namespace
 
 std::vector<int> EvenlySpacedFrames(int num_frames, int count) {
   std::vector<int> frames;
@@ -37,6 +91,7 @@ ShapeFitResult FitShape(const BodySkeleton& skeleton, const FitTargets& targets,
     flat_targets.emplace_back(t.data(), t.data() + t.size());
     result.params.push_back(RigidAlignFrame(skeleton, result.betas.data(), targets, f));
   }
+  WarmStartFramePoses(skeleton, terms, result.betas.data(), flat_targets, options, &result.params);
 
   ceres::Problem problem;
   auto* ordering = new ceres::ParameterBlockOrdering;
