@@ -33,11 +33,11 @@ mdvae_module(io DEPS mdvae_common ZLIB::ZLIB)
 mdvae_module(geometry DEPS mdvae_common)
 mdvae_module(smpl DEPS mdvae_io mdvae_geometry)
 mdvae_module(bvh DEPS mdvae_common mdvae_geometry)
-mdvae_module(motion DEPS mdvae_io mdvae_geometry mdvae_smpl mdvae_bvh)
+mdvae_module(motion DEPS mdvae_io mdvae_geometry mdvae_smpl)
 mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion Ceres::ceres)
 mdvae_module(prior DEPS mdvae_motion mdvae_smpl)
 mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
-mdvae_module(denoise DEPS mdvae_prior mdvae_fitting mdvae_eval)
+mdvae_module(denoise DEPS mdvae_prior mdvae_motion mdvae_smpl)
 
 # One library target for users of the project.
 add_library(mdvae_lib INTERFACE)

@@ -20,13 +20,10 @@
 #include "fitting/take_split.h"
 #include "io/npz.h"
 #include "motion/resample.h"
+#include "retarget_flags.h"
 
 DEFINE_string(test_dirs, "", "Comma-separated folders whose takes all go to the test split");
 DEFINE_int32(dataset_workers, 2, "Takes imported in parallel");
-
-namespace mdvae::app {
-RetargetOptions RetargetOptionsFromFlags();  // import_bvh_command.cc
-}
 
 namespace {
 

@@ -9,28 +9,9 @@
 #include "common/error.h"
 #include "common_flags.h"
 #include "fitting/bvh_retargeter.h"
+#include "retarget_flags.h"
 
-DEFINE_double(unit_scale, 0.0, "Metres per BVH length unit (0: guess from the take)");
-DEFINE_string(up_axis, "", "Up axis of the BVH: x, y or z, optionally signed (default: guess)");
 DEFINE_double(resample_fps, 0.0, "Resample the fitted motion to this rate (0: keep the take's)");
-DEFINE_int32(max_frames, 0, "Import only the first N frames (0: all)");
-
-namespace mdvae::app {
-
-// Retargeting options from the flags shared by import-bvh and build-dataset.
-RetargetOptions RetargetOptionsFromFlags() {
-  RetargetOptions o;
-  o.unit_scale = FLAGS_unit_scale;
-  o.up_axis = FLAGS_up_axis;
-  if (!o.up_axis.empty()) UpAxisToWorld(o.up_axis);  // reject a bad flag before any work
-  if (FLAGS_unit_scale < 0.0) throw MakeError("--unit_scale", FLAGS_unit_scale, " is not positive");
-  o.joint_map_path = FLAGS_joint_map;
-  o.max_frames = FLAGS_max_frames;
-  if (FLAGS_threads > 0) o.fit.num_threads = FLAGS_threads;
-  return o;
-}
-
-}  // namespace mdvae::app
 
 MDVAE_COMMAND(import_bvh, "import-bvh",
               "TAKE.bvh -o OUT.npz [--body BODY.npz] [--joint_map MAP.json] [--unit_scale S] "

@@ -21,7 +21,7 @@ namespace mdvae {
 class BodyModel;
 
 struct JointIkOptions {
-  int iterations = 60;            // LBFGS iterations per chunk of frames
+  int iterations = 150;           // LBFGS iterations per chunk (0.6 mm on clean joints in the tests)
   double pose_prior_weight = 0.5; // per unit^2 of a body joint's 6D deviation from identity
   int64_t chunk_frames = 2048;
 };

@@ -29,7 +29,9 @@ struct FitOptions {
   double beta_prior_weight = 2.5e-5; // per unit^2 of each beta
   int shape_frames = 20;             // frames (evenly spaced) the shape stage uses
   int shape_max_iterations = 100;
-  int frame_max_iterations = 30;     // per frame of the pose stage (chunk starts: x2)
+  int frame_max_iterations = 30;     // pose stage: chunk starts (x2) and shape-stage warm starts
+  int warm_frame_max_iterations = 10;  // pose stage: frames warm-started from the previous one
+  double frame_function_tolerance = 1e-8;  // pose stage: relative cost change that stops a frame
   int num_threads = 2;               // pose stage: frames split in this many chunks
   bool log_summaries = true;         // one Ceres BriefReport per stage (LOG(INFO))
 };

@@ -33,14 +33,17 @@ void FitChunk(const JointFitTerms& terms, const double* rest, const FitTargets& 
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   solver.num_threads = 1;
-  solver.function_tolerance = 1e-10;
+  // Consecutive frames differ little: a warm-started frame converges in a few
+  // iterations, and a relative tolerance stops it once the cost stalls.
+  solver.function_tolerance = options.frame_function_tolerance;
   solver.gradient_tolerance = 1e-12;
   solver.parameter_tolerance = 1e-10;
   solver.logging_type = ceres::SILENT;
   for (int f = begin; f < end; ++f) {
     const Eigen::Matrix3Xd& t = targets.frames[f];
     std::copy(t.data(), t.data() + t.size(), target.begin());
-    solver.max_num_iterations = options.frame_max_iterations * (f == begin ? 2 : 1);
+    solver.max_num_iterations =
+        f == begin ? 2 * options.frame_max_iterations : options.warm_frame_max_iterations;
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
     if (f == begin) stats->first_report = summary.BriefReport();

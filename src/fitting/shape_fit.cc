@@ -19,10 +19,10 @@ void FitFramePosesAlone(const JointFitTerms& terms, const double* rest,
                         const std::vector<std::vector<double>>& flat_targets, size_t begin,
                         size_t end, const FitOptions& options, std::vector<FrameParams>* params) {
   ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   solver.num_threads = 1;
   solver.max_num_iterations = 2 * options.frame_max_iterations;
-  solver.function_tolerance = 1e-10;
+  solver.function_tolerance = options.frame_function_tolerance;
   solver.gradient_tolerance = 1e-12;
   solver.parameter_tolerance = 1e-10;
   solver.logging_type = ceres::SILENT;
@@ -113,7 +113,9 @@ ShapeFitResult FitShape(const BodySkeleton& skeleton, const FitTargets& targets,
   solver.linear_solver_ordering.reset(ordering);
   solver.max_num_iterations = options.shape_max_iterations;
   solver.num_threads = std::max(1, options.num_threads);
-  solver.function_tolerance = 1e-12;
+  // Started from fitted poses, the joint solve converges in a few dozen
+  // iterations; a relative cost change of 1e-9 is far below a millimetre.
+  solver.function_tolerance = 1e-9;
   solver.gradient_tolerance = 1e-14;
   solver.parameter_tolerance = 1e-12;
   solver.logging_type = ceres::SILENT;

@@ -27,7 +27,7 @@ TEST(JointIk, RigidStartRecoversARigidMotion) {
   EXPECT_TRUE(torch::allclose(trans, t, 1e-9, 1e-9));
 }
 
-TEST(JointIk, FitsCleanJointsToWithinAFewMillimetres) {
+TEST(JointIk, FitsCleanJointsToWithinTwoMillimetres) {
   const BodyModel body = TinyBody();
   const MotionSequence seq = SyntheticMotion(8);
   const auto target = SequenceJoints(seq, body).to(torch::kFloat64);
@@ -37,7 +37,7 @@ TEST(JointIk, FitsCleanJointsToWithinAFewMillimetres) {
   const auto joints = SequenceJoints(fit, body).to(torch::kFloat64);
   const auto err = (joints - target).norm(2, -1);
   const auto observed = err.masked_select(mask);
-  EXPECT_LT(observed.max().item<double>(), 0.005) << observed.max().item<double>();
+  EXPECT_LT(observed.max().item<double>(), 0.002) << observed.max().item<double>();
   EXPECT_EQ(fit.root_orient.sizes(), (std::vector<int64_t>{8, 3}));
   EXPECT_EQ(fit.pose_body.sizes(), (std::vector<int64_t>{8, 63}));
 }

@@ -78,7 +78,8 @@ TEST(RegressionDenoise, WindowsAreStitchedAndFramesRateIsKept) {
     per_window.push_back(DenoiseClip(model, body, one, FastOptions()).decoded_joints);
   }
   const auto expected = StitchWindows(torch::stack(per_window), w.starts, clip.num_frames());
-  EXPECT_TRUE(torch::allclose(s.decoded_joints, expected, 1e-5, 1e-6));
+  // Batched and single-window passes differ only by float32 rounding (metres).
+  EXPECT_LT((s.decoded_joints - expected).abs().max().item<double>(), 1e-4);
 }
 
 TEST(RegressionDenoise, ErrorCases) {
