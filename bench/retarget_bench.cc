@@ -1,6 +1,7 @@
 // Import speed of the BVH retargeter (target: >= 300 frames/s on 2 cores).
 // Fits whole takes of the shared corpus (skipped without ../shared/data) with
-// the shape and pose stages; frames_per_s counts the take's frames.
+// the shape and pose stages (the CLI's RealTakeFitOptions); frames_per_s counts
+// the take's frames.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -26,6 +27,7 @@ void BM_RetargetTake(benchmark::State& state, const std::string& relative) {
   const mdvae::BodySkeleton skeleton = mdvae::MakeBodySkeleton(mdvae::MakeOpenBody());
   const mdvae::BvhClip clip = mdvae::ReadBvh(path);
   mdvae::RetargetOptions options;
+  options.fit = mdvae::RealTakeFitOptions();  // what import-bvh and build-dataset run
   options.fit.num_threads = static_cast<int>(state.range(0));
   options.fit.log_summaries = false;
   double mean = 0.0;

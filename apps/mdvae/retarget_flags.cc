@@ -6,12 +6,13 @@
 DEFINE_double(unit_scale, 0.0, "Metres per BVH length unit (0: guess from the take)");
 DEFINE_string(up_axis, "", "Up axis of the BVH: x, y or z, optionally signed (default: guess)");
 DEFINE_int32(max_frames, 0, "Import only the first N frames of a take (0: all)");
-// Solver budget: real takes never fit exactly, so the costs stall long before
-// Ceres' default tolerances; these stop within a fraction of a millimetre.
-DEFINE_int32(fit_shape_frames, 20, "Frames (evenly spaced) the shape stage fits");
-DEFINE_int32(fit_shape_iterations, 30, "Iteration limit of the shape stage");
-DEFINE_int32(fit_frame_iterations, 5, "Iteration limit of a warm-started frame in the pose stage");
-DEFINE_double(fit_function_tolerance, 1e-6, "Relative cost change that stops a frame's fit");
+// Solver budget (0: RealTakeFitOptions(), fitting/fit_targets.h).
+DEFINE_int32(fit_shape_frames, 0, "Frames (evenly spaced) the shape stage fits (0: 10)");
+DEFINE_int32(fit_shape_iterations, 0, "Iteration limit of the shape stage (0: 15)");
+DEFINE_int32(fit_frame_iterations, 0,
+             "Iteration limit of a warm-started frame in the pose stage (0: 5)");
+DEFINE_double(fit_function_tolerance, 0.0,
+              "Relative cost change that stops a frame's fit (0: 1e-6)");
 
 namespace mdvae::app {
 
@@ -24,21 +25,24 @@ RetargetOptions RetargetOptionsFromFlags() {
   if (FLAGS_max_frames < 0) throw MakeError("--max_frames", FLAGS_max_frames, " is negative");
   o.max_frames = FLAGS_max_frames;
   o.joint_map_path = FLAGS_joint_map;
+  o.fit = RealTakeFitOptions();
   if (FLAGS_threads > 0) o.fit.num_threads = FLAGS_threads;
-  if (FLAGS_fit_shape_frames < 1) throw MakeError("--fit_shape_frames", FLAGS_fit_shape_frames, " is not positive");
-  if (FLAGS_fit_shape_iterations < 1) {
-    throw MakeError("--fit_shape_iterations", FLAGS_fit_shape_iterations, " is not positive");
+  const auto positive_or_zero = [](const char* flag, double value) {
+    if (!(value >= 0.0)) throw MakeError(flag, value, " is negative (0: the default)");
+    return value > 0.0;
+  };
+  if (positive_or_zero("--fit_shape_frames", FLAGS_fit_shape_frames)) {
+    o.fit.shape_frames = FLAGS_fit_shape_frames;
   }
-  if (FLAGS_fit_frame_iterations < 1) {
-    throw MakeError("--fit_frame_iterations", FLAGS_fit_frame_iterations, " is not positive");
+  if (positive_or_zero("--fit_shape_iterations", FLAGS_fit_shape_iterations)) {
+    o.fit.shape_max_iterations = FLAGS_fit_shape_iterations;
   }
-  if (!(FLAGS_fit_function_tolerance > 0.0)) {
-    throw MakeError("--fit_function_tolerance", FLAGS_fit_function_tolerance, " is not positive");
+  if (positive_or_zero("--fit_frame_iterations", FLAGS_fit_frame_iterations)) {
+    o.fit.warm_frame_max_iterations = FLAGS_fit_frame_iterations;
   }
-  o.fit.shape_frames = FLAGS_fit_shape_frames;
-  o.fit.shape_max_iterations = FLAGS_fit_shape_iterations;
-  o.fit.warm_frame_max_iterations = FLAGS_fit_frame_iterations;
-  o.fit.frame_function_tolerance = FLAGS_fit_function_tolerance;
+  if (positive_or_zero("--fit_function_tolerance", FLAGS_fit_function_tolerance)) {
+    o.fit.frame_function_tolerance = FLAGS_fit_function_tolerance;
+  }
   return o;
 }
 

@@ -9,6 +9,15 @@
 
 namespace mdvae {
 
+FitOptions RealTakeFitOptions() {
+  FitOptions o;
+  o.shape_frames = 10;
+  o.shape_max_iterations = 15;
+  o.warm_frame_max_iterations = 5;
+  o.frame_function_tolerance = 1e-6;
+  return o;
+}
+
 JointFitTerms MakeJointFitTerms(const BodySkeleton& skeleton, const FitTargets& targets,
                                 const FitOptions& options) {
   JointFitTerms t;

@@ -30,11 +30,18 @@ struct FitOptions {
   int shape_frames = 20;             // frames (evenly spaced) the shape stage uses
   int shape_max_iterations = 100;
   int frame_max_iterations = 30;     // pose stage: chunk starts (x2) and shape-stage warm starts
-  int warm_frame_max_iterations = 10;  // pose stage: frames warm-started from the previous one
-  double frame_function_tolerance = 1e-8;  // pose stage: relative cost change that stops a frame
+  int warm_frame_max_iterations = 30;      // pose stage: frames warm-started from the previous one
+  double frame_function_tolerance = 1e-10; // per-frame solves: relative cost change that stops one
   int num_threads = 2;               // pose stage: frames split in this many chunks
   bool log_summaries = true;         // one Ceres BriefReport per stage (LOG(INFO))
 };
+
+// The solver budget for real takes (import-bvh, build-dataset, the bench): they
+// never fit exactly, so their costs stall long before the tight defaults above
+// stop. 10 shape frames, 15 shape iterations, 5 per warm-started frame,
+// tolerance 1e-6: ~0.2 mm more mean residual on a Bandai walk at a fraction of
+// the time.
+FitOptions RealTakeFitOptions();
 
 // Terms for the cost functors; keeps a pointer to `skeleton`.
 JointFitTerms MakeJointFitTerms(const BodySkeleton& skeleton, const FitTargets& targets,

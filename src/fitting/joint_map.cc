@@ -1,12 +1,12 @@
 #include "fitting/joint_map.h"
 
-#include <cctype>
+#include <nlohmann/json.hpp>
+
 #include <cmath>
-#include <cstdlib>
 #include <map>
-#include <memory>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -16,107 +16,45 @@
 namespace mdvae {
 namespace {
 
-// The JSON subset a joint map needs: objects, strings and numbers (no JSON
-// library is installed, see docs/joint_maps.md). Object keys keep file order.
-struct JsonValue {
-  enum Kind { kString, kNumber, kObject } kind = kString;
-  std::string text;
-  double number = 0.0;
-  std::vector<std::pair<std::string, std::unique_ptr<JsonValue>>> members;
-};
+using Json = nlohmann::ordered_json;  // keeps the file's key order
 
-class JsonParser {
- public:
-  JsonParser(const std::string& text, const std::string& where) : s_(text), where_(where) {}
+// 1-based line of byte offset `byte` in `text`.
+size_t LineOf(const std::string& text, size_t byte) {
+  size_t line = 1;
+  for (size_t i = 0; i < byte && i < text.size(); ++i) line += text[i] == '\n';
+  return line;
+}
 
-  std::unique_ptr<JsonValue> ParseDocument() {
-    auto v = ParseValue();
-    SkipSpace();
-    if (pos_ != s_.size()) Fail("unexpected text after the JSON value");
-    return v;
-  }
-
- private:
-  [[noreturn]] void Fail(const std::string& what) const {
-    int line = 1;
-    for (size_t i = 0; i < pos_ && i < s_.size(); ++i) line += s_[i] == '\n';
-    throw MakeError(where_, "line ", line, ": ", what);
-  }
-  void SkipSpace() {
-    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
-  }
-  char Peek() {
-    SkipSpace();
-    if (pos_ >= s_.size()) Fail("unexpected end of JSON");
-    return s_[pos_];
-  }
-  void Expect(char c) {
-    if (Peek() != c) Fail(std::string("expected '") + c + "'");
-    ++pos_;
-  }
-  std::unique_ptr<JsonValue> ParseValue() {
-    const char c = Peek();
-    auto v = std::make_unique<JsonValue>();
-    if (c == '{') {
-      v->kind = JsonValue::kObject;
-      ++pos_;
-      if (Peek() == '}') { ++pos_; return v; }
-      while (true) {
-        if (Peek() != '"') Fail("expected a quoted key");
-        std::string key = ParseString();
-        for (const auto& m : v->members) {
-          if (m.first == key) Fail("repeated key '" + key + "'");
-        }
-        Expect(':');
-        v->members.emplace_back(key, ParseValue());
-        if (Peek() == ',') { ++pos_; continue; }
-        Expect('}');
-        return v;
-      }
+// Parses `text`; throws "<where>: line L: <problem>" for malformed JSON and
+// "<where>: repeated key 'K'" (nlohmann keeps one of two equal keys silently,
+// which would hide a mistyped map).
+Json ParseJson(const std::string& text, const std::string& where) {
+  std::vector<std::set<std::string>> open_objects;
+  std::string repeated;
+  const Json::parser_callback_t track_keys = [&](int, Json::parse_event_t event, Json& value) {
+    if (event == Json::parse_event_t::object_start) {
+      open_objects.emplace_back();
+    } else if (event == Json::parse_event_t::object_end) {
+      if (!open_objects.empty()) open_objects.pop_back();
+    } else if (event == Json::parse_event_t::key && !open_objects.empty() &&
+               !open_objects.back().insert(value.get<std::string>()).second && repeated.empty()) {
+      repeated = value.get<std::string>();
     }
-    if (c == '"') {
-      v->kind = JsonValue::kString;
-      v->text = ParseString();
-      return v;
-    }
-    if (c == '-' || std::isdigit(static_cast<unsigned char>(c))) {
-      v->kind = JsonValue::kNumber;
-      const char* begin = s_.c_str() + pos_;
-      char* end = nullptr;
-      v->number = std::strtod(begin, &end);
-      if (end == begin) Fail("bad number");
-      pos_ += static_cast<size_t>(end - begin);
-      return v;
-    }
-    Fail(std::string("unsupported JSON value starting with '") + c +
-         "' (joint maps use objects, strings and numbers)");
+    return true;
+  };
+  Json doc;
+  try {
+    doc = Json::parse(text, track_keys);
+  } catch (const Json::parse_error& e) {
+    // e.what(): "[json.exception.parse_error.101] parse error at line 1, column 5: PROBLEM"
+    std::string problem = e.what();
+    const size_t colon = problem.find(": ", problem.find("column"));
+    if (colon != std::string::npos) problem = problem.substr(colon + 2);
+    throw MakeError(where, "line ", LineOf(text, e.byte == 0 ? 0 : e.byte - 1), ": ", problem);
   }
-  std::string ParseString() {
-    Expect('"');
-    std::string out;
-    while (true) {
-      if (pos_ >= s_.size()) Fail("unterminated string");
-      const char c = s_[pos_++];
-      if (c == '"') return out;
-      if (c != '\\') { out += c; continue; }
-      if (pos_ >= s_.size()) Fail("unterminated string");
-      const char e = s_[pos_++];
-      switch (e) {
-        case '"': case '\\': case '/': out += e; break;
-        case 'n': out += '\n'; break;
-        case 't': out += '\t'; break;
-        case 'r': out += '\r'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        default: Fail(std::string("unsupported escape '\\") + e + "'");
-      }
-    }
-  }
-
-  const std::string& s_;
-  const std::string& where_;
-  size_t pos_ = 0;
-};
+  if (!repeated.empty()) throw MakeError(where, "repeated key '", repeated, "'");
+  return doc;
+}
 
 std::string Quote(const std::string& s) {
   std::string out = "\"";
@@ -130,37 +68,37 @@ std::string Quote(const std::string& s) {
 }  // namespace
 
 JointMap ParseJointMap(const std::string& json_text, const std::string& where) {
-  const auto doc = JsonParser(json_text, where).ParseDocument();
-  if (doc->kind != JsonValue::kObject) throw Error(where, "a joint map must be a JSON object");
+  const Json doc = ParseJson(json_text, where);
+  if (!doc.is_object()) throw Error(where, "a joint map must be a JSON object");
   JointMap map;
-  const JsonValue* joints = nullptr;
-  for (const auto& [key, value] : doc->members) {
+  const Json* joints = nullptr;
+  for (const auto& [key, value] : doc.items()) {
     if (key == "name") {
-      if (value->kind != JsonValue::kString) throw Error(where, "\"name\" must be a string");
-      map.name = value->text;
+      if (!value.is_string()) throw Error(where, "\"name\" must be a string");
+      map.name = value.get<std::string>();
     } else if (key == "joints") {
-      if (value->kind != JsonValue::kObject) throw Error(where, "\"joints\" must be an object");
-      joints = value.get();
+      if (!value.is_object()) throw Error(where, "\"joints\" must be an object");
+      joints = &value;
     } else {
       throw MakeError(where, "unknown key '", key, "' (expected \"name\" and \"joints\")");
     }
   }
-  if (joints == nullptr || joints->members.empty()) {
+  if (joints == nullptr || joints->empty()) {
     throw Error(where, "missing or empty \"joints\" object");
   }
-  for (const auto& [bvh, value] : joints->members) {
+  for (const auto& [bvh, value] : joints->items()) {
     JointMapEntry e;
     e.bvh_joint = bvh;
-    if (value->kind == JsonValue::kString) {
-      e.body_joint = value->text;
-    } else if (value->kind == JsonValue::kObject) {
+    if (value.is_string()) {
+      e.body_joint = value.get<std::string>();
+    } else if (value.is_object()) {
       bool has_body = false;
-      for (const auto& [k, v] : value->members) {
-        if (k == "body" && v->kind == JsonValue::kString) {
-          e.body_joint = v->text;
+      for (const auto& [k, v] : value.items()) {
+        if (k == "body" && v.is_string()) {
+          e.body_joint = v.get<std::string>();
           has_body = true;
-        } else if (k == "weight" && v->kind == JsonValue::kNumber) {
-          e.weight = v->number;
+        } else if (k == "weight" && v.is_number()) {
+          e.weight = v.get<double>();
         } else {
           throw MakeError(where, "joint '", bvh, "': unexpected key '", k,
                           "' (expected \"body\": string, \"weight\": number)");

@@ -117,13 +117,18 @@ std::string ErrorOf(const std::function<void()>& f) {
 
 TEST(JointMap, ErrorsNameTheProblem) {
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"joints\": {\"A\": \"pelvis\"", "m.json"); }),
-            "m.json: line 1: unexpected end of JSON");
+            "m.json: line 1: syntax error while parsing object - unexpected end of input; "
+            "expected '}'");
+  EXPECT_EQ(ErrorOf([] { ParseJointMap("{\n  \"joints\": {\n    \"A\": pelvis}}", "m.json"); }),
+            "m.json: line 3: syntax error while parsing value - invalid literal; last read: 'p'");
+  EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"joints\": {\"A\": [1]}}", "m.json"); }),
+            "m.json: joint 'A': value must be a body joint name or an object");
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"name\": \"x\"}", "m.json"); }),
             "m.json: missing or empty \"joints\" object");
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"joints\": {\"A\": {\"body\": \"pelvis\", \"weight\": -1}}}", "m.json"); }),
             "m.json: joint 'A': weight must be a positive number");
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"joints\": {\"A\": \"pelvis\", \"A\": \"head\"}}", "m.json"); }),
-            "m.json: line 1: repeated key 'A'");
+            "m.json: repeated key 'A'");
   const JointMap bad_body = ParseJointMap("{\"joints\": {\"Hips\": \"hip_centre\"}}", "m.json");
   EXPECT_EQ(ErrorOf([&] { ResolveJointMap(bad_body, kCmuNames, "m.json", "t.bvh"); }),
             "m.json: unknown body joint 'hip_centre' (for BVH joint 'Hips'); use one of the 22 "
