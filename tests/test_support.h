@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "common/error.h"
+
 namespace mdvae::testing {
 
 // The repository root (for data/ and tests/fixtures/).
@@ -13,6 +15,19 @@ std::string SourceDir();
 std::string SharedDataDir();
 // A fresh, empty temporary directory, removed at process exit.
 std::string TempDir();
+
+// The what() of the mdvae::Error `f` throws ("" and a test failure if none), so
+// tests can compare the exact one-line message.
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an mdvae::Error";
+  return "";
+}
 
 }  // namespace mdvae::testing
 

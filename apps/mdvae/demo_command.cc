@@ -6,6 +6,7 @@
 
 #include "bvh/bvh.h"
 #include "command.h"
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "common_flags.h"
 #include "io/npz.h"

@@ -31,7 +31,7 @@ struct FitOptions {
   int shape_max_iterations = 100;
   int frame_max_iterations = 30;     // pose stage: chunk starts (x2) and shape-stage warm starts
   int warm_frame_max_iterations = 30;      // pose stage: frames warm-started from the previous one
-  double frame_function_tolerance = 1e-10; // per-frame solves: relative cost change that stops one
+  double frame_function_tolerance = 1e-10; // relative cost change that stops a solve (both stages)
   int num_threads = 2;               // pose stage: frames split in this many chunks
   bool log_summaries = true;         // one Ceres BriefReport per stage (LOG(INFO))
 };

@@ -114,8 +114,8 @@ ShapeFitResult FitShape(const BodySkeleton& skeleton, const FitTargets& targets,
   solver.max_num_iterations = options.shape_max_iterations;
   solver.num_threads = std::max(1, options.num_threads);
   // Started from fitted poses, the joint solve converges in a few dozen
-  // iterations; a relative cost change of 1e-9 is far below a millimetre.
-  solver.function_tolerance = 1e-9;
+  // iterations; real takes stall well before (RealTakeFitOptions stops them).
+  solver.function_tolerance = options.frame_function_tolerance;
   solver.gradient_tolerance = 1e-14;
   solver.parameter_tolerance = 1e-12;
   solver.logging_type = ceres::SILENT;

@@ -1,21 +1,11 @@
 #include "smpl/body_model.h"
 
-#include <sstream>
-
 #include "common/error.h"
+#include "geometry/rotation_checks.h"
 #include "geometry/rotations.h"
 
 namespace mdvae {
 namespace {
-
-std::string Shape(const torch::Tensor& t) {
-  if (!t.defined()) return "(undefined)";
-  std::ostringstream out;
-  out << "[";
-  for (int64_t i = 0; i < t.dim(); ++i) out << (i ? ", " : "") << t.size(i);
-  out << "]";
-  return out.str();
-}
 
 torch::Tensor LongTensor(const std::vector<int64_t>& v) {
   return torch::tensor(v, torch::kLong);
@@ -86,7 +76,7 @@ torch::Tensor BodyModel::PrepareBetas(const torch::Tensor& betas, int64_t batch)
   if (!betas.defined()) return torch::zeros({batch, 0}, dtype_);
   if (!torch::isFloatingType(betas.scalar_type()) || betas.dim() < 1 || betas.dim() > 2 ||
       (betas.dim() == 2 && betas.size(0) != batch && betas.size(0) != 1)) {
-    throw MakeError(source_, "betas have shape ", Shape(betas), ", expected [", batch,
+    throw MakeError(source_, "betas have shape ", ShapeString(betas), ", expected [", batch,
                     ",K] or [K] floating point");
   }
   const int64_t k = betas.size(-1);
@@ -142,8 +132,8 @@ BodyModel::Output BodyModel::Forward(const torch::Tensor& pose, const torch::Ten
                   ((pose.dim() == 3 && pose.size(1) == J && pose.size(2) == 3) ||
                    (pose.dim() == 2 && pose.size(1) == 3 * J));
   if (!ok) {
-    throw MakeError(source_, "pose has shape ", Shape(pose), ", expected [B,", J, ",3] or [B,",
-                    3 * J, "] axis-angle");
+    throw MakeError(source_, "pose has shape ", ShapeString(pose), ", expected [B,", J,
+                    ",3] or [B,", 3 * J, "] axis-angle");
   }
   const torch::Tensor aa = pose.to(dtype_).reshape({pose.size(0), J, 3});
   return ForwardRotations(AxisAngleToMatrix(aa), betas, trans, with_vertices);
@@ -157,14 +147,14 @@ BodyModel::Output BodyModel::ForwardRotations(const torch::Tensor& rotmats_in,
   if (!rotmats_in.defined() || !torch::isFloatingType(rotmats_in.scalar_type()) ||
       rotmats_in.dim() != 4 || rotmats_in.size(1) != J || rotmats_in.size(2) != 3 ||
       rotmats_in.size(3) != 3) {
-    throw MakeError(source_, "rotations have shape ", Shape(rotmats_in), ", expected [B,", J,
+    throw MakeError(source_, "rotations have shape ", ShapeString(rotmats_in), ", expected [B,", J,
                     ",3,3]");
   }
   const int64_t B = rotmats_in.size(0);
   if (trans.defined() &&
       (!torch::isFloatingType(trans.scalar_type()) || trans.dim() < 1 || trans.dim() > 2 ||
        trans.size(-1) != 3 || (trans.dim() == 2 && trans.size(0) != B && trans.size(0) != 1))) {
-    throw MakeError(source_, "trans has shape ", Shape(trans), ", expected [", B, ",3]");
+    throw MakeError(source_, "trans has shape ", ShapeString(trans), ", expected [", B, ",3]");
   }
   const torch::Tensor rotmats = rotmats_in.to(dtype_);
   const torch::Tensor b = PrepareBetas(betas, B);

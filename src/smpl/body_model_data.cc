@@ -1,21 +1,11 @@
 #include "smpl/body_model_data.h"
 
-#include <sstream>
-
 #include "common/error.h"
+#include "geometry/rotation_checks.h"
 #include "io/npz.h"
 
 namespace mdvae {
 namespace {
-
-std::string Shape(const torch::Tensor& t) {
-  if (!t.defined()) return "(undefined)";
-  std::ostringstream out;
-  out << "[";
-  for (int64_t i = 0; i < t.dim(); ++i) out << (i ? ", " : "") << t.size(i);
-  out << "]";
-  return out.str();
-}
 
 bool HasShape(const torch::Tensor& t, const std::vector<int64_t>& shape) {
   return t.defined() && t.sizes().vec() == shape;
@@ -24,7 +14,7 @@ bool HasShape(const torch::Tensor& t, const std::vector<int64_t>& shape) {
 // "<where>: key 'K' has shape [..], expected <expected>"
 Error ShapeError(const std::string& where, const std::string& key, const torch::Tensor& t,
                  const std::string& expected) {
-  return MakeError(where, "key '", key, "' has shape ", Shape(t), ", expected ", expected);
+  return MakeError(where, "key '", key, "' has shape ", ShapeString(t), ", expected ", expected);
 }
 
 void CheckFloating(const std::string& where, const std::string& key, const torch::Tensor& t) {

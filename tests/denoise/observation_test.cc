@@ -21,14 +21,7 @@ Observation Simple(int64_t n) {
   return o;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(Observation, WriteReadRoundTrip) {
   Observation o = Simple(4);

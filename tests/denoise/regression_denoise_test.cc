@@ -13,14 +13,7 @@ namespace {
 
 using namespace denoise_test;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 DenoiseOptions FastOptions() {
   DenoiseOptions o;

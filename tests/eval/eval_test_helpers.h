@@ -1,5 +1,5 @@
 // Shared by the eval tests: a tiny 24-joint body model whose vertices are its
-// joints, simple sequences, and capturing an mdvae::Error message.
+// joints, and simple sequences (ErrorOf comes from test_support.h).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,24 +8,13 @@
 #include <cmath>
 #include <string>
 
-#include "common/error.h"
 #include "motion/motion_sequence.h"
 #include "smpl/body_model.h"
 #include "smpl/body_model_data.h"
 #include "smpl/joint_names.h"
+#include "test_support.h"
 
 namespace mdvae::testing {
-
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an mdvae::Error";
-  return "";
-}
 
 // SMPL tree, y up, one vertex on each joint (identity regressor and skinning),
 // two shape directions, no pose blend shapes. Feet (7,8,10,11) lowest.

@@ -4,6 +4,7 @@
 
 #include "common/error.h"
 #include "fitting/builtin_joint_maps.h"
+#include "test_support.h"
 
 namespace mdvae {
 namespace {
@@ -106,21 +107,15 @@ TEST(JointMap, ParsesStringsAndObjectsAndRoundTrips) {
   EXPECT_EQ(back.entries[2].body_joint, "right_knee");
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::ErrorOf;
 
 TEST(JointMap, ErrorsNameTheProblem) {
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"joints\": {\"A\": \"pelvis\"", "m.json"); }),
             "m.json: line 1: syntax error while parsing object - unexpected end of input; "
             "expected '}'");
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\n  \"joints\": {\n    \"A\": pelvis}}", "m.json"); }),
-            "m.json: line 3: syntax error while parsing value - invalid literal; last read: 'p'");
+            "m.json: line 3: syntax error while parsing value - invalid literal; last read: "
+            "'\"A\": p'");
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"joints\": {\"A\": [1]}}", "m.json"); }),
             "m.json: joint 'A': value must be a body joint name or an object");
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"name\": \"x\"}", "m.json"); }),

@@ -1,5 +1,5 @@
-// Shared by the io tests: fixture paths, byte-level file helpers, and
-// capturing the message of the mdvae::Error a call throws.
+// Shared by the io tests: fixture paths and byte-level file helpers
+// (ErrorOf comes from test_support.h).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,7 +8,6 @@
 #include <fstream>
 #include <string>
 
-#include "common/error.h"
 #include "test_support.h"
 
 namespace mdvae::testing {
@@ -28,18 +27,6 @@ inline std::string WriteTemp(const std::string& name, const std::string& bytes) 
   const std::string path = TempDir() + "/" + name;
   std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   return path;
-}
-
-// The what() of the mdvae::Error `f` throws ("" and a failure if none).
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an mdvae::Error";
-  return "";
 }
 
 template <typename T>

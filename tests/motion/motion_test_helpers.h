@@ -1,5 +1,5 @@
-// Shared by the motion tests: random sequences, a tiny 24-joint body model, and
-// capturing the message of the mdvae::Error a call throws.
+// Shared by the motion tests: random sequences and a tiny 24-joint body model
+// (ErrorOf comes from test_support.h).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,24 +8,12 @@
 #include <cmath>
 #include <string>
 
-#include "common/error.h"
 #include "motion/motion_sequence.h"
 #include "smpl/body_model_data.h"
 #include "smpl/joint_names.h"
+#include "test_support.h"
 
 namespace mdvae::testing {
-
-// The what() of the mdvae::Error `f` throws ("" and a failure if none).
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an mdvae::Error";
-  return "";
-}
 
 // Random rotations with angles below ~2.5 rad (axis-angle unique), random trans.
 inline MotionSequence RandomSequence(int64_t n, double fps, int64_t hand_width, uint64_t seed,

@@ -11,14 +11,7 @@
 namespace mdvae {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing::ErrorOf;
 
 TEST(FlatJson, ParsesNumbersStringsAndEscapes) {
   const auto o = ParseFlatJson(R"( {"a": -1.5e2, "b" : "x\"y\\z\n\u00e9", "c": 0} )", "f.json");
