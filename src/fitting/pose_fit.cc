@@ -50,6 +50,7 @@ void FitChunk(const JointFitTerms& terms, const double* rest, const FitTargets& 
     stats->iterations += static_cast<int>(summary.iterations.size());
     ++stats->frames;
     (*out)[f] = params;
+    if (getenv("DBG")) fprintf(stderr, "frame %d it %d cost %.3e->%.3e %s\n", f, (int)summary.iterations.size(), summary.initial_cost, summary.final_cost, summary.message.c_str());
   }
 }
 
