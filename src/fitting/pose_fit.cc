@@ -19,10 +19,15 @@ struct ChunkStats {
   int frames = 0;
 };
 
-// Frames [begin, end), frame `begin` started from `start`.
+// Frames [begin, end), frame `begin` solved from each of `starts` (keeping the
+// lowest cost), every later frame warm-started from the previous one. A
+// shape-stage pose alone can sit in a wrong local minimum, which the warm
+// starts would then carry through the whole chunk; a second, rigid start
+// catches that.
 void FitChunk(const JointFitTerms& terms, const double* rest, const FitTargets& targets,
-              int begin, int end, const FrameParams& start, const FitOptions& options,
-              std::vector<FrameParams>* out, ChunkStats* stats) {
+              int begin, int end, const std::vector<FrameParams>& starts,
+              const FitOptions& options, std::vector<FrameParams>* out, ChunkStats* stats) {
+  const FrameParams& start = starts.front();
   FrameParams params = start;
   std::vector<double> target(3 * targets.num_targets());
   ceres::Problem problem;
@@ -46,8 +51,22 @@ void FitChunk(const JointFitTerms& terms, const double* rest, const FitTargets& 
         f == begin ? 2 * options.frame_max_iterations : options.warm_frame_max_iterations;
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
-    if (f == begin) stats->first_report = summary.BriefReport();
     stats->iterations += static_cast<int>(summary.iterations.size());
+    if (f == begin) {
+      for (size_t k = 1; k < starts.size(); ++k) {
+        const FrameParams best = params;
+        params = starts[k];
+        ceres::Solver::Summary other;
+        ceres::Solve(solver, &problem, &other);
+        stats->iterations += static_cast<int>(other.iterations.size());
+        if (other.final_cost < summary.final_cost) {
+          summary = other;
+        } else {
+          params = best;
+        }
+      }
+      stats->first_report = summary.BriefReport();
+    }
     ++stats->frames;
     (*out)[f] = params;
     if (getenv("DBG")) fprintf(stderr, "frame %d it %d cost %.3e->%.3e %s\n", f, (int)summary.iterations.size(), summary.initial_cost, summary.final_cost, summary.message.c_str());
@@ -82,9 +101,11 @@ PoseFitResult FitPoses(const BodySkeleton& skeleton, const double* betas,
   for (size_t c = 0; c < starts_slot.size(); ++c) {
     const int begin = shape.frames[starts_slot[c]];
     const int end = c + 1 < starts_slot.size() ? shape.frames[starts_slot[c + 1]] : n;
-    const FrameParams& start = shape.params[starts_slot[c]];
-    auto run = [&, begin, end, c, start] {
-      FitChunk(terms, rest.data(), targets, begin, end, start, options, &result.params, &stats[c]);
+    const std::vector<FrameParams> chunk_starts = {shape.params[starts_slot[c]],
+                                                   RigidAlignFrame(skeleton, betas, targets, begin)};
+    auto run = [&, begin, end, c, chunk_starts] {
+      FitChunk(terms, rest.data(), targets, begin, end, chunk_starts, options, &result.params,
+               &stats[c]);
     };
     if (c + 1 == starts_slot.size()) {
       run();  // the last chunk on this thread

@@ -91,7 +91,7 @@ ShapeFitResult FitShape(const BodySkeleton& skeleton, const FitTargets& targets,
     flat_targets.emplace_back(t.data(), t.data() + t.size());
     result.params.push_back(RigidAlignFrame(skeleton, result.betas.data(), targets, f));
   }
-  if (!getenv("NOWARM")) WarmStartFramePoses(skeleton, terms, result.betas.data(), flat_targets, options, &result.params);
+  WarmStartFramePoses(skeleton, terms, result.betas.data(), flat_targets, options, &result.params);
 
   ceres::Problem problem;
   auto* ordering = new ceres::ParameterBlockOrdering;
