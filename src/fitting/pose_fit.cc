@@ -27,8 +27,7 @@ struct ChunkStats {
 void FitChunk(const JointFitTerms& terms, const double* rest, const FitTargets& targets,
               int begin, int end, const std::vector<FrameParams>& starts,
               const FitOptions& options, std::vector<FrameParams>* out, ChunkStats* stats) {
-  const FrameParams& start = starts.front();
-  FrameParams params = start;
+  FrameParams params = starts.front();
   std::vector<double> target(3 * targets.num_targets());
   ceres::Problem problem;
   problem.AddResidualBlock(
@@ -69,7 +68,6 @@ void FitChunk(const JointFitTerms& terms, const double* rest, const FitTargets& 
     }
     ++stats->frames;
     (*out)[f] = params;
-    if (getenv("DBG")) fprintf(stderr, "frame %d it %d cost %.3e->%.3e %s\n", f, (int)summary.iterations.size(), summary.initial_cost, summary.final_cost, summary.message.c_str());
   }
 }
 

@@ -1,8 +1,9 @@
 // Stage 2 of retargeting: every frame's pose (axis-angle of joints 0..21, joint 0
 // the world root orientation) and translation with the betas fixed. Each frame is
 // warm-started from the previous one. The frames are split into chunks that
-// start at shape-stage frames (whose fitted poses start them) and run on
-// separate threads.
+// start at shape-stage frames and run on separate threads; a chunk's first
+// frame is solved from its shape-stage pose and from a rigid alignment, and
+// keeps the lower cost.
 #pragma once
 
 #include <string>

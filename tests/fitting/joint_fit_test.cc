@@ -101,9 +101,6 @@ TEST(JointFit, RecoversJointsOfASyntheticTakeWithinOneMillimetre) {
   for (int b = 0; b < kFitBetas; ++b) EXPECT_NEAR(shape.betas[b], take.betas[b], 0.05) << b;
   const PoseFitResult poses = FitPoses(s, shape.betas.data(), take.targets, shape, options);
   ASSERT_EQ(poses.params.size(), 90u);
-  fprintf(stderr, "SHAPE %s\nPOSE %s\n", shape.report.c_str(), poses.report.c_str());
-  for (int b = 0; b < kFitBetas; ++b) fprintf(stderr, "beta %d %.5f\n", b, shape.betas[b]-take.betas[b]);
-  for (int f = 0; f < 90; ++f) fprintf(stderr, "f%d %.5f\n", f, MaxJointError(s, shape.betas.data(), FitTargets{{take.targets.frames[f]}, take.targets.body_joint, take.targets.weight}, {poses.params[f]}));
   EXPECT_LT(MaxJointError(s, shape.betas.data(), take.targets, poses.params), 1e-3);
 }
 
