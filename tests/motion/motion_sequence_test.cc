@@ -61,7 +61,9 @@ void ExpectSameMotion(const MotionSequence& a, const MotionSequence& b) {
   EXPECT_TRUE(torch::equal(a.pose_body, b.pose_body));
   EXPECT_TRUE(torch::equal(a.trans, b.trans));
   ASSERT_EQ(a.has_hands(), b.has_hands());
-  if (a.has_hands()) EXPECT_TRUE(torch::equal(a.pose_hand, b.pose_hand));
+  if (a.has_hands()) {
+    EXPECT_TRUE(torch::equal(a.pose_hand, b.pose_hand));
+  }
 }
 
 TEST(ReadAmassTest, SmplhPosesFloat64) {
