@@ -14,11 +14,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-enum Joint {
-  kPelvis, kLHip, kRHip, kSpine1, kLKnee, kRKnee, kSpine2, kLAnkle, kRAnkle, kSpine3,
-  kLFoot, kRFoot, kNeck, kLCollar, kRCollar, kHead, kLShoulder, kRShoulder, kLElbow,
-  kRElbow, kLWrist, kRWrist, kLHand, kRHand
-};
+using namespace smpl_joint;  // kPelvis, kLHip, ... (smpl/joint_names.h)
 
 // True if `j` is `root` or below it in SMPL's tree.
 bool InSubtree(int j, int root) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "smpl/joint_names.h"
 #include "smpl/open_body_internal.h"
 
 namespace mdvae::open_body {
@@ -12,11 +13,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-enum Joint {
-  kPelvis, kLHip, kRHip, kSpine1, kLKnee, kRKnee, kSpine2, kLAnkle, kRAnkle, kSpine3,
-  kLFoot, kRFoot, kNeck, kLCollar, kRCollar, kHead, kLShoulder, kRShoulder, kLElbow,
-  kRElbow, kLWrist, kRWrist, kLHand, kRHand
-};
+using namespace smpl_joint;  // kPelvis, kLHip, ... (smpl/joint_names.h)
 
 Vector3d Lerp(const Vector3d& a, const Vector3d& b, double t) { return a + t * (b - a); }
 
