@@ -10,9 +10,10 @@ InitialStatePredictorImpl::InitialStatePredictorImpl(int64_t state_dim, int64_t 
   head_ = register_module("head", Mlp(lstm_hidden, mlp_hidden, 2 * state_dim));
 }
 
-GaussianParams InitialStatePredictorImpl::forward(const torch::Tensor& states) {
+GaussianParams InitialStatePredictorImpl::forward(const torch::Tensor& states,
+                                                  const torch::Tensor& normalized_states) {
   // Reversed in time, the LSTM's last output is h_0, which has read s_T .. s_0.
-  const auto reversed = states.flip({1});
+  const auto reversed = normalized_states.flip({1});
   const auto out = std::get<0>(lstm_->forward(reversed));
   const auto h0 = out.select(1, out.size(1) - 1);
   const auto head = head_->forward(h0);

@@ -24,8 +24,10 @@ namespace mdvae {
 class InitialStatePredictorImpl : public torch::nn::Module {
  public:
   InitialStatePredictorImpl(int64_t state_dim, int64_t lstm_hidden, int64_t mlp_hidden);
-  // states [B,T+1,D] -> mu, logvar [B,D] of x0.
-  GaussianParams forward(const torch::Tensor& states);
+  // states [B,T+1,D] -> mu, logvar [B,D] of x0. The LSTM reads
+  // normalized_states (the prior's StateNormalizer applied to states, so that
+  // cm-scale values do not saturate its gates); the correction adds to s_0.
+  GaussianParams forward(const torch::Tensor& states, const torch::Tensor& normalized_states);
 
  private:
   int64_t state_dim_;

@@ -47,7 +47,7 @@ DenoiserOutput MotionDenoiserImpl::Forward(const DenoiserBatch& batch, bool samp
   }
   const int64_t T = s.size(1) - 1;
   DenoiserOutput out;
-  out.x0 = initial_state_->forward(s);
+  out.x0 = initial_state_->forward(s, dvae_->decoder()->normalizer()->Normalize(s));
   out.x0_sample = sample ? ReparameterisedSample(out.x0, generator) : out.x0.mu;
 
   // q_phi(z_t | z_{<t}, s_{t:T}, x0): the prior's encoder, with x0 from q_omega.

@@ -3,20 +3,25 @@
 namespace mdvae {
 
 DvaeDecoderImpl::DvaeDecoderImpl(const DvaeConfig& c) {
+  normalizer_ = register_module("normalizer", StateNormalizer(c.state_dim));
   initial_state_ = register_module(
       "initial_state", DecoderInitialState(c.state_dim, c.mlp_hidden, c.lstm_hidden));
   lstm_ = register_module("lstm", torch::nn::LSTMCell(c.latent_dim, c.lstm_hidden));
   output_ = register_module("output", Mlp(c.lstm_hidden, c.mlp_hidden, c.state_dim));
 }
 
-LstmState DvaeDecoderImpl::Initial(const torch::Tensor& x0) { return initial_state_(x0); }
+LstmState DvaeDecoderImpl::Initial(const torch::Tensor& x0) {
+  return initial_state_(normalizer_->Normalize(x0));
+}
 
 LstmState DvaeDecoderImpl::Step(const torch::Tensor& z_t, const LstmState& state) {
   auto [h, c] = lstm_(z_t, std::make_tuple(state.h, state.c));
   return {h, c};
 }
 
-torch::Tensor DvaeDecoderImpl::Mean(const torch::Tensor& h) { return output_(h); }
+torch::Tensor DvaeDecoderImpl::Mean(const torch::Tensor& h) {
+  return normalizer_->Denormalize(output_(h));
+}
 
 LatentPriorImpl::LatentPriorImpl(const DvaeConfig& c) : latent_dim_(c.latent_dim) {
   head_ = register_module("head", Mlp(c.lstm_hidden, c.mlp_hidden, 2 * c.latent_dim));

@@ -10,6 +10,7 @@
 
 #include "prior/dvae_config.h"
 #include "prior/mlp.h"
+#include "prior/state_normalizer.h"
 
 namespace mdvae {
 
@@ -24,9 +25,12 @@ class DvaeDecoderImpl : public torch::nn::Module {
   DecoderInitialState initial_state() const { return initial_state_; }
   torch::nn::LSTMCell lstm() const { return lstm_; }
   Mlp output() const { return output_; }
+  StateNormalizer normalizer() const { return normalizer_; }
 
  private:
-  // Parameter names: initial_state.mlp.*, lstm.{weight_ih,weight_hh,bias_ih,bias_hh}, output.*
+  // Parameter names: initial_state.mlp.*, lstm.{weight_ih,weight_hh,bias_ih,bias_hh}, output.*;
+  // buffers normalizer.{mean,std}. d_ini reads the normalised x0; Mean() denormalises d_x.
+  StateNormalizer normalizer_{nullptr};
   DecoderInitialState initial_state_{nullptr};
   torch::nn::LSTMCell lstm_{nullptr};
   Mlp output_{nullptr};

@@ -10,6 +10,7 @@
 #include "prior/dvae_config.h"
 #include "prior/dvae_decoder.h"
 #include "prior/mlp.h"
+#include "prior/state_normalizer.h"
 
 namespace mdvae {
 
@@ -25,10 +26,13 @@ class DvaeEncoderImpl : public torch::nn::Module {
   LstmState Step(const torch::Tensor& z_t, const LstmState& state);  // e_lat
 
   EncoderInitialState initial_state() const { return initial_state_; }
+  StateNormalizer normalizer() const { return normalizer_; }
 
  private:
   // Parameter names: initial_state.mlp.*, latent_lstm.*, data_lstm.*_l0, posterior.*
+  // Buffers normalizer.{mean,std}: e_ini and e_data read normalised states.
   int64_t latent_dim_;
+  StateNormalizer normalizer_{nullptr};
   EncoderInitialState initial_state_{nullptr};
   torch::nn::LSTMCell latent_lstm_{nullptr};
   torch::nn::LSTM data_lstm_{nullptr};

@@ -17,6 +17,11 @@ MotionDvaeImpl::MotionDvaeImpl(const DvaeConfig& config) : config_(config) {
   encoder_ = register_module("encoder", DvaeEncoder(config_));
 }
 
+void MotionDvaeImpl::SetStateStatistics(const StateStatistics& stats) {
+  decoder_->normalizer()->Set(stats.mean, stats.std);
+  encoder_->normalizer()->Set(stats.mean, stats.std);
+}
+
 void MotionDvaeImpl::CheckState(const torch::Tensor& x, int64_t dims, const char* what) const {
   if (!x.defined() || x.dim() != dims || x.size(-1) != config_.state_dim) {
     throw MakeError("MotionDvae", what, " must be ", dims, "-d with last dimension ",

@@ -54,6 +54,10 @@ class MotionDvaeImpl : public torch::nn::Module {
   PriorRollout SamplePrior(const torch::Tensor& x0, int64_t T,
                            c10::optional<at::Generator> generator = c10::nullopt);
 
+  // Sets the state normalisation (prior/state_normalizer.h) of decoder and
+  // encoder alike; a new model is the identity until this is called.
+  void SetStateStatistics(const StateStatistics& stats);
+
   const DvaeConfig& config() const { return config_; }
   DvaeDecoder decoder() const { return decoder_; }
   LatentPrior prior() const { return prior_; }

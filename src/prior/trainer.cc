@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "prior/state_normalizer.h"
 #include "common/error.h"
 #include "geometry/rotations.h"
 #include "motion/motion_state.h"
@@ -219,8 +220,11 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
                                                       static_cast<uint64_t>(p.step) * 31ull + rank());
     }
     if (is_main()) LOG(INFO) << "resuming " << latest.string() << " at epoch " << p.epoch << " batch " << p.batch;
-  } else if (options_.resume && is_main()) {
-    LOG(INFO) << latest.string() << " not found; starting a new run";
+  } else {
+    if (options_.resume && is_main()) LOG(INFO) << latest.string() << " not found; starting a new run";
+    // Every rank derives the same statistics from rank 0's copy (broadcast below).
+    model_->SetStateStatistics(ComputeStateStatistics(train));
+    if (dist_) dist_->Broadcast(model_->buffers());
   }
   if (p.epoch_sums.size() != kNumSums) p.epoch_sums.assign(kNumSums, 0.0);
   if (is_main()) {

@@ -1,0 +1,44 @@
+// Per-dimension standardisation of the DVAE state at the networks' inputs and
+// outputs. The state is in centimetre-like units (motion/state_units.h) so that
+// sigma_x = 1 and the noise prior mean centimetres; raw values reach hundreds
+// of units, which saturates LSTM gates and makes the output layer crawl towards
+// them at Adamax's step size. So every network reads (x - mean) / std and the
+// decoder head emits mu_x = mean + std * d_x(h): the likelihoods and losses stay
+// in state units, only the networks see unit-scale numbers. mean and std are
+// buffers (checkpoint keys "*.normalizer.mean", "*.normalizer.std"), computed
+// once from the training windows; the default (0, 1) is the identity.
+#pragma once
+
+#include <torch/torch.h>
+
+namespace mdvae {
+
+class StateNormalizerImpl : public torch::nn::Module {
+ public:
+  explicit StateNormalizerImpl(int64_t state_dim);
+
+  torch::Tensor Normalize(const torch::Tensor& x) const;     // [..., D]
+  torch::Tensor Denormalize(const torch::Tensor& xn) const;  // [..., D]
+  // Copies mean and std [D] into the buffers (no gradient); throws
+  // mdvae::Error on a wrong size, a non-finite entry or std <= 0.
+  void Set(const torch::Tensor& mean, const torch::Tensor& std);
+
+  const torch::Tensor& mean() const { return mean_; }
+  const torch::Tensor& std() const { return std_; }
+
+ private:
+  torch::Tensor mean_, std_;
+};
+TORCH_MODULE(StateNormalizer);
+
+struct StateStatistics {
+  torch::Tensor mean;  // [D]
+  torch::Tensor std;   // [D], at least min_std
+};
+
+// Mean and standard deviation per dimension over every frame of windows
+// [W, T+1, D]; std is floored at min_std (state units) so that near-constant
+// dimensions (canonical frame-0 translation) are not blown up.
+StateStatistics ComputeStateStatistics(const torch::Tensor& windows, double min_std = 1.0);
+
+}  // namespace mdvae
