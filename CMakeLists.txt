@@ -34,10 +34,10 @@ mdvae_module(geometry DEPS mdvae_common)
 mdvae_module(smpl DEPS mdvae_io mdvae_geometry)
 mdvae_module(bvh DEPS mdvae_common mdvae_geometry)
 mdvae_module(motion DEPS mdvae_io mdvae_geometry mdvae_smpl)
-mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion mdvae_prior mdvae_denoise Ceres::ceres)
 mdvae_module(prior DEPS mdvae_motion mdvae_smpl)
 mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
 mdvae_module(denoise DEPS mdvae_prior mdvae_motion mdvae_smpl)
+mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion mdvae_prior mdvae_denoise Ceres::ceres)
 
 # One library target for users of the project.
 add_library(mdvae_lib INTERFACE)
