@@ -1,0 +1,19 @@
+// Input lists of commands that take "IN.npz... -o OUT": files, or folders of .npz files.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mdvae::app {
+
+struct NpzInputs {
+  std::vector<std::string> files;  // folders expanded (sorted by name), files as given
+  bool to_folder = false;          // a folder or several files: OUT is a folder
+  // OUT itself, or OUT/<input file name> when writing to a folder; refuses to name an input.
+  std::string OutputFor(const std::string& input, const std::string& out) const;
+};
+
+// Throws "<arg>: no such file" / "<dir>: folder holds no .npz file" / "<command>: no input file given".
+NpzInputs CollectNpzInputs(const std::vector<std::string>& args, const std::string& command);
+
+}  // namespace mdvae::app
