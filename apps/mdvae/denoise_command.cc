@@ -1,7 +1,12 @@
 // mdvae denoise: denoises observation files with a fine-tuned denoiser. A mode dispatches
-// to one function: `regression` (RegressionDenoise, one forward pass per window); the
-// test-time optimisation mode (`optimize`, OptimizeDenoise) is to be added beside it.
-// One input -> OUT is a file; several inputs or a folder -> OUT is a folder.
+// to one function:
+//   regression     RegressionDenoise: one forward pass per window (seed Sec. 4);
+//   optimize       OptimizeDenoise: per-clip Ceres fit of x0 and z under the learned prior,
+//                  warm started from regression (fitting/latent_fit.h);
+//   finetune-clip  FinetuneClipDenoise: a copy of the denoiser fine-tuned on the clip, then
+//                  regression (fitting/clip_finetune.h; the seed's optimisation mode).
+// One input -> OUT is a file; several inputs or a folder -> OUT is a folder. optimize and
+// finetune-clip also write OUT.summary.json (the solver's summary) beside each output.
 // (A --bvh export of the result would hook in after WriteDenoiseResult below.)
 #include <gflags/gflags.h>
 
@@ -17,29 +22,105 @@
 #include "denoise/denoiser_checkpoint.h"
 #include "denoise/observation.h"
 #include "denoise/regression_denoise.h"
+#include "fitting/clip_finetune.h"
+#include "fitting/latent_fit.h"
 #include "smpl/body_model.h"
 
-DEFINE_string(mode, "regression", "denoise: 'regression' (one forward pass per window)");
+DEFINE_string(mode, "regression",
+              "denoise: 'regression' (one forward pass per window), 'optimize' (Ceres fit of x0 and z per "
+              "clip under the learned prior) or 'finetune-clip' (fine-tune a copy on each clip, then regression)");
 DEFINE_int32(denoise_stride, 15, "denoise: frames between window starts (overlaps are cross-faded)");
+DEFINE_int32(opt_iterations, 100, "denoise --mode optimize: maximum solver iterations per clip");
+DEFINE_double(opt_time_budget, 0, "denoise --mode optimize: solver wall-clock seconds per clip (0: none)");
+DEFINE_string(opt_line_search, "lbfgs", "denoise --mode optimize: line search direction lbfgs|bfgs|steepest");
+DEFINE_int32(opt_lbfgs_memory, 20, "denoise --mode optimize: L-BFGS memory (rank)");
+DEFINE_string(opt_warm_start, "regression",
+              "denoise --mode optimize: start from 'regression' (the denoiser's posterior means) or 'prior'");
+DEFINE_int32(finetune_clip_iterations, 50, "denoise --mode finetune-clip: Adamax iterations per clip");
+DEFINE_double(finetune_clip_lr, 1e-3, "denoise --mode finetune-clip: Adamax learning rate");
 
 namespace mdvae::app {
 namespace {
 
-using DenoiseFn = std::function<DenoiseResult(MotionDenoiser&, const BodyModel&, const std::string& path)>;
+struct ModeOutput {
+  DenoiseResult result;
+  std::string summary_json;  // empty: no summary file
+  std::string summary_line;
+};
 
-DenoiseResult RegressionMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
+using DenoiseFn = std::function<ModeOutput(MotionDenoiser&, const BodyModel&, const std::string& path)>;
+
+bool SmplInput(const MotionDenoiser& model) { return model->config().observation == "smpl"; }
+
+ModeOutput RegressionMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
   DenoiseOptions options;
   options.stride = FLAGS_denoise_stride;
-  if (model->config().observation == "smpl") {
-    return RegressionDenoiseSequence(model, body, ReadAmass(path), path, options);
-  }
-  return RegressionDenoise(model, body, ReadObservation(path), path, options);
+  if (SmplInput(model)) return {RegressionDenoiseSequence(model, body, ReadAmass(path), path, options), "", ""};
+  return {RegressionDenoise(model, body, ReadObservation(path), path, options), "", ""};
 }
 
+LatentFitOptions OptimizeOptionsFromFlags() {
+  LatentFitOptions o;
+  o.max_iterations = FLAGS_opt_iterations;
+  o.time_budget_s = FLAGS_opt_time_budget;
+  o.line_search = FLAGS_opt_line_search;
+  o.lbfgs_memory = FLAGS_opt_lbfgs_memory;
+  o.warm_start = ParseLatentWarmStart(FLAGS_opt_warm_start, "--opt_warm_start");
+  o.stride = FLAGS_denoise_stride;
+  o.log = false;  // the command prints the summary line itself
+  // Each flag checked on its own so that the error names it.
+  if (o.max_iterations < 0) throw MakeError("--opt_iterations", "must be >= 0, got ", o.max_iterations);
+  if (!(o.time_budget_s >= 0)) throw MakeError("--opt_time_budget", "must be >= 0 seconds, got ", o.time_budget_s);
+  ParseLineSearchDirection(o.line_search, "--opt_line_search");
+  if (o.lbfgs_memory < 1) throw MakeError("--opt_lbfgs_memory", "must be >= 1, got ", o.lbfgs_memory);
+  return o;
+}
+
+ModeOutput OptimizeMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
+  const LatentFitOptions options = OptimizeOptionsFromFlags();
+  LatentFitSummary s;
+  ModeOutput out;
+  out.result = SmplInput(model) ? OptimizeDenoiseSequence(model, body, ReadAmass(path), path, options, &s)
+                                : OptimizeDenoise(model, body, ReadObservation(path), path, options, &s);
+  out.summary_json = s.ToJson();
+  out.summary_line = s.OneLine();
+  return out;
+}
+
+ClipFinetuneOptions FinetuneClipOptionsFromFlags() {
+  ClipFinetuneOptions o;
+  o.iterations = FLAGS_finetune_clip_iterations;
+  o.learning_rate = FLAGS_finetune_clip_lr;
+  o.stride = FLAGS_denoise_stride;
+  o.seed = FLAGS_seed >= 0 ? static_cast<uint64_t>(FLAGS_seed) : 0;
+  if (o.iterations < 0) throw MakeError("--finetune_clip_iterations", "must be >= 0, got ", o.iterations);
+  if (!(o.learning_rate > 0)) throw MakeError("--finetune_clip_lr", "must be > 0, got ", o.learning_rate);
+  return o;
+}
+
+ModeOutput FinetuneClipMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
+  const ClipFinetuneOptions options = FinetuneClipOptionsFromFlags();
+  ClipFinetuneSummary s;
+  ModeOutput out;
+  out.result = SmplInput(model) ? FinetuneClipDenoiseSequence(model, body, ReadAmass(path), path, options, &s)
+                                : FinetuneClipDenoise(model, body, ReadObservation(path), path, options, &s);
+  out.summary_json = s.ToJson();
+  out.summary_line = s.OneLine();
+  return out;
+}
+
+// Also validates the chosen mode's flags, before any model is loaded.
 DenoiseFn ModeFunction(const std::string& mode) {
   if (mode == "regression") return RegressionMode;
-  // "optimize": OptimizeDenoise (test-time optimisation of z), not implemented yet.
-  throw MakeError("--mode", "unknown mode '", mode, "' (available: regression)");
+  if (mode == "optimize") {
+    OptimizeOptionsFromFlags();
+    return OptimizeMode;
+  }
+  if (mode == "finetune-clip") {
+    FinetuneClipOptionsFromFlags();
+    return FinetuneClipMode;
+  }
+  throw MakeError("--mode", "unknown mode '", mode, "' (available: regression, optimize, finetune-clip)");
 }
 
 std::vector<std::string> Inputs(const std::vector<std::string>& args, bool* folder_input) {
@@ -65,7 +146,8 @@ std::vector<std::string> Inputs(const std::vector<std::string>& args, bool* fold
 
 }  // namespace
 
-MDVAE_COMMAND(denoise, "denoise", "--model MODEL_DIR [--mode regression] IN.npz... -o OUT",
+MDVAE_COMMAND(denoise, "denoise",
+              "--model MODEL_DIR [--mode regression|optimize|finetune-clip] IN.npz... -o OUT",
               "Denoise noisy joint observations with a fine-tuned denoiser") {
   if (FLAGS_model.empty()) throw Error("--model", "a fine-tuned denoiser folder is required");
   if (args.empty()) throw Error("denoise", "no input file given");
@@ -80,18 +162,21 @@ MDVAE_COMMAND(denoise, "denoise", "--model MODEL_DIR [--mode regression] IN.npz.
   const BodyModel body = BodyModel::Load(BodyPathFromFlags());
   CheckModelMatchesBody(model, body, FLAGS_model);
   // Every input is denoised before anything is written, so a bad input leaves no output.
-  std::vector<std::pair<std::string, DenoiseResult>> results;
+  std::vector<std::pair<std::string, ModeOutput>> results;
   for (const std::string& in : inputs) {
     const std::string path =
         to_folder ? (std::filesystem::path(out) / std::filesystem::path(in).filename()).string() : out;
     CheckNotAnInput(path, {in});
+    CheckNotAnInput(path + ".summary.json", {in});
     results.emplace_back(path, run(model, body, in));
+    if (!results.back().second.summary_line.empty()) std::cout << results.back().second.summary_line << "\n";
   }
   if (to_folder) std::filesystem::create_directories(out);
   for (size_t k = 0; k < results.size(); ++k) {
-    const auto& [path, r] = results[k];
-    WriteDenoiseResult(path, r);  // --bvh export would hook in here (lead)
-    std::cout << "denoise: " << inputs[k] << " (" << r.joints.size(0) << " frames, " << r.fps
+    const auto& [path, o] = results[k];
+    WriteDenoiseResult(path, o.result);  // --bvh export would hook in here (lead)
+    if (!o.summary_json.empty()) WriteFileAtomically(path + ".summary.json", o.summary_json);
+    std::cout << "denoise: " << inputs[k] << " (" << o.result.joints.size(0) << " frames, " << o.result.fps
               << " Hz) -> " << path << "\n";
   }
   return 0;

@@ -1,0 +1,78 @@
+// `mdvae denoise --mode optimize|finetune-clip`: bad flags give one error line before any model
+// is read; on a denoiser folder (best.npz as `mdvae finetune` writes it) both modes write the
+// regression-format .npz plus OUT.summary.json.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "apps/cli_runner.h"
+#include "common/atomic_file.h"
+#include "denoise/denoise_test_util.h"
+#include "denoise/denoiser_checkpoint.h"
+#include "denoise/observation.h"
+#include "io/npz.h"
+#include "test_support.h"
+
+namespace mdvae::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+void ExpectOneErrorLine(const CliResult& r, const std::string& line) {
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto lines = r.ErrorLines();
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_NE(lines[0].find(line), std::string::npos) << lines[0];
+}
+
+TEST(DenoiseModesCli, BadFlagsGiveOneLine) {
+  const std::string dir = TempDir();
+  const std::vector<std::string> base = {"denoise", "--model", dir + "/no_model", dir + "/in.npz", "-o",
+                                         dir + "/out.npz"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return RunMdvae(a);
+  };
+  ExpectOneErrorLine(with({"--mode", "bogus"}),
+                     "--mode: unknown mode 'bogus' (available: regression, optimize, finetune-clip)");
+  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_line_search", "newton"}),
+                     "--opt_line_search: unknown line search direction 'newton' (lbfgs, bfgs or steepest)");
+  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_warm_start", "zero"}),
+                     "--opt_warm_start: unknown warm start 'zero' (regression or prior)");
+  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_lbfgs_memory", "0"}), "--opt_lbfgs_memory: must be >= 1, got 0");
+  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_iterations", "-1"}), "--opt_iterations: must be >= 0, got -1");
+  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_time_budget", "-2"}),
+                     "--opt_time_budget: must be >= 0 seconds, got -2");
+  ExpectOneErrorLine(with({"--mode", "finetune-clip", "--finetune_clip_iterations", "-3"}),
+                     "--finetune_clip_iterations: must be >= 0, got -3");
+  EXPECT_FALSE(fs::exists(dir + "/out.npz"));
+}
+
+TEST(DenoiseModesCli, OptimizeAndFinetuneClipWriteResultAndSummary) {
+  const std::string dir = TempDir();
+  fs::create_directories(dir + "/model");
+  MotionDenoiser model = denoise_test::TinyDenoiser();
+  SaveDenoiser(dir + "/model/best.npz", model, 1);
+  const BodyModel body = BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz");
+  Observation obs = denoise_test::NoisyObservation(denoise_test::SyntheticMotion(25), body, 0.01);
+  obs.mask[5][3] = false;  // one missing joint
+  WriteObservation(dir + "/in.npz", obs);
+  for (const std::string mode : {"optimize", "finetune-clip"}) {
+    const std::string out = dir + "/" + mode + ".npz";
+    const auto r = RunMdvae({"denoise", "--model", dir + "/model", "--mode", mode, "--opt_iterations", "3",
+                             "--finetune_clip_iterations", "2", "--denoise_stride", "3", dir + "/in.npz", "-o", out});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const Npz npz = ReadNpz(out);
+    EXPECT_EQ(npz.Tensor("joints").sizes(), (std::vector<int64_t>{25, 22, 3}));
+    EXPECT_TRUE(torch::isfinite(npz.Tensor("joints")).all().item<bool>());
+    EXPECT_EQ(npz.Tensor("poses").size(0), 25);
+    EXPECT_EQ(npz.Tensor("mask")[5][3].item<int>(), 0);
+    const std::string summary = ReadFileToString(out + ".summary.json");
+    EXPECT_NE(summary.find("\"mode\": \"" + mode + "\""), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"iterations\""), std::string::npos) << summary;
+  }
+}
+
+}  // namespace
+}  // namespace mdvae::testing

@@ -1,0 +1,88 @@
+// finetune-clip (a tuned COPY, the loaded model untouched) and the optimisation mode end to end
+// on a prepared observation at another frame rate.
+#include <gtest/gtest.h>
+
+#include "denoise/denoise_test_util.h"
+#include "fitting/clip_finetune.h"
+#include "fitting/latent_fit.h"
+
+namespace mdvae {
+namespace {
+
+using denoise_test::NoisyObservation;
+using denoise_test::SyntheticMotion;
+using denoise_test::TinyBody;
+using denoise_test::TinyDenoiser;
+
+std::vector<torch::Tensor> Snapshot(const MotionDenoiser& m) {
+  std::vector<torch::Tensor> out;
+  for (const auto& p : m->parameters()) out.push_back(p.detach().clone());
+  for (const auto& b : m->buffers()) out.push_back(b.detach().clone());
+  return out;
+}
+
+bool Same(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!torch::equal(a[i], b[i])) return false;
+  }
+  return true;
+}
+
+TEST(ClipFinetuneTest, CloneIsAnIndependentExactCopy) {
+  MotionDenoiser model = TinyDenoiser(3);
+  MotionDenoiser copy = CloneDenoiser(model);
+  EXPECT_TRUE(Same(Snapshot(model), Snapshot(copy)));
+  const auto before = Snapshot(model);
+  {
+    torch::NoGradGuard g;
+    copy->TrainableParameters().front().add_(1.0);
+  }
+  EXPECT_TRUE(Same(before, Snapshot(model)));
+  EXPECT_FALSE(Same(before, Snapshot(copy)));
+  // The frozen decoder stays frozen in the copy.
+  for (const auto& p : copy->dvae()->decoder()->parameters()) EXPECT_FALSE(p.requires_grad());
+}
+
+TEST(ClipFinetuneTest, TunesACopyAndLowersItsLoss) {
+  MotionDenoiser model = TinyDenoiser(4);
+  const auto before = Snapshot(model);
+  const Observation obs = NoisyObservation(SyntheticMotion(24), TinyBody(), 0.02);
+  ClipFinetuneOptions options;
+  options.iterations = 30;
+  options.stride = 3;
+  ClipFinetuneSummary s;
+  const DenoiseResult r = FinetuneClipDenoise(model, TinyBody(), obs, "clip", options, &s);
+  EXPECT_TRUE(Same(before, Snapshot(model)));  // the loaded model is untouched
+  EXPECT_EQ(s.iterations, 30);
+  EXPECT_GT(s.windows, 1);
+  EXPECT_LT(s.final_loss, s.initial_loss);
+  EXPECT_EQ(r.joints.sizes(), (std::vector<int64_t>{24, 22, 3}));
+  EXPECT_TRUE(torch::isfinite(r.joints).all().item<bool>());
+  EXPECT_NE(s.ToJson().find("\"mode\": \"finetune-clip\""), std::string::npos);
+}
+
+TEST(OptimizeDenoiseTest, ResultAtTheInputRateWithItsMask) {
+  MotionDenoiser model = TinyDenoiser(5);
+  Observation obs = NoisyObservation(SyntheticMotion(37, 60.0), TinyBody(), 0.01);  // 60 Hz
+  obs.mask[10][4] = false;
+  LatentFitOptions options;
+  options.max_iterations = 15;
+  options.stride = 3;
+  options.log = false;
+  LatentFitSummary s;
+  const DenoiseResult r = OptimizeDenoise(model, TinyBody(), obs, "clip", options, &s);
+  EXPECT_EQ(r.fps, 60.0);
+  EXPECT_EQ(r.joints.sizes(), (std::vector<int64_t>{37, 22, 3}));
+  EXPECT_EQ(r.motion.pose_body.size(0), 37);
+  EXPECT_FALSE(r.mask[10][4].item<bool>());
+  EXPECT_TRUE(torch::isfinite(r.joints).all().item<bool>());
+  EXPECT_TRUE(torch::isfinite(r.noise_variance).all().item<bool>());
+  EXPECT_LT(s.final_cost, s.initial_cost);
+  EXPECT_GT(s.windows, 1);
+  EXPECT_EQ(s.warm_start, "regression");
+  EXPECT_NEAR(s.final_cost, s.final_terms.total(), 1e-6 * std::abs(s.final_cost));
+}
+
+}  // namespace
+}  // namespace mdvae
