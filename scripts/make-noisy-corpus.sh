@@ -8,8 +8,8 @@
 #                      noise (what `mdvae finetune --noisy` reads: no clean data is used)
 # OUT_DIR/<protocol>/{val,test}/   every val and test take under both protocols (the
 #                      validation split tunes the smoother baseline; test is reported)
-# Seeds are the manifest line numbers, so re-runs reproduce every file; existing files
-# are skipped.
+# One `mdvae corrupt` call per folder; its k-th input gets seed BASE + k (bases below), so
+# re-runs reproduce every file. A folder that already holds all its files is skipped.
 set -euo pipefail
 dataset=${1:?usage: make-noisy-corpus.sh DATASET OUT_DIR [MDVAE_BINARY]}
 out=${2:?usage: make-noisy-corpus.sh DATASET OUT_DIR [MDVAE_BINARY]}
@@ -17,27 +17,31 @@ mdvae=${3:-./build/mdvae}
 manifest="$dataset/manifest.csv"
 [[ -f "$manifest" ]] || { echo "make-noisy-corpus: $manifest: not found" >&2; exit 1; }
 
-corrupt() {  # take protocol seed out_file
-  [[ -f "$4" ]] && return 0
-  mkdir -p "$(dirname "$4")"
-  "$mdvae" corrupt "$dataset/$1.npz" -o "$4" --protocol "$2" --seed "$3" --progress=false >/dev/null
+# takes SPLIT [EVERY OFFSET]: the split's takes in manifest order, every EVERY-th from OFFSET.
+takes() {
+  awk -F, -v split="$1" -v every="${2:-1}" -v offset="${3:-0}" \
+    'NR > 1 && $7 == split { if (n++ % every == offset) print $1 }' "$manifest"
 }
 
-line=0
-train_index=0
-protocols=(joints-gaussian estimator)
-while IFS=, read -r take _source _frames _fps _mean _max split _rest; do
-  line=$((line + 1))
-  [[ $line -eq 1 ]] && continue  # header
-  case "$split" in
-    train)
-      if (( train_index % 2 == 0 )); then
-        p=${protocols[$(( (train_index / 2) % 2 ))]}
-        corrupt "$take" "$p" "$line" "$out/finetune/$take.npz"
-      fi
-      train_index=$((train_index + 1)) ;;
-    val|test)
-      for p in "${protocols[@]}"; do corrupt "$take" "$p" "$line" "$out/$p/$split/$take.npz"; done ;;
-  esac
-done < "$manifest"
+corrupt() {  # protocol seed_base out_dir take...
+  local protocol=$1 seed=$2 dir=$3
+  shift 3
+  if [[ -d "$dir" && $(find "$dir" -name '*.npz' | wc -l) -eq $# ]]; then return 0; fi
+  local files=()
+  for t in "$@"; do files+=("$dataset/$t.npz"); done
+  mkdir -p "$dir"
+  "$mdvae" corrupt "${files[@]}" -o "$dir" --protocol "$protocol" --seed "$seed" --progress=false \
+    > "$dir.log"
+}
+
+# Fine-tuning clips: train takes 0, 4, 8, ... with joints-gaussian, 2, 6, 10, ... with estimator.
+corrupt joints-gaussian 1000 "$out/finetune/joints-gaussian" $(takes train 4 0)
+corrupt estimator 2000 "$out/finetune/estimator" $(takes train 4 2)
+base=3000
+for split in val test; do
+  for p in joints-gaussian estimator; do
+    corrupt "$p" "$base" "$out/$p/$split" $(takes "$split")
+    base=$((base + 1000))
+  done
+done
 echo "make-noisy-corpus: $(find "$out" -name '*.npz' | wc -l) files under $out"

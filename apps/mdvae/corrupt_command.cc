@@ -3,6 +3,8 @@
 #include <gflags/gflags.h>
 
 #include <cmath>
+#include <filesystem>
+#include <sstream>
 #include <iostream>
 
 #include "command.h"
@@ -14,6 +16,7 @@
 #include "io/npz.h"
 #include "motion/motion_sequence.h"
 #include "motion/resample.h"
+#include "npz_inputs.h"
 #include "smpl/body_model.h"
 
 DEFINE_string(protocol, "joints-gaussian", "corrupt: joints-gaussian | pose-params | estimator");
@@ -34,12 +37,12 @@ DEFINE_double(corrupt_drop_joint_rate, 0.02, "corrupt estimator: fraction of joi
 
 namespace mdvae::app {
 
-MDVAE_COMMAND(corrupt, "corrupt", "CLEAN.npz -o NOISY.npz [--protocol P] [--seed S]",
+// Several inputs (or a folder) write OUT/<name>.npz each; input k (in the order given,
+// folders sorted by name) uses seed S + k, so one call reproduces a whole corpus.
+MDVAE_COMMAND(corrupt, "corrupt", "CLEAN.npz... -o NOISY.npz|DIR [--protocol P] [--seed S]",
               "Corrupt a clean AMASS sequence into a noisy observation (ground truth kept)") {
-  if (args.size() != 1) throw Error("corrupt", "expected one clean AMASS .npz, got " + std::to_string(args.size()));
-  const std::string in_path = args[0];
-  const std::string out_path = RequireOutputFlag("corrupt");
-  CheckNotAnInput(out_path, {in_path});
+  const std::string out = RequireOutputFlag("corrupt");
+  const NpzInputs inputs = CollectNpzInputs(args, "corrupt");
   const NoiseProtocol protocol = ParseNoiseProtocol(FLAGS_protocol);
   NoiseOptions o;
   o.joint_sigma = FLAGS_corrupt_joint_sigma;
@@ -59,20 +62,31 @@ MDVAE_COMMAND(corrupt, "corrupt", "CLEAN.npz -o NOISY.npz [--protocol P] [--seed
   if (FLAGS_corrupt_fps < 0) throw MakeError("--corrupt_fps", "must be >= 0, got ", FLAGS_corrupt_fps);
   if (FLAGS_seed < 0) throw MakeError("--seed", "must be >= 0, got ", FLAGS_seed);
 
-  MotionSequence seq = ReadAmass(in_path);
-  if (FLAGS_corrupt_fps > 0 && std::abs(seq.fps - FLAGS_corrupt_fps) > 1e-6) {
-    seq = ResampleSequence(seq, FLAGS_corrupt_fps);
-  }
   const BodyModel body = BodyModel::Load(BodyPathFromFlags(), torch::kFloat64);
   torch::NoGradGuard no_grad;
-  const NoisyObservation obs = CorruptSequence(seq, body, protocol, o, static_cast<uint64_t>(FLAGS_seed));
-  WriteNpz(out_path, ObservationNpz(obs));
-  const int64_t n = obs.mask.size(0);
-  std::cout << "corrupt: " << obs.protocol << " seed " << obs.seed << ", " << n << " frames at " << obs.fps
-            << " Hz, " << obs.mask.sum().item<int64_t>() << "/" << n * obs.mask.size(1)
-            << " joint-frames observed, MPJPE " << MpjpeMm(obs.joints, obs.gt_joints) << " mm";
-  if (protocol == NoiseProtocol::kPoseParams) std::cout << " (pose sigma " << obs.pose_sigma << " rad)";
-  std::cout << " -> " << out_path << "\n";
+  // Every input is corrupted before anything is written: a bad input leaves no output.
+  std::vector<std::pair<std::string, Npz>> results;
+  std::ostringstream log;
+  for (size_t k = 0; k < inputs.files.size(); ++k) {
+    const std::string& in_path = inputs.files[k];
+    const std::string out_path = inputs.OutputFor(in_path, out);
+    MotionSequence seq = ReadAmass(in_path);
+    if (FLAGS_corrupt_fps > 0 && std::abs(seq.fps - FLAGS_corrupt_fps) > 1e-6) {
+      seq = ResampleSequence(seq, FLAGS_corrupt_fps);
+    }
+    const uint64_t seed = static_cast<uint64_t>(FLAGS_seed) + k;
+    const NoisyObservation obs = CorruptSequence(seq, body, protocol, o, seed);
+    results.emplace_back(out_path, ObservationNpz(obs));
+    const int64_t n = obs.mask.size(0);
+    log << "corrupt: " << obs.protocol << " seed " << obs.seed << ", " << n << " frames at " << obs.fps
+        << " Hz, " << obs.mask.sum().item<int64_t>() << "/" << n * obs.mask.size(1)
+        << " joint-frames observed, MPJPE " << MpjpeMm(obs.joints, obs.gt_joints) << " mm";
+    if (protocol == NoiseProtocol::kPoseParams) log << " (pose sigma " << obs.pose_sigma << " rad)";
+    log << " -> " << out_path << "\n";
+  }
+  if (inputs.to_folder) std::filesystem::create_directories(out);
+  for (const auto& [path, npz] : results) WriteNpz(path, npz);
+  std::cout << log.str();
   return 0;
 }
 

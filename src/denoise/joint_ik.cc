@@ -1,6 +1,7 @@
 #include "denoise/joint_ik.h"
 
 #include "common/error.h"
+#include "denoise/analytic_joint_ik.h"
 #include "geometry/rotations.h"
 #include "smpl/body_model.h"
 
@@ -40,17 +41,24 @@ void FitChunk(const BodyModel& body, const torch::Tensor& target_cm, const torch
   const auto beta_row = betas.defined() ? betas.view({1, -1}).expand({n, -1}) : torch::Tensor();
   const auto rest = body.RestJoints(betas.defined() ? betas.view({1, -1}) : torch::zeros({1, body.num_betas()}, opts))
                         [0].slice(0, 0, 22);
-  torch::Tensor r0, t0;
-  RigidStart(rest, target_cm / 100.0, weights, &r0, &t0);
+  const std::vector<int64_t> parents(body.parents().begin(), body.parents().begin() + 22);
+  const AnalyticIkResult start = AnalyticJointIk(parents, rest, target_cm / 100.0, weights);
+  const auto r0 = start.rotations.to(opts.dtype());  // [n,22,3,3]
+  if (options.iterations <= 0) {
+    *root_orient = MatrixToAxisAngle(r0.select(1, 0));
+    *pose_body = MatrixToAxisAngle(r0.slice(1, 1)).reshape({n, 63});
+    *trans = start.trans.to(opts.dtype());
+    return;
+  }
 
   const auto identity6 = MatrixToRot6d(torch::eye(3, opts));
   // 6D parameters are optimised x kScale (as in the DVAE state) so that one unit of any
   // parameter moves the joints by about a centimetre, like trans in cm: a well-scaled
   // problem converges in far fewer LBFGS iterations.
   constexpr double kScale = 50.0;
-  auto root6 = (MatrixToRot6d(r0) * kScale).detach().clone().requires_grad_(true);       // [n,6]
-  auto body6 = (identity6 * kScale).expand({n, 21, 6}).clone().requires_grad_(true);    // [n,21,6]
-  auto tr = (t0 * 100.0).detach().clone().requires_grad_(true);                           // cm
+  auto root6 = (MatrixToRot6d(r0.select(1, 0)) * kScale).detach().clone().requires_grad_(true);  // [n,6]
+  auto body6 = (MatrixToRot6d(r0.slice(1, 1)) * kScale).detach().clone().requires_grad_(true);   // [n,21,6]
+  auto tr = (start.trans.to(opts.dtype()) * 100.0).detach().clone().requires_grad_(true);          // cm
   const auto extra = torch::eye(3, opts).expand({n, num_joints - 22, 3, 3});
 
   auto loss_fn = [&]() {
@@ -61,6 +69,7 @@ void FitChunk(const BodyModel& body, const torch::Tensor& target_cm, const torch
     const auto prior = options.pose_prior_weight * (body6 / kScale - identity6).square().sum();
     return data + prior;
   };
+  torch::AutoGradMode grad_on(true);  // callers may run under NoGradGuard
   torch::optim::LBFGS lbfgs({root6, body6, tr}, torch::optim::LBFGSOptions(1.0)
                                                     .max_iter(options.iterations)
                                                     .line_search_fn(std::string("strong_wolfe")));

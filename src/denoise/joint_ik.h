@@ -5,11 +5,15 @@
 // Why not fitting/pose_fit.h (the Ceres BVH retargeter)? Its targets carry one weight per
 // mapped joint for the whole take, not a per-frame visibility mask, and it fits frames one
 // by one; here every frame is independent and masked, so one batched torch problem is
-// simpler. Method: a weighted rigid (Kabsch) fit of the rest joints starts each frame's root
-// rotation and translation, then LBFGS refines root + 21 body rotations (6D, Gram-Schmidt,
-// smooth everywhere) and trans on
+// simpler. Method: the closed-form tree walk of denoise/analytic_joint_ik.h gives every
+// frame's root, 21 body rotations and trans; optionally LBFGS then refines them (6D,
+// Gram-Schmidt, smooth everywhere) on
 //   sum_masked ||FK(theta) - y||^2 [cm^2] + pose_prior_weight * sum ||r6_body - r6_identity||^2
-// The small prior fixes the bone twists that joint positions cannot observe.
+// The small prior keeps the bone twists that joint positions cannot observe near zero.
+// The analytic start is exact on clean joints of the same skeleton. On noisy ones the
+// least-squares refinement lowers the IK's joint error (4 cm noise: 63.6 mm -> 45.5 mm at 20
+// iterations, docs/denoising.md "Speed") at ~300x the cost, so by default (iterations = 0)
+// regression mode and fine-tuning run without it; both must use the same setting.
 #pragma once
 
 #include <torch/torch.h>
@@ -21,7 +25,8 @@ namespace mdvae {
 class BodyModel;
 
 struct JointIkOptions {
-  int iterations = 150;           // LBFGS iterations per chunk (0.6 mm on clean joints in the tests)
+  // LBFGS refinement iterations per chunk after the analytic start; 0 = analytic IK only.
+  int iterations = 0;
   double pose_prior_weight = 0.5; // per unit^2 of a body joint's 6D deviation from identity
   int64_t chunk_frames = 2048;
 };

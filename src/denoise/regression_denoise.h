@@ -8,6 +8,7 @@
 #include <torch/torch.h>
 
 #include <string>
+#include <vector>
 
 #include "denoise/motion_denoiser.h"
 #include "denoise/observation.h"
@@ -36,11 +37,21 @@ struct DenoiseResult {
 // Denoises a prepared 30 Hz clip; results at 30 Hz.
 DenoiseResult DenoiseClip(MotionDenoiser& model, const BodyModel& body, const ObservationClip& clip,
                           const DenoiseOptions& options = {});
+// The same for many clips at once, their windows sharing forward passes of up to
+// options.batch_size windows (what makes regression mode fast on many short clips).
+std::vector<DenoiseResult> DenoiseClips(MotionDenoiser& model, const BodyModel& body,
+                                        const std::vector<ObservationClip>& clips,
+                                        const DenoiseOptions& options = {});
 
 // Joint observations (the .npz schema of denoise/observation.h) at any frame rate; results
 // at the input's rate and frame count. Throws "<where>: ..." for unusable input.
 DenoiseResult RegressionDenoise(MotionDenoiser& model, const BodyModel& body, const Observation& obs,
                                 const std::string& where, const DenoiseOptions& options = {});
+// Many observations (where[k] names observations[k] in errors), batched as DenoiseClips.
+std::vector<DenoiseResult> RegressionDenoiseBatch(MotionDenoiser& model, const BodyModel& body,
+                                                  const std::vector<Observation>& observations,
+                                                  const std::vector<std::string>& where,
+                                                  const DenoiseOptions& options = {});
 // SMPL-parameter observations (AMASS .npz); hands are passed through from the input.
 DenoiseResult RegressionDenoiseSequence(MotionDenoiser& model, const BodyModel& body,
                                         const MotionSequence& seq, const std::string& where,

@@ -1,0 +1,131 @@
+// The batched regression path (DenoiseClips / RegressionDenoiseBatch) against a plain
+// per-clip, per-window reference written from the public pieces the way DenoiseClip was
+// first written (one forward per clip, windows mapped to the world one by one).
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "denoise/denoise_test_util.h"
+#include "denoise/regression_denoise.h"
+#include "denoise/state_joints.h"
+#include "denoise/variance_fusion.h"
+#include "motion/windows.h"
+#include "test_support.h"
+
+namespace mdvae {
+namespace {
+
+using namespace denoise_test;
+
+torch::Tensor ToWorld(const torch::Tensor& cm, const ClipWindows& w) {
+  std::vector<torch::Tensor> out;
+  for (size_t k = 0; k < w.starts.size(); ++k) {
+    out.push_back(TransformPoints(w.transforms[k].Inverse(),
+                                  cm[k].to(torch::kFloat64).reshape({w.length, 22, 3}) / 100.0));
+  }
+  return torch::stack(out);
+}
+
+DenoiseResult ReferenceDenoiseClip(MotionDenoiser& model, const BodyModel& body, const ObservationClip& clip,
+                                   int64_t stride) {
+  torch::NoGradGuard no_grad;
+  model->eval();
+  const int64_t n = clip.num_frames();
+  const ClipWindows w = MakeClipWindows(clip, model->config().window, stride, true);
+  const DenoiserOutput out = model->Forward(w.batch, false);
+  const auto x = torch::cat({out.x0.mu.unsqueeze(1), out.mu_x}, 1);
+  const auto m = StateJointsCm(body, x, w.batch.betas);
+  const auto v = InverseGammaMean(out.noise.alpha, out.noise.beta);
+  const auto fused = FuseEstimate(m, w.batch.y, w.batch.mask, v, 1.0);
+  DenoiseResult r;
+  r.joints = StitchWindows(ToWorld(fused, w), w.starts, n);
+  r.decoded_joints = StitchWindows(ToWorld(m, w), w.starts, n);
+  r.noise_variance =
+      StitchWindows(v.reshape({-1, w.length, 22, 3}).mean(-1).to(torch::kFloat64), w.starts, n) / 1e4;
+  const UnpackedState u = UnpackState(StitchStateWindows(x.to(torch::kFloat64), w.starts, w.transforms, n));
+  r.motion.root_orient = u.root_orient;
+  r.motion.pose_body = u.pose_body;
+  r.motion.trans = u.trans;
+  return r;
+}
+
+void ExpectSameResult(const DenoiseResult& a, const DenoiseResult& b, const std::string& what) {
+  const auto close = [](const torch::Tensor& x, const torch::Tensor& y) {
+    return x.sizes() == y.sizes() && torch::allclose(x.to(torch::kFloat64), y.to(torch::kFloat64), 1e-4, 1e-6);
+  };
+  EXPECT_TRUE(close(a.joints, b.joints)) << what;
+  EXPECT_TRUE(close(a.decoded_joints, b.decoded_joints)) << what;
+  EXPECT_TRUE(close(a.noise_variance, b.noise_variance)) << what;
+  EXPECT_TRUE(close(a.motion.root_orient, b.motion.root_orient)) << what;
+  EXPECT_TRUE(close(a.motion.pose_body, b.motion.pose_body)) << what;
+  EXPECT_TRUE(close(a.motion.trans, b.motion.trans)) << what;
+}
+
+Observation WithBetas(Observation o, double value) {
+  o.betas = torch::full({4}, value, torch::kFloat64);
+  return o;
+}
+
+TEST(DenoiseBatch, ManyClipsMatchTheReferenceOneByOne) {
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser();
+  // Lengths: several windows, exactly one window (7 = T+1) and shorter than a window (a
+  // window length of its own); different betas per clip.
+  std::vector<ObservationClip> clips;
+  int k = 0;
+  for (int64_t n : {20, 7, 5, 13}) {
+    const Observation obs = WithBetas(NoisyObservation(SyntheticMotion(n, 30.0, 0.3 * k), body, 0.02, k), 0.1 * k);
+    clips.push_back(ClipFromObservation(obs, body, "clip" + std::to_string(k++)));
+  }
+  DenoiseOptions options;
+  options.stride = 3;
+  options.batch_size = 4;  // several forward passes, split across clip boundaries
+  const std::vector<DenoiseResult> batched = DenoiseClips(model, body, clips, options);
+  ASSERT_EQ(batched.size(), clips.size());
+  for (size_t c = 0; c < clips.size(); ++c) {
+    const DenoiseResult ref = ReferenceDenoiseClip(model, body, clips[c], options.stride);
+    ExpectSameResult(batched[c], ref, clips[c].name);
+    EXPECT_EQ(batched[c].joints.size(0), clips[c].num_frames());
+    ExpectSameResult(DenoiseClip(model, body, clips[c], options), ref, clips[c].name + " alone");
+  }
+}
+
+TEST(DenoiseBatch, ObservationBatchEqualsOneByOneAtAnyRate) {
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser();
+  std::vector<Observation> obs{NoisyObservation(SyntheticMotion(16), body, 0.02, 1),
+                               NoisyObservation(SyntheticMotion(25, 60.0), body, 0.02, 2)};
+  obs[1].mask[4][7] = false;
+  DenoiseOptions options;
+  options.stride = 3;
+  const std::vector<DenoiseResult> batched = RegressionDenoiseBatch(model, body, obs, {"a.npz", "b.npz"}, options);
+  ASSERT_EQ(batched.size(), 2u);
+  for (size_t k = 0; k < obs.size(); ++k) {
+    const DenoiseResult one = RegressionDenoise(model, body, obs[k], "x.npz", options);
+    ExpectSameResult(batched[k], one, "observation " + std::to_string(k));
+    EXPECT_TRUE(torch::equal(batched[k].mask, one.mask));
+    EXPECT_EQ(batched[k].joints.size(0), obs[k].num_frames());
+  }
+  EXPECT_FALSE(batched[1].mask[4][7].item<bool>());
+}
+
+TEST(DenoiseBatch, NamesMustMatchObservations) {
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser();
+  const std::vector<Observation> obs{NoisyObservation(SyntheticMotion(8), body, 0.02)};
+  EXPECT_EQ(testing::ErrorOf([&] { RegressionDenoiseBatch(model, body, obs, {}); }),
+            "regression denoise: 1 observations but 0 names");
+}
+
+TEST(DenoiseBatch, AnUnusableClipAmongGoodOnesNamesItself) {
+  // Clips are prepared on worker threads: the error must still arrive whole.
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser();
+  std::vector<Observation> obs;
+  for (int k = 0; k < 4; ++k) obs.push_back(NoisyObservation(SyntheticMotion(10), body, 0.02, k));
+  obs[2].joints.fill_(NAN);
+  EXPECT_EQ(testing::ErrorOf([&] { RegressionDenoiseBatch(model, body, obs, {"a", "b", "c.npz", "d"}); }),
+            "c.npz: no observed joint in 10 frames");
+}
+
+}  // namespace
+}  // namespace mdvae
