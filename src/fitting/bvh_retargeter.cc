@@ -4,6 +4,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "bvh/bvh_forward_kinematics.h"
@@ -17,6 +18,7 @@
 #include "io/npz.h"
 #include "motion/resample.h"
 #include "smpl/body_model_data.h"
+#include "smpl/joint_names.h"
 
 namespace mdvae {
 namespace {
@@ -91,9 +93,101 @@ Eigen::Matrix3d UpAxisToWorld(const std::string& up_axis) {
   return Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
+ResolvedJointMap ResolveTakeJointMap(const BvhClip& clip, const std::string& where,
+                                     const std::string& joint_map_path) {
+  std::vector<std::string> all_names, joint_names;
+  for (const auto& j : clip.joints) {
+    all_names.push_back(j.name);
+    if (!j.end_site) joint_names.push_back(j.name);
+  }
+  if (joint_map_path.empty()) {
+    const JointMap& builtin = SelectBuiltinJointMap(joint_names, where);
+    return ResolveJointMap(builtin, all_names, "joint map '" + builtin.name + "'", where, true);
+  }
+  return ResolveJointMap(ReadJointMap(joint_map_path), all_names, joint_map_path, where);
+}
+
+namespace {
+
+// The up axis from the mapped spine: the mean direction from the pelvis to the
+// neck or head over up to 64 frames, when the map has both. Unlike the
+// skeleton's extents it is not fooled by a T-pose, whose arm span rivals its
+// height.
+bool GuessUpAxisFromSpine(const BvhClip& clip, const ResolvedJointMap& map, std::string* up) {
+  int pelvis = -1, top = -1;
+  for (int k = 0; k < map.size(); ++k) {
+    if (map.body_joint[k] == smpl_joint::kPelvis) pelvis = map.bvh_joint[k];
+    if (map.body_joint[k] == smpl_joint::kHead) top = map.bvh_joint[k];
+    if (map.body_joint[k] == smpl_joint::kNeck && top < 0) top = map.bvh_joint[k];
+  }
+  if (pelvis < 0 || top < 0) return false;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  const int n = clip.num_frames(), samples = std::min(n, 64);
+  for (int i = 0; i < samples; ++i) {
+    const BvhPose pose = BvhPoseAtFrame(clip, static_cast<int>(static_cast<int64_t>(i) * n / samples));
+    const Eigen::Vector3d d = pose.positions.col(top) - pose.positions.col(pelvis);
+    if (d.norm() > 0.0) sum += d.normalized();
+  }
+  int axis = 0;
+  sum.cwiseAbs().maxCoeff(&axis);
+  // Only a clear answer: the spine within ~45 degrees of one axis on average.
+  if (std::abs(sum[axis]) < 0.7 * samples) return false;
+  *up = std::string(sum[axis] < 0 ? "-" : "") + "xyz"[axis];
+  return true;
+}
+
+}  // namespace
+
+TakeAxes ResolveTakeAxes(const BvhClip& clip, const std::string& where, double unit_scale,
+                         const std::string& up_axis, const ResolvedJointMap* map) {
+  TakeAxes a;
+  if (up_axis.empty()) {
+    if (map == nullptr || !GuessUpAxisFromSpine(clip, *map, &a.up_axis)) {
+      const BvhUpAxisGuess g = GuessBvhUpAxis(clip);
+      a.up_axis = std::string(g.sign < 0 ? "-" : "") + "xyz"[g.axis];
+    }
+  } else {
+    a.up_axis = up_axis;
+  }
+  a.to_world = UpAxisToWorld(a.up_axis);
+  if (unit_scale > 0.0 && std::isfinite(unit_scale)) {
+    a.unit_scale = unit_scale;
+  } else if (unit_scale != 0.0) {
+    throw MakeError("--unit_scale", unit_scale, " is not a positive number");
+  } else {
+    const BvhUnitGuess g = GuessBvhUnit(clip);
+    if (g.unit == BvhUnit::kUnknown) {
+      LOG(WARNING) << where << ": unit not recognised (height " << g.height
+                   << "), scaling to 1.7 m; pass --unit_scale to override";
+    }
+    a.unit_scale = g.metres_per_unit;
+  }
+  return a;
+}
+
+void ValidateTake(const BvhClip& clip, const std::string& where) {
+  if (clip.num_frames() == 0) throw Error(where, "the take has no frames");
+  if (!(clip.frame_time > 0.0) || !std::isfinite(clip.frame_time)) {
+    throw MakeError(where, "frame time must be a positive, finite number of seconds, got ",
+                    clip.frame_time);
+  }
+  if (clip.frames.cols() != clip.num_channels()) {
+    throw MakeError(where, "frames have ", clip.frames.cols(), " columns but the joints have ",
+                    clip.num_channels(), " channels");
+  }
+  for (int c = 0; c < clip.frames.cols(); ++c) {
+    for (int f = 0; f < clip.num_frames(); ++f) {
+      if (!std::isfinite(clip.frames(f, c))) {
+        throw MakeError(where, "non-finite value in frame ", f, ", channel '",
+                        clip.ChannelLabel(c), "'");
+      }
+    }
+  }
+}
+
 RetargetResult RetargetBvh(const BvhClip& clip_in, const std::string& where,
                            const BodySkeleton& skeleton, const RetargetOptions& options) {
-  if (clip_in.num_frames() == 0) throw Error(where, "the take has no frames");
+  ValidateTake(clip_in, where);
   const BvhClip* clip = &clip_in;
   BvhClip truncated;
   if (options.max_frames > 0 && options.max_frames < clip_in.num_frames()) {
@@ -101,41 +195,14 @@ RetargetResult RetargetBvh(const BvhClip& clip_in, const std::string& where,
     truncated.frames = clip_in.frames.topRows(options.max_frames).eval();
     clip = &truncated;
   }
-  std::vector<std::string> all_names, joint_names;
-  for (const auto& j : clip->joints) {
-    all_names.push_back(j.name);
-    if (!j.end_site) joint_names.push_back(j.name);
-  }
-  ResolvedJointMap map;
-  if (options.joint_map_path.empty()) {
-    const JointMap& builtin = SelectBuiltinJointMap(joint_names, where);
-    map = ResolveJointMap(builtin, all_names, "joint map '" + builtin.name + "'", where, true);
-  } else {
-    map = ResolveJointMap(ReadJointMap(options.joint_map_path), all_names, options.joint_map_path,
-                          where);
-  }
+  const ResolvedJointMap map = ResolveTakeJointMap(*clip, where, options.joint_map_path);
 
   RetargetResult r;
   r.joint_map_name = map.name.empty() ? options.joint_map_path : map.name;
-  if (options.up_axis.empty()) {
-    const BvhUpAxisGuess g = GuessBvhUpAxis(*clip);
-    r.up_axis = std::string(g.sign < 0 ? "-" : "") + "xyz"[g.axis];
-  } else {
-    r.up_axis = options.up_axis;
-  }
-  const Eigen::Matrix3d to_world = UpAxisToWorld(r.up_axis);
-  if (options.unit_scale > 0.0) {
-    r.unit_scale = options.unit_scale;
-  } else if (options.unit_scale < 0.0 || !std::isfinite(options.unit_scale)) {
-    throw MakeError("--unit_scale", options.unit_scale, " is not a positive number");
-  } else {
-    const BvhUnitGuess g = GuessBvhUnit(*clip);
-    if (g.unit == BvhUnit::kUnknown) {
-      LOG(WARNING) << where << ": unit not recognised (height " << g.height
-                   << "), scaling to 1.7 m; pass --unit_scale to override";
-    }
-    r.unit_scale = g.metres_per_unit;
-  }
+  const TakeAxes axes = ResolveTakeAxes(*clip, where, options.unit_scale, options.up_axis, &map);
+  r.up_axis = axes.up_axis;
+  r.unit_scale = axes.unit_scale;
+  const Eigen::Matrix3d to_world = axes.to_world;
 
   // Targets in the world: z up, metres.
   const std::vector<Eigen::Matrix3Xd> positions = BvhForwardKinematics(*clip);
@@ -152,8 +219,14 @@ RetargetResult RetargetBvh(const BvhClip& clip_in, const std::string& where,
     targets.frames[f] = std::move(t);
   }
 
+  const auto t0 = std::chrono::steady_clock::now();
   const ShapeFitResult shape = FitShape(skeleton, targets, options.fit);
+  const auto t1 = std::chrono::steady_clock::now();
   const PoseFitResult poses = FitPoses(skeleton, shape.betas.data(), targets, shape, options.fit);
+  r.shape_seconds = std::chrono::duration<double>(t1 - t0).count();
+  r.pose_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  r.shape_report = shape.report;
+  r.pose_report = poses.report;
 
   r.betas = shape.betas;
   r.target_names = map.bvh_names;

@@ -15,6 +15,7 @@
 #include "bvh/bvh_clip.h"
 #include "fitting/body_skeleton.h"
 #include "fitting/fit_targets.h"
+#include "fitting/joint_map.h"
 #include "motion/motion_sequence.h"
 
 namespace mdvae {
@@ -40,6 +41,9 @@ struct RetargetResult {
   std::string up_axis;                   // used, e.g. "y"
   double mean_residual = 0.0;            // metres, over all frames and mapped joints
   double max_residual = 0.0;
+  // Solver reports (Ceres BriefReport + totals) and wall time of the two stages.
+  std::string shape_report, pose_report;
+  double shape_seconds = 0.0, pose_seconds = 0.0;
 };
 
 // Loads a body model file (.npz) as the fitting skeleton.
@@ -48,6 +52,30 @@ BodySkeleton LoadBodySkeleton(const std::string& body_path);
 // World (z up, metres) rotation for an up axis "x"/"y"/"z" with optional sign;
 // throws "--up_axis: ..." for anything else.
 Eigen::Matrix3d UpAxisToWorld(const std::string& up_axis);
+
+// The joint map a take is fitted (or driven) with: the JSON map at
+// `joint_map_path`, every entry of which must exist in the take, or for "" the
+// built-in map chosen by SelectBuiltinJointMap (entries the take lacks skipped).
+ResolvedJointMap ResolveTakeJointMap(const BvhClip& clip, const std::string& where,
+                                     const std::string& joint_map_path);
+
+// A take's length unit and up axis: the overrides when given (unit_scale > 0,
+// up_axis non-empty), guessed otherwise: the up axis from the mapped spine
+// (pelvis -> head/neck) when `map` has it and it is clear, else, like the unit,
+// from bvh_skeleton_guess.h (an unknown unit logs a warning and scales the
+// skeleton to 1.7 m).
+struct TakeAxes {
+  double unit_scale = 1.0;                                 // metres per BVH unit
+  std::string up_axis;                                     // e.g. "y"
+  Eigen::Matrix3d to_world = Eigen::Matrix3d::Identity();  // UpAxisToWorld(up_axis)
+};
+TakeAxes ResolveTakeAxes(const BvhClip& clip, const std::string& where, double unit_scale,
+                         const std::string& up_axis, const ResolvedJointMap* map = nullptr);
+
+// Throws "<where>: ..." unless the clip has frames, a positive finite frame
+// time, one column per channel and only finite values (ReadBvh checks files;
+// this guards clips built in memory).
+void ValidateTake(const BvhClip& clip, const std::string& where);
 
 // `where` names the take in messages (its path).
 RetargetResult RetargetBvh(const BvhClip& clip, const std::string& where,

@@ -12,9 +12,11 @@ namespace mdvae {
 FitOptions RealTakeFitOptions() {
   FitOptions o;
   o.shape_frames = 10;
-  o.shape_max_iterations = 15;
-  o.warm_frame_max_iterations = 5;
-  o.frame_function_tolerance = 1e-6;
+  o.shape_alternations = 1;
+  o.shape_max_iterations = 50;  // a cap only: the solve converges in 20-45 iterations
+  o.warm_frame_max_iterations = 20;
+  o.frame_function_tolerance = 3e-3;
+  o.warm_frame_function_tolerance = 1e-3;
   return o;
 }
 

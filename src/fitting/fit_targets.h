@@ -29,18 +29,24 @@ struct FitOptions {
   double beta_prior_weight = 2.5e-5; // per unit^2 of each beta
   int shape_frames = 20;             // frames (evenly spaced) the shape stage uses
   int shape_max_iterations = 100;
+  int shape_alternations = 2;        // linear beta solve + per-frame poses before the joint solve
   int frame_max_iterations = 30;     // pose stage: chunk starts (x2) and shape-stage warm starts
   int warm_frame_max_iterations = 30;      // pose stage: frames warm-started from the previous one
   double frame_function_tolerance = 1e-10; // relative cost change that stops a solve (both stages)
+  // Pose stage, warm-started frames: the relative cost change that stops one,
+  // i.e. "stop once the cost stops falling" (warm_frame_max_iterations only caps it).
+  double warm_frame_function_tolerance = 1e-10;
   int num_threads = 2;               // pose stage: frames split in this many chunks
   bool log_summaries = true;         // one Ceres BriefReport per stage (LOG(INFO))
 };
 
 // The solver budget for real takes (import-bvh, build-dataset, the bench): they
-// never fit exactly, so their costs stall long before the tight defaults above
-// stop. 10 shape frames, 15 shape iterations, 5 per warm-started frame,
-// tolerance 1e-6: ~0.2 mm more mean residual on a Bandai walk at a fraction of
-// the time.
+// never fit exactly, so a relative cost change ("the cost stopped falling")
+// ends each solve: 3e-3 for the shape solve and chunk starts, 1e-3 for
+// warm-started frames; 10 shape frames, one linear-shape round, iteration caps
+// 50 (shape) and 20 (frame) that converged solves stay under. Residuals on the
+// committed takes are unchanged (+-0.05 mm) vs the former fixed caps
+// (15 shape / 5 frame iterations, which the shape solve always hit).
 FitOptions RealTakeFitOptions();
 
 // Terms for the cost functors; keeps a pointer to `skeleton`.

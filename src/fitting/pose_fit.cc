@@ -48,6 +48,8 @@ void FitChunk(const JointFitTerms& terms, const double* rest, const FitTargets& 
     std::copy(t.data(), t.data() + t.size(), target.begin());
     solver.max_num_iterations =
         f == begin ? 2 * options.frame_max_iterations : options.warm_frame_max_iterations;
+    solver.function_tolerance =
+        f == begin ? options.frame_function_tolerance : options.warm_frame_function_tolerance;
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
     stats->iterations += static_cast<int>(summary.iterations.size());

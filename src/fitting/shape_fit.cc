@@ -1,6 +1,8 @@
 #include "fitting/shape_fit.h"
 
 #include <ceres/ceres.h>
+#include <ceres/rotation.h>
+#include <Eigen/Cholesky>
 #include <glog/logging.h>
 
 #include <algorithm>
@@ -65,6 +67,65 @@ void WarmStartFramePoses(const BodySkeleton& skeleton, const JointFitTerms& term
 
 }  // namespace
 
+std::array<double, kFitBetas> LinearShapeFit(const BodySkeleton& skeleton,
+                                             const FitTargets& targets,
+                                             const std::vector<int>& frames,
+                                             const std::vector<FrameParams>& params,
+                                             const double* current_betas,
+                                             const FitOptions& options) {
+  using Mat3B = Eigen::Matrix<double, 3, kFitBetas>;
+  using MatB = Eigen::Matrix<double, kFitBetas, kFitBetas>;
+  using VecB = Eigen::Matrix<double, kFitBetas, 1>;
+  const auto shapedir = [&](int j) {
+    Mat3B s;
+    for (int k = 0; k < 3; ++k) {
+      for (int b = 0; b < kFitBetas; ++b) s(k, b) = skeleton.joint_shapedirs[(3 * j + k) * kFitBetas + b];
+    }
+    return s;
+  };
+  const auto tmpl = [&](int j) {
+    return Eigen::Vector3d(skeleton.joint_template[3 * j], skeleton.joint_template[3 * j + 1],
+                           skeleton.joint_template[3 * j + 2]);
+  };
+  const Eigen::Map<const VecB> current(current_betas);
+  MatB normal = options.beta_prior_weight * MatB::Identity();
+  VecB rhs = VecB::Zero();
+  std::array<Mat3B, kFitJoints> a;           // d p_j / d betas
+  std::array<Eigen::Vector3d, kFitJoints> c;  // p_j at betas = 0
+  std::array<Eigen::Matrix3d, kFitJoints> g;  // world rotations
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const FrameParams& p = params[i];
+    for (int j = 0; j < kFitJoints; ++j) {
+      Eigen::Matrix3d local;
+      ceres::AngleAxisToRotationMatrix(p.data() + 3 * j, ceres::ColumnMajorAdapter3x3(local.data()));
+      const int parent = skeleton.parents[j];
+      if (parent < 0) {
+        g[j] = local;
+        a[j] = shapedir(j);
+        c[j] = tmpl(j) + Eigen::Vector3d(p[kPoseParams], p[kPoseParams + 1], p[kPoseParams + 2]);
+      } else {
+        g[j] = g[parent] * local;
+        a[j] = a[parent] + g[parent] * (shapedir(j) - shapedir(parent));
+        c[j] = c[parent] + g[parent] * (tmpl(j) - tmpl(parent));
+      }
+    }
+    const Eigen::Matrix3Xd& t = targets.frames[frames[i]];
+    for (int m = 0; m < targets.num_targets(); ++m) {
+      const int j = targets.body_joint[m];
+      const Eigen::Vector3d r = c[j] + a[j] * current - t.col(m);
+      // Huber as iteratively reweighted least squares: weight delta / |e| beyond delta.
+      const double e = std::sqrt(targets.weight[m]) * r.norm();
+      const double w = targets.weight[m] * (e > options.huber_delta ? options.huber_delta / e : 1.0);
+      normal += w * a[j].transpose() * a[j];
+      rhs += w * a[j].transpose() * (t.col(m) - c[j]);
+    }
+  }
+  const VecB betas = normal.ldlt().solve(rhs);
+  std::array<double, kFitBetas> out{};
+  for (int b = 0; b < kFitBetas; ++b) out[b] = std::isfinite(betas[b]) ? betas[b] : current_betas[b];
+  return out;
+}
+
 std::vector<int> EvenlySpacedFrames(int num_frames, int count) {
   std::vector<int> frames;
   if (num_frames <= 0) return frames;
@@ -92,6 +153,14 @@ ShapeFitResult FitShape(const BodySkeleton& skeleton, const FitTargets& targets,
     result.params.push_back(RigidAlignFrame(skeleton, result.betas.data(), targets, f));
   }
   WarmStartFramePoses(skeleton, terms, result.betas.data(), flat_targets, options, &result.params);
+  // Alternate: betas by linear least squares for the current poses, then the
+  // poses again for those betas. Each round is cheap, and the joint solve below
+  // then starts next to its optimum instead of from the mean shape.
+  for (int round = 0; round < options.shape_alternations; ++round) {
+    result.betas = LinearShapeFit(skeleton, targets, result.frames, result.params,
+                                  result.betas.data(), options);
+    WarmStartFramePoses(skeleton, terms, result.betas.data(), flat_targets, options, &result.params);
+  }
 
   ceres::Problem problem;
   auto* ordering = new ceres::ParameterBlockOrdering;

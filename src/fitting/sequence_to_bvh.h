@@ -1,0 +1,54 @@
+// Writing a body-model motion sequence (AMASS layout: world z up, metres) back
+// as a BVH take, so that any DCC tool can show a result.
+//
+//  - SequenceToBodyBvh: the body's own 22-joint skeleton, joint names the SMPL
+//    names (so import-bvh picks the built-in "smpl" map), OFFSETs the rest
+//    joints of the sequence's shape, centimetres, Y up (BVH (x, y, z) = world
+//    (x, z, -y)), the sequence's rate. Root "pelvis": 6 channels, the others
+//    "Zrotation Yrotation Xrotation". The BVH local rotations ARE the body's
+//    (SMPL and BVH compose child-to-parent the same way), so the BVH joints are
+//    the body's joints exactly; End Sites (head, wrists, feet) are display-only.
+//  - SequenceToRigBvh: a studio's own skeleton, taken from one of its takes
+//    (hierarchy, OFFSETs, channel orders, rate, unit, up axis); see the .cc for
+//    how rotations are transferred when rest poses differ.
+#pragma once
+
+#include <string>
+
+#include "bvh/bvh_clip.h"
+#include "fitting/body_skeleton.h"
+#include "motion/motion_sequence.h"
+
+namespace mdvae {
+
+// The body BVH of `seq` (betas beyond kFitBetas and hand poses are ignored).
+// Throws mdvae::Error("sequence: ...") for an invalid sequence (ValidateSequence).
+BvhClip SequenceToBodyBvh(const MotionSequence& seq, const BodySkeleton& skeleton);
+
+struct RigExportOptions {
+  std::string joint_map_path;  // JSON map (every entry must exist in the rig); "": built-in
+  double unit_scale = 0.0;     // metres per rig unit; 0: guessed from the rig take
+  std::string up_axis;         // rig up axis "x"/"y"/"z" (optional sign); "": guessed
+};
+
+// `seq` on the rig of `rig` (a take of it; its frames only serve the unit and
+// up-axis guesses), resampled to the rig's rate when the rates differ. Mapped
+// joints are driven so that the rig's bones point where the body's do;
+// unmapped joints keep their rest rotation, and every position channel below
+// the root keeps its OFFSET. `rig_where` names the rig in errors (its path).
+// Throws mdvae::Error for an invalid sequence, a rig no map fits (one line
+// listing the unmapped names) or a map naming joints the rig lacks.
+BvhClip SequenceToRigBvh(const MotionSequence& seq, const BodySkeleton& skeleton,
+                         const BvhClip& rig, const std::string& rig_where,
+                         const RigExportOptions& options = {});
+
+// Euler angles (degrees, in `channels` order; rotation channels only, any of
+// them) whose BvhChannelRotation is `rotation`: exact for three distinct or
+// proper-Euler axes, the nearest representable rotation for fewer. Among the
+// equivalent solutions, the one nearest `previous` (pass nullptr for none), so
+// that consecutive frames do not jump by 360 degrees.
+std::vector<double> RotationToBvhAngles(const Eigen::Matrix3d& rotation,
+                                        const std::vector<BvhChannel>& channels,
+                                        const double* previous);
+
+}  // namespace mdvae
