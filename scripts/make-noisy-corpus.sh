@@ -19,8 +19,8 @@ manifest="$dataset/manifest.csv"
 
 # takes SPLIT [EVERY OFFSET]: the split's takes in manifest order, every EVERY-th from OFFSET.
 takes() {
-  awk -F, -v split="$1" -v every="${2:-1}" -v offset="${3:-0}" \
-    'NR > 1 && $7 == split { if (n++ % every == offset) print $1 }' "$manifest"
+  awk -F, -v want="$1" -v every="${2:-1}" -v offset="${3:-0}" \
+    'NR > 1 && $7 == want { if (n++ % every == offset) print $1 }' "$manifest"
 }
 
 corrupt() {  # protocol seed_base out_dir take...

@@ -6,11 +6,13 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <iostream>
 
 #include "command.h"
 #include "common/error.h"
 #include "common_flags.h"
+#include "npz_inputs.h"
 #include "denoise/finetune.h"
 #include "denoise/observation.h"
 #include "denoise/observation_clip.h"
@@ -18,7 +20,7 @@
 #include "smpl/body_model.h"
 
 DEFINE_string(prior, "", "finetune: prior training run folder (best.npz or checkpoint.npz)");
-DEFINE_string(noisy, "", "finetune: folder of noisy observation .npz files (docs/denoising.md)");
+DEFINE_string(noisy, "", "finetune: folder(s), comma-separated, of noisy observation .npz files (docs/denoising.md)");
 DEFINE_string(finetune_observation, "joints3d",
               "finetune: 'joints3d' (observation schema) or 'smpl' (AMASS .npz parameters)");
 DEFINE_int32(finetune_epochs, 500, "finetune: maximum epochs");
@@ -35,15 +37,16 @@ DEFINE_bool(full_elbo, true, "finetune: keep 0.5 E[log v] in the data term (the 
 namespace mdvae::app {
 namespace {
 
-std::vector<std::string> NpzFiles(const std::string& dir) {
-  if (!std::filesystem::is_directory(dir)) throw Error("--noisy", dir + " is not a folder");
-  std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (e.is_regular_file() && e.path().extension() == ".npz") files.push_back(e.path().string());
+// --noisy is one folder or a comma-separated list of folders.
+std::vector<std::string> NpzFiles(const std::string& dirs) {
+  std::vector<std::string> args;
+  std::stringstream list(dirs);
+  for (std::string dir; std::getline(list, dir, ',');) {
+    if (dir.empty()) continue;
+    if (!std::filesystem::is_directory(dir)) throw Error("--noisy", dir + " is not a folder");
+    args.push_back(dir);
   }
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw Error("--noisy", dir + " holds no .npz file");
-  return files;
+  return CollectNpzInputs(args, "--noisy").files;
 }
 
 }  // namespace
