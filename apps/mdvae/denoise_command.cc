@@ -7,7 +7,6 @@
 //                  regression (fitting/clip_finetune.h; the seed's optimisation mode).
 // One input -> OUT is a file; several inputs or a folder -> OUT is a folder. optimize and
 // finetune-clip also write OUT.summary.json (the solver's summary) beside each output.
-// (A --bvh export of the result would hook in after WriteDenoiseResult below.)
 #include <gflags/gflags.h>
 
 #include <algorithm>
@@ -15,7 +14,10 @@
 #include <functional>
 #include <iostream>
 
+#include "bvh/bvh_writer.h"
+#include "bvh_export.h"
 #include "command.h"
+#include "npz_inputs.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common_flags.h"
@@ -123,27 +125,6 @@ DenoiseFn ModeFunction(const std::string& mode) {
   throw MakeError("--mode", "unknown mode '", mode, "' (available: regression, optimize, finetune-clip)");
 }
 
-std::vector<std::string> Inputs(const std::vector<std::string>& args, bool* folder_input) {
-  std::vector<std::string> files;
-  *folder_input = false;
-  for (const std::string& a : args) {
-    if (std::filesystem::is_directory(a)) {
-      *folder_input = true;
-      std::vector<std::string> in_dir;
-      for (const auto& e : std::filesystem::directory_iterator(a)) {
-        if (e.is_regular_file() && e.path().extension() == ".npz") in_dir.push_back(e.path().string());
-      }
-      std::sort(in_dir.begin(), in_dir.end());
-      if (in_dir.empty()) throw Error(a, "folder holds no .npz file");
-      files.insert(files.end(), in_dir.begin(), in_dir.end());
-    } else {
-      if (!std::filesystem::exists(a)) throw Error(a, "no such file");
-      files.push_back(a);
-    }
-  }
-  return files;
-}
-
 }  // namespace
 
 MDVAE_COMMAND(denoise, "denoise",
@@ -154,9 +135,10 @@ MDVAE_COMMAND(denoise, "denoise",
   if (FLAGS_denoise_stride < 1) throw MakeError("--denoise_stride", "must be >= 1, got ", FLAGS_denoise_stride);
   const std::string out = RequireOutputFlag("denoise");
   const DenoiseFn run = ModeFunction(FLAGS_mode);
-  bool folder_input = false;
-  const std::vector<std::string> inputs = Inputs(args, &folder_input);
-  const bool to_folder = folder_input || inputs.size() > 1;
+  const NpzInputs in_files = CollectNpzInputs(args, "denoise");
+  const std::vector<std::string>& inputs = in_files.files;
+  const bool to_folder = in_files.to_folder;
+  if (!FLAGS_bvh.empty()) CheckBvhExportFlags("denoise");
 
   MotionDenoiser model = LoadDenoiser(FindDenoiserCheckpoint(FLAGS_model));
   const BodyModel body = BodyModel::Load(BodyPathFromFlags());
@@ -164,17 +146,30 @@ MDVAE_COMMAND(denoise, "denoise",
   // Every input is denoised before anything is written, so a bad input leaves no output.
   std::vector<std::pair<std::string, ModeOutput>> results;
   for (const std::string& in : inputs) {
-    const std::string path =
-        to_folder ? (std::filesystem::path(out) / std::filesystem::path(in).filename()).string() : out;
-    CheckNotAnInput(path, {in});
+    const std::string path = in_files.OutputFor(in, out);
     CheckNotAnInput(path + ".summary.json", {in});
     results.emplace_back(path, run(model, body, in));
     if (!results.back().second.summary_line.empty()) std::cout << results.back().second.summary_line << "\n";
   }
+  // BVH takes are made before anything is written too (a bad --rig leaves no output).
+  std::vector<BvhClip> takes;
+  if (!FLAGS_bvh.empty()) {
+    for (const auto& r : results) takes.push_back(SequenceToBvhFromFlags(r.second.result.motion, BodyPathFromFlags()));
+  }
   if (to_folder) std::filesystem::create_directories(out);
+  if (to_folder && !takes.empty()) std::filesystem::create_directories(FLAGS_bvh);
   for (size_t k = 0; k < results.size(); ++k) {
     const auto& [path, o] = results[k];
-    WriteDenoiseResult(path, o.result);  // --bvh export would hook in here (lead)
+    WriteDenoiseResult(path, o.result);
+    if (!takes.empty()) {
+      const std::string bvh = to_folder ? (std::filesystem::path(FLAGS_bvh) /
+                                           std::filesystem::path(inputs[k]).filename().replace_extension(".bvh"))
+                                              .string()
+                                        : FLAGS_bvh;
+      CheckNotAnInput(bvh, {inputs[k]});
+      WriteBvh(bvh, takes[k]);
+      std::cout << "denoise: " << inputs[k] << " -> " << bvh << " (BVH on " << BvhTargetName() << ")\n";
+    }
     if (!o.summary_json.empty()) WriteFileAtomically(path + ".summary.json", o.summary_json);
     std::cout << "denoise: " << inputs[k] << " (" << o.result.joints.size(0) << " frames, " << o.result.fps
               << " Hz) -> " << path << "\n";

@@ -10,6 +10,8 @@
 
 #include <iostream>
 
+#include "bvh/bvh_writer.h"
+#include "bvh_export.h"
 #include "command.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -27,12 +29,13 @@ DEFINE_int32(frames, 90, "sample: frames to write, x0 included (30 Hz)");
 
 namespace mdvae::app {
 
-MDVAE_COMMAND(sample, "sample", "--model RUN_DIR --x0 SEQ.npz -o OUT.npz [--frames 90]",
+MDVAE_COMMAND(sample, "sample", "--model RUN_DIR --x0 SEQ.npz -o OUT.npz [--frames 90] [--bvh OUT.bvh [--rig TAKE.bvh]]",
               "Draw a motion from the trained prior, starting at a sequence's first frame") {
   if (FLAGS_model.empty()) throw Error("--model", "a training run folder is required");
   if (FLAGS_x0.empty()) throw Error("--x0", "a sequence .npz is required");
   if (FLAGS_frames < 2) throw MakeError("--frames", "must be >= 2, got ", FLAGS_frames);
   const std::string out_path = RequireOutputFlag("sample");
+  if (!FLAGS_bvh.empty()) CheckBvhExportFlags("sample");
   CheckNotAnInput(out_path, {FLAGS_x0});
 
   const std::string checkpoint = FindModelCheckpoint(FLAGS_model);
@@ -66,8 +69,17 @@ MDVAE_COMMAND(sample, "sample", "--model RUN_DIR --x0 SEQ.npz -o OUT.npz [--fram
   out.gender = seq.gender;
   Npz extra;
   extra.Set("joints", u.joints.contiguous());
+  BvhClip take;
+  if (!FLAGS_bvh.empty()) {
+    CheckNotAnInput(FLAGS_bvh, {FLAGS_x0, out_path});
+    take = SequenceToBvhFromFlags(out, BodyPathFromFlags());
+  }
   WriteAmass(out_path, out, &extra);
   std::cout << "sample: " << FLAGS_frames << " frames from " << checkpoint << " -> " << out_path << "\n";
+  if (!FLAGS_bvh.empty()) {
+    WriteBvh(FLAGS_bvh, take);
+    std::cout << "sample: BVH on " << BvhTargetName() << " -> " << FLAGS_bvh << "\n";
+  }
   return 0;
 }
 

@@ -14,16 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-void ExpectOneErrorLine(const CliResult& r, const std::string& file, const std::string& problem) {
-  EXPECT_NE(r.exit_code, 0) << r.err;
-  const auto lines = r.ErrorLines();
-  ASSERT_EQ(lines.size(), 1u) << r.err;
-  EXPECT_NE(lines[0].find(file), std::string::npos) << lines[0];
-  EXPECT_NE(lines[0].find(problem), std::string::npos) << lines[0];
-}
-
 const std::string kBandai = "data/mocap/dataset-1_bow_angry_001.bvh";
 
 // A two-joint take whose names no built-in map knows.
@@ -64,21 +54,19 @@ TEST(BvhCli, ExportRefusesBadInputWithOneLine) {
   auto r = RunMdvae({"import-bvh", kBandai, "-o", dir + "/a.npz", "--max_frames", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Never over an input.
-  ExpectOneErrorLine(RunMdvae({"export-bvh", dir + "/a.npz", "-o", dir + "/a.npz"}), dir + "/a.npz",
-                     "overwrite the input");
+  ExpectOneErrorLine(RunMdvae({"export-bvh", dir + "/a.npz", "-o", dir + "/a.npz"}), {dir + "/a.npz",
+                     "overwrite the input"});
   // --joint_map without --rig.
-  ExpectOneErrorLine(RunMdvae({"export-bvh", dir + "/a.npz", "-o", dir + "/x.bvh", "--joint_map", "m.json"}),
-                     "export-bvh", "pass --rig");
+  ExpectOneErrorLine(RunMdvae({"export-bvh", dir + "/a.npz", "-o", dir + "/x.bvh", "--joint_map", "m.json"}), {"export-bvh", "pass --rig"});
   // A rig no built-in map fits.
   WriteText(dir + "/odd.bvh", std::string(kOddRig) + "Frames: 1\nFrame Time: 0.0333\n0 90 0 0 0 0 0 0 0\n");
-  ExpectOneErrorLine(RunMdvae({"export-bvh", dir + "/a.npz", "-o", dir + "/x.bvh", "--rig", dir + "/odd.bvh"}),
-                     dir + "/odd.bvh", "unmapped BVH joints: Pelvis, Thigh.L");
+  ExpectOneErrorLine(RunMdvae({"export-bvh", dir + "/a.npz", "-o", dir + "/x.bvh", "--rig", dir + "/odd.bvh"}), {dir + "/odd.bvh", "unmapped BVH joints: Pelvis, Thigh.L"});
   // A sequence with a frame rate of 0.
   Npz npz = ReadNpz(dir + "/a.npz");
   npz.Set("mocap_framerate", torch::zeros({}, torch::kFloat64));
   WriteNpz(dir + "/rate0.npz", npz);
-  ExpectOneErrorLine(RunMdvae({"export-bvh", dir + "/rate0.npz", "-o", dir + "/x.bvh"}), dir + "/rate0.npz",
-                     "frame rate");
+  ExpectOneErrorLine(RunMdvae({"export-bvh", dir + "/rate0.npz", "-o", dir + "/x.bvh"}), {dir + "/rate0.npz",
+                     "frame rate"});
   EXPECT_FALSE(fs::exists(dir + "/x.bvh"));
 }
 
@@ -86,17 +74,16 @@ TEST(BvhCli, ImportRefusesBadTakesWithOneLine) {
   const std::string dir = TempDir();
   const std::string out = dir + "/out.npz";
   WriteText(dir + "/odd.bvh", std::string(kOddRig) + "Frames: 1\nFrame Time: 0.0333\n0 90 0 0 0 0 0 0 0\n");
-  ExpectOneErrorLine(RunMdvae({"import-bvh", dir + "/odd.bvh", "-o", out}), dir + "/odd.bvh",
-                     "unmapped BVH joints: Pelvis, Thigh.L");
+  ExpectOneErrorLine(RunMdvae({"import-bvh", dir + "/odd.bvh", "-o", out}), {dir + "/odd.bvh",
+                     "unmapped BVH joints: Pelvis, Thigh.L"});
   WriteText(dir + "/map.json", "{\"joints\": {\"Pelvis\": \"pelvis\", \"Knee.L\": \"left_knee\"}}");
-  ExpectOneErrorLine(RunMdvae({"import-bvh", dir + "/odd.bvh", "-o", out, "--joint_map", dir + "/map.json"}),
-                     dir + "/map.json", "BVH joint 'Knee.L' is not in " + dir + "/odd.bvh");
+  ExpectOneErrorLine(RunMdvae({"import-bvh", dir + "/odd.bvh", "-o", out, "--joint_map", dir + "/map.json"}), {dir + "/map.json", "BVH joint 'Knee.L' is not in " + dir + "/odd.bvh"});
   WriteText(dir + "/zero.bvh", std::string(kOddRig) + "Frames: 0\nFrame Time: 0.0333\n");
-  ExpectOneErrorLine(RunMdvae({"import-bvh", dir + "/zero.bvh", "-o", out}), dir + "/zero.bvh", "0 frames");
+  ExpectOneErrorLine(RunMdvae({"import-bvh", dir + "/zero.bvh", "-o", out}), {dir + "/zero.bvh", "0 frames"});
   WriteText(dir + "/nan.bvh", std::string(kOddRig) + "Frames: 1\nFrame Time: 0.0333\n0 90 0 0 nan 0 0 0 0\n");
-  ExpectOneErrorLine(RunMdvae({"import-bvh", dir + "/nan.bvh", "-o", out}), dir + "/nan.bvh", "NaN");
+  ExpectOneErrorLine(RunMdvae({"import-bvh", dir + "/nan.bvh", "-o", out}), {dir + "/nan.bvh", "NaN"});
   WriteText(dir + "/rate.bvh", std::string(kOddRig) + "Frames: 1\nFrame Time: 0\n0 90 0 0 0 0 0 0 0\n");
-  ExpectOneErrorLine(RunMdvae({"import-bvh", dir + "/rate.bvh", "-o", out}), dir + "/rate.bvh", "Frame Time");
+  ExpectOneErrorLine(RunMdvae({"import-bvh", dir + "/rate.bvh", "-o", out}), {dir + "/rate.bvh", "Frame Time"});
   EXPECT_FALSE(fs::exists(out));
 }
 

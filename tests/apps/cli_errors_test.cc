@@ -13,22 +13,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
-
 const char* kTinyBvhHeader =
     "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation "
     "Xrotation Yrotation\n  JOINT Knee\n  {\n    OFFSET 0 -40 0\n    CHANNELS 3 Zrotation Xrotation "
     "Yrotation\n    End Site\n    {\n      OFFSET 0 -40 0\n    }\n  }\n}\nMOTION\n";
-
-void ExpectOneErrorLine(const CliResult& r, const std::string& file, const std::string& problem) {
-  EXPECT_NE(r.exit_code, 0) << r.err;
-  const auto lines = r.ErrorLines();
-  ASSERT_EQ(lines.size(), 1u) << r.err;
-  EXPECT_NE(lines[0].find(file), std::string::npos) << lines[0];
-  EXPECT_NE(lines[0].find(problem), std::string::npos) << lines[0];
-}
 
 TEST(Cli, HelpListsCommands) {
   const auto r = RunMdvae({"help"});
@@ -45,20 +33,20 @@ TEST(Cli, UnknownCommandFails) {
 }
 
 TEST(Cli, MissingBvhNamesTheFile) {
-  ExpectOneErrorLine(RunMdvae({"bvh-info", "/nonexistent/take.bvh"}), "/nonexistent/take.bvh", "");
+  ExpectOneErrorLine(RunMdvae({"bvh-info", "/nonexistent/take.bvh"}), {"/nonexistent/take.bvh", ""});
 }
 
 TEST(Cli, BvhWithZeroFramesOrNanOrZeroRate) {
   const std::string dir = TempDir();
   WriteText(dir + "/zero.bvh", std::string(kTinyBvhHeader) + "Frames: 0\nFrame Time: 0.0333\n");
-  ExpectOneErrorLine(RunMdvae({"bvh-info", dir + "/zero.bvh"}), dir + "/zero.bvh", "0 frames");
+  ExpectOneErrorLine(RunMdvae({"bvh-info", dir + "/zero.bvh"}), {dir + "/zero.bvh", "0 frames"});
   WriteText(dir + "/nan.bvh",
             std::string(kTinyBvhHeader) + "Frames: 1\nFrame Time: 0.0333\n0 90 0 0 nan 0 0 0 0\n");
-  ExpectOneErrorLine(RunMdvae({"bvh-info", dir + "/nan.bvh"}), dir + "/nan.bvh", "NaN");
+  ExpectOneErrorLine(RunMdvae({"bvh-info", dir + "/nan.bvh"}), {dir + "/nan.bvh", "NaN"});
   WriteText(dir + "/rate.bvh", std::string(kTinyBvhHeader) + "Frames: 1\nFrame Time: 0\n0 90 0 0 0 0 0 0 0\n");
-  ExpectOneErrorLine(RunMdvae({"bvh-info", dir + "/rate.bvh"}), dir + "/rate.bvh", "Frame Time");
+  ExpectOneErrorLine(RunMdvae({"bvh-info", dir + "/rate.bvh"}), {dir + "/rate.bvh", "Frame Time"});
   WriteText(dir + "/short.bvh", std::string(kTinyBvhHeader) + "Frames: 2\nFrame Time: 0.0333\n0 90 0 0 0 0\n");
-  ExpectOneErrorLine(RunMdvae({"bvh-info", dir + "/short.bvh"}), dir + "/short.bvh", "");
+  ExpectOneErrorLine(RunMdvae({"bvh-info", dir + "/short.bvh"}), {dir + "/short.bvh", ""});
 }
 
 TEST(Cli, MakeBodyWritesALoadableModel) {
@@ -76,7 +64,7 @@ TEST(Cli, DemoRefusesATruncatedBodyAndWritesNothing) {
   const std::string dir = TempDir();
   WriteText(dir + "/body.npz", "PK\x03\x04 truncated");
   const auto r = RunMdvae({"demo", "--body", dir + "/body.npz", "-o", dir + "/joints.npz"});
-  ExpectOneErrorLine(r, dir + "/body.npz", "");
+  ExpectOneErrorLine(r, {dir + "/body.npz", ""});
   EXPECT_FALSE(fs::exists(dir + "/joints.npz"));
 }
 

@@ -1,5 +1,6 @@
 #include "apps/cli_runner.h"
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -50,5 +51,14 @@ CliResult RunMdvae(const std::vector<std::string>& args) {
   r.err = Slurp(dir + "/err");
   return r;
 }
+
+void ExpectOneErrorLine(const CliResult& r, const std::vector<std::string>& parts) {
+  EXPECT_NE(r.exit_code, 0) << r.err;
+  const auto lines = r.ErrorLines();
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  for (const std::string& part : parts) EXPECT_NE(lines[0].find(part), std::string::npos) << lines[0];
+}
+
+void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 }  // namespace mdvae::testing

@@ -17,4 +17,10 @@ struct CliResult {
 // args are shell-quoted here; cwd is the repository root.
 CliResult RunMdvae(const std::vector<std::string>& args);
 
+// Expects a non-zero exit and exactly one error line containing every one of `parts`
+// (typically the file and the problem).
+void ExpectOneErrorLine(const CliResult& r, const std::vector<std::string>& parts);
+
+void WriteText(const std::string& path, const std::string& text);
+
 }  // namespace mdvae::testing

@@ -18,13 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void ExpectOneErrorLine(const CliResult& r, const std::string& line) {
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  const auto lines = r.ErrorLines();
-  ASSERT_EQ(lines.size(), 1u) << r.err;
-  EXPECT_NE(lines[0].find(line), std::string::npos) << lines[0];
-}
-
 TEST(DenoiseModesCli, BadFlagsGiveOneLine) {
   const std::string dir = TempDir();
   const std::vector<std::string> base = {"denoise", "--model", dir + "/no_model", dir + "/in.npz", "-o",
@@ -34,18 +27,13 @@ TEST(DenoiseModesCli, BadFlagsGiveOneLine) {
     a.insert(a.end(), extra.begin(), extra.end());
     return RunMdvae(a);
   };
-  ExpectOneErrorLine(with({"--mode", "bogus"}),
-                     "--mode: unknown mode 'bogus' (available: regression, optimize, finetune-clip)");
-  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_line_search", "newton"}),
-                     "--opt_line_search: unknown line search direction 'newton' (lbfgs, bfgs or steepest)");
-  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_warm_start", "zero"}),
-                     "--opt_warm_start: unknown warm start 'zero' (regression or prior)");
-  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_lbfgs_memory", "0"}), "--opt_lbfgs_memory: must be >= 1, got 0");
-  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_iterations", "-1"}), "--opt_iterations: must be >= 0, got -1");
-  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_time_budget", "-2"}),
-                     "--opt_time_budget: must be >= 0 seconds, got -2");
-  ExpectOneErrorLine(with({"--mode", "finetune-clip", "--finetune_clip_iterations", "-3"}),
-                     "--finetune_clip_iterations: must be >= 0, got -3");
+  ExpectOneErrorLine(with({"--mode", "bogus"}), {"--mode: unknown mode 'bogus' (available: regression, optimize, finetune-clip)"});
+  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_line_search", "newton"}), {"--opt_line_search: unknown line search direction 'newton' (lbfgs, bfgs or steepest)"});
+  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_warm_start", "zero"}), {"--opt_warm_start: unknown warm start 'zero' (regression or prior)"});
+  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_lbfgs_memory", "0"}), {"--opt_lbfgs_memory: must be >= 1, got 0"});
+  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_iterations", "-1"}), {"--opt_iterations: must be >= 0, got -1"});
+  ExpectOneErrorLine(with({"--mode", "optimize", "--opt_time_budget", "-2"}), {"--opt_time_budget: must be >= 0 seconds, got -2"});
+  ExpectOneErrorLine(with({"--mode", "finetune-clip", "--finetune_clip_iterations", "-3"}), {"--finetune_clip_iterations: must be >= 0, got -3"});
   EXPECT_FALSE(fs::exists(dir + "/out.npz"));
 }
 
