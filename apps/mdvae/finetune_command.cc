@@ -76,10 +76,23 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   MotionDenoiser model(dvae, config);
 
   std::vector<ObservationClip> clips;
+  std::vector<std::string> too_short;
   for (const std::string& file : NpzFiles(FLAGS_noisy)) {
-    clips.push_back(config.observation == "smpl" ? ClipFromSequence(ReadAmass(file), body, file)
-                                                 : ClipFromObservation(ReadObservation(file), body, file));
+    ObservationClip clip = config.observation == "smpl" ? ClipFromSequence(ReadAmass(file), body, file)
+                                                        : ClipFromObservation(ReadObservation(file), body, file);
+    // A corpus may hold takes shorter than one window: they cannot train, so they are
+    // listed and left out rather than failing the whole run.
+    if (clip.num_frames() < config.window + 1) {
+      too_short.push_back(file);
+      continue;
+    }
+    clips.push_back(std::move(clip));
   }
+  if (!too_short.empty()) {
+    std::cerr << "finetune: skipping " << too_short.size() << " clip(s) shorter than " << config.window + 1
+              << " frames at 30 Hz, e.g. " << too_short[0] << "\n";
+  }
+  if (clips.empty()) throw MakeError("--noisy", "no clip has the ", config.window + 1, " frames a window needs");
   FinetuneOptions options;
   options.max_epochs = FLAGS_finetune_epochs;
   options.patience = FLAGS_finetune_patience;

@@ -7,7 +7,7 @@
 #include "common/error.h"
 #include "denoise/elbo_terms.h"
 #include "denoise/finetune.h"
-#include "fitting/denoise_result_assembly.h"
+#include "denoise/denoise_result_assembly.h"
 #include "prior/adamax.h"
 #include "smpl/body_model.h"
 

@@ -11,7 +11,7 @@
 #include "common/error.h"
 #include "denoise/state_joints.h"
 #include "denoise/variance_fusion.h"
-#include "fitting/denoise_result_assembly.h"
+#include "denoise/denoise_result_assembly.h"
 #include "fitting/latent_fit_terms.h"
 #include "motion/motion_state.h"
 #include "smpl/body_model.h"
@@ -199,7 +199,7 @@ DenoiseResult OptimizeDenoiseClip(MotionDenoiser& model, const BodyModel& body, 
   WindowEstimates e;
   e.states = fit.decoded.states;
   e.decoded = fit.decoded.joints;
-  e.variance = v;
+  e.variance = v.reshape({v.size(0), v.size(1), 22, 3}).mean(-1);
   e.fused = FuseEstimate(fit.decoded.joints, y, w.batch.mask.to(dtype), v, 1.0);
   return AssembleDenoiseResult(clip, w, e);
 }

@@ -1,0 +1,93 @@
+#include "denoise/denoise_result_assembly.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "motion/motion_state.h"
+#include "motion/resample.h"
+#include "motion/windows.h"
+
+namespace mdvae {
+namespace {
+
+// Per-window canonical points [W,L,P,3] (any float dtype) -> world metres, float64, for
+// all windows at once: canonical q = Rz(yaw) (p - o), so p = Rz(yaw)^T q + o, i.e. for row
+// vectors p = q Rz(yaw) + o.
+torch::Tensor WindowPointsToWorld(const torch::Tensor& canonical_m, const ClipWindows& w) {
+  const int64_t count = canonical_m.size(0);
+  std::vector<double> rot(9 * count), origin(3 * count);
+  for (int64_t k = 0; k < count; ++k) {
+    const CanonicalTransform& t = w.transforms[k];
+    const double c = std::cos(t.yaw), s = std::sin(t.yaw);
+    const double r[9] = {c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0};
+    std::copy(r, r + 9, rot.begin() + 9 * k);
+    std::copy(t.origin.begin(), t.origin.end(), origin.begin() + 3 * k);
+  }
+  const auto rz = torch::from_blob(rot.data(), {count, 1, 3, 3}, torch::kFloat64);
+  const auto o = torch::from_blob(origin.data(), {count, 1, 1, 3}, torch::kFloat64);
+  return torch::matmul(canonical_m.to(torch::kFloat64), rz) + o;  // [W,L,P,3]
+}
+
+}  // namespace
+
+DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindows& w,
+                                    const WindowEstimates& e, int64_t first) {
+  torch::NoGradGuard no_grad;
+  const int64_t n = clip.num_frames(), count = static_cast<int64_t>(w.starts.size());
+  const auto rows = [&](const torch::Tensor& t) { return t.narrow(0, first, count); };
+  // Fused and decoded joints go to the world together, then one stitch for everything.
+  const auto joints = torch::stack({rows(e.fused), rows(e.decoded)}, 2).reshape({count, w.length, 44, 3});
+  const auto world =
+      WindowPointsToWorld(joints.to(torch::kFloat64) / kStateUnitsPerMetre, w).reshape({count, w.length, 132});
+  const auto all = torch::cat({world, rows(e.variance).to(torch::kFloat64)}, -1);  // [W,L,154]
+  const auto stitched = StitchWindows(all, w.starts, n);
+  DenoiseResult r;
+  r.fps = kDefaultTargetFps;
+  r.mask = clip.mask;
+  const auto pair = stitched.narrow(1, 0, 132).view({n, 2, 22, 3});
+  r.joints = pair.select(1, 0).contiguous();
+  r.decoded_joints = pair.select(1, 1).contiguous();
+  r.noise_variance = stitched.narrow(1, 132, 22) / (kStateUnitsPerMetre * kStateUnitsPerMetre);
+  const auto states = StitchStateWindows(rows(e.states).to(torch::kFloat64), w.starts, w.transforms, n);
+  const UnpackedState u = UnpackState(states);
+  r.motion.root_orient = u.root_orient.contiguous();
+  r.motion.pose_body = u.pose_body.contiguous();
+  r.motion.trans = u.trans.contiguous();
+  r.motion.betas = clip.betas;
+  r.motion.fps = kDefaultTargetFps;
+  return r;
+}
+
+DenoiseResult ToInputRate(const DenoiseResult& r, double fps, int64_t n) {
+  if (std::abs(fps - kDefaultTargetFps) < 1e-9 && r.joints.size(0) == n) return r;
+  DenoiseResult out = r;
+  out.fps = fps;
+  out.joints = ResampleLinear(r.joints, kDefaultTargetFps, fps, n);
+  out.decoded_joints = ResampleLinear(r.decoded_joints, kDefaultTargetFps, fps, n);
+  out.noise_variance = ResampleLinear(r.noise_variance, kDefaultTargetFps, fps, n);
+  const auto dummy_joints = torch::zeros({r.motion.num_frames(), 22, 3}, torch::kFloat64);
+  const auto x = PackState(r.motion.root_orient, r.motion.pose_body, r.motion.trans, dummy_joints);
+  const UnpackedState u = UnpackState(ResampleLinear(x, kDefaultTargetFps, fps, n));
+  out.motion.root_orient = u.root_orient.contiguous();
+  out.motion.pose_body = u.pose_body.contiguous();
+  out.motion.trans = u.trans.contiguous();
+  out.motion.fps = fps;
+  return out;
+}
+
+DenoiseResult FinishObservationResult(const DenoiseResult& r30, const Observation& obs, const std::string& where) {
+  DenoiseResult r = ToInputRate(r30, obs.fps, obs.num_frames());
+  r.mask = PrepareObservation(obs, where).mask;
+  return r;
+}
+
+DenoiseResult FinishSequenceResult(const DenoiseResult& r30, const MotionSequence& seq) {
+  DenoiseResult r = ToInputRate(r30, seq.fps, seq.num_frames());
+  r.mask = torch::ones({seq.num_frames(), 22}, torch::kBool);
+  if (seq.has_hands()) r.motion.pose_hand = seq.pose_hand;
+  r.motion.gender = seq.gender;
+  return r;
+}
+
+}  // namespace mdvae
