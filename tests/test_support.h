@@ -2,10 +2,16 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <torch/torch.h>
 
 #include <string>
 
 #include "common/error.h"
+
+namespace mdvae {
+// float64 tensor options for tests: one definition, since unity builds merge test files.
+inline const torch::TensorOptions kF64 = torch::TensorOptions().dtype(torch::kFloat64);
+}  // namespace mdvae
 
 namespace mdvae::testing {
 

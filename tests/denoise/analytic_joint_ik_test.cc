@@ -16,7 +16,6 @@ namespace {
 using denoise_test::SyntheticMotion;
 using denoise_test::TinyBody;
 
-const auto kF64 = torch::TensorOptions().dtype(torch::kFloat64);
 
 // A root with three children (two "hips" and a "spine") and one bone below the first hip.
 std::vector<int64_t> SmallTree() { return {-1, 0, 0, 0, 1}; }

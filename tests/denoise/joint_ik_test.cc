@@ -6,6 +6,7 @@
 
 #include "denoise/denoise_test_util.h"
 #include "geometry/rotations.h"
+#include "test_support.h"
 
 namespace mdvae {
 namespace {
@@ -14,15 +15,14 @@ using denoise_test::SyntheticMotion;
 using denoise_test::TinyBody;
 
 TEST(JointIk, RigidStartRecoversARigidMotion) {
-  const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
-  torch::manual_seed(4);
-  const auto rest = torch::randn({22, 3}, f64);
-  const auto r = AxisAngleToMatrix(torch::tensor({{0.3, -1.0, 2.0}}, f64));
-  const auto t = torch::tensor({{0.5, 1.0, -2.0}}, f64);
+    torch::manual_seed(4);
+  const auto rest = torch::randn({22, 3}, kF64);
+  const auto r = AxisAngleToMatrix(torch::tensor({{0.3, -1.0, 2.0}}, kF64));
+  const auto t = torch::tensor({{0.5, 1.0, -2.0}}, kF64);
   // SMPL rotates about the pelvis: joints = R (J - J0) + J0 + trans.
   const auto joints = (rest - rest[0]).matmul(r[0].t()) + rest[0] + t;
   torch::Tensor rot, trans;
-  RigidStart(rest, joints.unsqueeze(0), torch::ones({1, 22}, f64), &rot, &trans);
+  RigidStart(rest, joints.unsqueeze(0), torch::ones({1, 22}, kF64), &rot, &trans);
   EXPECT_TRUE(torch::allclose(rot, r, 1e-9, 1e-9));
   EXPECT_TRUE(torch::allclose(trans, t, 1e-9, 1e-9));
 }

@@ -11,11 +11,10 @@
 namespace mdvae {
 namespace {
 
-const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
 
 Observation Simple(int64_t n) {
   Observation o;
-  o.joints = torch::arange(n * 66, f64).reshape({n, 22, 3});
+  o.joints = torch::arange(n * 66, kF64).reshape({n, 22, 3});
   o.mask = torch::ones({n, 22}, torch::kBool);
   o.fps = 60.0;
   return o;
@@ -26,7 +25,7 @@ using testing::ErrorOf;
 TEST(Observation, WriteReadRoundTrip) {
   Observation o = Simple(4);
   o.mask[1][3] = false;
-  o.betas = torch::tensor({0.5, -0.25}, f64);
+  o.betas = torch::tensor({0.5, -0.25}, kF64);
   o.gt_joints = o.joints + 1.0;
   o.protocol = "gaussian 0.04";
   const std::string path = testing::TempDir() + "/obs.npz";
@@ -74,18 +73,18 @@ TEST(Observation, Errors) {
 
   const std::string dir = testing::TempDir();
   Npz bad;
-  bad.Set("joints", torch::zeros({3, 24, 3}, f64));
-  bad.Set("fps", torch::tensor(30.0, f64));
+  bad.Set("joints", torch::zeros({3, 24, 3}, kF64));
+  bad.Set("fps", torch::tensor(30.0, kF64));
   WriteNpz(dir + "/bad.npz", bad);
   EXPECT_EQ(ErrorOf([&] { ReadObservation(dir + "/bad.npz"); }),
             dir + "/bad.npz: joints must be [N,22,3], got [3, 24, 3]");
   Npz empty;
-  empty.Set("joints", torch::zeros({0, 22, 3}, f64));
-  empty.Set("fps", torch::tensor(30.0, f64));
+  empty.Set("joints", torch::zeros({0, 22, 3}, kF64));
+  empty.Set("fps", torch::tensor(30.0, kF64));
   WriteNpz(dir + "/empty.npz", empty);
   EXPECT_EQ(ErrorOf([&] { ReadObservation(dir + "/empty.npz"); }), dir + "/empty.npz: empty clip (0 frames)");
   Npz nofps;
-  nofps.Set("joints", torch::zeros({2, 22, 3}, f64));
+  nofps.Set("joints", torch::zeros({2, 22, 3}, kF64));
   WriteNpz(dir + "/nofps.npz", nofps);
   EXPECT_EQ(ErrorOf([&] { ReadObservation(dir + "/nofps.npz"); }), dir + "/nofps.npz: missing key 'fps'");
 }

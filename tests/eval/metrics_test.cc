@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "test_support.h"
 #include "eval/acceleration.h"
 #include "eval/foot_skating.h"
 #include "eval/position_error.h"
@@ -14,7 +15,6 @@
 namespace mdvae {
 namespace {
 
-const auto kF64 = torch::TensorOptions().dtype(torch::kFloat64);
 const double kNaN = std::nan("");
 
 torch::Tensor RandomJoints(int64_t n, uint64_t seed) {

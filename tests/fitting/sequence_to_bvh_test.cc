@@ -22,7 +22,6 @@ namespace mdvae {
 namespace {
 
 using testing::ErrorOf;
-const auto kF64 = torch::TensorOptions().dtype(torch::kFloat64);
 
 // A standing body (root turned model y up -> world z up) walking along x with
 // smooth, non-trivial joint rotations (limbs up to 0.3 rad per axis, spine

@@ -8,6 +8,7 @@
 #include "motion/motion_state.h"
 #include "motion_test_helpers.h"
 #include "smpl/body_model.h"
+#include "test_support.h"
 
 namespace mdvae {
 namespace {
@@ -15,7 +16,6 @@ namespace {
 using testing::MaxAbsDiff;
 using testing::RandomSequence;
 
-const auto kF64 = torch::TensorOptions().dtype(torch::kFloat64);
 
 // A walking-like clip: upright (rest y-up turned to world z-up by Rx(90)), turned by
 // `heading` about z, with small random wobbles, away from the origin.

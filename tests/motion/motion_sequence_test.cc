@@ -17,7 +17,6 @@ namespace {
 using testing::ErrorOf;
 using testing::RandomSequence;
 
-const auto kF64 = torch::TensorOptions().dtype(torch::kFloat64);
 
 NpyArray Scalar(double v) { return NpyArray::FromTensor(torch::tensor(v, kF64)); }
 

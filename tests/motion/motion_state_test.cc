@@ -5,6 +5,7 @@
 #include "geometry/rotations.h"
 #include "motion_test_helpers.h"
 #include "smpl/body_model.h"
+#include "test_support.h"
 
 namespace mdvae {
 namespace {
@@ -12,7 +13,6 @@ namespace {
 using testing::MaxAbsDiff;
 using testing::RandomSequence;
 
-const auto kF64 = torch::TensorOptions().dtype(torch::kFloat64);
 
 TEST(StateLayoutTest, BlocksTileTheState) {
   EXPECT_EQ(StateLayout::kTrans.offset, 0);

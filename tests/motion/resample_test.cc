@@ -6,6 +6,7 @@
 
 #include "geometry/rotations.h"
 #include "motion_test_helpers.h"
+#include "test_support.h"
 
 namespace mdvae {
 namespace {
@@ -14,7 +15,6 @@ using testing::ErrorOf;
 using testing::MaxAbsDiff;
 using testing::RandomSequence;
 
-const auto kF64 = torch::TensorOptions().dtype(torch::kFloat64);
 
 TEST(ResampleTest, IntegerRatioTakesEveryFourthFrameExactly) {
   // 123 frames at 120 Hz last 122/120 s: output frames at k/30 for k = 0..30.

@@ -5,6 +5,7 @@
 #include "geometry/rotations.h"
 #include "motion/motion_state.h"
 #include "motion_test_helpers.h"
+#include "test_support.h"
 
 namespace mdvae {
 namespace {
@@ -13,7 +14,6 @@ using testing::ErrorOf;
 using testing::MaxAbsDiff;
 using testing::RandomSequence;
 
-const auto kF64 = torch::TensorOptions().dtype(torch::kFloat64);
 
 torch::Tensor RandomStates(int64_t n, uint64_t seed) {
   const MotionSequence s = RandomSequence(n, 30.0, 0, seed);

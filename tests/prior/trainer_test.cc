@@ -182,12 +182,11 @@ TEST(BodyRegulariserTest, ReducedModelPosesTheChosenVerticesExactly) {
   BodyModelData d = testing::TinyBodyModelData();
   torch::manual_seed(4);
   const int64_t V = 60, J = 24;
-  const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
-  d.v_template = torch::randn({V, 3}, f64) * 0.3;
-  d.shapedirs = torch::randn({V, 3, 4}, f64) * 0.01;
-  d.posedirs = torch::randn({V, 3, 9 * (J - 1)}, f64) * 0.01;
-  d.j_regressor = torch::softmax(torch::randn({J, V}, f64), 1);
-  d.weights = torch::softmax(torch::randn({V, J}, f64) * 3, 1);
+    d.v_template = torch::randn({V, 3}, kF64) * 0.3;
+  d.shapedirs = torch::randn({V, 3, 4}, kF64) * 0.01;
+  d.posedirs = torch::randn({V, 3, 9 * (J - 1)}, kF64) * 0.01;
+  d.j_regressor = torch::softmax(torch::randn({J, V}, kF64), 1);
+  d.weights = torch::softmax(torch::randn({V, J}, kF64) * 3, 1);
   d.faces = torch::zeros({0, 3}, torch::kInt64);
   const StateToBody reg = MakeBodyRegulariser(d, 7, torch::kFloat64);
   const StateToBody joints_only = MakeBodyRegulariser(d, 0, torch::kFloat64);

@@ -132,17 +132,16 @@ TEST(BodyModelData, ErrorsNameTheFileAndKey) {
     torch::Tensor value;
     std::string expected;
   };
-  const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
-  const std::vector<Case> cases = {
-      {"posedirs", torch::zeros({5, 3, 17}, f64),
+    const std::vector<Case> cases = {
+      {"posedirs", torch::zeros({5, 3, 17}, kF64),
        "key 'posedirs' has shape [5, 3, 17], expected [V,3,9*(J-1)=18] (V=5, J=3)"},
-      {"shapedirs", torch::zeros({5, 2}, f64),
+      {"shapedirs", torch::zeros({5, 2}, kF64),
        "key 'shapedirs' has shape [5, 2], expected [V,3,B] (V=5, J=3)"},
-      {"J_regressor", torch::zeros({5, 3}, f64),
+      {"J_regressor", torch::zeros({5, 3}, kF64),
        "key 'J_regressor' has shape [5, 3], expected [J,V] (V=5, J=3)"},
-      {"weights", torch::zeros({5, 4}, f64),
+      {"weights", torch::zeros({5, 4}, kF64),
        "key 'weights' has shape [5, 4], expected [V,J] (V=5, J=3)"},
-      {"v_template", torch::zeros({5, 2}, f64),
+      {"v_template", torch::zeros({5, 2}, kF64),
        "key 'v_template' has shape [5, 2], expected [V,3] with V > 0"},
       {"kintree_table", torch::zeros({3, 3}, torch::kLong),
        "key 'kintree_table' has shape [3, 3], expected [2,J]"},

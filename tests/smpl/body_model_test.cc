@@ -9,6 +9,7 @@
 #include "geometry/rotations.h"
 #include "smpl/joint_names.h"
 #include "toy_models.h"
+#include "test_support.h"
 
 namespace mdvae {
 namespace {
@@ -17,7 +18,6 @@ using testing::RandomModel;
 using testing::TwoBoneModel;
 
 constexpr double kHalfPi = 1.57079632679489661923;
-const auto kF64 = torch::TensorOptions().dtype(torch::kFloat64);
 
 double MaxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
   return (a - b).abs().max().item<double>();
