@@ -15,7 +15,7 @@ option(MDVAE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MDVAE_USE_PCH "Precompile the LibTorch/Eigen headers" ON)
 # Loading the ~600 MB LibTorch PCH costs ~15 s of CPU per translation unit, more than
 # most of our files take to compile, so sources are merged into batches per target.
-option(MDVAE_UNITY_BUILD "Compile each target's sources in merged batches (faster clean builds)" OFF)
+option(MDVAE_UNITY_BUILD "Compile each target's sources in merged batches (faster clean builds)" ON)
 set(MDVAE_UNITY_BATCH_SIZE 8 CACHE STRING "Sources per merged translation unit")
 
 # find_package(Torch) so that a CUDA LibTorch can replace Debian's CPU one

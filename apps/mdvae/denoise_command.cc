@@ -78,15 +78,26 @@ LatentFitOptions OptimizeOptionsFromFlags() {
   return o;
 }
 
-ModeOutput OptimizeMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
-  const LatentFitOptions options = OptimizeOptionsFromFlags();
-  LatentFitSummary s;
+// A mode whose library entry points take (options, summary*) for sequences and observations.
+template <typename Summary, typename FromSequence, typename FromObservation>
+ModeOutput RunSummarisedMode(MotionDenoiser& model, const std::string& path, FromSequence from_sequence,
+                             FromObservation from_observation) {
+  Summary s;
   ModeOutput out;
-  out.result = SmplInput(model) ? OptimizeDenoiseSequence(model, body, ReadAmass(path), path, options, &s)
-                                : OptimizeDenoise(model, body, ReadObservation(path), path, options, &s);
+  out.result = SmplInput(model) ? from_sequence(ReadAmass(path), &s) : from_observation(ReadObservation(path), &s);
   out.summary_json = s.ToJson();
   out.summary_line = s.OneLine();
   return out;
+}
+
+ModeOutput OptimizeMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
+  const LatentFitOptions options = OptimizeOptionsFromFlags();
+  return RunSummarisedMode<LatentFitSummary>(
+      model, path,
+      [&](const MotionSequence& seq, LatentFitSummary* s) {
+        return OptimizeDenoiseSequence(model, body, seq, path, options, s);
+      },
+      [&](const Observation& obs, LatentFitSummary* s) { return OptimizeDenoise(model, body, obs, path, options, s); });
 }
 
 ClipFinetuneOptions FinetuneClipOptionsFromFlags() {
@@ -102,13 +113,14 @@ ClipFinetuneOptions FinetuneClipOptionsFromFlags() {
 
 ModeOutput FinetuneClipMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
   const ClipFinetuneOptions options = FinetuneClipOptionsFromFlags();
-  ClipFinetuneSummary s;
-  ModeOutput out;
-  out.result = SmplInput(model) ? FinetuneClipDenoiseSequence(model, body, ReadAmass(path), path, options, &s)
-                                : FinetuneClipDenoise(model, body, ReadObservation(path), path, options, &s);
-  out.summary_json = s.ToJson();
-  out.summary_line = s.OneLine();
-  return out;
+  return RunSummarisedMode<ClipFinetuneSummary>(
+      model, path,
+      [&](const MotionSequence& seq, ClipFinetuneSummary* s) {
+        return FinetuneClipDenoiseSequence(model, body, seq, path, options, s);
+      },
+      [&](const Observation& obs, ClipFinetuneSummary* s) {
+        return FinetuneClipDenoise(model, body, obs, path, options, s);
+      });
 }
 
 // Also validates the chosen mode's flags, before any model is loaded.
