@@ -15,18 +15,7 @@ if(MDVAE_USE_PCH)
   target_precompile_headers(mdvae_pch PRIVATE ${PROJECT_SOURCE_DIR}/cmake/pch.h)
 endif()
 
-# Test programs see GoogleTest's definitions, so they get a PCH of their own.
-function(mdvae_make_test_pch)
-  if(MDVAE_USE_PCH AND NOT TARGET mdvae_test_pch)
-    add_library(mdvae_test_pch OBJECT ${PROJECT_SOURCE_DIR}/cmake/pch.cc)
-    target_link_libraries(mdvae_test_pch PUBLIC mdvae_build_flags Ceres::ceres
-                          GTest::gtest GTest::gmock)
-    target_precompile_headers(mdvae_test_pch PRIVATE ${PROJECT_SOURCE_DIR}/cmake/pch.h
-                              <gtest/gtest.h>)
-  endif()
-endfunction()
-
-# pch: mdvae_pch (default) or mdvae_test_pch
+# PCH: the precompiled header target to reuse (default mdvae_pch)
 function(mdvae_apply_defaults target)
   cmake_parse_arguments(A "" "PCH" "" ${ARGN})
   if(NOT A_PCH)
@@ -72,8 +61,9 @@ function(mdvae_test_suite name)
   endif()
   target_link_libraries(test_${name} PRIVATE GTest::gtest GTest::gtest_main GTest::gmock)
   target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  mdvae_make_test_pch()
-  mdvae_apply_defaults(test_${name} PCH mdvae_test_pch)
+  # The library PCH serves the tests too (GoogleTest's -DGTEST_HAS_PTHREAD does not touch
+  # the precompiled headers): a second ~600 MB PCH costs more than parsing gtest per batch.
+  mdvae_apply_defaults(test_${name})
   set_target_properties(test_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
