@@ -23,6 +23,7 @@
 #include "motion/motion_state.h"
 #include "motion/windows.h"
 #include "prior/dvae_config.h"
+#include "bench_walk.h"
 #include "smpl/body_model.h"
 #include "smpl/open_body.h"
 
@@ -34,21 +35,9 @@ const BodyModel& Body() {
   return body;
 }
 
-MotionSequence Walk(int64_t n, double phase) {
-  MotionSequence s;
-  const auto t = torch::arange(n, torch::kFloat64) / 30.0 + phase;
-  s.root_orient = torch::zeros({n, 3}, torch::kFloat64);
-  s.root_orient.select(1, 0).fill_(M_PI / 2);
-  s.pose_body = 0.2 * torch::sin(2.0 * t.unsqueeze(1) + torch::arange(63, torch::kFloat64) * 0.1);
-  s.trans = torch::stack({0.5 * t, torch::zeros_like(t), torch::full_like(t, 0.9)}, 1);
-  s.betas = torch::zeros({0}, torch::kFloat64);
-  s.fps = 30.0;
-  return s;
-}
-
 Observation Noisy(int64_t n, double phase) {
   Observation o;
-  o.joints = SequenceJoints(Walk(n, phase), Body()).to(torch::kFloat64);
+  o.joints = SequenceJoints(bench::SyntheticWalk(n, phase), Body()).to(torch::kFloat64);
   o.joints = o.joints + 0.04 * torch::randn_like(o.joints);
   o.mask = torch::ones({n, 22}, torch::kBool);
   o.fps = 30.0;

@@ -20,6 +20,7 @@
 #include "motion/motion_state.h"
 #include "prior/dvae_config.h"
 #include "prior/state_normalizer.h"
+#include "bench_walk.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {
@@ -30,24 +31,12 @@ const BodyModel& Body() {
   return body;
 }
 
-MotionSequence Walk(int64_t n) {
-  MotionSequence s;
-  const auto t = torch::arange(n, torch::kFloat64) / 30.0;
-  s.root_orient = torch::zeros({n, 3}, torch::kFloat64);
-  s.root_orient.select(1, 0).fill_(M_PI / 2);
-  s.pose_body = 0.2 * torch::sin(2.0 * t.unsqueeze(1) + torch::arange(63, torch::kFloat64) * 0.1);
-  s.trans = torch::stack({0.5 * t, torch::zeros_like(t), torch::full_like(t, 0.9)}, 1);
-  s.betas = torch::zeros({0}, torch::kFloat64);
-  s.fps = 30.0;
-  return s;
-}
-
 // Random weights; the normaliser centred on the walk so that decoded bodies are plausible.
 MotionDenoiser RandomDenoiser(const std::string& config) {
   torch::manual_seed(0);
   MotionDenoiser model(MotionDvae(LoadDvaeConfig(config)), DenoiserConfig());
   StateStatistics stats;
-  stats.mean = StateFromSequence(Walk(30), Body(), torch::kFloat32).mean(0);
+  stats.mean = StateFromSequence(bench::SyntheticWalk(30), Body(), torch::kFloat32).mean(0);
   stats.std = torch::full({StateLayout::kDim}, 3.0);
   model->dvae()->SetStateStatistics(stats);
   model->eval();
@@ -67,7 +56,7 @@ Fixture& Get(const std::string& config) {
   f.model = RandomDenoiser(config);
   Observation o;
   torch::manual_seed(1);
-  o.joints = SequenceJoints(Walk(30), Body()).to(torch::kFloat64);
+  o.joints = SequenceJoints(bench::SyntheticWalk(30), Body()).to(torch::kFloat64);
   o.joints = o.joints + 0.01 * torch::randn_like(o.joints);  // 1 cm
   o.mask = torch::ones({30, 22}, torch::kBool);
   o.fps = 30.0;
