@@ -13,6 +13,12 @@ DEFINE_string(config, "cpu", "Network config: 'cpu', 'paper', 'tiny' or a config
 DEFINE_int32(seed, 0, "Random seed");
 DEFINE_int32(threads, 0, "Intra-op threads for LibTorch (0: all cores)");
 DEFINE_bool(progress, true, "Show progress bars on stderr");
+DEFINE_string(noisy, "",
+              "finetune: folder(s), comma-separated, of noisy observation .npz files (docs/denoising.md); "
+              "evaluate: the noisy input (file or folder) to score beside the prediction");
+DEFINE_double(decoder_variance_cm2, 0.0,
+              "finetune: sigma_x^2 of Eq. 11 to store in the denoiser (cm^2 per coordinate; 0: 1, the "
+              "seed's; `mdvae reconstruct` measures it); denoise: override the model's (0: keep)");
 
 namespace mdvae::app {
 

@@ -12,6 +12,8 @@ DECLARE_string(config);     // network config name or file
 DECLARE_int32(seed);        // RNG seed
 DECLARE_int32(threads);     // intra-op threads (0: all cores)
 DECLARE_bool(progress);     // progress bars on stderr
+DECLARE_string(noisy);      // noisy observations (finetune: folders; evaluate: file or folder)
+DECLARE_double(decoder_variance_cm2);  // sigma_x^2 of Eq. 11 (finetune stores, denoise overrides)
 
 namespace mdvae::app {
 // Default body model: data/body/neutral.npz beside the executable's source

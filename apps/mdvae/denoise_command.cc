@@ -10,6 +10,7 @@
 #include <gflags/gflags.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -155,12 +156,17 @@ MDVAE_COMMAND(denoise, "denoise",
   MotionDenoiser model = LoadDenoiser(FindDenoiserCheckpoint(FLAGS_model));
   const BodyModel body = BodyModel::Load(BodyPathFromFlags());
   CheckModelMatchesBody(model, body, FLAGS_model);
+  if (FLAGS_decoder_variance_cm2 != 0.0) model->SetDecoderVariance(FLAGS_decoder_variance_cm2);
   // Every input is denoised before anything is written, so a bad input leaves no output.
   std::vector<std::pair<std::string, ModeOutput>> results;
   for (const std::string& in : inputs) {
     const std::string path = in_files.OutputFor(in, out);
     CheckNotAnInput(path + ".summary.json", {in});
+    const auto start = std::chrono::steady_clock::now();
     results.emplace_back(path, run(model, body, in));
+    // Reading, IK, networks and assembly of this clip (not the write).
+    results.back().second.result.runtime_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!results.back().second.summary_line.empty()) std::cout << results.back().second.summary_line << "\n";
   }
   // BVH takes are made before anything is written too (a bad --rig leaves no output).

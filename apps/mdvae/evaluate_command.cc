@@ -20,7 +20,6 @@ DEFINE_string(pred, "", "evaluate: prediction .npz (denoise output or AMASS sequ
 DEFINE_double(eval_contact_height, 0.05, "evaluate: foot contact: metres above the joint's lowest height");
 DEFINE_double(eval_contact_vspeed, 0.10, "evaluate: foot contact: largest vertical speed (m/s)");
 // --noisy is defined by finetune_command.cc (same name, a file or folder of observations).
-DECLARE_string(noisy);
 
 namespace mdvae::app {
 

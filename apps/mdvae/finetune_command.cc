@@ -20,18 +20,17 @@
 #include "smpl/body_model.h"
 
 DEFINE_string(prior, "", "finetune: prior training run folder (best.npz or checkpoint.npz)");
-DEFINE_string(noisy, "", "finetune: folder(s), comma-separated, of noisy observation .npz files (docs/denoising.md)");
 DEFINE_string(finetune_observation, "joints3d",
               "finetune: 'joints3d' (observation schema) or 'smpl' (AMASS .npz parameters)");
 DEFINE_int32(finetune_epochs, 500, "finetune: maximum epochs");
 DEFINE_int32(finetune_patience, 10, "finetune: stop after this many epochs without a better validation loss");
 DEFINE_int32(finetune_batch_size, 0, "finetune: windows per step (0: the prior config's)");
-DEFINE_double(finetune_lr, 1e-4, "finetune: Adamax learning rate");
+DEFINE_double(finetune_lr, 1e-3, "finetune: Adamax learning rate (HuMoR's 1e-4 needs hundreds of epochs)");
 DEFINE_int32(finetune_stride, 10, "finetune: frames between window starts");
-DEFINE_int32(finetune_anneal_epochs, 20, "finetune: motion-KL annealing epochs (0: none)");
+DEFINE_int32(finetune_anneal_epochs, 5, "finetune: motion-KL annealing epochs (0: none)");
 DEFINE_int32(finetune_val_every, 10, "finetune: every Nth clip (by name) validates");
-DEFINE_double(noise_prior_lambda, 2.0, "finetune: noise prior IG(lambda/2, lambda/2 s^2)");
-DEFINE_double(noise_prior_scale_cm, 1.0, "finetune: noise prior scale s in cm");
+DEFINE_double(noise_prior_lambda, 4.0, "finetune: noise prior IG(lambda/2, lambda/2 s^2)");
+DEFINE_double(noise_prior_scale_cm, 3.0, "finetune: noise prior scale s in cm");
 DEFINE_bool(full_elbo, true, "finetune: keep 0.5 E[log v] in the data term (the seed drops it)");
 
 namespace mdvae::app {
@@ -68,6 +67,7 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   config.noise_prior_lambda = FLAGS_noise_prior_lambda;
   config.noise_prior_scale_cm = FLAGS_noise_prior_scale_cm;
   config.full_elbo = FLAGS_full_elbo;
+  if (FLAGS_decoder_variance_cm2 != 0.0) config.decoder_variance_cm2 = FLAGS_decoder_variance_cm2;
   config.window = dvae->config().window;
   config.stride = FLAGS_finetune_stride;
   config.prior_config = DvaeConfigToJson(dvae->config());

@@ -7,12 +7,14 @@ DEFINE_double(unit_scale, 0.0, "Metres per BVH length unit (0: guess from the ta
 DEFINE_string(up_axis, "", "Up axis of the BVH: x, y or z, optionally signed (default: guess)");
 DEFINE_int32(max_frames, 0, "Import only the first N frames of a take (0: all)");
 // Solver budget (0: RealTakeFitOptions(), fitting/fit_targets.h).
+// The "(0: ...)" defaults quote RealTakeFitOptions() (fitting/fit_targets.cc): keep them in step.
 DEFINE_int32(fit_shape_frames, 0, "Frames (evenly spaced) the shape stage fits (0: 10)");
-DEFINE_int32(fit_shape_iterations, 0, "Iteration limit of the shape stage (0: 15)");
+DEFINE_int32(fit_shape_iterations, 0, "Iteration limit of the shape stage (0: 50)");
 DEFINE_int32(fit_frame_iterations, 0,
-             "Iteration limit of a warm-started frame in the pose stage (0: 5)");
+             "Iteration limit of a warm-started frame in the pose stage (0: 20)");
 DEFINE_double(fit_function_tolerance, 0.0,
-              "Relative cost change that stops a frame's fit (0: 1e-6)");
+              "Relative cost change that stops a solve: shape stage and chunk starts (0: 3e-3), "
+              "and warm-started frames (0: 1e-3)");
 
 namespace mdvae::app {
 
@@ -42,6 +44,7 @@ RetargetOptions RetargetOptionsFromFlags() {
   }
   if (positive_or_zero("--fit_function_tolerance", FLAGS_fit_function_tolerance)) {
     o.fit.frame_function_tolerance = FLAGS_fit_function_tolerance;
+    o.fit.warm_frame_function_tolerance = FLAGS_fit_function_tolerance;
   }
   return o;
 }

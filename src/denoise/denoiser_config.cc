@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include "common/error.h"
 
 namespace mdvae {
@@ -15,6 +17,9 @@ void DenoiserConfig::Validate(const std::string& where) const {
   if (!(noise_prior_lambda > 0)) throw MakeError(where, "noise_prior_lambda must be > 0");
   if (!(noise_prior_scale_cm > 0)) throw MakeError(where, "noise_prior_scale_cm must be > 0");
   if (!(alpha_floor > 0)) throw MakeError(where, "alpha_floor must be > 0");
+  if (!(decoder_variance_cm2 > 0) || !std::isfinite(decoder_variance_cm2)) {
+    throw MakeError(where, "decoder_variance_cm2 must be > 0, got ", decoder_variance_cm2);
+  }
   if (window < 1 || stride < 1) throw MakeError(where, "window and stride must be >= 1");
 }
 
@@ -25,6 +30,7 @@ std::string DenoiserConfigToJson(const DenoiserConfig& c) {
   j["predictor_hidden"] = c.predictor_hidden;
   j["noise_prior_lambda"] = c.noise_prior_lambda;
   j["noise_prior_scale_cm"] = c.noise_prior_scale_cm;
+  j["decoder_variance_cm2"] = c.decoder_variance_cm2;
   j["full_elbo"] = c.full_elbo;
   j["alpha_floor"] = c.alpha_floor;
   j["window"] = c.window;
@@ -45,6 +51,7 @@ DenoiserConfig DenoiserConfigFromJson(const std::string& text, const std::string
       else if (key == "noise_prior_lambda") c.noise_prior_lambda = value.get<double>();
       else if (key == "noise_prior_scale_cm") c.noise_prior_scale_cm = value.get<double>();
       else if (key == "full_elbo") c.full_elbo = value.get<bool>();
+      else if (key == "decoder_variance_cm2") c.decoder_variance_cm2 = value.get<double>();
       else if (key == "alpha_floor") c.alpha_floor = value.get<double>();
       else if (key == "window") c.window = value.get<int>();
       else if (key == "stride") c.stride = value.get<int>();

@@ -12,11 +12,17 @@ struct DenoiserConfig {
   int observation_dim = 66;  // 22 joints x 3
   int predictor_hidden = 0;  // LSTM / MLP width of the two predictors; 0 = the prior's lstm_hidden
   // Noise prior IG(lambda/2, lambda/2 * s^2) per coordinate, s = noise_prior_scale_cm. As a
-  // scale mixture, y - M(x) is then Student-t with lambda degrees of freedom and scale s:
-  // lambda = 2 is the weakest prior whose posterior still has alpha > 1 after one residual
-  // (alpha = 1.5): heavy tails, so outliers and 4 cm noise both stay explainable.
-  double noise_prior_lambda = 2.0;
-  double noise_prior_scale_cm = 1.0;
+  // scale mixture, y - M(x) is then Student-t with lambda degrees of freedom and scale s.
+  // lambda = 4, s = 3 cm: prior mean E[v] = lambda s^2 / (lambda - 2) = 18 cm^2 (4.2 cm, the
+  // size of pose-estimator and the 4 cm protocol's noise) with tails heavy enough for outliers.
+  // The seed's IG(1, 1) (lambda = 2, s = 1 in these units) has no mean and, in session 2, let
+  // q_gamma explain 16 cm of decoder misfit as noise (docs/denoising.md, "Noise prior").
+  double noise_prior_lambda = 4.0;
+  double noise_prior_scale_cm = 3.0;
+  // sigma_x^2 of Eq. 11 (cm^2 per coordinate): how far M_beta(mu_x) is from clean motion. The
+  // seed's 1 cm^2 trusts the decoder far more than a small prior earns; `mdvae reconstruct`
+  // measures the prior's own per-coordinate error on clean held-out windows.
+  double decoder_variance_cm2 = 1.0;
   bool full_elbo = true;     // keep +0.5 E[log v] in the data term (the seed drops it)
   double alpha_floor = 1e-3; // alpha = 1 + floor + softplus(.), beta = floor + softplus(.)
   int window = 30;           // T (frames after x0)

@@ -1,5 +1,8 @@
 #include "denoise/denoiser_networks.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace mdvae {
 
 InitialStatePredictorImpl::InitialStatePredictorImpl(int64_t state_dim, int64_t lstm_hidden,
@@ -28,6 +31,19 @@ NoisePredictorImpl::NoisePredictorImpl(int64_t decoder_hidden, int64_t observati
     : observation_dim_(observation_dim), floor_(floor) {
   head_ = register_module("head", Mlp(decoder_hidden + 2 * observation_dim, mlp_hidden,
                                       2 * observation_dim));
+}
+
+void NoisePredictorImpl::StartAt(double a0, double b0) {
+  // softplus^-1(u) = log(exp(u) - 1)
+  const auto inverse_softplus = [](double u) { return std::log(std::expm1(u)); };
+  const double a = inverse_softplus(std::max(a0 - 1.0 - floor_, 0.1));
+  const double b = inverse_softplus(std::max(b0 - floor_, 1e-3));
+  torch::NoGradGuard no_grad;
+  auto params = head_->named_parameters();
+  params["output.weight"].mul_(0.01);
+  auto bias = params["output.bias"];
+  bias.narrow(0, 0, observation_dim_).fill_(a);
+  bias.narrow(0, observation_dim_, observation_dim_).fill_(b);
 }
 
 InverseGammaParams NoisePredictorImpl::forward(const torch::Tensor& h, const torch::Tensor& y,

@@ -48,6 +48,11 @@ class NoisePredictorImpl : public torch::nn::Module {
   // h [B,L,H], y and mask [B,L,O] -> alpha, beta [B,L,O].
   InverseGammaParams forward(const torch::Tensor& h, const torch::Tensor& y,
                              const torch::Tensor& mask);
+  // Initialisation: output-layer weights shrunk 100x and biases set so that every
+  // (alpha, beta) starts near (max(a0, 1.1 + floor), b0), the noise prior. From the default
+  // init (alpha ~ 1.7, beta ~ 0.7: E[1/v] ~ 2.4 cm^-2) the first epochs' huge residuals
+  // drove beta up for many epochs before the encoder learnt to fit.
+  void StartAt(double a0, double b0);
 
  private:
   int64_t observation_dim_;

@@ -14,9 +14,19 @@ MotionDenoiserImpl::MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& co
                                    InitialStatePredictor(c.state_dim, hidden, c.mlp_hidden));
   noise_ = register_module("noise", NoisePredictor(c.lstm_hidden, config_.observation_dim,
                                                    c.mlp_hidden, config_.alpha_floor));
+  // q_gamma starts at the noise prior (a checkpoint load overwrites this).
+  const double a0 = 0.5 * config_.noise_prior_lambda;
+  noise_->StartAt(a0, a0 * config_.noise_prior_scale_cm * config_.noise_prior_scale_cm);
   for (auto& p : dvae_->decoder()->parameters()) p.set_requires_grad(false);
   for (auto& p : dvae_->prior()->parameters()) p.set_requires_grad(false);
   train(true);
+}
+
+void MotionDenoiserImpl::SetDecoderVariance(double cm2) {
+  DenoiserConfig c = config_;
+  c.decoder_variance_cm2 = cm2;
+  c.Validate("--decoder_variance_cm2");
+  config_ = c;
 }
 
 void MotionDenoiserImpl::train(bool on) {

@@ -48,6 +48,9 @@ class MotionDenoiserImpl : public torch::nn::Module {
   void train(bool on = true) override;
 
   const DenoiserConfig& config() const { return config_; }
+  // Inference-time override of sigma_x^2 in Eq. 11 (`mdvae denoise --decoder_variance_cm2`);
+  // throws mdvae::Error unless > 0.
+  void SetDecoderVariance(double cm2);
   MotionDvae dvae() const { return dvae_; }
 
  private:

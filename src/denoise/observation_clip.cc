@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "denoise/shape_from_joints.h"
 #include "motion/motion_state.h"
 #include "motion/resample.h"
 #include "motion/windows.h"
@@ -51,7 +52,8 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
   if (clip.joints.size(0) < 2) {
     throw MakeError(where, "clip too short: ", clip.joints.size(0), " frame(s) at 30 Hz, need >= 2");
   }
-  clip.betas = prepared.betas.defined() ? prepared.betas : torch::zeros({0}, torch::kFloat64);
+  // Joints alone: fit the shape once from the bone lengths (denoise/shape_from_joints.h).
+  clip.betas = prepared.betas.defined() ? prepared.betas : FitBetasToBoneLengths(body, clip.joints, clip.mask);
   const MotionSequence seq = FitJointsIk(body, clip.joints, clip.mask, clip.betas, kDefaultTargetFps, ik);
   clip.states = StateFromSequence(seq, body, torch::kFloat32);
   return clip;
@@ -78,6 +80,12 @@ ObservationClip ClipFromSequence(const MotionSequence& input, const BodyModel& b
 ClipWindows MakeClipWindows(const ObservationClip& clip, int64_t T, int64_t stride, bool cover_end) {
   const int64_t n = clip.num_frames();
   if (n < 2) throw MakeError(clip.name, "clip too short: ", n, " frame(s), need >= 2");
+  if (cover_end && stride > T) {
+    // Windows hold T+1 frames: a longer stride leaves frames with no estimate (or, at T+1,
+    // windows that share no frame to cross-fade over).
+    throw MakeError(clip.name, "window stride ", stride, " is longer than the model's window of ", T,
+                    " frames; use a stride of 1..", T);
+  }
   WindowOptions options;
   options.frames = std::min<int64_t>(T, n - 1);
   options.stride = stride;

@@ -34,7 +34,7 @@ WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const D
     const auto v = InverseGammaMean(out.noise.alpha, out.noise.beta);  // cm^2
     states.push_back(x);
     decoded.push_back(m);
-    fused.push_back(FuseEstimate(m, b.y, b.mask, v, 1.0));
+    fused.push_back(FuseEstimate(m, b.y, b.mask, v, model->config().decoder_variance_cm2));
     variance.push_back(v.reshape({len, length, 22, 3}).mean(-1));
   }
   const auto cat = [](std::vector<torch::Tensor>& v) { return v.size() == 1 ? v[0] : torch::cat(v); };
@@ -149,6 +149,8 @@ void WriteDenoiseResult(const std::string& path, const DenoiseResult& r) {
   extra.Set("noise_variance", r.noise_variance.to(torch::kFloat64).contiguous());
   extra.Set("mask", r.mask.to(torch::kUInt8).contiguous());
   extra.Set("fps", torch::tensor(r.fps, torch::kFloat64));
+  // eval/eval_case.h reads it for the runtime-per-frame column.
+  if (std::isfinite(r.runtime_s)) extra.Set("runtime_s", torch::tensor(r.runtime_s, torch::kFloat64));
   WriteAmass(path, r.motion, &extra);
 }
 

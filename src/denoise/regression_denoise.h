@@ -7,6 +7,7 @@
 
 #include <torch/torch.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct DenoiseResult {
   torch::Tensor mask;            // [N,22] bool, the observation's (after PrepareObservation)
   MotionSequence motion;         // decoded SMPL parameters (root_orient, pose_body, trans, betas)
   double fps = 30.0;             // the input's rate
+  double runtime_s = NAN;        // wall seconds spent on the clip (set by the caller; key 'runtime_s')
 };
 
 // Denoises a prepared 30 Hz clip; results at 30 Hz.

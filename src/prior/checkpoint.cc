@@ -83,6 +83,11 @@ void CheckConfigMatches(const DvaeConfig& stored, const DvaeConfig& requested,
                       v.second, ")");
     }
   }
+  if (stored.decoder_output != requested.decoder_output) {
+    throw MakeError(where, "checkpoint config '", stored.name, "' (decoder_output ", stored.decoder_output,
+                    ") does not match the requested config '", requested.name, "' (decoder_output ",
+                    requested.decoder_output, ")");
+  }
 }
 
 void LoadCheckpoint(const std::string& path, MotionDvae& model, Adamax* optimizer,

@@ -45,11 +45,15 @@ void DvaeConfig::Validate(const std::string& where) const {
   if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) {
     throw MakeError(where, "learning_rate must be positive, got ", learning_rate);
   }
+  if (decoder_output != "absolute" && decoder_output != "offset") {
+    throw MakeError(where, "decoder_output must be \"absolute\" or \"offset\", got \"", decoder_output, "\"");
+  }
 }
 
 DvaeConfig DvaeConfigFromJson(const std::string& text, const std::string& where) {
   DvaeConfig c;
-  std::map<std::string, std::string*> strings = {{"name", &c.name}, {"comment", &c.comment}};
+  std::map<std::string, std::string*> strings = {
+      {"name", &c.name}, {"comment", &c.comment}, {"decoder_output", &c.decoder_output}};
   std::map<std::string, int*> ints = {
       {"state_dim", &c.state_dim},   {"latent_dim", &c.latent_dim}, {"lstm_hidden", &c.lstm_hidden},
       {"mlp_hidden", &c.mlp_hidden}, {"window", &c.window},         {"batch_size", &c.batch_size},
@@ -89,7 +93,8 @@ std::string DvaeConfigToJson(const DvaeConfig& c) {
                       {"window", num(c.window)},
                       {"batch_size", num(c.batch_size)},
                       {"epochs", num(c.epochs)},
-                      {"learning_rate", num(c.learning_rate)}};
+                      {"learning_rate", num(c.learning_rate)},
+                      {"decoder_output", str(c.decoder_output)}};
   return WriteFlatJson(o);
 }
 

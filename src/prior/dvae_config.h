@@ -8,6 +8,7 @@
 namespace mdvae {
 
 struct DvaeConfig {
+  bool offset_output() const { return decoder_output == "offset"; }
   std::string name = "paper";
   std::string comment;     // free text: why these sizes
   int state_dim = 201;     // D, the size of one frame's state x_t (motion/motion_state.h)
@@ -18,9 +19,17 @@ struct DvaeConfig {
   int batch_size = 64;
   int epochs = 200;
   double learning_rate = 1e-4;  // Adamax, as HuMoR
+  // How d_x's output becomes mu_x (seed Eq. 1 writes mu_x = d_x(h_t)):
+  //  "absolute": mu_x(t) = mean + std * d_x(h_t), the seed's form;
+  //  "offset":   mu_x(t) = x0 + std * d_x(h_t), the same network read as a displacement from
+  //              the window's first frame. Still a function of (h_t, x0), so p(x_t | z_{1:t}, x0)
+  //              keeps its form; the decoder no longer has to carry x0 through d_ini and the
+  //              LSTM to reproduce it (see docs/ARCHITECTURE.md, "Decoder output").
+  // Configs without the key are "absolute" (checkpoints written before the key existed).
+  std::string decoder_output = "absolute";
 
-  // Throws mdvae::Error("<where>: ...") on non-positive sizes or an mlp_hidden
-  // that is not a multiple of the 16 GroupNorm groups.
+  // Throws mdvae::Error("<where>: ...") on non-positive sizes, an mlp_hidden
+  // that is not a multiple of the 16 GroupNorm groups or an unknown decoder_output.
   void Validate(const std::string& where) const;
 };
 

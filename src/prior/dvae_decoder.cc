@@ -2,7 +2,7 @@
 
 namespace mdvae {
 
-DvaeDecoderImpl::DvaeDecoderImpl(const DvaeConfig& c) {
+DvaeDecoderImpl::DvaeDecoderImpl(const DvaeConfig& c) : offset_output_(c.offset_output()) {
   normalizer_ = register_module("normalizer", StateNormalizer(c.state_dim));
   initial_state_ = register_module(
       "initial_state", DecoderInitialState(c.state_dim, c.mlp_hidden, c.lstm_hidden));
@@ -19,8 +19,11 @@ LstmState DvaeDecoderImpl::Step(const torch::Tensor& z_t, const LstmState& state
   return {h, c};
 }
 
-torch::Tensor DvaeDecoderImpl::Mean(const torch::Tensor& h) {
-  return normalizer_->Denormalize(output_(h));
+torch::Tensor DvaeDecoderImpl::Mean(const torch::Tensor& h, const torch::Tensor& x0) {
+  if (!offset_output_) return normalizer_->Denormalize(output_(h));
+  // The state's own std scales the displacement: unit-scale network outputs, as "absolute".
+  const auto start = h.dim() == 3 ? x0.unsqueeze(1) : x0;
+  return start + normalizer_->std() * output_(h);
 }
 
 LatentPriorImpl::LatentPriorImpl(const DvaeConfig& c) : latent_dim_(c.latent_dim) {

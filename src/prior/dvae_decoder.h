@@ -2,6 +2,7 @@
 //   h_0 = d_ini(x0)                     (both LSTM states h0 and c0)
 //   h_t = d_h(h_{t-1}, z_t)             (one LSTM, shared by the two heads)
 //   mu_x(t) = d_x(h_t)                  p(x_t | z_{1:t}, x0) = N(mu_x, I)
+//     (config decoder_output "offset": mu_x(t) = x0 + std * d_x(h_t), see dvae_config.h)
 //   [mu_z, logvar_z](t+1) = d_z(h_t)    p(z_{t+1} | z_{1:t}, x0); z_1's prior is d_z(h_0)
 // DvaeDecoder holds d_ini, d_h and d_x; LatentPrior holds d_z.
 #pragma once
@@ -20,7 +21,8 @@ class DvaeDecoderImpl : public torch::nn::Module {
 
   LstmState Initial(const torch::Tensor& x0);                         // [B,D] -> h0, c0 [B,H]
   LstmState Step(const torch::Tensor& z_t, const LstmState& state);   // z_t [B,Z]
-  torch::Tensor Mean(const torch::Tensor& h);                         // [...,H] -> mu_x [...,D]
+  // h [B,T,H] (or [B,H]), x0 [B,D] -> mu_x [B,T,D] (or [B,D]); x0 is read by "offset" only.
+  torch::Tensor Mean(const torch::Tensor& h, const torch::Tensor& x0);
 
   DecoderInitialState initial_state() const { return initial_state_; }
   torch::nn::LSTMCell lstm() const { return lstm_; }
@@ -30,6 +32,7 @@ class DvaeDecoderImpl : public torch::nn::Module {
  private:
   // Parameter names: initial_state.mlp.*, lstm.{weight_ih,weight_hh,bias_ih,bias_hh}, output.*;
   // buffers normalizer.{mean,std}. d_ini reads the normalised x0; Mean() denormalises d_x.
+  bool offset_output_ = false;
   StateNormalizer normalizer_{nullptr};
   DecoderInitialState initial_state_{nullptr};
   torch::nn::LSTMCell lstm_{nullptr};

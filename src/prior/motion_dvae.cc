@@ -78,7 +78,7 @@ DecoderOutput MotionDvaeImpl::Decode(const torch::Tensor& x0, const torch::Tenso
   const auto h_all = torch::stack(hs, 1);  // [B,T+1,H]
   DecoderOutput out;
   out.h = h_all.slice(1, 1);
-  out.mu_x = decoder_->Mean(out.h);
+  out.mu_x = decoder_->Mean(out.h, x0);
   GaussianParams p = prior_(h_all.slice(1, 0, T));  // prior of z_t from h_{t-1}
   out.mu_p = p.mu;
   out.logvar_p = p.logvar;
@@ -103,7 +103,7 @@ PriorRollout MotionDvaeImpl::SamplePrior(const torch::Tensor& x0, int64_t T,
   PriorRollout out;
   out.z = torch::stack(zs, 1);
   out.decoded.h = torch::stack(hs, 1);
-  out.decoded.mu_x = decoder_->Mean(out.decoded.h);
+  out.decoded.mu_x = decoder_->Mean(out.decoded.h, x0);
   out.decoded.mu_p = torch::stack(mus, 1);
   out.decoded.logvar_p = torch::stack(logvars, 1);
   return out;

@@ -7,11 +7,49 @@
 #include "denoise/denoise_test_util.h"
 #include "denoise/elbo_terms.h"
 #include "denoise/observation_clip.h"
+#include "test_support.h"
 
 namespace mdvae {
 namespace {
 
 using namespace denoise_test;
+using testing::ErrorOf;
+
+TEST(MotionDenoiser, NoisePredictorStartsAtTheNoisePrior) {
+  // lambda 8, s 2 cm: IG(4, 16); alpha and beta start within a few percent of them, so
+  // E[v] = beta / (alpha - 1) starts near the prior mean 16 / 3 cm^2.
+  DenoiserConfig c = TinyDenoiserConfig();
+  c.noise_prior_lambda = 8.0;
+  c.noise_prior_scale_cm = 2.0;
+  torch::manual_seed(5);
+  MotionDenoiser model(MotionDvae(TinyDvaeConfig()), c);
+  const int64_t B = 2, L = 7;
+  DenoiserBatch b{torch::randn({B, L, 201}), torch::randn({B, L, 66}) * 20, torch::ones({B, L, 66}),
+                  torch::Tensor()};
+  const DenoiserOutput out = model->Forward(b, false);
+  EXPECT_NEAR(out.noise.alpha.mean().item<double>(), 4.0, 0.1);
+  EXPECT_NEAR(out.noise.beta.mean().item<double>(), 16.0, 0.4);
+  EXPECT_LT((out.noise.alpha - 4.0).abs().max().item<double>(), 0.3);
+}
+
+TEST(MotionDenoiser, DecoderVarianceOverrideIsValidated) {
+  MotionDenoiser model = TinyDenoiser();
+  EXPECT_DOUBLE_EQ(model->config().decoder_variance_cm2, 1.0);
+  model->SetDecoderVariance(9.0);
+  EXPECT_DOUBLE_EQ(model->config().decoder_variance_cm2, 9.0);
+  EXPECT_THROW(model->SetDecoderVariance(-1.0), Error);
+  EXPECT_DOUBLE_EQ(model->config().decoder_variance_cm2, 9.0);  // unchanged by a refused value
+}
+
+TEST(DenoiserConfig, DecoderVarianceRoundTripsAndIsChecked) {
+  DenoiserConfig c;
+  c.decoder_variance_cm2 = 6.25;
+  EXPECT_DOUBLE_EQ(DenoiserConfigFromJson(DenoiserConfigToJson(c), "d.json").decoder_variance_cm2, 6.25);
+  // Files written before the key existed keep the seed's sigma_x^2 = 1.
+  EXPECT_DOUBLE_EQ(DenoiserConfigFromJson("{}", "d.json").decoder_variance_cm2, 1.0);
+  EXPECT_EQ(ErrorOf([] { DenoiserConfigFromJson("{\"decoder_variance_cm2\": 0}", "d.json"); }),
+            "d.json: decoder_variance_cm2 must be > 0, got 0");
+}
 
 TEST(MotionDenoiser, ShapesAndFrozenPrior) {
   MotionDenoiser model = TinyDenoiser();

@@ -46,6 +46,11 @@ TEST(RegressionDenoise, RoundTripWritesTheDocumentedFile) {
   }
   EXPECT_EQ(npz.Tensor("poses").size(0), 15);
   EXPECT_TRUE(torch::allclose(npz.Tensor("joints"), r.joints));
+  EXPECT_FALSE(npz.Has("runtime_s"));  // not timed: no key
+  DenoiseResult timed = r;
+  timed.runtime_s = 0.25;
+  WriteDenoiseResult(path, timed);
+  EXPECT_DOUBLE_EQ(ReadNpz(path).Tensor("runtime_s").item<double>(), 0.25);
 }
 
 TEST(RegressionDenoise, WindowsAreStitchedAndFramesRateIsKept) {
@@ -62,6 +67,8 @@ TEST(RegressionDenoise, WindowsAreStitchedAndFramesRateIsKept) {
   const DenoiseResult s = DenoiseClip(model, body, clip, FastOptions());
   const ClipWindows w = MakeClipWindows(clip, 6, 3, true);
   ASSERT_GT(w.starts.size(), 2u);
+  EXPECT_EQ(ErrorOf([&] { MakeClipWindows(clip, 6, 7, true); }),
+            "obs.npz: window stride 7 is longer than the model's window of 6 frames; use a stride of 1..6");
   std::vector<torch::Tensor> per_window;
   for (size_t k = 0; k < w.starts.size(); ++k) {
     ObservationClip one = clip;

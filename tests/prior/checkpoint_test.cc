@@ -127,6 +127,14 @@ TEST(CheckpointTest, RefusesAnotherConfigWithOneLineAndChangesNothing) {
   EXPECT_TRUE(torch::equal(w0, b->named_parameters()["decoder.lstm.weight_ih"]));
   EXPECT_EQ(ReadFileToString(path), before);
 
+  // Same sizes but another output form: the weights would mean something else.
+  DvaeConfig offset = small;
+  offset.decoder_output = "offset";
+  MotionDvae o(offset);
+  EXPECT_EQ(ErrorOf([&] { LoadCheckpoint(path, o, nullptr, nullptr, nullptr); }),
+            path + ": checkpoint config 'cpu' (decoder_output absolute) does not match the requested "
+                   "config 'cpu' (decoder_output offset)");
+
   // Same sizes under another name are accepted; training settings may differ.
   DvaeConfig renamed = small;
   renamed.name = "mine";

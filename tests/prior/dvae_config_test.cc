@@ -134,6 +134,18 @@ TEST(DvaeConfig, BadValuesAreErrors) {
             "c.json: lstm_hidden must be positive, got 0");
   EXPECT_EQ(ErrorOf([] { DvaeConfigFromJson("{\"learning_rate\": \"fast\"}", "c.json"); }),
             "c.json: 'learning_rate' must be a number");
+  EXPECT_EQ(ErrorOf([] { DvaeConfigFromJson("{\"decoder_output\": \"delta\"}", "c.json"); }),
+            "c.json: decoder_output must be \"absolute\" or \"offset\", got \"delta\"");
+}
+
+TEST(DvaeConfig, DecoderOutputDefaultsToTheSeedsAndRoundTrips) {
+  EXPECT_EQ(DvaeConfigFromJson("{}", "c.json").decoder_output, "absolute");
+  EXPECT_EQ(LoadDvaeConfig("paper").decoder_output, "absolute");
+  DvaeConfig c;
+  c.decoder_output = "offset";
+  const DvaeConfig back = DvaeConfigFromJson(DvaeConfigToJson(c), "c.json");
+  EXPECT_EQ(back.decoder_output, "offset");
+  EXPECT_TRUE(back.offset_output());
 }
 
 }  // namespace

@@ -66,6 +66,35 @@ TEST(MotionDvae, ForwardWithoutSamplingUsesPosteriorMeansAndDecodeAgrees) {
   EXPECT_TRUE(torch::allclose(dec.h, out.h));
 }
 
+TEST(MotionDvae, OffsetOutputIsADisplacementFromX0ScaledByTheStateStd) {
+  torch::manual_seed(11);
+  DvaeConfig c = TinyConfig();
+  c.decoder_output = "offset";
+  MotionDvae model(c);
+  const auto std = torch::rand({c.state_dim}) + 0.5;
+  model->SetStateStatistics({torch::randn({c.state_dim}), std});
+  const auto x0 = torch::randn({2, c.state_dim});
+  const auto z = torch::randn({2, 4, c.latent_dim});
+  {
+    torch::NoGradGuard g;
+    model->decoder()->output()->named_parameters()["output.weight"].zero_();
+    model->decoder()->output()->named_parameters()["output.bias"].fill_(0.5);
+  }
+  // Zero weights, bias 0.5: every frame is x0 + 0.5 * std, whatever z is.
+  const auto mu = model->Decode(x0, z).mu_x;
+  EXPECT_TRUE(torch::allclose(mu, (x0 + 0.5 * std).unsqueeze(1).expand({2, 4, c.state_dim})));
+  // The same weights read as "absolute" give mean + 0.5 * std, independent of x0.
+  c.decoder_output = "absolute";
+  MotionDvae absolute(c);
+  absolute->SetStateStatistics({torch::zeros({c.state_dim}), std});
+  {
+    torch::NoGradGuard g;
+    absolute->decoder()->output()->named_parameters()["output.weight"].zero_();
+    absolute->decoder()->output()->named_parameters()["output.bias"].fill_(0.5);
+  }
+  EXPECT_TRUE(torch::allclose(absolute->Decode(x0, z).mu_x, (0.5 * std).expand({2, 4, c.state_dim})));
+}
+
 TEST(MotionDvae, SamplingIsReproducibleWithAGenerator) {
   torch::manual_seed(2);
   const DvaeConfig c = TinyConfig();

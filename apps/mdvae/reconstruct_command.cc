@@ -1,0 +1,177 @@
+// mdvae reconstruct: how well a trained prior reconstructs clean held-out motion.
+// Each window of a dataset split (canonical, clean x0) goes through the encoder
+// (posterior means) and the decoder; the joints are compared with the window's own
+// joint slots in two ways: the decoder's joint slots, and M_beta of the decoded
+// rotations and translation (what a denoised SMPL sequence shows). A prior rollout
+// from the same x0 (latents drawn from the prior) gives the scale of "no data at all".
+// Errors are reported per window (mean over frames and joints), then averaged.
+#include <ATen/CPUGeneratorImpl.h>
+#include <gflags/gflags.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+
+#include "command.h"
+#include "common/error.h"
+#include "common_flags.h"
+#include "denoise/observation_clip.h"
+#include "denoise/state_joints.h"
+#include "geometry/rotations.h"
+#include "motion/motion_state.h"
+#include "prior/checkpoint.h"
+#include "prior/motion_dataset.h"
+#include "smpl/body_model.h"
+
+DECLARE_string(data);
+DECLARE_int64(max_windows);
+DEFINE_string(reconstruct_split, "val", "reconstruct: dataset split to score (train, val or test)");
+DEFINE_bool(reconstruct_ik, false,
+            "reconstruct: also score windows whose states come from the denoiser's joint IK of the "
+            "clean FK joints (what a joint observation gives the encoder), with the take's betas and with betas fitted to the joints (denoise/shape_from_joints.h)");
+
+namespace mdvae::app {
+namespace {
+
+// Mean over frames and joints of |a - b| for joint blocks [W,T,66] in cm -> [W] in mm.
+torch::Tensor JointErrorMm(const torch::Tensor& a, const torch::Tensor& b) {
+  return (a - b).reshape({a.size(0), a.size(1), -1, 3}).square().sum(-1).sqrt().mean({1, 2}) * 10.0;
+}
+
+// Geodesic angle (degrees) between the 6D rotation blocks of two states [W,T,D], averaged
+// over frames and the 22 rotations (root + body) -> [W].
+torch::Tensor RotationErrorDeg(const torch::Tensor& a, const torch::Tensor& b) {
+  const auto six = [](const torch::Tensor& x) {
+    const auto r = torch::cat({StateLayout::kRootOrient.Of(x), StateLayout::kPoseBody.Of(x)}, -1);
+    return Rot6dToMatrix((r / kRotationScale).reshape({x.size(0), x.size(1), 22, 6}));
+  };
+  const auto rel = torch::matmul(six(a).transpose(-1, -2), six(b));
+  const auto cos = ((rel.diagonal(0, -2, -1).sum(-1) - 1.0) / 2.0).clamp(-1.0, 1.0);
+  return torch::acos(cos).mean({1, 2}) * (180.0 / M_PI);
+}
+
+// The IK route: clean FK joints of each take -> ClipFromObservation (per-frame IK, as for a
+// joint observation) -> non-overlapping windows canonical from the IK'd first frame -> the
+// prior (posterior means, x0 = the IK'd first state). Prints the IK floor (M_beta of the IK
+// states vs the joints) and the reconstruction, against the observed joints of each window.
+void ReportIkRoute(MotionDvae& model, const BodyModel& body, const MotionDataset& data, bool with_betas) {
+  std::vector<double> floor_mm, rec_mm;
+  for (size_t k = 0; k < data.takes.size(); ++k) {
+    const auto path = (std::filesystem::path(FLAGS_data) / (data.takes[k] + ".npz")).string();
+    const MotionSequence seq = ReadAmass(path);
+    if (seq.num_frames() < model->config().window + 1) continue;
+    Observation obs;
+    obs.joints = SequenceJoints(seq, body).to(torch::kFloat64);
+    obs.mask = torch::ones({obs.num_frames(), kObservedJoints}, torch::kBool);
+    obs.fps = seq.fps;
+    if (with_betas) obs.betas = seq.betas.to(torch::kFloat64);
+    const ObservationClip clip = ClipFromObservation(obs, body, path);
+    const bool has_betas = clip.betas.defined() && clip.betas.numel() > 0;
+    const auto betas = has_betas ? clip.betas.to(torch::kFloat32) : torch::Tensor();
+    const auto ik = StateJointsCm(body, clip.states, betas);
+    floor_mm.push_back(JointErrorMm(ik.unsqueeze(0), (clip.joints * kStateUnitsPerMetre).to(torch::kFloat32)
+                                                         .reshape({1, -1, 66})).item<double>());
+    const int64_t T = model->config().window;
+    const ClipWindows w = MakeClipWindows(clip, T, T, false);
+    const DvaeOutput out = model->Forward(w.batch.states, /*sample=*/false);
+    const auto b = has_betas ? betas.unsqueeze(0).expand({w.batch.states.size(0), -1}).contiguous()
+                             : torch::Tensor();
+    rec_mm.push_back(JointErrorMm(StateJointsCm(body, out.mu_x, b), w.batch.y.slice(1, 1)).mean().item<double>());
+  }
+  const auto avg = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? NAN : s / v.size();
+  };
+  const std::string tag = with_betas ? "IK with the take's betas" : "IK with betas fitted to the joints";
+  std::cout << "| " << tag << ": M_beta(IK states) vs the joints (mm, per take) | " << avg(floor_mm) << " |\n";
+  std::cout << "| " << tag << ": M_beta(mu_x) vs the joints (mm, per take) | " << avg(rec_mm) << " |\n";
+}
+
+}  // namespace
+
+MDVAE_COMMAND(reconstruct, "reconstruct",
+              "--model RUN_DIR --data DATASET_DIR [--reconstruct_split val] [--max_windows N]",
+              "Score a trained prior's reconstruction of clean windows (joint slots and M_beta)") {
+  if (FLAGS_model.empty()) throw Error("--model", "a training run folder is required");
+  if (FLAGS_data.empty()) throw Error("--data", "a dataset folder is required");
+  const std::string checkpoint = FindModelCheckpoint(FLAGS_model);
+  MotionDvae model = LoadModelFromCheckpoint(checkpoint);
+  model->eval();
+  const BodyModel body = BodyModel::Load(BodyPathFromFlags());
+  MotionDatasetOptions options;
+  options.split = FLAGS_reconstruct_split;
+  options.body_path = BodyPathFromFlags();
+  options.window = model->config().window;
+  options.stride = model->config().window;  // non-overlapping: each frame scored once
+  options.max_windows = FLAGS_max_windows;
+  options.use_cache = false;
+  const MotionDataset data = LoadMotionDataset(FLAGS_data, options);
+  const int64_t W = data.size();
+
+  // Betas of each window's take (the joint slots were computed with them).
+  std::map<int64_t, torch::Tensor> take_betas;
+  std::vector<torch::Tensor> rows;
+  for (int64_t w = 0; w < W; ++w) {
+    const int64_t k = data.take_index[w];
+    if (!take_betas.count(k)) {
+      const auto path = std::filesystem::path(FLAGS_data) / (data.takes[k] + ".npz");
+      const MotionSequence seq = ReadAmass(path.string());
+      auto b = torch::zeros({body.num_betas()}, torch::kFloat32);
+      const int64_t n = std::min<int64_t>(seq.betas.numel(), body.num_betas());
+      if (n > 0) b.narrow(0, 0, n).copy_(seq.betas.reshape({-1}).narrow(0, 0, n));
+      take_betas[k] = b;
+    }
+    rows.push_back(take_betas[k]);
+  }
+  const auto betas = torch::stack(rows);
+
+  torch::NoGradGuard no_grad;
+  auto rng = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(FLAGS_seed));
+  std::vector<torch::Tensor> mbeta_sq, slot, mbeta, gt_mbeta, rot, trans, first, last, prior_slot;
+  const int64_t B = 256;
+  for (int64_t s = 0; s < W; s += B) {
+    const int64_t n = std::min(B, W - s);
+    const auto x = data.windows.narrow(0, s, n);
+    const auto gt = x.slice(1, 1);
+    const auto b = betas.narrow(0, s, n);
+    const DvaeOutput out = model->Forward(x, /*sample=*/false);
+    const auto gt_joints = StateLayout::kJoints.Of(gt);
+    slot.push_back(JointErrorMm(StateLayout::kJoints.Of(out.mu_x), gt_joints));
+    const auto decoded_joints = StateJointsCm(body, out.mu_x, b);
+    mbeta.push_back(JointErrorMm(decoded_joints, gt_joints));
+    mbeta_sq.push_back((decoded_joints - gt_joints).square().mean({1, 2}));
+    gt_mbeta.push_back(JointErrorMm(StateJointsCm(body, gt, b), gt_joints));
+    rot.push_back(RotationErrorDeg(out.mu_x, gt));
+    trans.push_back((StateLayout::kTrans.Of(out.mu_x) - StateLayout::kTrans.Of(gt)).norm(2, -1).mean(1) * 10.0);
+    first.push_back(JointErrorMm(StateLayout::kJoints.Of(out.mu_x).narrow(1, 0, 1), gt_joints.narrow(1, 0, 1)));
+    const int64_t T = gt.size(1);
+    last.push_back(JointErrorMm(StateLayout::kJoints.Of(out.mu_x).narrow(1, T - 1, 1),
+                                gt_joints.narrow(1, T - 1, 1)));
+    const PriorRollout roll = model->SamplePrior(x.select(1, 0), T, rng);
+    prior_slot.push_back(JointErrorMm(StateLayout::kJoints.Of(roll.decoded.mu_x), gt_joints));
+  }
+  const auto mean = [](std::vector<torch::Tensor>& v) { return torch::cat(v).mean().item<double>(); };
+  std::cout << std::fixed << std::setprecision(2);
+  std::cout << "reconstruct: " << W << " windows of " << options.window << " frames from "
+            << data.takes.size() << " " << options.split << " takes; model " << checkpoint << "\n\n";
+  std::cout << "| quantity (mean per window) | value |\n|---|---|\n";
+  std::cout << "| joint slots, posterior mean (mm) | " << mean(slot) << " |\n";
+  std::cout << "| joint slots, frame 1 (mm) | " << mean(first) << " |\n";
+  std::cout << "| joint slots, frame T (mm) | " << mean(last) << " |\n";
+  std::cout << "| M_beta of decoded rotations + trans (mm) | " << mean(mbeta) << " |\n";
+  std::cout << "| root translation (mm) | " << mean(trans) << " |\n";
+  std::cout << "| rotations, root + 21 body (deg) | " << mean(rot) << " |\n";
+  std::cout << "| M_beta of the clean window vs its slots (mm, should be ~0) | " << mean(gt_mbeta) << " |\n";
+  std::cout << "| joint slots, prior rollout from x0 (mm) | " << mean(prior_slot) << " |\n";
+  std::cout << "| M_beta per-coordinate mean squared error (cm^2): finetune --decoder_variance_cm2 | "
+            << mean(mbeta_sq) << " |\n";
+  if (FLAGS_reconstruct_ik) {
+    ReportIkRoute(model, body, data, true);
+    ReportIkRoute(model, body, data, false);
+  }
+  return 0;
+}
+
+}  // namespace mdvae::app
