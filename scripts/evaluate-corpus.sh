@@ -6,11 +6,14 @@
 #
 # For each protocol (joints-gaussian, estimator): the Gaussian smoother's width is tuned on
 # NOISY_ROOT/<protocol>/val (lowest mean MPJPE), then the noisy input, the tuned smoother and
-# every denoise mode in MODES (default "regression"; e.g. "regression optimize") are scored on
+# every denoise mode in MODES (default "regression"; e.g. "regression optimize"; MODE:N sets the
+# iteration budget of optimize or finetune-clip, e.g. "optimize:10 optimize:100") are scored on
 # NOISY_ROOT/<protocol>/test. Reports: OUT_DIR/<protocol>/<row>.{csv,md}, and
 # OUT_DIR/summary.md, one line per protocol and method (means over the test files).
 # Extra denoise flags: $DENOISE_FLAGS (e.g. "--opt_iterations 20"); $TEST_LIMIT > 0 keeps
-# only the first N test files (optimisation is slow on 2 cores).
+# only the first N test files (optimisation is slow on 2 cores). $DECODER_VARIANCES (e.g.
+# "4 9 16 36 64"): sigma_x^2 of Eq. 11 is tuned on val like the smoother's width (lowest
+# regression MPJPE of the fused joints) and used for every mode on test; unset: the model's.
 set -euo pipefail
 model=${1:?usage: evaluate-corpus.sh MODEL_DIR NOISY_ROOT OUT_DIR [MDVAE] [MODES]}
 noisy=${2:?usage}
@@ -19,6 +22,7 @@ mdvae=${4:-./build/mdvae}
 modes=${5:-regression}
 sigmas=${SMOOTH_SIGMAS:-"1 1.5 2 3 4 6"}
 limit=${TEST_LIMIT:-0}
+variances=${DECODER_VARIANCES:-}
 mkdir -p "$out"
 
 # mean_of CSV COLUMN: the column of the "mean" row that is not the ground truth's.
@@ -26,15 +30,16 @@ mean_of() {
   awk -F, -v col="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == col) c = i; next }
     $1 == "mean" && $2 != "ground truth" && $2 != "noisy input" { print $c; exit }' "$1.csv"
 }
-row_of() {  # CSV LABEL: mpjpe accel_err of that mean row
-  awk -F, -v label="$2" 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "mpjpe_mm") m = i; if ($i == "accel_err_m_s2") a = i }; next }
-    $1 == "mean" && $2 == label { printf "%.1f | %.2f", $m, $a; exit }' "$1.csv"
+row_of() {  # CSV LABEL: mpjpe v2v accel_err of that mean row
+  awk -F, -v label="$2" 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "mpjpe_mm") m = i; if ($i == "v2v_mm") v = i;
+      if ($i == "accel_err_m_s2") a = i }; next }
+    $1 == "mean" && $2 == label { printf "%.1f | %s | %.2f", $m, ($v == "" || $v == "nan" ? "n/a" : sprintf("%.1f", $v)), $a; exit }' "$1.csv"
 }
 
 summary="$out/summary.md"
 {
-  echo "| protocol | method | MPJPE (mm) | accel err (m/s^2) |"
-  echo "|---|---|---|---|"
+  echo "| protocol | method | MPJPE (mm) | V2V (mm) | accel err (m/s^2) |"
+  echo "|---|---|---|---|---|"
 } > "$summary.tmp"
 for p in joints-gaussian estimator; do
   dir="$out/$p"
@@ -59,15 +64,41 @@ for p in joints-gaussian estimator; do
   "$mdvae" evaluate --gt "$test_in" --pred "$dir/smoother" -o "$dir/smoother" > /dev/null
   echo "| $p | noisy input | $(row_of "$dir/smoother" "noisy input") |" >> "$summary.tmp"
   echo "| $p | Gaussian smoother (sigma $best_sigma frames, tuned on val) | $(row_of "$dir/smoother" "fused joints") |" >> "$summary.tmp"
-  for mode in $modes; do
-    rm -rf "$dir/$mode"
+  variance_flag="" variance_note=""
+  if [[ -n "$variances" ]]; then
+    best_v="" best=""
+    for v in $variances; do
+      rm -rf "$dir/val_regression_$v"
+      # shellcheck disable=SC2086
+      "$mdvae" denoise --model "$model" "$noisy/$p/val" -o "$dir/val_regression_$v" --decoder_variance_cm2 "$v" \
+        ${DENOISE_FLAGS:-} > /dev/null
+      "$mdvae" evaluate --gt "$noisy/$p/val" --pred "$dir/val_regression_$v" -o "$dir/val_regression_$v" > /dev/null
+      m=$(mean_of "$dir/val_regression_$v" mpjpe_mm)
+      echo "evaluate-corpus: $p decoder variance $v cm^2: val MPJPE (regression, fused) $m mm"
+      if [[ -z "$best" ]] || awk -v a="$m" -v b="$best" 'BEGIN { exit !(a < b) }'; then best=$m; best_v=$v; fi
+    done
+    variance_flag="--decoder_variance_cm2 $best_v"
+    variance_note=", sigma_x^2 $best_v cm^2 tuned on val"
+  fi
+  for entry in $modes; do
+    mode=${entry%%:*} budget_flag="" name=$entry
+    if [[ "$entry" == *:* ]]; then
+      case "$mode" in
+        optimize) budget_flag="--opt_iterations ${entry#*:}" ;;
+        finetune-clip) budget_flag="--finetune_clip_iterations ${entry#*:}" ;;
+        *) echo "evaluate-corpus: mode $mode takes no iteration budget" >&2; exit 1 ;;
+      esac
+      name="${mode}_${entry#*:}"
+    fi
+    rm -rf "${dir:?}/$name"
     start=$(date +%s.%N)
     # shellcheck disable=SC2086
-    "$mdvae" denoise --model "$model" --mode "$mode" "$test_in" -o "$dir/$mode" ${DENOISE_FLAGS:-} > "$dir/$mode.log"
+    "$mdvae" denoise --model "$model" --mode "$mode" "$test_in" -o "$dir/$name" ${DENOISE_FLAGS:-} $variance_flag \
+      $budget_flag > "$dir/$name.log"
     secs=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
-    "$mdvae" evaluate --gt "$test_in" --pred "$dir/$mode" -o "$dir/$mode" > /dev/null
-    echo "| $p | $mode, fused joints (${secs} s wall) | $(row_of "$dir/$mode" "fused joints") |" >> "$summary.tmp"
-    echo "| $p | $mode, decoded params | $(row_of "$dir/$mode" "decoded params") |" >> "$summary.tmp"
+    "$mdvae" evaluate --gt "$test_in" --pred "$dir/$name" -o "$dir/$name" > /dev/null
+    echo "| $p | $entry, fused joints (${secs} s wall$variance_note) | $(row_of "$dir/$name" "fused joints") |" >> "$summary.tmp"
+    echo "| $p | $entry, decoded params | $(row_of "$dir/$name" "decoded params") |" >> "$summary.tmp"
   done
 done
 mv "$summary.tmp" "$summary"
