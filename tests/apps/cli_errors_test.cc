@@ -68,5 +68,13 @@ TEST(Cli, DemoRefusesATruncatedBodyAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir + "/joints.npz"));
 }
 
+TEST(Cli, ReconstructNeedsAModelAndADatasetAndNamesTheMissingCheckpoint) {
+  const std::string dir = TempDir();
+  ExpectOneErrorLine(RunMdvae({"reconstruct", "--data", dir}), {"--model: a training run folder is required"});
+  ExpectOneErrorLine(RunMdvae({"reconstruct", "--model", dir}), {"--data: a dataset folder is required"});
+  ExpectOneErrorLine(RunMdvae({"reconstruct", "--model", dir, "--data", dir}),
+                     {dir, "no best.npz or checkpoint.npz"});
+}
+
 }  // namespace
 }  // namespace mdvae::testing

@@ -56,6 +56,7 @@ TEST(DenoiseModesCli, OptimizeAndFinetuneClipWriteResultAndSummary) {
     EXPECT_TRUE(torch::isfinite(npz.Tensor("joints")).all().item<bool>());
     EXPECT_EQ(npz.Tensor("poses").size(0), 25);
     EXPECT_EQ(npz.Tensor("mask")[5][3].item<int>(), 0);
+    EXPECT_GT(npz.Tensor("runtime_s").item<double>(), 0.0);  // the clip's timed wall seconds
     const std::string summary = ReadFileToString(out + ".summary.json");
     EXPECT_NE(summary.find("\"mode\": \"" + mode + "\""), std::string::npos) << summary;
     EXPECT_NE(summary.find("\"iterations\""), std::string::npos) << summary;
