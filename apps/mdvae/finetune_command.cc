@@ -27,6 +27,8 @@ DEFINE_int32(finetune_patience, 10, "finetune: stop after this many epochs witho
 DEFINE_int32(finetune_batch_size, 0, "finetune: windows per step (0: the prior config's)");
 DEFINE_double(finetune_lr, 1e-3, "finetune: Adamax learning rate (HuMoR's 1e-4 needs hundreds of epochs)");
 DEFINE_int32(finetune_stride, 10, "finetune: frames between window starts");
+DEFINE_double(finetune_max_kl_weight, 1.0,
+              "finetune: motion-KL weight the annealing ends at (1: the ELBO; validation always uses 1)");
 DEFINE_int32(finetune_anneal_epochs, 5, "finetune: motion-KL annealing epochs (0: none)");
 DEFINE_int32(finetune_val_every, 10, "finetune: every Nth clip (by name) validates");
 DEFINE_double(noise_prior_lambda, 4.0, "finetune: noise prior IG(lambda/2, lambda/2 s^2)");
@@ -54,6 +56,9 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
               "Fine-tune the unsupervised denoiser on noisy clips (no clean data)") {
   if (FLAGS_prior.empty()) throw Error("--prior", "a prior training run folder is required");
   if (FLAGS_noisy.empty()) throw Error("--noisy", "a folder of noisy clips is required");
+  if (!(FLAGS_finetune_max_kl_weight > 0.0) || FLAGS_finetune_max_kl_weight > 1.0) {
+    throw MakeError("--finetune_max_kl_weight", "must be in (0, 1], got ", FLAGS_finetune_max_kl_weight);
+  }
   const std::string out_dir = RequireOutputFlag("finetune");
   const std::string checkpoint = FindModelCheckpoint(FLAGS_prior);
   MotionDvae dvae = LoadModelFromCheckpoint(checkpoint);
@@ -99,6 +104,7 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   options.batch_size = FLAGS_finetune_batch_size > 0 ? FLAGS_finetune_batch_size : dvae->config().batch_size;
   options.learning_rate = FLAGS_finetune_lr;
   options.anneal_epochs = FLAGS_finetune_anneal_epochs;
+  options.max_kl_weight = FLAGS_finetune_max_kl_weight;
   options.stride = FLAGS_finetune_stride;
   options.val_every = FLAGS_finetune_val_every;
   options.seed = static_cast<uint64_t>(std::max(0, FLAGS_seed));

@@ -110,7 +110,8 @@ FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
       const int64_t s = b * options.batch_size, len = std::min<int64_t>(options.batch_size, n - s);
       const DenoiserBatch batch = SelectBatch(train, perm.narrow(0, s, len));
       const double progress = epoch + static_cast<double>(b) / batches;
-      const double klw = options.anneal_epochs > 0 ? std::min(1.0, progress / options.anneal_epochs) : 1.0;
+      const double klw = options.max_kl_weight *
+                         (options.anneal_epochs > 0 ? std::min(1.0, progress / options.anneal_epochs) : 1.0);
       optimizer.zero_grad();
       const auto out = model->Forward(batch, true, rng);
       const auto terms = DenoiserLoss(out, batch, body, model->config(), klw);
@@ -122,7 +123,8 @@ FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
     bar.Finish("loss " + Format(sum / n));
     FinetuneEpoch e;
     e.epoch = epoch;
-    e.kl_weight = options.anneal_epochs > 0 ? std::min(1.0, (epoch + 1.0) / options.anneal_epochs) : 1.0;
+    e.kl_weight = options.max_kl_weight *
+                  (options.anneal_epochs > 0 ? std::min(1.0, (epoch + 1.0) / options.anneal_epochs) : 1.0);
     e.train_loss = sum / n;
     std::vector<double> terms;
     e.val_loss = EvaluateDenoiserLoss(model, body, val, options.batch_size, &terms);

@@ -22,7 +22,10 @@ struct FinetuneOptions {
   int patience = 10;          // epochs without a validation improvement before stopping
   int batch_size = 64;
   double learning_rate = 1e-4;
-  int anneal_epochs = 20;     // motion-KL weight rises linearly 0 -> 1 over these epochs
+  int anneal_epochs = 20;     // motion-KL weight rises linearly 0 -> max_kl_weight over these epochs
+  // The weight the annealing ends at. 1 is the ELBO; below 1 the posterior may carry more of the
+  // observation (less drift towards the prior, more noise). Validation always uses weight 1.
+  double max_kl_weight = 1.0;
   int stride = 10;
   int val_every = 10;
   uint64_t seed = 0;

@@ -78,6 +78,17 @@ TEST(Finetune, EarlyStoppingAndErrors) {
   const FinetuneResult r = FinetuneDenoiser(model, body, NoisyClips(body, 2), options);
   EXPECT_EQ(r.epochs.size(), 2u);
   EXPECT_EQ(r.best_epoch, 0);
+  EXPECT_DOUBLE_EQ(r.epochs[0].kl_weight, 1.0 / 20.0);  // default annealing over 20 epochs
+  // The annealing ends at max_kl_weight: 0.4 * min(1, (epoch + 1) / 2).
+  FinetuneOptions capped = options;
+  capped.anneal_epochs = 2;
+  capped.max_kl_weight = 0.4;
+  capped.patience = 3;
+  const FinetuneResult c = FinetuneDenoiser(model, body, NoisyClips(body, 2), capped);
+  ASSERT_EQ(c.epochs.size(), 4u);  // lr 0: the best stays epoch 0, then 3 epochs of patience
+  EXPECT_DOUBLE_EQ(c.epochs[0].kl_weight, 0.2);
+  EXPECT_DOUBLE_EQ(c.epochs[1].kl_weight, 0.4);
+  EXPECT_DOUBLE_EQ(c.epochs[3].kl_weight, 0.4);
   EXPECT_THROW(FinetuneDenoiser(model, body, {}, options), Error);
 }
 
