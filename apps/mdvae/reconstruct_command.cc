@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
-#include <map>
 
 #include "command.h"
 #include "common/error.h"
@@ -55,11 +54,12 @@ torch::Tensor RotationErrorDeg(const torch::Tensor& a, const torch::Tensor& b) {
 // joint observation) -> non-overlapping windows canonical from the IK'd first frame -> the
 // prior (posterior means, x0 = the IK'd first state). Prints the IK floor (M_beta of the IK
 // states vs the joints) and the reconstruction, against the observed joints of each window.
-void ReportIkRoute(MotionDvae& model, const BodyModel& body, const MotionDataset& data, bool with_betas) {
+void ReportIkRoute(MotionDvae& model, const BodyModel& body, const std::vector<MotionSequence>& takes,
+                   const std::vector<std::string>& paths, bool with_betas) {
   std::vector<double> floor_mm, rec_mm;
-  for (size_t k = 0; k < data.takes.size(); ++k) {
-    const auto path = (std::filesystem::path(FLAGS_data) / (data.takes[k] + ".npz")).string();
-    const MotionSequence seq = ReadAmass(path);
+  for (size_t k = 0; k < takes.size(); ++k) {
+    const MotionSequence& seq = takes[k];
+    const std::string& path = paths[k];
     if (seq.num_frames() < model->config().window + 1) continue;
     Observation obs;
     obs.joints = SequenceJoints(seq, body).to(torch::kFloat64);
@@ -75,9 +75,7 @@ void ReportIkRoute(MotionDvae& model, const BodyModel& body, const MotionDataset
     const int64_t T = model->config().window;
     const ClipWindows w = MakeClipWindows(clip, T, T, false);
     const DvaeOutput out = model->Forward(w.batch.states, /*sample=*/false);
-    const auto b = has_betas ? betas.unsqueeze(0).expand({w.batch.states.size(0), -1}).contiguous()
-                             : torch::Tensor();
-    rec_mm.push_back(JointErrorMm(StateJointsCm(body, out.mu_x, b), w.batch.y.slice(1, 1)).mean().item<double>());
+    rec_mm.push_back(JointErrorMm(StateJointsCm(body, out.mu_x, betas), w.batch.y.slice(1, 1)).mean().item<double>());
   }
   const auto avg = [](const std::vector<double>& v) {
     double s = 0;
@@ -110,21 +108,21 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
   const MotionDataset data = LoadMotionDataset(FLAGS_data, options);
   const int64_t W = data.size();
 
-  // Betas of each window's take (the joint slots were computed with them).
-  std::map<int64_t, torch::Tensor> take_betas;
-  std::vector<torch::Tensor> rows;
-  for (int64_t w = 0; w < W; ++w) {
-    const int64_t k = data.take_index[w];
-    if (!take_betas.count(k)) {
-      const auto path = std::filesystem::path(FLAGS_data) / (data.takes[k] + ".npz");
-      const MotionSequence seq = ReadAmass(path.string());
-      auto b = torch::zeros({body.num_betas()}, torch::kFloat32);
-      const int64_t n = std::min<int64_t>(seq.betas.numel(), body.num_betas());
-      if (n > 0) b.narrow(0, 0, n).copy_(seq.betas.reshape({-1}).narrow(0, 0, n));
-      take_betas[k] = b;
-    }
-    rows.push_back(take_betas[k]);
+  // Each take read once: its betas (the joint slots were computed with them, padded to the
+  // body's count so that windows of different takes stack) and, with --reconstruct_ik, its motion.
+  std::vector<MotionSequence> takes;
+  std::vector<std::string> paths;
+  std::vector<torch::Tensor> take_betas;
+  for (const std::string& take : data.takes) {
+    paths.push_back((std::filesystem::path(FLAGS_data) / (take + ".npz")).string());
+    takes.push_back(ReadAmass(paths.back()));
+    auto b = torch::zeros({body.num_betas()}, torch::kFloat32);
+    const int64_t n = std::min<int64_t>(takes.back().betas.numel(), body.num_betas());
+    if (n > 0) b.narrow(0, 0, n).copy_(takes.back().betas.reshape({-1}).narrow(0, 0, n));
+    take_betas.push_back(b);
   }
+  std::vector<torch::Tensor> rows;
+  for (int64_t w = 0; w < W; ++w) rows.push_back(take_betas[data.take_index[w]]);
   const auto betas = torch::stack(rows);
 
   torch::NoGradGuard no_grad;
@@ -168,8 +166,8 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
   std::cout << "| M_beta per-coordinate mean squared error (cm^2): finetune --decoder_variance_cm2 | "
             << mean(mbeta_sq) << " |\n";
   if (FLAGS_reconstruct_ik) {
-    ReportIkRoute(model, body, data, true);
-    ReportIkRoute(model, body, data, false);
+    ReportIkRoute(model, body, takes, paths, true);
+    ReportIkRoute(model, body, takes, paths, false);
   }
   return 0;
 }

@@ -19,6 +19,12 @@
 namespace mdvae {
 namespace {
 
+// Motion-KL weight after `epochs` (fractional) of training: linear annealing to max_kl_weight.
+double AnnealedKlWeight(const FinetuneOptions& options, double epochs) {
+  const double ramp = options.anneal_epochs > 0 ? std::min(1.0, epochs / options.anneal_epochs) : 1.0;
+  return options.max_kl_weight * ramp;
+}
+
 int64_t Windows(const DenoiserBatch& b) { return b.states.defined() ? b.states.size(0) : 0; }
 
 void Split(std::vector<ClipWindows>& windows, int val_every, DenoiserBatch* train, DenoiserBatch* val) {
@@ -109,9 +115,7 @@ FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
     for (int64_t b = 0; b < batches; ++b) {
       const int64_t s = b * options.batch_size, len = std::min<int64_t>(options.batch_size, n - s);
       const DenoiserBatch batch = SelectBatch(train, perm.narrow(0, s, len));
-      const double progress = epoch + static_cast<double>(b) / batches;
-      const double klw = options.max_kl_weight *
-                         (options.anneal_epochs > 0 ? std::min(1.0, progress / options.anneal_epochs) : 1.0);
+      const double klw = AnnealedKlWeight(options, epoch + static_cast<double>(b) / batches);
       optimizer.zero_grad();
       const auto out = model->Forward(batch, true, rng);
       const auto terms = DenoiserLoss(out, batch, body, model->config(), klw);
@@ -123,8 +127,7 @@ FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
     bar.Finish("loss " + Format(sum / n));
     FinetuneEpoch e;
     e.epoch = epoch;
-    e.kl_weight = options.max_kl_weight *
-                  (options.anneal_epochs > 0 ? std::min(1.0, (epoch + 1.0) / options.anneal_epochs) : 1.0);
+    e.kl_weight = AnnealedKlWeight(options, epoch + 1.0);
     e.train_loss = sum / n;
     std::vector<double> terms;
     e.val_loss = EvaluateDenoiserLoss(model, body, val, options.batch_size, &terms);
