@@ -16,7 +16,7 @@ option(MDVAE_USE_PCH "Precompile the LibTorch/Eigen headers" ON)
 # Loading the ~600 MB LibTorch PCH costs ~15 s of CPU per translation unit, more than
 # most of our files take to compile, so sources are merged into batches per target.
 option(MDVAE_UNITY_BUILD "Compile each target's sources in merged batches (faster clean builds)" ON)
-set(MDVAE_UNITY_BATCH_SIZE 8 CACHE STRING "Sources per merged translation unit")
+set(MDVAE_UNITY_BATCH_SIZE 16 CACHE STRING "Sources per merged translation unit")
 
 # find_package(Torch) so that a CUDA LibTorch can replace Debian's CPU one
 # (-DCMAKE_PREFIX_PATH=/path/to/libtorch).
@@ -32,11 +32,11 @@ find_package(Threads REQUIRED)
 include(cmake/MdvaeTargets.cmake)
 
 # Modules, leaves first. Each is src/<name>/*.cc as one static library.
-mdvae_module(common DEPS)
+mdvae_module(common NO_PCH DEPS)
 mdvae_module(io DEPS mdvae_common ZLIB::ZLIB)
 mdvae_module(geometry DEPS mdvae_common)
 mdvae_module(smpl DEPS mdvae_io mdvae_geometry)
-mdvae_module(bvh DEPS mdvae_common mdvae_geometry)
+mdvae_module(bvh NO_PCH DEPS mdvae_common mdvae_geometry)
 mdvae_module(motion DEPS mdvae_io mdvae_geometry mdvae_smpl)
 mdvae_module(prior DEPS mdvae_motion mdvae_smpl)
 mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
@@ -59,9 +59,7 @@ if(MDVAE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(m common io geometry smpl bvh motion fitting prior eval denoise apps)
-    mdvae_test_suite(${m})
-  endforeach()
+  mdvae_test_program()
 endif()
 
 if(MDVAE_BUILD_BENCH)

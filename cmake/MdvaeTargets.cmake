@@ -15,56 +15,52 @@ if(MDVAE_USE_PCH)
   target_precompile_headers(mdvae_pch PRIVATE ${PROJECT_SOURCE_DIR}/cmake/pch.h)
 endif()
 
-# PCH: the precompiled header target to reuse (default mdvae_pch)
+# NO_PCH: the target's sources include no LibTorch header, so loading the
+# ~570 MB PCH (~7 s per translation unit) would only cost time.
 function(mdvae_apply_defaults target)
-  cmake_parse_arguments(A "" "PCH" "" ${ARGN})
-  if(NOT A_PCH)
-    set(A_PCH mdvae_pch)
-  endif()
+  cmake_parse_arguments(A "NO_PCH" "" "" ${ARGN})
   target_link_libraries(${target} PRIVATE mdvae_build_flags)
   if(MDVAE_UNITY_BUILD)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON
                           UNITY_BUILD_BATCH_SIZE ${MDVAE_UNITY_BATCH_SIZE})
   endif()
-  if(MDVAE_USE_PCH)
-    target_precompile_headers(${target} REUSE_FROM ${A_PCH})
+  if(MDVAE_USE_PCH AND NOT A_NO_PCH)
+    target_precompile_headers(${target} REUSE_FROM mdvae_pch)
   endif()
 endfunction()
 
-# mdvae_module(name DEPS ...): src/<name>/*.cc as the static library mdvae_<name>.
+# mdvae_module(name [NO_PCH] DEPS ...): src/<name>/*.cc as the static library mdvae_<name>.
 function(mdvae_module name)
-  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(M "NO_PCH" "" "DEPS" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cc)
   if(srcs)
     add_library(mdvae_${name} STATIC ${srcs})
     target_link_libraries(mdvae_${name} PUBLIC mdvae_build_flags ${M_DEPS})
-    mdvae_apply_defaults(mdvae_${name})
+    if(M_NO_PCH)
+      mdvae_apply_defaults(mdvae_${name} NO_PCH)
+    else()
+      mdvae_apply_defaults(mdvae_${name})
+    endif()
   else()
     add_library(mdvae_${name} INTERFACE)
     target_link_libraries(mdvae_${name} INTERFACE mdvae_build_flags ${M_DEPS})
   endif()
 endfunction()
 
-# tests/<name>/*_test.cc as one GoogleTest program, test_<name>.
-function(mdvae_test_suite name)
-  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${name}/*.cc)
-  if(NOT srcs)
-    return()
-  endif()
-  add_executable(test_${name} ${srcs} ${PROJECT_SOURCE_DIR}/tests/test_support.cc)
-  if(name STREQUAL "apps")
-    target_link_libraries(test_${name} PRIVATE mdvae_lib)
-    target_compile_definitions(test_${name} PRIVATE MDVAE_BINARY="$<TARGET_FILE:mdvae>")
-    add_dependencies(test_${name} mdvae)
-  else()
-    target_link_libraries(test_${name} PRIVATE mdvae_${name})
-  endif()
-  target_link_libraries(test_${name} PRIVATE GTest::gtest GTest::gtest_main GTest::gmock)
-  target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# Every tests/<module>/*.cc in one GoogleTest program, build/tests/mdvae_tests; ctest
+# still lists each test by name (gtest_discover_tests). One program instead of one per
+# module halves the number of PCH loads and links in a clean build.
+function(mdvae_test_program)
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*/*.cc)
+  add_executable(mdvae_tests ${srcs} ${PROJECT_SOURCE_DIR}/tests/test_support.cc)
+  target_link_libraries(mdvae_tests PRIVATE mdvae_lib GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(mdvae_tests PRIVATE MDVAE_BINARY="$<TARGET_FILE:mdvae>")
+  add_dependencies(mdvae_tests mdvae)
+  target_include_directories(mdvae_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   # The library PCH serves the tests too (GoogleTest's -DGTEST_HAS_PTHREAD does not touch
   # the precompiled headers): a second ~600 MB PCH costs more than parsing gtest per batch.
-  mdvae_apply_defaults(test_${name})
-  set_target_properties(test_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-  gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST
+  mdvae_apply_defaults(mdvae_tests)
+  set_target_properties(mdvae_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  gtest_discover_tests(mdvae_tests DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -22,6 +22,11 @@ std::string SharedDataDir();
 // A fresh, empty temporary directory, removed at process exit.
 std::string TempDir();
 
+// Largest absolute elementwise difference, compared in float64.
+inline double MaxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
+  return (a.to(torch::kFloat64) - b.to(torch::kFloat64)).abs().max().item<double>();
+}
+
 // The what() of the mdvae::Error `f` throws ("" and a test failure if none), so
 // tests can compare the exact one-line message.
 template <typename F>

@@ -43,7 +43,7 @@ TEST(DenoiseModesCli, OptimizeAndFinetuneClipWriteResultAndSummary) {
   MotionDenoiser model = denoise_test::TinyDenoiser();
   SaveDenoiser(dir + "/model/best.npz", model, 1);
   const BodyModel body = BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz");
-  Observation obs = denoise_test::NoisyObservation(denoise_test::SyntheticMotion(25), body, 0.01);
+  Observation obs = denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(25), body, 0.01);
   obs.mask[5][3] = false;  // one missing joint
   WriteObservation(dir + "/in.npz", obs);
   for (const std::string mode : {"optimize", "finetune-clip"}) {

@@ -73,7 +73,7 @@ TEST(DenoiseBatch, ManyClipsMatchTheReferenceOneByOne) {
   std::vector<ObservationClip> clips;
   int k = 0;
   for (int64_t n : {20, 7, 5, 13}) {
-    const Observation obs = WithBetas(NoisyObservation(SyntheticMotion(n, 30.0, 0.3 * k), body, 0.02, k), 0.1 * k);
+    const Observation obs = WithBetas(NoisyJointObservation(SyntheticMotion(n, 30.0, 0.3 * k), body, 0.02, k), 0.1 * k);
     clips.push_back(ClipFromObservation(obs, body, "clip" + std::to_string(k++)));
   }
   DenoiseOptions options;
@@ -92,8 +92,8 @@ TEST(DenoiseBatch, ManyClipsMatchTheReferenceOneByOne) {
 TEST(DenoiseBatch, ObservationBatchEqualsOneByOneAtAnyRate) {
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser();
-  std::vector<Observation> obs{NoisyObservation(SyntheticMotion(16), body, 0.02, 1),
-                               NoisyObservation(SyntheticMotion(25, 60.0), body, 0.02, 2)};
+  std::vector<Observation> obs{NoisyJointObservation(SyntheticMotion(16), body, 0.02, 1),
+                               NoisyJointObservation(SyntheticMotion(25, 60.0), body, 0.02, 2)};
   obs[1].mask[4][7] = false;
   DenoiseOptions options;
   options.stride = 3;
@@ -111,7 +111,7 @@ TEST(DenoiseBatch, ObservationBatchEqualsOneByOneAtAnyRate) {
 TEST(DenoiseBatch, NamesMustMatchObservations) {
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser();
-  const std::vector<Observation> obs{NoisyObservation(SyntheticMotion(8), body, 0.02)};
+  const std::vector<Observation> obs{NoisyJointObservation(SyntheticMotion(8), body, 0.02)};
   EXPECT_EQ(testing::ErrorOf([&] { RegressionDenoiseBatch(model, body, obs, {}); }),
             "regression denoise: 1 observations but 0 names");
 }
@@ -121,7 +121,7 @@ TEST(DenoiseBatch, AnUnusableClipAmongGoodOnesNamesItself) {
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser();
   std::vector<Observation> obs;
-  for (int k = 0; k < 4; ++k) obs.push_back(NoisyObservation(SyntheticMotion(10), body, 0.02, k));
+  for (int k = 0; k < 4; ++k) obs.push_back(NoisyJointObservation(SyntheticMotion(10), body, 0.02, k));
   obs[2].joints.fill_(NAN);
   EXPECT_EQ(testing::ErrorOf([&] { RegressionDenoiseBatch(model, body, obs, {"a", "b", "c.npz", "d"}); }),
             "c.npz: no observed joint in 10 frames");

@@ -68,7 +68,7 @@ inline MotionSequence SyntheticMotion(int64_t n, double fps = 30.0, double phase
 }
 
 // Observed joints of a motion plus i.i.d. Gaussian noise (metres).
-inline Observation NoisyObservation(const MotionSequence& seq, const BodyModel& body, double sigma,
+inline Observation NoisyJointObservation(const MotionSequence& seq, const BodyModel& body, double sigma,
                                     int seed = 3) {
   Observation o;
   o.joints = SequenceJoints(seq, body).to(torch::kFloat64);

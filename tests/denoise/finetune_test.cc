@@ -22,7 +22,7 @@ std::vector<ObservationClip> NoisyClips(const BodyModel& body, int count) {
   ik.iterations = 10;
   std::vector<ObservationClip> clips;
   for (int k = 0; k < count; ++k) {
-    const Observation o = NoisyObservation(SyntheticMotion(16, 30.0, 0.7 * k), body, 0.03, 10 + k);
+    const Observation o = NoisyJointObservation(SyntheticMotion(16, 30.0, 0.7 * k), body, 0.03, 10 + k);
     clips.push_back(ClipFromObservation(o, body, "clip" + std::to_string(k) + ".npz", ik));
   }
   return clips;

@@ -82,7 +82,7 @@ TEST(MotionDenoiser, MaskedEntriesHaveNoInfluence) {
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser();
   model->eval();
-  Observation obs = NoisyObservation(SyntheticMotion(10), body, 0.02);
+  Observation obs = NoisyJointObservation(SyntheticMotion(10), body, 0.02);
   obs.mask[4][6] = false;
   JointIkOptions ik;
   ik.iterations = 5;

@@ -25,7 +25,7 @@ DenoiseOptions FastOptions() {
 TEST(RegressionDenoise, RoundTripWritesTheDocumentedFile) {
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser();
-  Observation obs = NoisyObservation(SyntheticMotion(15), body, 0.02);
+  Observation obs = NoisyJointObservation(SyntheticMotion(15), body, 0.02);
   obs.mask[3][2] = false;
   const DenoiseResult r = RegressionDenoise(model, body, obs, "obs.npz", FastOptions());
   EXPECT_EQ(r.joints.sizes(), (std::vector<int64_t>{15, 22, 3}));
@@ -56,7 +56,7 @@ TEST(RegressionDenoise, RoundTripWritesTheDocumentedFile) {
 TEST(RegressionDenoise, WindowsAreStitchedAndFramesRateIsKept) {
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser();
-  const Observation obs = NoisyObservation(SyntheticMotion(40, 60.0), body, 0.02);  // 60 Hz
+  const Observation obs = NoisyJointObservation(SyntheticMotion(40, 60.0), body, 0.02);  // 60 Hz
   const DenoiseResult r = RegressionDenoise(model, body, obs, "obs.npz", FastOptions());
   EXPECT_EQ(r.joints.size(0), 40);
   EXPECT_DOUBLE_EQ(r.fps, 60.0);
@@ -85,7 +85,7 @@ TEST(RegressionDenoise, WindowsAreStitchedAndFramesRateIsKept) {
 TEST(RegressionDenoise, ErrorCases) {
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser();
-  Observation obs = NoisyObservation(SyntheticMotion(10), body, 0.02);
+  Observation obs = NoisyJointObservation(SyntheticMotion(10), body, 0.02);
   Observation nan = obs;
   nan.joints = torch::full_like(obs.joints, std::nan(""));
   EXPECT_EQ(ErrorOf([&] { RegressionDenoise(model, body, nan, "n.npz", FastOptions()); }),

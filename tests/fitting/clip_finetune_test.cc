@@ -9,7 +9,7 @@
 namespace mdvae {
 namespace {
 
-using denoise_test::NoisyObservation;
+using denoise_test::NoisyJointObservation;
 using denoise_test::SyntheticMotion;
 using denoise_test::TinyBody;
 using denoise_test::TinyDenoiser;
@@ -47,7 +47,7 @@ TEST(ClipFinetuneTest, CloneIsAnIndependentExactCopy) {
 TEST(ClipFinetuneTest, TunesACopyAndLowersItsLoss) {
   MotionDenoiser model = TinyDenoiser(4);
   const auto before = Snapshot(model);
-  const Observation obs = NoisyObservation(SyntheticMotion(24), TinyBody(), 0.02);
+  const Observation obs = NoisyJointObservation(SyntheticMotion(24), TinyBody(), 0.02);
   ClipFinetuneOptions options;
   options.iterations = 30;
   options.stride = 3;
@@ -64,7 +64,7 @@ TEST(ClipFinetuneTest, TunesACopyAndLowersItsLoss) {
 
 TEST(OptimizeDenoiseTest, ResultAtTheInputRateWithItsMask) {
   MotionDenoiser model = TinyDenoiser(5);
-  Observation obs = NoisyObservation(SyntheticMotion(37, 60.0), TinyBody(), 0.01);  // 60 Hz
+  Observation obs = NoisyJointObservation(SyntheticMotion(37, 60.0), TinyBody(), 0.01);  // 60 Hz
   obs.mask[10][4] = false;
   LatentFitOptions options;
   options.max_iterations = 15;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "test_support.h"
 
 namespace mdvae {
 namespace {
@@ -19,9 +20,7 @@ torch::Tensor RandomAxisAngle(int64_t n, double max_angle, int seed) {
   return axis * angle;
 }
 
-double MaxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
-  return (a - b).abs().max().item<double>();
-}
+using testing::MaxAbsDiff;
 
 torch::Tensor Mat(std::initializer_list<double> v) {
   return torch::tensor(std::vector<double>(v), torch::kFloat64).reshape({3, 3});

@@ -58,8 +58,5 @@ inline BodyModelData TinyBodyModelData(int64_t num_betas = 4) {
   return d;
 }
 
-inline double MaxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
-  return (a.to(torch::kFloat64) - b.to(torch::kFloat64)).abs().max().item<double>();
-}
 
 }  // namespace mdvae::testing

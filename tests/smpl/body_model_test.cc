@@ -19,9 +19,7 @@ using testing::TwoBoneModel;
 
 constexpr double kHalfPi = 1.57079632679489661923;
 
-double MaxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
-  return (a - b).abs().max().item<double>();
-}
+using testing::MaxAbsDiff;
 
 torch::Tensor Rows(std::vector<double> v, int64_t rows) {
   return torch::tensor(v, kF64).reshape({rows, 3});
