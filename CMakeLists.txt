@@ -40,7 +40,7 @@ mdvae_module(bvh NO_PCH DEPS mdvae_common mdvae_geometry)
 mdvae_module(motion DEPS mdvae_io mdvae_geometry mdvae_smpl)
 mdvae_module(prior DEPS mdvae_motion mdvae_smpl)
 mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
-mdvae_module(denoise DEPS mdvae_prior mdvae_motion mdvae_smpl)
+mdvae_module(denoise DEPS mdvae_eval mdvae_prior mdvae_motion mdvae_smpl)
 mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion mdvae_prior mdvae_denoise Ceres::ceres)
 
 # One library target for users of the project.

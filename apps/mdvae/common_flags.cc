@@ -20,6 +20,11 @@ DEFINE_double(decoder_variance_cm2, 0.0,
               "finetune: sigma_x^2 of Eq. 11 to store in the denoiser (cm^2 per coordinate; 0: 1, the "
               "seed's; `mdvae reconstruct` measures it); denoise: override the model's (0: keep)");
 
+DEFINE_double(canonical_sigma_frames, -1.0,
+              "finetune: Gaussian sigma (frames) of the joint smoothing whose IK sets each window's canonical "
+              "frame, stored in the denoiser (-1: 3; 0: the raw observation); denoise: override the model's "
+              "(-1: keep)");
+
 namespace mdvae::app {
 
 std::string DefaultBodyPath() {

@@ -157,6 +157,7 @@ MDVAE_COMMAND(denoise, "denoise",
   const BodyModel body = BodyModel::Load(BodyPathFromFlags());
   CheckModelMatchesBody(model, body, FLAGS_model);
   if (FLAGS_decoder_variance_cm2 != 0.0) model->SetDecoderVariance(FLAGS_decoder_variance_cm2);
+  if (FLAGS_canonical_sigma_frames != -1.0) model->SetCanonicalSigmaFrames(FLAGS_canonical_sigma_frames);
   // Every input is denoised before anything is written, so a bad input leaves no output.
   std::vector<std::pair<std::string, ModeOutput>> results;
   for (const std::string& in : inputs) {

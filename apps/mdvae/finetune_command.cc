@@ -73,6 +73,7 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   config.noise_prior_scale_cm = FLAGS_noise_prior_scale_cm;
   config.full_elbo = FLAGS_full_elbo;
   if (FLAGS_decoder_variance_cm2 != 0.0) config.decoder_variance_cm2 = FLAGS_decoder_variance_cm2;
+  config.canonical_sigma_frames = FLAGS_canonical_sigma_frames == -1.0 ? 3.0 : FLAGS_canonical_sigma_frames;
   config.window = dvae->config().window;
   config.stride = FLAGS_finetune_stride;
   config.prior_config = DvaeConfigToJson(dvae->config());
@@ -84,7 +85,8 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   std::vector<std::string> too_short;
   for (const std::string& file : NpzFiles(FLAGS_noisy)) {
     ObservationClip clip = config.observation == "smpl" ? ClipFromSequence(ReadAmass(file), body, file)
-                                                        : ClipFromObservation(ReadObservation(file), body, file);
+                                                        : ClipFromObservation(ReadObservation(file), body, file,
+                                                                              ResolveIkOptions({}, config));
     // A corpus may hold takes shorter than one window: they cannot train, so they are
     // listed and left out rather than failing the whole run.
     if (clip.num_frames() < config.window + 1) {

@@ -20,6 +20,9 @@ void DenoiserConfig::Validate(const std::string& where) const {
   if (!(decoder_variance_cm2 > 0) || !std::isfinite(decoder_variance_cm2)) {
     throw MakeError(where, "decoder_variance_cm2 must be > 0, got ", decoder_variance_cm2);
   }
+  if (!(canonical_sigma_frames >= 0) || !std::isfinite(canonical_sigma_frames)) {
+    throw MakeError(where, "canonical_sigma_frames must be >= 0, got ", canonical_sigma_frames);
+  }
   if (window < 1 || stride < 1) throw MakeError(where, "window and stride must be >= 1");
 }
 
@@ -31,6 +34,7 @@ std::string DenoiserConfigToJson(const DenoiserConfig& c) {
   j["noise_prior_lambda"] = c.noise_prior_lambda;
   j["noise_prior_scale_cm"] = c.noise_prior_scale_cm;
   j["decoder_variance_cm2"] = c.decoder_variance_cm2;
+  j["canonical_sigma_frames"] = c.canonical_sigma_frames;
   j["full_elbo"] = c.full_elbo;
   j["alpha_floor"] = c.alpha_floor;
   j["window"] = c.window;
@@ -52,6 +56,7 @@ DenoiserConfig DenoiserConfigFromJson(const std::string& text, const std::string
       else if (key == "noise_prior_scale_cm") c.noise_prior_scale_cm = value.get<double>();
       else if (key == "full_elbo") c.full_elbo = value.get<bool>();
       else if (key == "decoder_variance_cm2") c.decoder_variance_cm2 = value.get<double>();
+      else if (key == "canonical_sigma_frames") c.canonical_sigma_frames = value.get<double>();
       else if (key == "alpha_floor") c.alpha_floor = value.get<double>();
       else if (key == "window") c.window = value.get<int>();
       else if (key == "stride") c.stride = value.get<int>();

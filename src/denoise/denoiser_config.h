@@ -23,6 +23,12 @@ struct DenoiserConfig {
   // seed's 1 cm^2 trusts the decoder far more than a small prior earns; `mdvae reconstruct`
   // measures the prior's own per-coordinate error on clean held-out windows.
   double decoder_variance_cm2 = 1.0;
+  // Each window's canonical frame (heading and horizontal origin, from its first frame) is
+  // taken from the IK of the observed joints smoothed by a Gaussian of this many frames:
+  // one noisy frame's heading is ~30 degrees off under 4 cm joint noise, while the prior
+  // only saw heading 0 at x_0. 0: the raw observation (models fine-tuned before session 4).
+  // Fine-tuning stores it; denoising uses the same.
+  double canonical_sigma_frames = 0.0;
   bool full_elbo = true;     // keep +0.5 E[log v] in the data term (the seed drops it)
   double alpha_floor = 1e-3; // alpha = 1 + floor + softplus(.), beta = floor + softplus(.)
   int window = 30;           // T (frames after x0)

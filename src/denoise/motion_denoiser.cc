@@ -29,6 +29,13 @@ void MotionDenoiserImpl::SetDecoderVariance(double cm2) {
   config_ = c;
 }
 
+void MotionDenoiserImpl::SetCanonicalSigmaFrames(double frames) {
+  DenoiserConfig c = config_;
+  c.canonical_sigma_frames = frames;
+  c.Validate("--canonical_sigma_frames");
+  config_ = c;
+}
+
 void MotionDenoiserImpl::train(bool on) {
   torch::nn::Module::train(on);
   dvae_->decoder()->eval();

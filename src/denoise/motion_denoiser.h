@@ -51,6 +51,9 @@ class MotionDenoiserImpl : public torch::nn::Module {
   // Inference-time override of sigma_x^2 in Eq. 11 (`mdvae denoise --decoder_variance_cm2`);
   // throws mdvae::Error unless > 0.
   void SetDecoderVariance(double cm2);
+  // Inference-time override of canonical_sigma_frames (`mdvae denoise --canonical_sigma_frames`);
+  // throws mdvae::Error unless >= 0.
+  void SetCanonicalSigmaFrames(double frames);
   MotionDvae dvae() const { return dvae_; }
 
  private:

@@ -3,7 +3,9 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "denoise/denoiser_config.h"
 #include "denoise/shape_from_joints.h"
+#include "eval/gaussian_smoother.h"
 #include "motion/motion_state.h"
 #include "motion/resample.h"
 #include "motion/windows.h"
@@ -56,7 +58,20 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
   clip.betas = prepared.betas.defined() ? prepared.betas : FitBetasToBoneLengths(body, clip.joints, clip.mask);
   const MotionSequence seq = FitJointsIk(body, clip.joints, clip.mask, clip.betas, kDefaultTargetFps, ik);
   clip.states = StateFromSequence(seq, body, torch::kFloat32);
+  if (ik.canonical_sigma_frames > 0) {
+    GaussianSmootherOptions smooth;
+    smooth.sigma_frames = ik.canonical_sigma_frames;
+    auto smoothed = GaussianSmoothJoints(clip.joints, clip.mask, smooth);
+    smoothed = torch::where(torch::isfinite(smoothed), smoothed, clip.joints);  // never-observed joints
+    const MotionSequence frames = FitJointsIk(body, smoothed, clip.mask, clip.betas, kDefaultTargetFps, ik);
+    clip.frame_states = StateFromSequence(frames, body, torch::kFloat32);
+  }
   return clip;
+}
+
+JointIkOptions ResolveIkOptions(JointIkOptions ik, const DenoiserConfig& config) {
+  if (ik.canonical_sigma_frames < 0) ik.canonical_sigma_frames = config.canonical_sigma_frames;
+  return ik;
 }
 
 ObservationClip ClipFromSequence(const MotionSequence& input, const BodyModel& body,
@@ -90,7 +105,7 @@ ClipWindows MakeClipWindows(const ObservationClip& clip, int64_t T, int64_t stri
   options.frames = std::min<int64_t>(T, n - 1);
   options.stride = stride;
   options.cover_end = cover_end;
-  const StateWindows w = MakeStateWindows(clip.states, options);
+  const StateWindows w = MakeStateWindows(clip.states, options, clip.frame_states);
   ClipWindows out;
   out.length = options.frames + 1;
   out.starts = w.starts;

@@ -18,6 +18,7 @@
 namespace mdvae {
 
 class BodyModel;
+struct DenoiserConfig;
 
 struct ObservationClip {
   std::string name;      // file it came from (error messages, output names)
@@ -25,6 +26,9 @@ struct ObservationClip {
   torch::Tensor joints;  // [N,22,3] float64 metres world, filled
   torch::Tensor mask;    // [N,22] bool
   torch::Tensor betas;   // [K] float64 (K may be 0: mean shape)
+  // [N,D] float32 or undefined (= states): the states whose frames set each window's
+  // canonical frame (the IK of the smoothed joints; JointIkOptions::canonical_sigma_frames).
+  torch::Tensor frame_states;
   int64_t num_frames() const { return states.size(0); }
 };
 
@@ -36,10 +40,13 @@ torch::Tensor ResampleLinear(const torch::Tensor& values, double src_fps, double
 
 // Prepares (PrepareObservation), resamples to 30 Hz (a resampled entry is observed only if
 // every input frame it blends is), runs the joint IK and packs states. Betas: the
-// observation's `betas` when present (the mean observed shape), else the mean shape.
+// observation's `betas` when present (the mean observed shape), else fitted to the bone
+// lengths (denoise/shape_from_joints.h).
 // Throws "<where>: ..." for an empty, all-missing or single-frame clip.
 ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& body,
                                     const std::string& where, const JointIkOptions& ik = {});
+// `ik` with canonical_sigma_frames < 0 replaced by the denoiser's own.
+JointIkOptions ResolveIkOptions(JointIkOptions ik, const DenoiserConfig& config);
 // SMPL-parameter observations: states via StateFromSequence, joints = their FK, mask all 1.
 ObservationClip ClipFromSequence(const MotionSequence& seq, const BodyModel& body,
                                  const std::string& where);

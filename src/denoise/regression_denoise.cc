@@ -110,9 +110,10 @@ std::vector<DenoiseResult> RegressionDenoiseBatch(MotionDenoiser& model, const B
   // Clips are independent: the IK and packing of each run on the intra-op threads side by
   // side (an error in any clip is rethrown here).
   const int64_t count = static_cast<int64_t>(observations.size());
+  const JointIkOptions ik = ResolveIkOptions(options.ik, model->config());
   std::vector<ObservationClip> clips(observations.size());
   at::parallel_for(0, count, 1, [&](int64_t begin, int64_t end) {
-    for (int64_t k = begin; k < end; ++k) clips[k] = ClipFromObservation(observations[k], body, where[k], options.ik);
+    for (int64_t k = begin; k < end; ++k) clips[k] = ClipFromObservation(observations[k], body, where[k], ik);
   });
   std::vector<DenoiseResult> results = DenoiseClips(model, body, clips, options);
   at::parallel_for(0, count, 1, [&](int64_t begin, int64_t end) {

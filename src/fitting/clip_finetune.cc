@@ -95,7 +95,7 @@ DenoiseResult FinetuneClipDenoise(const MotionDenoiser& model, const BodyModel& 
                                   const std::string& where, const ClipFinetuneOptions& options,
                                   ClipFinetuneSummary* summary) {
   CheckModelMatchesBody(model, body, where);
-  const ObservationClip clip = ClipFromObservation(obs, body, where, options.ik);
+  const ObservationClip clip = ClipFromObservation(obs, body, where, ResolveIkOptions(options.ik, model->config()));
   return FinishObservationResult(FinetuneClipDenoiseClip(model, body, clip, options, summary), obs, where);
 }
 

@@ -208,7 +208,7 @@ DenoiseResult OptimizeDenoise(MotionDenoiser& model, const BodyModel& body, cons
                               const std::string& where, const LatentFitOptions& options,
                               LatentFitSummary* summary) {
   CheckModelMatchesBody(model, body, where);
-  const ObservationClip clip = ClipFromObservation(obs, body, where, options.ik);
+  const ObservationClip clip = ClipFromObservation(obs, body, where, ResolveIkOptions(options.ik, model->config()));
   return FinishObservationResult(OptimizeDenoiseClip(model, body, clip, options, summary), obs, where);
 }
 

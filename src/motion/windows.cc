@@ -19,18 +19,28 @@ std::vector<int64_t> WindowStarts(int64_t num_frames, const WindowOptions& optio
   return starts;
 }
 
-StateWindows MakeStateWindows(const torch::Tensor& x, const WindowOptions& options) {
+StateWindows MakeStateWindows(const torch::Tensor& x, const WindowOptions& options,
+                              const torch::Tensor& frame_states) {
   if (!x.defined() || x.dim() != 2 || x.size(1) != StateLayout::kDim) {
     throw MakeError("windows", "states must be [N,", StateLayout::kDim, "]");
+  }
+  if (frame_states.defined() && frame_states.sizes() != x.sizes()) {
+    throw MakeError("windows", "frame states ", frame_states.sizes(), " do not match the states ", x.sizes());
   }
   StateWindows w;
   w.starts = WindowStarts(x.size(0), options);
   const int64_t length = options.frames + 1;
   std::vector<torch::Tensor> parts;
   for (int64_t s : w.starts) {
-    CanonicalState c = CanonicalizeState(x.narrow(0, s, length));
-    parts.push_back(c.x);
-    w.transforms.push_back(c.transform);
+    if (frame_states.defined()) {
+      const CanonicalTransform t = CanonicalizeState(frame_states.narrow(0, s, 1)).transform;
+      parts.push_back(TransformState(t, x.narrow(0, s, length)));
+      w.transforms.push_back(t);
+    } else {
+      CanonicalState c = CanonicalizeState(x.narrow(0, s, length));
+      parts.push_back(c.x);
+      w.transforms.push_back(c.transform);
+    }
   }
   w.x = parts.empty() ? torch::zeros({0, length, StateLayout::kDim}, x.options())
                       : torch::stack(parts, 0);

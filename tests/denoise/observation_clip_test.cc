@@ -1,0 +1,78 @@
+#include "denoise/observation_clip.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "denoise/denoiser_config.h"
+#include "denoise_test_util.h"
+#include "test_support.h"
+
+namespace mdvae {
+namespace {
+
+using denoise_test::NoisyJointObservation;
+using denoise_test::SyntheticMotion;
+using denoise_test::TinyBody;
+using testing::ErrorOf;
+
+// Yaw of each window's canonical frame (T = 30, stride 5).
+std::vector<double> WindowYaws(const ObservationClip& clip) {
+  std::vector<double> yaws;
+  for (const auto& t : MakeClipWindows(clip, 30, 5, true).transforms) yaws.push_back(t.yaw);
+  return yaws;
+}
+
+double RmsAngleError(const std::vector<double>& a, const std::vector<double>& b) {
+  double sum = 0;
+  for (size_t k = 0; k < a.size(); ++k) sum += std::pow(std::remainder(a[k] - b[k], 2 * M_PI), 2);
+  return std::sqrt(sum / static_cast<double>(a.size()));
+}
+
+TEST(ObservationClip, SmoothedFrameStatesGiveCanonicalHeadingsCloserToTheCleanOnes) {
+  const BodyModel body = TinyBody();
+  const MotionSequence motion = SyntheticMotion(120);
+  Observation clean = NoisyJointObservation(motion, body, 0.0);
+  clean.joints = clean.gt_joints;
+  JointIkOptions raw, smoothed;
+  raw.canonical_sigma_frames = 0;
+  smoothed.canonical_sigma_frames = 3;
+  const std::vector<double> truth = WindowYaws(ClipFromObservation(clean, body, "clean", raw));
+  double raw_error = 0, smoothed_error = 0;
+  for (int seed = 0; seed < 3; ++seed) {
+    const Observation noisy = NoisyJointObservation(motion, body, 0.04, 10 + seed);  // the 4 cm protocol
+    const ObservationClip a = ClipFromObservation(noisy, body, "noisy", raw);
+    const ObservationClip b = ClipFromObservation(noisy, body, "noisy", smoothed);
+    EXPECT_FALSE(a.frame_states.defined());
+    ASSERT_TRUE(b.frame_states.defined());
+    EXPECT_EQ(b.frame_states.sizes(), b.states.sizes());
+    EXPECT_TRUE(torch::equal(a.states, b.states));  // the encoder's input is unchanged
+    raw_error += RmsAngleError(WindowYaws(a), truth) / 3;
+    smoothed_error += RmsAngleError(WindowYaws(b), truth) / 3;
+  }
+  // One noisy frame's heading is off by tens of degrees; smoothing over ~3 frames cuts it.
+  EXPECT_GT(raw_error, 5.0 * M_PI / 180);
+  EXPECT_LT(smoothed_error, 0.6 * raw_error);
+}
+
+TEST(ObservationClip, IkOptionsTakeTheDenoisersCanonicalSmoothingUnlessSet) {
+  DenoiserConfig config;
+  config.canonical_sigma_frames = 2.5;
+  EXPECT_DOUBLE_EQ(ResolveIkOptions({}, config).canonical_sigma_frames, 2.5);
+  JointIkOptions own;
+  own.canonical_sigma_frames = 0;
+  EXPECT_DOUBLE_EQ(ResolveIkOptions(own, config).canonical_sigma_frames, 0.0);
+}
+
+TEST(DenoiserConfig, CanonicalSigmaRoundTripsDefaultsToRawAndIsChecked) {
+  DenoiserConfig c;
+  c.canonical_sigma_frames = 4.5;
+  EXPECT_DOUBLE_EQ(DenoiserConfigFromJson(DenoiserConfigToJson(c), "d.json").canonical_sigma_frames, 4.5);
+  // Models fine-tuned before the key existed used the raw observation.
+  EXPECT_DOUBLE_EQ(DenoiserConfigFromJson("{}", "d.json").canonical_sigma_frames, 0.0);
+  EXPECT_EQ(ErrorOf([] { DenoiserConfigFromJson("{\"canonical_sigma_frames\": -1}", "d.json"); }),
+            "d.json: canonical_sigma_frames must be >= 0, got -1");
+}
+
+}  // namespace
+}  // namespace mdvae
