@@ -3,7 +3,7 @@
 // state packing, windows, both predictors, encoder, decoder, body joints (M_beta),
 // variance fusion, stitching.
 //  - BM_DenoiseBatched/<config>/<clips>/<stride>/<ik iterations>: RegressionDenoiseBatch over
-//    many clips of 300 frames (their windows share forward passes of up to 1024 windows);
+//    many clips of 300 frames (their windows share forward passes of DenoiseOptions::batch_size);
 //  - BM_DenoiseOneClip/<config>/<threads>/<ik iterations>: RegressionDenoise of one 1 s
 //    clip (30 frames = one window), the latency a user sees per short clip.
 // Counters: items_per_second = output frames per wall-clock second; net_GFLOPs = the
@@ -91,7 +91,6 @@ void BM_DenoiseBatched(benchmark::State& state) {
   }
   DenoiseOptions options;
   options.stride = stride;
-  options.batch_size = 1024;
   options.ik.iterations = static_cast<int>(state.range(3));
   for (auto _ : state) benchmark::DoNotOptimize(RegressionDenoiseBatch(model, Body(), obs, names, options));
   const DvaeConfig& c = model->dvae()->config();

@@ -22,7 +22,9 @@ class BodyModel;
 
 struct DenoiseOptions {
   int64_t stride = 15;      // window stride (frames at 30 Hz); overlaps are cross-faded
-  int64_t batch_size = 256; // windows per forward pass
+  // Windows per forward pass: 64 keeps each pass's activations in cache (640 cpu-size windows
+  // took 1.35 s in passes of 64 against 2.17 s in one pass of 640; bench/denoise_stages_bench).
+  int64_t batch_size = 64;
   JointIkOptions ik;
 };
 
