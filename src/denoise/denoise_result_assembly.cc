@@ -9,27 +9,7 @@
 #include "motion/windows.h"
 
 namespace mdvae {
-namespace {
 
-// Per-window canonical points [W,L,P,3] (any float dtype) -> world metres, float64, for
-// all windows at once: canonical q = Rz(yaw) (p - o), so p = Rz(yaw)^T q + o, i.e. for row
-// vectors p = q Rz(yaw) + o.
-torch::Tensor WindowPointsToWorld(const torch::Tensor& canonical_m, const ClipWindows& w) {
-  const int64_t count = canonical_m.size(0);
-  std::vector<double> rot(9 * count), origin(3 * count);
-  for (int64_t k = 0; k < count; ++k) {
-    const CanonicalTransform& t = w.transforms[k];
-    const double c = std::cos(t.yaw), s = std::sin(t.yaw);
-    const double r[9] = {c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0};
-    std::copy(r, r + 9, rot.begin() + 9 * k);
-    std::copy(t.origin.begin(), t.origin.end(), origin.begin() + 3 * k);
-  }
-  const auto rz = torch::from_blob(rot.data(), {count, 1, 3, 3}, torch::kFloat64);
-  const auto o = torch::from_blob(origin.data(), {count, 1, 1, 3}, torch::kFloat64);
-  return torch::matmul(canonical_m.to(torch::kFloat64), rz) + o;  // [W,L,P,3]
-}
-
-}  // namespace
 
 DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindows& w,
                                     const WindowEstimates& e, int64_t first) {
@@ -38,8 +18,8 @@ DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindo
   const auto rows = [&](const torch::Tensor& t) { return t.narrow(0, first, count); };
   // Fused and decoded joints go to the world together, then one stitch for everything.
   const auto joints = torch::stack({rows(e.fused), rows(e.decoded)}, 2).reshape({count, w.length, 44, 3});
-  const auto world =
-      WindowPointsToWorld(joints.to(torch::kFloat64) / kStateUnitsPerMetre, w).reshape({count, w.length, 132});
+  const auto world = TransformPointSets(InverseTransforms(w.transforms), joints.to(torch::kFloat64) / kStateUnitsPerMetre)
+                         .reshape({count, w.length, 132});
   const auto all = torch::cat({world, rows(e.variance).to(torch::kFloat64)}, -1);  // [W,L,154]
   const auto stitched = StitchWindows(all, w.starts, n);
   DenoiseResult r;

@@ -110,17 +110,15 @@ ClipWindows MakeClipWindows(const ObservationClip& clip, int64_t T, int64_t stri
   out.length = options.frames + 1;
   out.starts = w.starts;
   out.transforms = w.transforms;
-  std::vector<torch::Tensor> ys, masks;
-  for (size_t k = 0; k < w.starts.size(); ++k) {
-    const auto world = clip.joints.narrow(0, w.starts[k], out.length);
-    ys.push_back((TransformPoints(w.transforms[k], world) * kStateUnitsPerMetre).reshape({out.length, 66}));
-    masks.push_back(clip.mask.narrow(0, w.starts[k], out.length).unsqueeze(-1).expand({out.length, 22, 3})
-                        .reshape({out.length, 66}));
-  }
   const int64_t count = static_cast<int64_t>(w.starts.size());
+  const auto index = (torch::tensor(w.starts, torch::kInt64).unsqueeze(1) + torch::arange(out.length, torch::kInt64))
+                         .reshape({-1});
+  const auto world = clip.joints.index_select(0, index).view({count, out.length, 22, 3});
   out.batch.states = w.x.to(torch::kFloat32);
-  out.batch.y = torch::stack(ys).to(torch::kFloat32);
-  out.batch.mask = torch::stack(masks).to(torch::kFloat32);
+  out.batch.y = (TransformPointSets(w.transforms, world) * kStateUnitsPerMetre).reshape({count, out.length, 66})
+                    .to(torch::kFloat32);
+  out.batch.mask = clip.mask.index_select(0, index).view({count, out.length, 22, 1}).expand({count, out.length, 22, 3})
+                       .reshape({count, out.length, 66}).to(torch::kFloat32);
   out.batch.betas = clip.betas.numel() > 0
                         ? clip.betas.to(torch::kFloat32).view({1, -1}).expand({count, -1}).contiguous()
                         : torch::zeros({count, 1}, torch::kFloat32);

@@ -30,6 +30,50 @@ void CheckLast3(const torch::Tensor& v, const char* name) {
   }
 }
 
+// Rz(yaw_k) [W,3,3] and origin_k * scale [W,3] of each transform.
+torch::Tensor RotationsOf(const std::vector<CanonicalTransform>& ts, torch::Dtype dtype) {
+  std::vector<double> r;
+  r.reserve(9 * ts.size());
+  for (const auto& t : ts) {
+    const double c = std::cos(t.yaw), s = std::sin(t.yaw);
+    r.insert(r.end(), {c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0});
+  }
+  return torch::tensor(r, torch::kFloat64).reshape({static_cast<int64_t>(ts.size()), 3, 3}).to(dtype);
+}
+
+torch::Tensor OriginsOf(const std::vector<CanonicalTransform>& ts, torch::Dtype dtype, double scale) {
+  std::vector<double> o;
+  o.reserve(3 * ts.size());
+  for (const auto& t : ts) o.insert(o.end(), {t.origin[0] * scale, t.origin[1] * scale, t.origin[2] * scale});
+  return torch::tensor(o, torch::kFloat64).reshape({static_cast<int64_t>(ts.size()), 3}).to(dtype);
+}
+
+// v [W,...,3] -> row k rotated by R[k] (row vectors: v R^T).
+torch::Tensor RotateRows(const torch::Tensor& R, const torch::Tensor& v) {
+  return torch::bmm(v.reshape({v.size(0), -1, 3}), R.transpose(1, 2)).reshape(v.sizes());
+}
+
+// v [W,...,3] minus origin row k, broadcast over the middle dimensions.
+torch::Tensor MinusOrigins(const torch::Tensor& v, const torch::Tensor& origins) {
+  std::vector<int64_t> shape(v.dim(), 1);
+  shape[0] = origins.size(0);
+  shape.back() = 3;
+  return v - origins.view(shape);
+}
+
+// The heading rule of CanonicalTransformFromFrame from the root's forward (third column)
+// and right (first column) axes and the pelvis position.
+CanonicalTransform TransformFromAxes(double fx, double fy, double rx, double ry, double px, double py) {
+  CanonicalTransform t;
+  if (std::hypot(fx, fy) > 1e-6) {
+    t.yaw = kHalfPi - std::atan2(fy, fx);  // forward -> +y
+  } else {
+    t.yaw = -std::atan2(-ry, -rx);  // right -> +x
+  }
+  t.origin = {px, py, 0.0};
+  return t;
+}
+
 }  // namespace
 
 CanonicalTransform CanonicalTransform::Inverse() const {
@@ -54,18 +98,36 @@ CanonicalTransform CanonicalTransformFromFrame(const torch::Tensor& root_rotatio
     throw MakeError("canonical frame", "root rotation must be [3,3]");
   }
   if (!pelvis.defined() || pelvis.numel() != 3) throw MakeError("canonical frame", "pelvis must be [3]");
-  const torch::Tensor R = root_rotation.to(torch::kFloat64).cpu();
+  const torch::Tensor R = root_rotation.to(torch::kFloat64).cpu().contiguous();
   const torch::Tensor p = pelvis.to(torch::kFloat64).cpu().reshape({3});
-  const double fx = R[0][2].item<double>(), fy = R[1][2].item<double>();
-  CanonicalTransform t;
-  if (std::hypot(fx, fy) > 1e-6) {
-    t.yaw = kHalfPi - std::atan2(fy, fx);  // forward -> +y
-  } else {
-    const double rx = -R[0][0].item<double>(), ry = -R[1][0].item<double>();
-    t.yaw = -std::atan2(ry, rx);  // right -> +x
+  const auto r = R.accessor<double, 2>();
+  const auto q = p.accessor<double, 1>();
+  return TransformFromAxes(r[0][2], r[1][2], r[0][0], r[1][0], q[0], q[1]);
+}
+
+std::vector<CanonicalTransform> CanonicalTransformsOfStates(const torch::Tensor& x) {
+  if (!x.defined() || x.dim() != 2 || x.size(1) != StateLayout::kDim) {
+    throw MakeError("canonical frame", "states must be [W,", StateLayout::kDim, "]");
   }
-  t.origin = {p[0].item<double>(), p[1].item<double>(), 0.0};
-  return t;
+  const torch::Tensor R =
+      Rot6dToMatrix(StateLayout::kRootOrient.Of(x).to(torch::kFloat64) / kRotationScale).contiguous();
+  const torch::Tensor pelvis =
+      (StateLayout::kJoints.Of(x).narrow(-1, 0, 3).to(torch::kFloat64) / kStateUnitsPerMetre).contiguous();
+  const auto r = R.accessor<double, 3>();
+  const auto p = pelvis.accessor<double, 2>();
+  std::vector<CanonicalTransform> out;
+  out.reserve(x.size(0));
+  for (int64_t k = 0; k < x.size(0); ++k) {
+    out.push_back(TransformFromAxes(r[k][0][2], r[k][1][2], r[k][0][0], r[k][1][0], p[k][0], p[k][1]));
+  }
+  return out;
+}
+
+std::vector<CanonicalTransform> InverseTransforms(const std::vector<CanonicalTransform>& t) {
+  std::vector<CanonicalTransform> out;
+  out.reserve(t.size());
+  for (const auto& x : t) out.push_back(x.Inverse());
+  return out;
 }
 
 torch::Tensor TransformPoints(const CanonicalTransform& t, const torch::Tensor& points) {
@@ -102,8 +164,25 @@ torch::Tensor TransformState(const CanonicalTransform& t, const torch::Tensor& x
   if (!x.defined() || x.dim() < 1 || x.size(-1) != StateLayout::kDim) {
     throw MakeError("canonical frame", "state must end in ", StateLayout::kDim);
   }
+  return TransformStates({t}, x.unsqueeze(0)).squeeze(0);
+}
+
+torch::Tensor TransformPointSets(const std::vector<CanonicalTransform>& t, const torch::Tensor& points) {
+  CheckLast3(points, "points");
+  if (points.dim() < 2 || points.size(0) != static_cast<int64_t>(t.size())) {
+    throw MakeError("canonical frame", "points must be [W,...,3] with one transform per row");
+  }
+  const auto dtype = points.scalar_type();
+  return RotateRows(RotationsOf(t, dtype), MinusOrigins(points, OriginsOf(t, dtype, 1.0)));
+}
+
+torch::Tensor TransformStates(const std::vector<CanonicalTransform>& t, const torch::Tensor& x) {
+  if (!x.defined() || x.dim() < 2 || x.size(-1) != StateLayout::kDim ||
+      x.size(0) != static_cast<int64_t>(t.size())) {
+    throw MakeError("canonical frame", "states must be [W,...,", StateLayout::kDim, "] with one transform per row");
+  }
   const auto dtype = x.scalar_type();
-  const torch::Tensor origin_cm = OriginTensor(t, dtype, kStateUnitsPerMetre);
+  const torch::Tensor R = RotationsOf(t, dtype), origin_cm = OriginsOf(t, dtype, kStateUnitsPerMetre);
   auto lead = x.sizes().slice(0, x.dim() - 1).vec();
   auto with = [&](int64_t a, int64_t b) {
     std::vector<int64_t> s = lead;
@@ -117,9 +196,9 @@ torch::Tensor TransformState(const CanonicalTransform& t, const torch::Tensor& x
   // The rotation part of the state is linear in its columns: Rz [c0 c1] = [Rz c0, Rz c1].
   const torch::Tensor root6 = StateLayout::kRootOrient.Of(x).reshape(with(2, 3));
 
-  const torch::Tensor new_joints = RotateVectors(t, joints - origin_cm);
-  const torch::Tensor new_trans = RotateVectors(t, pelvis - origin_cm) - (pelvis - trans);
-  const torch::Tensor new_root6 = RotateVectors(t, root6);
+  const torch::Tensor new_joints = RotateRows(R, MinusOrigins(joints, origin_cm));
+  const torch::Tensor new_trans = RotateRows(R, MinusOrigins(pelvis, origin_cm)) - (pelvis - trans);
+  const torch::Tensor new_root6 = RotateRows(R, root6);
   torch::Tensor out = x.clone();
   StateLayout::kTrans.Of(out).copy_(new_trans);
   StateLayout::kRootOrient.Of(out).copy_(new_root6.reshape(StateLayout::kRootOrient.Of(x).sizes()));

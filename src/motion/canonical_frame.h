@@ -17,6 +17,7 @@
 #include <torch/torch.h>
 
 #include <array>
+#include <vector>
 
 #include "motion/motion_sequence.h"
 
@@ -53,6 +54,15 @@ MotionSequence TransformSequence(const CanonicalTransform& t, const MotionSequen
 // States [...,D] (motion/motion_state.h): trans, the root 6D block and the joint slots.
 // The rest pelvis offset is read from each frame itself (joint slot 0 minus trans).
 torch::Tensor TransformState(const CanonicalTransform& t, const torch::Tensor& x);
+
+// The batched forms, one transform per window: x [W,...,D] / points [W,...,3], transform k
+// applied to row k (what windowing a long clip needs: a few ops for all windows, not a few
+// per window). Equal to TransformState / TransformPoints row by row.
+torch::Tensor TransformStates(const std::vector<CanonicalTransform>& t, const torch::Tensor& x);
+torch::Tensor TransformPointSets(const std::vector<CanonicalTransform>& t, const torch::Tensor& points);
+// The canonicalising transforms of frames x [W,D] (CanonicalizeState's of each row).
+std::vector<CanonicalTransform> CanonicalTransformsOfStates(const torch::Tensor& x);
+std::vector<CanonicalTransform> InverseTransforms(const std::vector<CanonicalTransform>& t);
 
 // J_0(beta) of the body model for the sequence's betas: [3] float64, metres.
 torch::Tensor RestPelvis(const BodyModel& body_model, const torch::Tensor& betas);

@@ -30,20 +30,16 @@ StateWindows MakeStateWindows(const torch::Tensor& x, const WindowOptions& optio
   StateWindows w;
   w.starts = WindowStarts(x.size(0), options);
   const int64_t length = options.frames + 1;
-  std::vector<torch::Tensor> parts;
-  for (int64_t s : w.starts) {
-    if (frame_states.defined()) {
-      const CanonicalTransform t = CanonicalizeState(frame_states.narrow(0, s, 1)).transform;
-      parts.push_back(TransformState(t, x.narrow(0, s, length)));
-      w.transforms.push_back(t);
-    } else {
-      CanonicalState c = CanonicalizeState(x.narrow(0, s, length));
-      parts.push_back(c.x);
-      w.transforms.push_back(c.transform);
-    }
+  if (w.starts.empty()) {
+    w.x = torch::zeros({0, length, StateLayout::kDim}, x.options());
+    return w;
   }
-  w.x = parts.empty() ? torch::zeros({0, length, StateLayout::kDim}, x.options())
-                      : torch::stack(parts, 0);
+  // All windows at once: frame indices [W, L], the first frames' transforms, one batched transform.
+  const auto starts = torch::tensor(w.starts, torch::kInt64);
+  const auto index = (starts.unsqueeze(1) + torch::arange(length, torch::kInt64)).reshape({-1});
+  const torch::Tensor& reference = frame_states.defined() ? frame_states : x;
+  w.transforms = CanonicalTransformsOfStates(reference.index_select(0, starts));
+  w.x = TransformStates(w.transforms, x.index_select(0, index).view({-1, length, StateLayout::kDim}));
   return w;
 }
 
@@ -121,11 +117,7 @@ torch::Tensor StitchStateWindows(const torch::Tensor& x, const std::vector<int64
       x.size(0) != static_cast<int64_t>(transforms.size())) {
     throw MakeError("stitch", "states must be [W, L, ", StateLayout::kDim, "] with one transform per window");
   }
-  std::vector<torch::Tensor> world;
-  for (size_t k = 0; k < transforms.size(); ++k) {
-    world.push_back(TransformState(transforms[k].Inverse(), x[static_cast<int64_t>(k)]));
-  }
-  return StitchWindows(torch::stack(world, 0), starts, num_frames);
+  return StitchWindows(TransformStates(InverseTransforms(transforms), x), starts, num_frames);
 }
 
 }  // namespace mdvae

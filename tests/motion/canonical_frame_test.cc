@@ -91,6 +91,32 @@ TEST(CanonicalFrameTest, StateTransformInverts) {
   EXPECT_TRUE(torch::equal(StateLayout::kPoseBody.Of(c.x), StateLayout::kPoseBody.Of(x)));
 }
 
+TEST(CanonicalFrameTest, BatchedTransformsEqualTheOneWindowForms) {
+  // Four "windows" of 6 frames, each with a transform from a different sequence.
+  std::vector<torch::Tensor> rows;
+  std::vector<CanonicalTransform> transforms;
+  for (int k = 0; k < 4; ++k) {
+    const MotionSequence s = UprightSequence(6, 0.7 * k - 1.0, 50 + k);
+    rows.push_back(PackState(s.root_orient, s.pose_body, s.trans, torch::randn({6, 22, 3}, kF64)));
+    transforms.push_back(CanonicalizeState(rows.back()).transform);
+  }
+  const torch::Tensor x = torch::stack(rows);  // [4,6,D]
+  const std::vector<CanonicalTransform> of_states = CanonicalTransformsOfStates(x.select(1, 0));
+  ASSERT_EQ(of_states.size(), 4u);
+  const torch::Tensor batched = TransformStates(transforms, x);
+  const torch::Tensor points = torch::randn({4, 6, 22, 3}, kF64);
+  const torch::Tensor batched_points = TransformPointSets(transforms, points);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_DOUBLE_EQ(of_states[k].yaw, transforms[k].yaw);
+    for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(of_states[k].origin[i], transforms[k].origin[i]);
+    EXPECT_LT(MaxAbsDiff(batched[k], TransformState(transforms[k], rows[k])), 1e-12);
+    EXPECT_LT(MaxAbsDiff(batched_points[k], TransformPoints(transforms[k], points[k])), 1e-12);
+  }
+  EXPECT_LT(MaxAbsDiff(TransformStates(InverseTransforms(transforms), batched), x), 1e-10);
+  EXPECT_EQ(testing::ErrorOf([&] { TransformStates({transforms[0]}, x); }),
+            "canonical frame: states must be [W,...,201] with one transform per row");
+}
+
 class CanonicalFrameWithBodyModelTest : public ::testing::Test {
  protected:
   BodyModel model_{testing::TinyBodyModelData(), torch::kFloat64};
