@@ -32,23 +32,44 @@ TEST(MotionDenoiser, NoisePredictorStartsAtTheNoisePrior) {
   EXPECT_LT((out.noise.alpha - 4.0).abs().max().item<double>(), 0.3);
 }
 
-TEST(MotionDenoiser, DecoderVarianceOverrideIsValidated) {
+TEST(MotionDenoiser, InferenceOverridesAreValidated) {
   MotionDenoiser model = TinyDenoiser();
   EXPECT_DOUBLE_EQ(model->config().decoder_variance_cm2, 1.0);
   model->SetDecoderVariance(9.0);
+  model->SetCanonicalSigmaFrames(2.0);
   EXPECT_DOUBLE_EQ(model->config().decoder_variance_cm2, 9.0);
+  EXPECT_DOUBLE_EQ(model->config().canonical_sigma_frames, 2.0);
   EXPECT_THROW(model->SetDecoderVariance(-1.0), Error);
-  EXPECT_DOUBLE_EQ(model->config().decoder_variance_cm2, 9.0);  // unchanged by a refused value
+  EXPECT_THROW(model->SetCanonicalSigmaFrames(-1.0), Error);
+  // Unchanged by refused values.
+  EXPECT_DOUBLE_EQ(model->config().decoder_variance_cm2, 9.0);
+  EXPECT_DOUBLE_EQ(model->config().canonical_sigma_frames, 2.0);
 }
 
-TEST(DenoiserConfig, DecoderVarianceRoundTripsAndIsChecked) {
-  DenoiserConfig c;
-  c.decoder_variance_cm2 = 6.25;
-  EXPECT_DOUBLE_EQ(DenoiserConfigFromJson(DenoiserConfigToJson(c), "d.json").decoder_variance_cm2, 6.25);
-  // Files written before the key existed keep the seed's sigma_x^2 = 1.
-  EXPECT_DOUBLE_EQ(DenoiserConfigFromJson("{}", "d.json").decoder_variance_cm2, 1.0);
-  EXPECT_EQ(ErrorOf([] { DenoiserConfigFromJson("{\"decoder_variance_cm2\": 0}", "d.json"); }),
-            "d.json: decoder_variance_cm2 must be > 0, got 0");
+// Each inference setting of denoiser.json: round trip, the value of files written before the
+// key existed, and the error for a bad value.
+TEST(DenoiserConfig, InferenceSettingsRoundTripDefaultAndAreChecked) {
+  struct Case {
+    double DenoiserConfig::*field;
+    double value, missing;
+    const char* bad_json;
+    const char* error;
+  };
+  const Case cases[] = {
+      // The seed's sigma_x^2 = 1.
+      {&DenoiserConfig::decoder_variance_cm2, 6.25, 1.0, "{\"decoder_variance_cm2\": 0}",
+       "d.json: decoder_variance_cm2 must be > 0, got 0"},
+      // Models fine-tuned before session 4 used the raw observation's frame.
+      {&DenoiserConfig::canonical_sigma_frames, 4.5, 0.0, "{\"canonical_sigma_frames\": -1}",
+       "d.json: canonical_sigma_frames must be >= 0, got -1"},
+  };
+  for (const Case& k : cases) {
+    DenoiserConfig c;
+    c.*k.field = k.value;
+    EXPECT_DOUBLE_EQ(DenoiserConfigFromJson(DenoiserConfigToJson(c), "d.json").*k.field, k.value);
+    EXPECT_DOUBLE_EQ(DenoiserConfigFromJson("{}", "d.json").*k.field, k.missing);
+    EXPECT_EQ(ErrorOf([&] { DenoiserConfigFromJson(k.bad_json, "d.json"); }), k.error);
+  }
 }
 
 TEST(MotionDenoiser, ShapesAndFrozenPrior) {

@@ -14,7 +14,6 @@ namespace {
 using denoise_test::NoisyJointObservation;
 using denoise_test::SyntheticMotion;
 using denoise_test::TinyBody;
-using testing::ErrorOf;
 
 // Yaw of each window's canonical frame (T = 30, stride 5).
 std::vector<double> WindowYaws(const ObservationClip& clip) {
@@ -62,16 +61,6 @@ TEST(ObservationClip, IkOptionsTakeTheDenoisersCanonicalSmoothingUnlessSet) {
   JointIkOptions own;
   own.canonical_sigma_frames = 0;
   EXPECT_DOUBLE_EQ(ResolveIkOptions(own, config).canonical_sigma_frames, 0.0);
-}
-
-TEST(DenoiserConfig, CanonicalSigmaRoundTripsDefaultsToRawAndIsChecked) {
-  DenoiserConfig c;
-  c.canonical_sigma_frames = 4.5;
-  EXPECT_DOUBLE_EQ(DenoiserConfigFromJson(DenoiserConfigToJson(c), "d.json").canonical_sigma_frames, 4.5);
-  // Models fine-tuned before the key existed used the raw observation.
-  EXPECT_DOUBLE_EQ(DenoiserConfigFromJson("{}", "d.json").canonical_sigma_frames, 0.0);
-  EXPECT_EQ(ErrorOf([] { DenoiserConfigFromJson("{\"canonical_sigma_frames\": -1}", "d.json"); }),
-            "d.json: canonical_sigma_frames must be >= 0, got -1");
 }
 
 }  // namespace
