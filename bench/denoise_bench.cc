@@ -19,6 +19,7 @@
 
 #include <cmath>
 
+#include "common/blas_threads.h"
 #include "denoise/regression_denoise.h"
 #include "motion/motion_state.h"
 #include "motion/windows.h"
@@ -81,6 +82,7 @@ void BM_DenoiseBatched(benchmark::State& state) {
   const std::string config = kConfigs[state.range(0)];
   const int previous = at::get_num_threads();
   at::set_num_threads(static_cast<int>(state.range(4)));
+  SetBlasThreads(static_cast<int>(state.range(4)));
   const int64_t clips = state.range(1), frames = 300, stride = state.range(2);
   MotionDenoiser model = RandomDenoiser(config);
   std::vector<Observation> obs;
@@ -100,6 +102,7 @@ void BM_DenoiseBatched(benchmark::State& state) {
                                                     benchmark::Counter::kIsIterationInvariantRate);
   state.counters["threads"] = at::get_num_threads();
   at::set_num_threads(previous);
+  SetBlasThreads(previous);
 }
 
 // args: config index, threads, IK refinement iterations.
@@ -107,6 +110,7 @@ void BM_DenoiseOneClip(benchmark::State& state) {
   const std::string config = kConfigs[state.range(0)];
   const int previous = at::get_num_threads();
   at::set_num_threads(static_cast<int>(state.range(1)));
+  SetBlasThreads(static_cast<int>(state.range(1)));
   MotionDenoiser model = RandomDenoiser(config);
   const Observation obs = Noisy(30, 0.0);
   DenoiseOptions options;
@@ -118,6 +122,7 @@ void BM_DenoiseOneClip(benchmark::State& state) {
                                                     benchmark::Counter::kIsIterationInvariantRate);
   state.counters["threads"] = at::get_num_threads();
   at::set_num_threads(previous);
+  SetBlasThreads(previous);
 }
 
 // cpu: 64 clips; paper: 16 clips (a 64-clip paper pass takes ~10 s here). Strides 15 (the

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "common/blas_threads.h"
 #include "common/error.h"
 #include "common_flags.h"
 
@@ -75,7 +76,10 @@ int main(int argc, char** argv) {
   gflags::SetUsageMessage("mdvae " + name + " " + it->second.usage);
   gflags::ParseCommandLineFlags(&rest_argc, &rest_argv, /*remove_flags=*/true);
   google::InitGoogleLogging(argv[0]);
-  if (FLAGS_threads > 0) torch::set_num_threads(FLAGS_threads);
+  if (FLAGS_threads > 0) {
+    torch::set_num_threads(FLAGS_threads);
+    mdvae::SetBlasThreads(FLAGS_threads);  // else OpenBLAS keeps one thread per core
+  }
   std::vector<std::string> args(rest_argv + 1, rest_argv + rest_argc);
   try {
     return it->second.run(args);
