@@ -77,12 +77,12 @@ int64_t WindowsOf(int64_t frames, int64_t T, int64_t stride) {
   return static_cast<int64_t>(WindowStarts(frames, o).size());
 }
 
-// args: config index, clips, stride, IK refinement iterations, threads.
+// args: config index, clips, stride, IK refinement iterations, intra-op threads, BLAS threads.
 void BM_DenoiseBatched(benchmark::State& state) {
   const std::string config = kConfigs[state.range(0)];
   const int previous = at::get_num_threads();
   at::set_num_threads(static_cast<int>(state.range(4)));
-  SetBlasThreads(static_cast<int>(state.range(4)));
+  SetBlasThreads(static_cast<int>(state.range(5)));
   const int64_t clips = state.range(1), frames = 300, stride = state.range(2);
   MotionDenoiser model = RandomDenoiser(config);
   std::vector<Observation> obs;
@@ -105,12 +105,12 @@ void BM_DenoiseBatched(benchmark::State& state) {
   SetBlasThreads(previous);
 }
 
-// args: config index, threads, IK refinement iterations.
+// args: config index, intra-op threads, IK refinement iterations, BLAS threads.
 void BM_DenoiseOneClip(benchmark::State& state) {
   const std::string config = kConfigs[state.range(0)];
   const int previous = at::get_num_threads();
   at::set_num_threads(static_cast<int>(state.range(1)));
-  SetBlasThreads(static_cast<int>(state.range(1)));
+  SetBlasThreads(static_cast<int>(state.range(3)));
   MotionDenoiser model = RandomDenoiser(config);
   const Observation obs = Noisy(30, 0.0);
   DenoiseOptions options;
@@ -128,22 +128,28 @@ void BM_DenoiseOneClip(benchmark::State& state) {
 // cpu: 64 clips; paper: 16 clips (a 64-clip paper pass takes ~10 s here). Strides 15 (the
 // default: every frame in two windows) and 30 (= T: windows meet at one shared frame).
 BENCHMARK(BM_DenoiseBatched)
-    ->ArgNames({"config", "clips", "stride", "ik_iters", "threads"})
-    ->Args({0, 64, 30, 0, 2})
-    ->Args({0, 64, 30, 0, 1})
-    ->Args({0, 64, 15, 0, 2})
-    ->Args({1, 16, 30, 0, 2})
-    ->Args({1, 16, 15, 0, 2})
-    ->Args({0, 16, 30, 20, 2})
+    ->ArgNames({"config", "clips", "stride", "ik_iters", "threads", "blas"})
+    ->Args({0, 64, 30, 0, 2, 2})
+    ->Args({0, 64, 30, 0, 2, 1})
+    ->Args({0, 64, 30, 0, 1, 2})
+    ->Args({0, 64, 30, 0, 1, 1})
+    ->Args({0, 64, 15, 0, 1, 1})
+    ->Args({1, 16, 30, 0, 2, 2})
+    ->Args({1, 16, 30, 0, 1, 2})
+    ->Args({1, 16, 30, 0, 1, 1})
+    ->Args({1, 16, 15, 0, 1, 1})
+    ->Args({0, 16, 30, 20, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_DenoiseOneClip)
-    ->ArgNames({"config", "threads", "ik_iters"})
-    ->Args({0, 1, 0})
-    ->Args({0, 2, 0})
-    ->Args({1, 1, 0})
-    ->Args({0, 1, 20})
+    ->ArgNames({"config", "threads", "ik_iters", "blas"})
+    ->Args({0, 1, 0, 1})
+    ->Args({0, 1, 0, 2})
+    ->Args({0, 2, 0, 2})
+    ->Args({1, 1, 0, 1})
+    ->Args({1, 1, 0, 2})
+    ->Args({0, 1, 20, 1})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

@@ -55,6 +55,31 @@ using DenoiseFn = std::function<ModeOutput(MotionDenoiser&, const BodyModel&, co
 
 bool SmplInput(const MotionDenoiser& model) { return model->config().observation == "smpl"; }
 
+// Regression over many joint-observation files: their windows share forward passes
+// (RegressionDenoiseBatch); each file's runtime_s is its share (by frames) of the batch's wall time.
+constexpr size_t kRegressionFilesPerBatch = 64;
+
+std::vector<std::pair<std::string, ModeOutput>> RegressionBatch(MotionDenoiser& model, const BodyModel& body,
+                                                                const NpzInputs& in_files, const std::string& out,
+                                                                size_t first, size_t count) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Observation> observations;
+  std::vector<std::string> names(in_files.files.begin() + first, in_files.files.begin() + first + count);
+  for (const std::string& in : names) observations.push_back(ReadObservation(in));
+  DenoiseOptions options;
+  options.stride = FLAGS_denoise_stride;
+  std::vector<DenoiseResult> denoised = RegressionDenoiseBatch(model, body, observations, names, options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double frames = 0;
+  for (const auto& o : observations) frames += static_cast<double>(o.num_frames());
+  std::vector<std::pair<std::string, ModeOutput>> results;
+  for (size_t k = 0; k < count; ++k) {
+    denoised[k].runtime_s = seconds * static_cast<double>(observations[k].num_frames()) / std::max(1.0, frames);
+    results.emplace_back(in_files.OutputFor(names[k], out), ModeOutput{std::move(denoised[k]), "", ""});
+  }
+  return results;
+}
+
 ModeOutput RegressionMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
   DenoiseOptions options;
   options.stride = FLAGS_denoise_stride;
@@ -153,22 +178,33 @@ MDVAE_COMMAND(denoise, "denoise",
   const bool to_folder = in_files.to_folder;
   if (!FLAGS_bvh.empty()) CheckBvhExportFlags("denoise");
 
-  MotionDenoiser model = LoadDenoiser(FindDenoiserCheckpoint(FLAGS_model));
+  MotionDenoiser model = LoadDenoiserFolder(FLAGS_model);
   const BodyModel body = BodyModel::Load(BodyPathFromFlags());
   CheckModelMatchesBody(model, body, FLAGS_model);
   if (FLAGS_decoder_variance_cm2 != 0.0) model->SetDecoderVariance(FLAGS_decoder_variance_cm2);
   if (FLAGS_canonical_sigma_frames != -1.0) model->SetCanonicalSigmaFrames(FLAGS_canonical_sigma_frames);
   // Every input is denoised before anything is written, so a bad input leaves no output.
   std::vector<std::pair<std::string, ModeOutput>> results;
-  for (const std::string& in : inputs) {
-    const std::string path = in_files.OutputFor(in, out);
-    CheckNotAnInput(path + ".summary.json", {in});
-    const auto start = std::chrono::steady_clock::now();
-    results.emplace_back(path, run(model, body, in));
-    // Reading, IK, networks and assembly of this clip (not the write).
-    results.back().second.result.runtime_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!results.back().second.summary_line.empty()) std::cout << results.back().second.summary_line << "\n";
+  if (FLAGS_mode == "regression" && !SmplInput(model)) {
+    // The intra-op pool's threads spin beside OpenBLAS's and slow the BLAS-bound forward
+    // passes (bench/denoise_bench: 64 clips, 2 cores: 2,840 frames/s with 2 + 2 threads,
+    // 10,070 with 1 intra-op thread + 2 BLAS threads); --threads sizes the BLAS pool.
+    torch::set_num_threads(1);
+    for (size_t first = 0; first < inputs.size(); first += kRegressionFilesPerBatch) {
+      const size_t count = std::min(kRegressionFilesPerBatch, inputs.size() - first);
+      for (auto& r : RegressionBatch(model, body, in_files, out, first, count)) results.push_back(std::move(r));
+    }
+  } else {
+    for (const std::string& in : inputs) {
+      const std::string path = in_files.OutputFor(in, out);
+      CheckNotAnInput(path + ".summary.json", {in});
+      const auto start = std::chrono::steady_clock::now();
+      results.emplace_back(path, run(model, body, in));
+      // Reading, IK, networks and assembly of this clip (not the write).
+      results.back().second.result.runtime_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!results.back().second.summary_line.empty()) std::cout << results.back().second.summary_line << "\n";
+    }
   }
   // BVH takes are made before anything is written too (a bad --rig leaves no output).
   std::vector<BvhClip> takes;

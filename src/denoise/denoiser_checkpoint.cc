@@ -1,6 +1,10 @@
 #include "denoise/denoiser_checkpoint.h"
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <nlohmann/json.hpp>
 
 #include "common/error.h"
 #include "io/npz.h"
@@ -42,6 +46,31 @@ MotionDenoiser LoadDenoiser(const std::string& path) {
   load(model->named_parameters());
   load(model->named_buffers());
   model->eval();
+  return model;
+}
+
+MotionDenoiser LoadDenoiserFolder(const std::string& model_dir) {
+  MotionDenoiser model = LoadDenoiser(FindDenoiserCheckpoint(model_dir));
+  const std::filesystem::path json_path = std::filesystem::path(model_dir) / "denoiser.json";
+  if (!std::filesystem::exists(json_path)) return model;
+  const std::string where = json_path.string();
+  std::ifstream in(json_path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const DenoiserConfig json = DenoiserConfigFromJson(text, where);
+  // Compare everything else through the serialised form, with the two settings taken over.
+  DenoiserConfig expected = model->config();
+  expected.decoder_variance_cm2 = json.decoder_variance_cm2;
+  expected.canonical_sigma_frames = json.canonical_sigma_frames;
+  const auto a = nlohmann::json::parse(DenoiserConfigToJson(expected));
+  const auto b = nlohmann::json::parse(DenoiserConfigToJson(json));
+  for (const auto& [key, value] : a.items()) {
+    if (b[key] != value) {
+      throw MakeError(where, "'", key, "' is ", b[key].dump(), " but the checkpoint was fine-tuned with ",
+                      value.dump(), " (a denoiser.json of another model?)");
+    }
+  }
+  model->SetDecoderVariance(json.decoder_variance_cm2);
+  model->SetCanonicalSigmaFrames(json.canonical_sigma_frames);
   return model;
 }
 

@@ -1,0 +1,53 @@
+#include "denoise/denoiser_checkpoint.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "common/atomic_file.h"
+#include "denoise/denoise_test_util.h"
+#include "test_support.h"
+
+namespace mdvae {
+namespace {
+
+using denoise_test::TinyDenoiser;
+using testing::ErrorOf;
+
+// A model folder: best.npz of a tiny denoiser (decoder variance 6.85) and a denoiser.json.
+std::string ModelFolder(const std::string& json) {
+  const std::string dir = testing::TempDir();
+  MotionDenoiser model = TinyDenoiser(4);
+  model->SetDecoderVariance(6.85);
+  SaveDenoiser(dir + "/best.npz", model, 1);
+  if (!json.empty()) WriteFileAtomically(dir + "/denoiser.json", json);
+  return dir;
+}
+
+std::string JsonOf(const DenoiserConfig& c) { return DenoiserConfigToJson(c); }
+
+TEST(LoadDenoiserFolder, InferenceSettingsComeFromDenoiserJson) {
+  DenoiserConfig c = TinyDenoiser(4)->config();
+  // Without a json: the checkpoint's own settings.
+  EXPECT_DOUBLE_EQ(LoadDenoiserFolder(ModelFolder(""))->config().decoder_variance_cm2, 6.85);
+  c.decoder_variance_cm2 = 9.0;
+  c.canonical_sigma_frames = 3.0;
+  const MotionDenoiser m = LoadDenoiserFolder(ModelFolder(JsonOf(c)));
+  EXPECT_DOUBLE_EQ(m->config().decoder_variance_cm2, 9.0);
+  EXPECT_DOUBLE_EQ(m->config().canonical_sigma_frames, 3.0);
+}
+
+TEST(LoadDenoiserFolder, RefusesTheJsonOfAnotherModel) {
+  DenoiserConfig c = TinyDenoiser(4)->config();
+  c.window = 9;
+  const std::string dir = ModelFolder(JsonOf(c));
+  EXPECT_EQ(ErrorOf([&] { LoadDenoiserFolder(dir); }),
+            dir + "/denoiser.json: 'window' is 9 but the checkpoint was fine-tuned with 6 (a denoiser.json of "
+                  "another model?)");
+  const std::string bad = ModelFolder("{\"decoder_variance_cm2\": -2}");
+  EXPECT_EQ(ErrorOf([&] { LoadDenoiserFolder(bad); }),
+            bad + "/denoiser.json: decoder_variance_cm2 must be > 0, got -2");
+}
+
+}  // namespace
+}  // namespace mdvae
