@@ -11,7 +11,9 @@ DEFINE_string(joint_map, "", "JSON joint map: BVH joint name -> body joint name 
 DEFINE_string(model, "", "Trained model folder");
 DEFINE_string(config, "cpu", "Network config: 'cpu', 'paper', 'tiny' or a config file");
 DEFINE_int32(seed, 0, "Random seed");
-DEFINE_int32(threads, 0, "Intra-op threads for LibTorch (0: all cores)");
+DEFINE_int32(threads, 0,
+             "Threads for LibTorch and OpenBLAS (0: all cores; denoise --mode regression keeps LibTorch "
+             "at 1 and gives these to OpenBLAS)");
 DEFINE_bool(progress, true, "Show progress bars on stderr");
 DEFINE_string(noisy, "",
               "finetune: folder(s), comma-separated, of noisy observation .npz files (docs/denoising.md); "

@@ -10,7 +10,7 @@ DECLARE_string(joint_map);  // JSON joint map for BVH rigs
 DECLARE_string(model);      // trained model folder
 DECLARE_string(config);     // network config name or file
 DECLARE_int32(seed);        // RNG seed
-DECLARE_int32(threads);     // intra-op threads (0: all cores)
+DECLARE_int32(threads);     // LibTorch + OpenBLAS threads (0: all cores)
 DECLARE_bool(progress);     // progress bars on stderr
 DECLARE_string(noisy);      // noisy observations (finetune: folders; evaluate: file or folder)
 DECLARE_double(decoder_variance_cm2);  // sigma_x^2 of Eq. 11 (finetune stores, denoise overrides)
