@@ -1,11 +1,10 @@
 #include "denoise/denoiser_checkpoint.h"
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 
 #include <nlohmann/json.hpp>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "io/npz.h"
 #include "prior/dvae_config.h"
@@ -54,9 +53,7 @@ MotionDenoiser LoadDenoiserFolder(const std::string& model_dir) {
   const std::filesystem::path json_path = std::filesystem::path(model_dir) / "denoiser.json";
   if (!std::filesystem::exists(json_path)) return model;
   const std::string where = json_path.string();
-  std::ifstream in(json_path);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const DenoiserConfig json = DenoiserConfigFromJson(text, where);
+  const DenoiserConfig json = DenoiserConfigFromJson(ReadFileToString(where), where);
   // Compare everything else through the serialised form, with the two settings taken over.
   DenoiserConfig expected = model->config();
   expected.decoder_variance_cm2 = json.decoder_variance_cm2;

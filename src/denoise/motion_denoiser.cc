@@ -22,18 +22,20 @@ MotionDenoiserImpl::MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& co
   train(true);
 }
 
-void MotionDenoiserImpl::SetDecoderVariance(double cm2) {
+// An inference setting changed on a copy, validated, then kept (a refused value changes nothing).
+void MotionDenoiserImpl::SetSetting(double DenoiserConfig::*field, double value, const char* flag) {
   DenoiserConfig c = config_;
-  c.decoder_variance_cm2 = cm2;
-  c.Validate("--decoder_variance_cm2");
+  c.*field = value;
+  c.Validate(flag);
   config_ = c;
 }
 
+void MotionDenoiserImpl::SetDecoderVariance(double cm2) {
+  SetSetting(&DenoiserConfig::decoder_variance_cm2, cm2, "--decoder_variance_cm2");
+}
+
 void MotionDenoiserImpl::SetCanonicalSigmaFrames(double frames) {
-  DenoiserConfig c = config_;
-  c.canonical_sigma_frames = frames;
-  c.Validate("--canonical_sigma_frames");
-  config_ = c;
+  SetSetting(&DenoiserConfig::canonical_sigma_frames, frames, "--canonical_sigma_frames");
 }
 
 void MotionDenoiserImpl::train(bool on) {

@@ -57,6 +57,8 @@ class MotionDenoiserImpl : public torch::nn::Module {
   MotionDvae dvae() const { return dvae_; }
 
  private:
+  void SetSetting(double DenoiserConfig::*field, double value, const char* flag);
+
   DenoiserConfig config_;
   MotionDvae dvae_{nullptr};
   InitialStatePredictor initial_state_{nullptr};

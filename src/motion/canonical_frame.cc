@@ -13,17 +13,6 @@ namespace {
 
 constexpr double kHalfPi = 1.57079632679489661923;
 
-torch::Tensor OriginTensor(const CanonicalTransform& t, torch::Dtype dtype, double scale = 1.0) {
-  return torch::tensor({t.origin[0] * scale, t.origin[1] * scale, t.origin[2] * scale},
-                       torch::kFloat64)
-      .to(dtype);
-}
-
-// v [...,3] -> (Rz v) [...,3] for row vectors.
-torch::Tensor RotateVectors(const CanonicalTransform& t, const torch::Tensor& v) {
-  return torch::matmul(v, t.Rotation(v.scalar_type()).transpose(0, 1));
-}
-
 void CheckLast3(const torch::Tensor& v, const char* name) {
   if (!v.defined() || v.dim() < 1 || v.size(-1) != 3) {
     throw MakeError("canonical frame", "'", name, "' must end in 3");
@@ -85,12 +74,7 @@ CanonicalTransform CanonicalTransform::Inverse() const {
   return inv;
 }
 
-torch::Tensor CanonicalTransform::Rotation(torch::Dtype dtype) const {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  return torch::tensor({c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0}, torch::kFloat64)
-      .reshape({3, 3})
-      .to(dtype);
-}
+torch::Tensor CanonicalTransform::Rotation(torch::Dtype dtype) const { return RotationsOf({*this}, dtype)[0]; }
 
 CanonicalTransform CanonicalTransformFromFrame(const torch::Tensor& root_rotation,
                                                const torch::Tensor& pelvis) {
@@ -132,7 +116,7 @@ std::vector<CanonicalTransform> InverseTransforms(const std::vector<CanonicalTra
 
 torch::Tensor TransformPoints(const CanonicalTransform& t, const torch::Tensor& points) {
   CheckLast3(points, "points");
-  return RotateVectors(t, points - OriginTensor(t, points.scalar_type()));
+  return TransformPointSets({t}, points.unsqueeze(0)).squeeze(0);
 }
 
 torch::Tensor TransformRotations(const CanonicalTransform& t, const torch::Tensor& rotations) {
@@ -235,9 +219,8 @@ CanonicalState CanonicalizeState(const torch::Tensor& x) {
   if (!x.defined() || x.dim() != 2 || x.size(-1) != StateLayout::kDim || x.size(0) == 0) {
     throw MakeError("canonical frame", "states must be [N,", StateLayout::kDim, "] with N >= 1");
   }
-  const UnpackedState first = UnpackState(x[0]);
   CanonicalState c;
-  c.transform = CanonicalTransformFromFrame(first.root_orient_mat, first.joints[0]);
+  c.transform = CanonicalTransformsOfStates(x.narrow(0, 0, 1))[0];  // the one heading rule
   c.x = TransformState(c.transform, x);
   return c;
 }
