@@ -36,6 +36,14 @@ row_of() {  # CSV LABEL: mpjpe v2v accel_err of that mean row
     $1 == "mean" && $2 == label { printf "%.1f | %s | %.2f", $m, ($v == "" || $v == "nan" ? "n/a" : sprintf("%.1f", $v)), $a; exit }' "$1.csv"
 }
 
+# add_observed_row CSV PROTOCOL METHOD LABEL: the row of LABEL restricted to the entries the
+# noisy input observed, when the input had missing ones (evaluate adds it then).
+add_observed_row() {
+  local r
+  r=$(row_of "$1" "$4 (observed entries)")
+  if [[ -n "$r" ]]; then echo "| $2 | $3, observed entries only | $r |" >> "$summary.tmp"; fi
+}
+
 summary="$out/summary.md"
 {
   echo "| protocol | method | MPJPE (mm) | V2V (mm) | accel err (m/s^2) |"
@@ -64,6 +72,7 @@ for p in joints-gaussian estimator; do
   "$mdvae" evaluate --gt "$test_in" --pred "$dir/smoother" -o "$dir/smoother" > /dev/null
   echo "| $p | noisy input | $(row_of "$dir/smoother" "noisy input") |" >> "$summary.tmp"
   echo "| $p | Gaussian smoother (sigma $best_sigma frames, tuned on val) | $(row_of "$dir/smoother" "fused joints") |" >> "$summary.tmp"
+  add_observed_row "$dir/smoother" "$p" "Gaussian smoother" "fused joints"
   variance_flag="" variance_note=""
   if [[ -n "$variances" ]]; then
     best_v="" best=""
@@ -99,6 +108,8 @@ for p in joints-gaussian estimator; do
     "$mdvae" evaluate --gt "$test_in" --pred "$dir/$name" -o "$dir/$name" > /dev/null
     echo "| $p | $entry, fused joints (${secs} s wall$variance_note) | $(row_of "$dir/$name" "fused joints") |" >> "$summary.tmp"
     echo "| $p | $entry, decoded params | $(row_of "$dir/$name" "decoded params") |" >> "$summary.tmp"
+    add_observed_row "$dir/$name" "$p" "$entry, fused joints" "fused joints"
+    add_observed_row "$dir/$name" "$p" "$entry, decoded params" "decoded params"
   done
 done
 mv "$summary.tmp" "$summary"

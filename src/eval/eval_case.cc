@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/error.h"
+#include "eval/finite_points.h"
 #include "io/npz.h"
 #include "motion/motion_sequence.h"
 #include "motion/resample.h"
@@ -18,6 +19,7 @@ const char* const kRowGroundTruth = "ground truth";
 const char* const kRowNoisyInput = "noisy input";
 const char* const kRowFusedJoints = "fused joints";
 const char* const kRowDecodedParams = "decoded params";
+const char* const kObservedEntriesSuffix = " (observed entries)";
 
 namespace {
 
@@ -132,6 +134,18 @@ EvalCase LoadEvalCase(const std::string& gt_path, const std::string& pred_path,
   for (auto& [label, m] : pred_rows) {
     CheckFrames(m, frames, pred_path, label == kRowFusedJoints ? "'joints'" : "the decoded motion", gt_path);
     c.rows.push_back({label, m});
+  }
+  // The noisy row is scored only where the observation has data; so that a method is
+  // compared with it on the same entries, each prediction is scored there too.
+  if (!c.rows.empty() && c.rows.front().first == kRowNoisyInput) {
+    const torch::Tensor observed = FinitePoints(c.rows.front().second.joints);
+    if (!observed.all().item<bool>()) {
+      for (const auto& [label, m] : pred_rows) {
+        const torch::Tensor joints =
+            torch::where(observed.unsqueeze(-1), m.joints, torch::scalar_tensor(kNaN, torch::kFloat64));
+        c.rows.push_back({label + kObservedEntriesSuffix, {joints, {}}});
+      }
+    }
   }
   return c;
 }

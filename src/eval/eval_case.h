@@ -23,6 +23,9 @@ extern const char* const kRowGroundTruth;   // "ground truth" (reference Accel /
 extern const char* const kRowNoisyInput;    // "noisy input"
 extern const char* const kRowFusedJoints;   // "fused joints"
 extern const char* const kRowDecodedParams; // "decoded params"
+// Appended to a prediction's label for its row restricted to the entries the noisy
+// input observed (added when the noisy input has missing entries).
+extern const char* const kObservedEntriesSuffix;  // " (observed entries)"
 
 struct MotionSource {
   torch::Tensor joints;  // [N,22,3] float64 metres, NaN where missing
@@ -46,7 +49,9 @@ using BodyProvider = std::function<const BodyModel&()>;
 // "fused joints"; `poses`|`root_orient`+`pose_body` with `trans` -> "decoded params"
 // (joints = M_beta of the parameters), else `decoded_joints` -> "decoded params".
 // Noisy input: `noisy_path`'s `joints` (mask applied), or the ground-truth file's own
-// `joints` when it is an observation and `noisy_path` is empty.
+// `joints` when it is an observation and `noisy_path` is empty. When the noisy input
+// misses entries (mask 0 or NaN), every prediction row gets a twin "<label> (observed
+// entries)" scored only where the noisy row is (joints only: no V2V).
 // Throws one-line mdvae::Errors naming the file for missing keys and frame / joint
 // mismatches.
 EvalCase LoadEvalCase(const std::string& gt_path, const std::string& pred_path,

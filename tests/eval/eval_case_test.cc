@@ -66,6 +66,36 @@ TEST(EvalCase, ScoresNoisyFusedAndDecodedRowsOfAnObservation) {
   EXPECT_NEAR(Row(rows, "ground truth").accel_m_s2, Row(rows, "decoded params").accel_m_s2, 1e-9);
 }
 
+TEST(EvalCase, PredictionsAreAlsoScoredOnTheEntriesTheNoisyInputObserved) {
+  Fixture f;
+  const MotionSequence seq = testing::WavySequence(40, 30.0);
+  const NoisyObservation obs = CorruptSequence(seq, f.body, NoiseProtocol::kJointsGaussian, {}, 2);
+  Npz observation = ObservationNpz(obs);
+  torch::Tensor mask = torch::ones({40, 22}, torch::kFloat32);
+  mask.narrow(0, 10, 5).fill_(0.0);  // 5 frames dropped: 5 * 22 of 880 entries
+  mask.index_put_({20, 3}, 0.0);     // and one joint of one frame
+  observation.Set("mask", mask);
+  const std::string gt_path = f.dir + "/masked.obs.npz", pred_path = f.dir + "/masked.npz";
+  WriteNpz(gt_path, observation);
+  // 1 cm off where observed, 1 m off where the input had nothing.
+  const torch::Tensor offset = torch::where(mask.to(torch::kBool).unsqueeze(-1),
+                                            torch::tensor({0.01, 0.0, 0.0}, torch::kFloat64),
+                                            torch::tensor({1.0, 0.0, 0.0}, torch::kFloat64));
+  Npz pred;
+  pred.Set("joints", obs.gt_joints + offset);
+  WriteNpz(pred_path, pred);
+
+  const EvalCase c = LoadEvalCase(gt_path, pred_path, "", f.provider);
+  ASSERT_EQ(c.rows.size(), 3u);
+  EXPECT_EQ(c.rows[2].first, std::string("fused joints") + kObservedEntriesSuffix);
+  const std::vector<ReportRow> rows = ScoreEvalCase(c, f.provider, {});
+  const double dropped = 5 * 22 + 1, all = 40 * 22;
+  EXPECT_NEAR(Row(rows, "fused joints").mpjpe_mm, (10.0 * (all - dropped) + 1000.0 * dropped) / all, 1e-9);
+  EXPECT_NEAR(Row(rows, "fused joints (observed entries)").mpjpe_mm, 10.0, 1e-9);
+  EXPECT_NEAR(Row(rows, "fused joints (observed entries)").accel_error_m_s2, 0.0, 1e-9);
+  EXPECT_TRUE(std::isnan(Row(rows, "noisy input").v2v_mm));
+}
+
 TEST(EvalCase, AmassGroundTruthIsPosedThroughTheBody) {
   Fixture f;
   const MotionSequence seq = testing::WavySequence(20, 30.0);
