@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "prior/lstm_arithmetic.h"
+
 namespace mdvae {
 
 InitialStatePredictorImpl::InitialStatePredictorImpl(int64_t state_dim, int64_t lstm_hidden,
@@ -17,7 +19,7 @@ GaussianParams InitialStatePredictorImpl::forward(const torch::Tensor& states,
                                                   const torch::Tensor& normalized_states) {
   // Reversed in time, the LSTM's last output is h_0, which has read s_T .. s_0.
   const auto reversed = normalized_states.flip({1});
-  const auto out = std::get<0>(lstm_->forward(reversed));
+  const auto out = LstmUnroll(lstm_, reversed);
   const auto h0 = out.select(1, out.size(1) - 1);
   const auto head = head_->forward(h0);
   GaussianParams p;

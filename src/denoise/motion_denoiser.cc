@@ -64,27 +64,17 @@ DenoiserOutput MotionDenoiserImpl::Forward(const DenoiserBatch& batch, bool samp
     throw MakeError("MotionDenoiser", "y and mask must be ", c10::IntArrayRef(obs_shape), ", got ",
                     batch.y.sizes(), " and ", batch.mask.sizes());
   }
-  const int64_t T = s.size(1) - 1;
   DenoiserOutput out;
   out.x0 = initial_state_->forward(s, dvae_->decoder()->normalizer()->Normalize(s));
   out.x0_sample = sample ? ReparameterisedSample(out.x0, generator) : out.x0.mu;
 
   // q_phi(z_t | z_{<t}, s_{t:T}, x0): the prior's encoder, with x0 from q_omega.
   auto encoder = dvae_->encoder();
-  const auto h_data = encoder->DataStates(s.slice(1, 1));
-  LstmState lat = encoder->Initial(out.x0_sample);
-  std::vector<torch::Tensor> zs, mus, logvars;
-  for (int64_t t = 0; t < T; ++t) {
-    GaussianParams q = encoder->Posterior(lat.h, h_data.select(1, t));
-    auto z_t = sample ? ReparameterisedSample(q, generator) : q.mu;
-    if (t + 1 < T) lat = encoder->Step(z_t, lat);
-    zs.push_back(z_t);
-    mus.push_back(q.mu);
-    logvars.push_back(q.logvar);
-  }
-  out.z = torch::stack(zs, 1);
-  out.mu_q = torch::stack(mus, 1);
-  out.logvar_q = torch::stack(logvars, 1);
+  const LatentPath q = dvae_->InferLatents(encoder->DataStates(s.slice(1, 1)), encoder->Initial(out.x0_sample),
+                                           sample, generator);
+  out.z = q.z;
+  out.mu_q = q.mu;
+  out.logvar_q = q.logvar;
   const DecoderOutput dec = dvae_->Decode(out.x0_sample, out.z);
   out.mu_x = dec.mu_x;
   out.mu_p = dec.mu_p;

@@ -1,5 +1,7 @@
 #include "prior/dvae_decoder.h"
 
+#include "prior/lstm_arithmetic.h"
+
 namespace mdvae {
 
 DvaeDecoderImpl::DvaeDecoderImpl(const DvaeConfig& c) : offset_output_(c.offset_output()) {
@@ -15,8 +17,11 @@ LstmState DvaeDecoderImpl::Initial(const torch::Tensor& x0) {
 }
 
 LstmState DvaeDecoderImpl::Step(const torch::Tensor& z_t, const LstmState& state) {
-  auto [h, c] = lstm_(z_t, std::make_tuple(state.h, state.c));
-  return {h, c};
+  return LstmCellStep(lstm_, z_t, state);
+}
+
+torch::Tensor DvaeDecoderImpl::Unroll(const torch::Tensor& z, const LstmState& initial, LstmState* last) {
+  return LstmCellUnroll(lstm_, z, initial, last);
 }
 
 torch::Tensor DvaeDecoderImpl::Mean(const torch::Tensor& h, const torch::Tensor& x0) {

@@ -21,6 +21,10 @@ class DvaeDecoderImpl : public torch::nn::Module {
 
   LstmState Initial(const torch::Tensor& x0);                         // [B,D] -> h0, c0 [B,H]
   LstmState Step(const torch::Tensor& z_t, const LstmState& state);   // z_t [B,Z]
+  // Step over a whole known latent sequence z [B,T,Z] -> h_1..h_T [B,T,H] (`last`, when
+  // given, gets h_T, c_T). The same arithmetic as T Steps, with every z_t projected in one
+  // matrix product instead of T small ones.
+  torch::Tensor Unroll(const torch::Tensor& z, const LstmState& initial, LstmState* last = nullptr);
   // h [B,T,H] (or [B,H]), x0 [B,D] -> mu_x [B,T,D] (or [B,D]); x0 is read by "offset" only.
   torch::Tensor Mean(const torch::Tensor& h, const torch::Tensor& x0);
 

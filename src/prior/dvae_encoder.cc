@@ -1,5 +1,7 @@
 #include "prior/dvae_encoder.h"
 
+#include "prior/lstm_arithmetic.h"
+
 namespace mdvae {
 
 DvaeEncoderImpl::DvaeEncoderImpl(const DvaeConfig& c) : latent_dim_(c.latent_dim) {
@@ -20,19 +22,25 @@ LstmState DvaeEncoderImpl::Initial(const torch::Tensor& x0) {
 torch::Tensor DvaeEncoderImpl::DataStates(const torch::Tensor& x) {
   // Running forward over the time-reversed sequence makes step t see x_T..x_t;
   // flipping the outputs back puts h^data_t at row t.
-  auto out = std::get<0>(data_lstm_(normalizer_->Normalize(x).flip({1})));
-  return out.flip({1});
+  return LstmUnroll(data_lstm_, normalizer_->Normalize(x).flip({1})).flip({1});
 }
 
-GaussianParams DvaeEncoderImpl::Posterior(const torch::Tensor& h_lat_prev,
-                                          const torch::Tensor& h_data_t) {
-  auto p = posterior_(torch::cat({h_lat_prev, h_data_t}, -1)).split(latent_dim_, -1);
+GaussianParams DvaeEncoderImpl::Posterior(const torch::Tensor& h_lat_prev, const torch::Tensor& h_data_t) {
+  return PosteriorStep(h_lat_prev, PosteriorDataTerm(h_data_t));
+}
+
+torch::Tensor DvaeEncoderImpl::PosteriorDataTerm(const torch::Tensor& h_data) {
+  return posterior_->FirstLayerPart(h_data, posterior_->in_features() - h_data.size(-1), true);
+}
+
+GaussianParams DvaeEncoderImpl::PosteriorStep(const torch::Tensor& h_lat_prev, const torch::Tensor& data_term_t) {
+  const auto pre = posterior_->FirstLayerPart(h_lat_prev, 0, false) + data_term_t;
+  auto p = posterior_->FromFirstLayer(pre).split(latent_dim_, -1);
   return {p[0], p[1]};
 }
 
 LstmState DvaeEncoderImpl::Step(const torch::Tensor& z_t, const LstmState& state) {
-  auto [h, c] = latent_lstm_(z_t, std::make_tuple(state.h, state.c));
-  return {h, c};
+  return LstmCellStep(latent_lstm_, z_t, state);
 }
 
 }  // namespace mdvae

@@ -23,6 +23,10 @@ class DvaeEncoderImpl : public torch::nn::Module {
   torch::Tensor DataStates(const torch::Tensor& x);
   // e_glob on [h^lat_{t-1} (B,H), h^data_t (B,H)].
   GaussianParams Posterior(const torch::Tensor& h_lat_prev, const torch::Tensor& h_data_t);
+  // Posterior in two parts: h^data's share of e_glob's first layer (any leading dims,
+  // e.g. all t at once), then the step; Posterior(a, b) == PosteriorStep(a, PosteriorDataTerm(b)).
+  torch::Tensor PosteriorDataTerm(const torch::Tensor& h_data);
+  GaussianParams PosteriorStep(const torch::Tensor& h_lat_prev, const torch::Tensor& data_term_t);
   LstmState Step(const torch::Tensor& z_t, const LstmState& state);  // e_lat
 
   EncoderInitialState initial_state() const { return initial_state_; }

@@ -1,6 +1,7 @@
 #include "prior/mlp.h"
 
 #include "common/error.h"
+#include "prior/lstm_arithmetic.h"
 
 namespace mdvae {
 
@@ -23,13 +24,26 @@ torch::Tensor MlpImpl::forward(const torch::Tensor& x) {
   TORCH_CHECK(x.dim() >= 1 && x.size(-1) == in_, "Mlp: expected [..., ", in_, "], got ", x.sizes());
   auto lead = x.sizes().vec();
   lead.pop_back();
-  // GroupNorm wants [N, C, L]; a feature vector is one position (L = 1).
-  auto y = x.reshape({-1, in_});
-  y = torch::relu(norm1_(hidden1_(y).unsqueeze(-1)).squeeze(-1));
-  y = torch::relu(norm2_(hidden2_(y).unsqueeze(-1)).squeeze(-1));
-  y = output_(y);
+  const auto y = FromFirstLayer(LinearRows(x.reshape({-1, in_}), hidden1_));
   lead.push_back(out_);
   return y.reshape(lead);
+}
+
+torch::Tensor MlpImpl::FirstLayerPart(const torch::Tensor& x, int64_t offset, bool with_bias) {
+  const int64_t width = x.size(-1);
+  TORCH_CHECK(offset >= 0 && offset + width <= in_, "Mlp: input part [", offset, ", ", offset + width,
+              ") outside [0, ", in_, ")");
+  auto lead = x.sizes().vec();
+  lead.back() = hidden1_->weight.size(0);
+  const auto w = hidden1_->weight.narrow(1, offset, width);
+  return LinearRows(x.reshape({-1, width}), w, with_bias ? hidden1_->bias : torch::Tensor()).view(lead);
+}
+
+torch::Tensor MlpImpl::FromFirstLayer(const torch::Tensor& pre_activation) {
+  // GroupNorm wants [N, C, L]; a feature vector is one position (L = 1).
+  auto y = torch::relu(norm1_(pre_activation.unsqueeze(-1)).squeeze(-1));
+  y = torch::relu(norm2_(LinearRows(y, hidden2_).unsqueeze(-1)).squeeze(-1));
+  return LinearRows(y, output_);
 }
 
 LstmInitialStateImpl::LstmInitialStateImpl(int64_t state_dim, int64_t mlp_hidden,

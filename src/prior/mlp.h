@@ -17,6 +17,13 @@ class MlpImpl : public torch::nn::Module {
   // Leading dims are flattened: GroupNorm normalises each row on its own.
   torch::Tensor forward(const torch::Tensor& x);
 
+  // forward() in two parts, for an input that is a concatenation [a, b] whose b is known
+  // for many rows in advance: FirstLayerPart(b, offset) is b's share of the first layer
+  // (columns offset.. of its weight, and the bias), computed once for all rows;
+  // forward(cat(a, b)) == FromFirstLayer(FirstLayerPart(a, 0, false) + that share).
+  torch::Tensor FirstLayerPart(const torch::Tensor& x, int64_t offset, bool with_bias);
+  torch::Tensor FromFirstLayer(const torch::Tensor& pre_activation);
+
   int64_t in_features() const { return in_; }
   int64_t out_features() const { return out_; }
 

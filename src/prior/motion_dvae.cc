@@ -37,29 +37,35 @@ DvaeOutput MotionDvaeImpl::Forward(const torch::Tensor& window, bool sample,
   const auto x0 = window.select(1, 0);
   const auto x = window.slice(1, 1);
 
-  // The data LSTM runs over whole sequences at once; the latent LSTM depends
-  // on sampled z and so steps one frame at a time.
-  const auto h_data = encoder_->DataStates(x);
-  LstmState lat = encoder_->Initial(x0);
-  std::vector<torch::Tensor> zs, mus, logvars;
-  for (int64_t t = 0; t < T; ++t) {
-    GaussianParams q = encoder_->Posterior(lat.h, h_data.select(1, t));
-    auto z_t = sample ? ReparameterisedSample(q, generator) : q.mu;
-    if (t + 1 < T) lat = encoder_->Step(z_t, lat);  // h^lat_T is never used
-    zs.push_back(z_t);
-    mus.push_back(q.mu);
-    logvars.push_back(q.logvar);
-  }
+  const LatentPath q = InferLatents(encoder_->DataStates(x), encoder_->Initial(x0), sample, generator);
   DvaeOutput out;
-  out.z = torch::stack(zs, 1);
-  out.mu_q = torch::stack(mus, 1);
-  out.logvar_q = torch::stack(logvars, 1);
+  out.z = q.z;
+  out.mu_q = q.mu;
+  out.logvar_q = q.logvar;
   DecoderOutput dec = Decode(x0, out.z);
   out.mu_x = dec.mu_x;
   out.mu_p = dec.mu_p;
   out.logvar_p = dec.logvar_p;
   out.h = dec.h;
   return out;
+}
+
+LatentPath MotionDvaeImpl::InferLatents(const torch::Tensor& h_data, LstmState latent, bool sample,
+                                        c10::optional<at::Generator> generator) {
+  // h^data's share of e_glob's first layer for every t in one product; the latent LSTM
+  // depends on the z drawn, so the chain itself steps one frame at a time.
+  const std::vector<torch::Tensor> data_terms = encoder_->PosteriorDataTerm(h_data).unbind(1);
+  const size_t T = data_terms.size();
+  std::vector<torch::Tensor> zs, mus, logvars;
+  for (size_t t = 0; t < T; ++t) {
+    GaussianParams q = encoder_->PosteriorStep(latent.h, data_terms[t]);
+    auto z_t = sample ? ReparameterisedSample(q, generator) : q.mu;
+    if (t + 1 < T) latent = encoder_->Step(z_t, latent);  // h^lat_T is never used
+    zs.push_back(z_t);
+    mus.push_back(q.mu);
+    logvars.push_back(q.logvar);
+  }
+  return {torch::stack(zs, 1), torch::stack(mus, 1), torch::stack(logvars, 1)};
 }
 
 DecoderOutput MotionDvaeImpl::Decode(const torch::Tensor& x0, const torch::Tensor& z) {
@@ -69,13 +75,8 @@ DecoderOutput MotionDvaeImpl::Decode(const torch::Tensor& x0, const torch::Tenso
                     z.sizes());
   }
   const int64_t T = z.size(1);
-  LstmState s = decoder_->Initial(x0);
-  std::vector<torch::Tensor> hs{s.h};  // h_0 .. h_T
-  for (int64_t t = 0; t < T; ++t) {
-    s = decoder_->Step(z.select(1, t), s);
-    hs.push_back(s.h);
-  }
-  const auto h_all = torch::stack(hs, 1);  // [B,T+1,H]
+  const LstmState s = decoder_->Initial(x0);
+  const auto h_all = torch::cat({s.h.unsqueeze(1), decoder_->Unroll(z, s)}, 1);  // h_0 .. h_T [B,T+1,H]
   DecoderOutput out;
   out.h = h_all.slice(1, 1);
   out.mu_x = decoder_->Mean(out.h, x0);

@@ -32,6 +32,12 @@ struct DecoderOutput {
   torch::Tensor h;         // [B,T,H] h_1..h_T
 };
 
+struct LatentPath {
+  torch::Tensor z;       // [B,T,Z] latents used (samples, or posterior means)
+  torch::Tensor mu;      // [B,T,Z] q(z_t | z_{1:t-1}, x_{t:T}, x0)
+  torch::Tensor logvar;  // [B,T,Z]
+};
+
 struct PriorRollout {
   torch::Tensor z;  // [B,T,Z] latents drawn from the prior
   DecoderOutput decoded;
@@ -45,6 +51,11 @@ class MotionDvaeImpl : public torch::nn::Module {
   // z = mu + exp(logvar/2) * eps (training); otherwise z = mu_q (evaluation).
   DvaeOutput Forward(const torch::Tensor& window, bool sample,
                      c10::optional<at::Generator> generator = c10::nullopt);
+
+  // Eq. 2's posterior chain: from h^data [B,T,H] (encoder()->DataStates) and
+  // h^lat_0 = e_ini(x0), z_t ~ q(z_t | h^lat_{t-1}, h^data_t), h^lat_t = e_lat(h^lat_{t-1}, z_t).
+  LatentPath InferLatents(const torch::Tensor& h_data, LstmState latent, bool sample,
+                          c10::optional<at::Generator> generator);
 
   // The decoder + prior pass for given latents; differentiable w.r.t. z and x0
   // (the denoiser optimises z as a free variable). x0 [B,D], z [B,T,Z].

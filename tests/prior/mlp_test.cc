@@ -63,6 +63,28 @@ TEST(Mlp, LeadingDimensionsAreIndependentRows) {
   }
 }
 
+TEST(Mlp, FirstLayerInTwoPartsEqualsForwardOnTheConcatenation) {
+  torch::manual_seed(4);
+  Mlp mlp(10, 32, 5);
+  mlp->to(torch::kFloat64);
+  for (int64_t rows : {1, 3}) {
+    const auto a = torch::randn({rows, 4}, torch::kFloat64).requires_grad_(true);
+    const auto b = torch::randn({rows, 6}, torch::kFloat64).requires_grad_(true);
+    const auto whole = mlp(torch::cat({a, b}, 1));
+    const auto parts = mlp->FromFirstLayer(mlp->FirstLayerPart(a, 0, false) + mlp->FirstLayerPart(b, 4, true));
+    EXPECT_LT((whole - parts).abs().max().item<double>(), 1e-12) << rows;
+    const auto w = torch::randn({rows, 5}, torch::kFloat64);
+    const auto g_whole = torch::autograd::grad({(whole * w).sum()}, {a, b});
+    const auto g_parts = torch::autograd::grad({(parts * w).sum()}, {a, b});
+    EXPECT_LT((g_whole[0] - g_parts[0]).abs().max().item<double>(), 1e-12) << rows;
+    EXPECT_LT((g_whole[1] - g_parts[1]).abs().max().item<double>(), 1e-12) << rows;
+  }
+  // Leading dimensions are kept, and a part must lie inside the input.
+  EXPECT_EQ(mlp->FirstLayerPart(torch::zeros({2, 3, 6}, torch::kFloat64), 4, true).sizes(),
+            (std::vector<int64_t>{2, 3, 32}));
+  EXPECT_THROW(mlp->FirstLayerPart(torch::zeros({1, 6}, torch::kFloat64), 5, true), c10::Error);
+}
+
 TEST(Mlp, ParameterNamesAreStable) {
   Mlp mlp(2, 16, 2);
   std::vector<std::string> names;

@@ -222,6 +222,34 @@ TEST(MotionDvae, ForwardGradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(MotionDvae, DecoderUnrollEqualsItsStepsInValueAndGradient) {
+  torch::manual_seed(3);
+  const DvaeConfig c = TinyConfig();
+  MotionDvae model(c);
+  model->to(torch::kFloat64);
+  const auto x0 = torch::randn({3, c.state_dim}, torch::kFloat64);
+  const auto z = torch::randn({3, 5, c.latent_dim}, torch::kFloat64).requires_grad_(true);
+  const auto weights = torch::randn({3, 5, c.lstm_hidden}, torch::kFloat64);  // a linear read-out
+  DvaeDecoder dec = model->decoder();
+  const LstmState s0 = dec->Initial(x0);
+
+  LstmState stepped = s0;
+  std::vector<torch::Tensor> hs;
+  for (int64_t t = 0; t < 5; ++t) hs.push_back((stepped = dec->Step(z.select(1, t), stepped)).h);
+  const auto h_steps = torch::stack(hs, 1);
+  const auto g_steps = torch::autograd::grad({(h_steps * weights).sum() + stepped.c.sum()}, {z})[0];
+
+  LstmState last;
+  const auto h_unroll = dec->Unroll(z, s0, &last);
+  const auto g_unroll = torch::autograd::grad({(h_unroll * weights).sum() + last.c.sum()}, {z})[0];
+  ASSERT_EQ(h_unroll.sizes(), h_steps.sizes());
+  EXPECT_LT((h_unroll - h_steps).abs().max().item<double>(), 1e-12);
+  EXPECT_LT((last.h - stepped.h).abs().max().item<double>(), 1e-12);
+  EXPECT_LT((last.c - stepped.c).abs().max().item<double>(), 1e-12);
+  EXPECT_LT((g_unroll - g_steps).abs().max().item<double>(), 1e-12);
+  EXPECT_GT(g_steps.abs().max().item<double>(), 1e-3);  // the comparison is not of zeros
+}
+
 TEST(MotionDvae, DecodeIsDifferentiableInZAndX0) {
   torch::manual_seed(8);
   const DvaeConfig c = TinyConfig(4);
