@@ -84,7 +84,8 @@ Observation PrepareObservation(const Observation& obs, const std::string& where)
   out.mask = (obs.mask.to(torch::kBool) & finite).contiguous();
   if (!out.mask.any().item<bool>()) throw MakeError(where, "no observed joint in ", n, " frames");
 
-  // Nearest observed frame per joint, from one forward and one backward sweep.
+  // Per joint, from one forward and one backward sweep: linear in time between the observed
+  // frames either side of a gap, held from the nearest one before the first or after the last.
   torch::Tensor joints = obs.joints.clone().contiguous();
   auto j = joints.accessor<double, 3>();
   auto m = out.mask.accessor<bool, 2>();
@@ -97,9 +98,9 @@ Observation PrepareObservation(const Observation& obs, const std::string& where)
     if (!seen[k]) continue;
     for (int64_t t = 0; t < n; ++t) {
       if (m[t][k]) continue;
-      int64_t src = prev[t];
-      if (src < 0 || (next[t] >= 0 && next[t] - t < t - prev[t])) src = next[t];
-      for (int d = 0; d < 3; ++d) j[t][k][d] = j[src][k][d];
+      const int64_t a = prev[t] >= 0 ? prev[t] : next[t], b = next[t] >= 0 ? next[t] : prev[t];
+      const double w = a == b ? 0.0 : static_cast<double>(t - a) / static_cast<double>(b - a);
+      for (int d = 0; d < 3; ++d) j[t][k][d] = (1.0 - w) * j[a][k][d] + w * j[b][k][d];
     }
   }
   // Joints never observed: the mean of the frame's (filled) other joints.

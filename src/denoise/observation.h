@@ -8,8 +8,8 @@
 //   gt_poses [N,72|156], gt_trans [N,3], gt_betas [B]  optional ground-truth SMPL parameters
 //   protocol    0-d unicode      optional, the corruption that produced the file
 // An entry whose mask is 0 or whose value is not finite is "missing": PrepareObservation
-// fills it (nearest observed frame of that joint) before any network sees it and the
-// denoiser's data term ignores it.
+// fills it (linear in time between the joint's observed frames either side, held at the
+// clip's ends) before the IK and the networks see it, and the denoiser's data term ignores it.
 #pragma once
 
 #include <torch/torch.h>

@@ -56,14 +56,18 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
   }
   // Joints alone: fit the shape once from the bone lengths (denoise/shape_from_joints.h).
   clip.betas = prepared.betas.defined() ? prepared.betas : FitBetasToBoneLengths(body, clip.joints, clip.mask);
-  const MotionSequence seq = FitJointsIk(body, clip.joints, clip.mask, clip.betas, kDefaultTargetFps, ik);
+  // The IK reads the filled joints (PrepareObservation) of every joint observed somewhere in
+  // the clip: with the mask alone, a frame with nothing observed gets its root at the origin,
+  // and a window starting there a canonical frame and an x0 metres off.
+  const auto ik_weights = clip.mask.any(0, true).expand_as(clip.mask).contiguous();
+  const MotionSequence seq = FitJointsIk(body, clip.joints, ik_weights, clip.betas, kDefaultTargetFps, ik);
   clip.states = StateFromSequence(seq, body, torch::kFloat32);
   if (ik.canonical_sigma_frames > 0) {
     GaussianSmootherOptions smooth;
     smooth.sigma_frames = ik.canonical_sigma_frames;
-    auto smoothed = GaussianSmoothJoints(clip.joints, clip.mask, smooth);
+    auto smoothed = GaussianSmoothJoints(clip.joints, ik_weights, smooth);
     smoothed = torch::where(torch::isfinite(smoothed), smoothed, clip.joints);  // never-observed joints
-    const MotionSequence frames = FitJointsIk(body, smoothed, clip.mask, clip.betas, kDefaultTargetFps, ik);
+    const MotionSequence frames = FitJointsIk(body, smoothed, ik_weights, clip.betas, kDefaultTargetFps, ik);
     clip.frame_states = StateFromSequence(frames, body, torch::kFloat32);
   }
   return clip;

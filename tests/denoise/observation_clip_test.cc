@@ -54,6 +54,28 @@ TEST(ObservationClip, SmoothedFrameStatesGiveCanonicalHeadingsCloserToTheCleanOn
   EXPECT_LT(smoothed_error, 0.6 * raw_error);
 }
 
+TEST(ObservationClip, FramesWithNothingObservedTakeTheFilledJointsNotTheOrigin) {
+  const BodyModel body = TinyBody();
+  const MotionSequence motion = SyntheticMotion(40);
+  Observation obs = NoisyJointObservation(motion, body, 0.0);
+  obs.joints = obs.gt_joints + torch::tensor({3.0, -2.0, 0.0}, torch::kFloat64);  // metres from the origin
+  obs.mask.narrow(0, 0, 8).fill_(false);    // an estimator's dropped burst at the start
+  obs.mask.narrow(0, 20, 4).fill_(false);   // and one inside
+  JointIkOptions ik;
+  ik.canonical_sigma_frames = 3;
+  const ObservationClip clip = ClipFromObservation(obs, body, "dropped", ik);
+  const auto root = [](const torch::Tensor& states, int64_t t) {
+    return UnpackState(states.to(torch::kFloat64)).trans[t];
+  };
+  // Frame 0 holds frame 8's pose; frame 21 lies between frames 19 and 24.
+  for (const torch::Tensor& states : {clip.states, clip.frame_states}) {
+    EXPECT_LT((root(states, 0) - root(clip.states, 8)).norm().item<double>(), 0.02);
+    EXPECT_LT((root(states, 21) - 0.6 * root(clip.states, 19) - 0.4 * root(clip.states, 24)).norm().item<double>(),
+              0.02);
+  }
+  EXPECT_GT(root(clip.states, 0).norm().item<double>(), 3.0);
+}
+
 TEST(ObservationClip, IkOptionsTakeTheDenoisersCanonicalSmoothingUnlessSet) {
   DenoiserConfig config;
   config.canonical_sigma_frames = 2.5;

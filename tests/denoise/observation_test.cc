@@ -40,19 +40,23 @@ TEST(Observation, WriteReadRoundTrip) {
   EXPECT_EQ(ReadNpz(path).Get("mask").dtype, DType::kUInt8);
 }
 
-TEST(Observation, PrepareFillsFromNearestObservedFrame) {
-  Observation o = Simple(5);
-  o.mask[0][2] = false;                       // filled from frame 1
-  o.joints[3][4][1] = std::nan("");           // NaN: missing; frame 2 and 4 tie -> 2
+TEST(Observation, PrepareInterpolatesGapsAndHoldsTheEnds) {
+  Observation o = Simple(6);
+  o.mask[0][2] = false;                       // before the first observation: frame 1's value
+  o.joints[3][4][1] = std::nan("");           // NaN: missing; halfway between frames 2 and 4
   o.mask[2][7] = false;
   o.mask[3][7] = false;
-  o.mask[4][7] = false;                       // frames 2..4 from frame 1 (nearest)
+  o.mask[4][7] = false;                       // frames 2..4 between frames 1 and 5
+  o.mask[5][9] = false;                       // after the last observation: frame 4's value
   const Observation p = PrepareObservation(o, "x.npz");
   EXPECT_FALSE(p.mask[0][2].item<bool>());
   EXPECT_FALSE(p.mask[3][4].item<bool>());
   EXPECT_TRUE(torch::equal(p.joints[0][2], o.joints[1][2]));
-  EXPECT_TRUE(torch::equal(p.joints[3][4], o.joints[2][4]));
-  EXPECT_TRUE(torch::equal(p.joints[4][7], o.joints[1][7]));
+  EXPECT_TRUE(torch::allclose(p.joints[3][4], 0.5 * (o.joints[2][4] + o.joints[4][4])));
+  EXPECT_TRUE(torch::allclose(p.joints[2][7], 0.75 * o.joints[1][7] + 0.25 * o.joints[5][7]));
+  EXPECT_TRUE(torch::allclose(p.joints[4][7], 0.25 * o.joints[1][7] + 0.75 * o.joints[5][7]));
+  EXPECT_TRUE(torch::equal(p.joints[5][9], o.joints[4][9]));
+  EXPECT_FALSE(torch::allclose(o.joints[1][7], o.joints[5][7]));  // the checks can tell frames apart
   EXPECT_TRUE(torch::isfinite(p.joints).all().item<bool>());
 }
 
