@@ -37,6 +37,9 @@ DEFINE_int32(opt_iterations, 100, "denoise --mode optimize: maximum solver itera
 DEFINE_double(opt_time_budget, 0, "denoise --mode optimize: solver wall-clock seconds per clip (0: none)");
 DEFINE_string(opt_line_search, "lbfgs", "denoise --mode optimize: line search direction lbfgs|bfgs|steepest");
 DEFINE_int32(opt_lbfgs_memory, 20, "denoise --mode optimize: L-BFGS memory (rank)");
+DEFINE_bool(opt_eigenvalue_scaling, true,
+            "denoise --mode optimize: scale each (L-)BFGS step's initial inverse Hessian by s'y/y'y "
+            "(Ceres's use_approximate_eigenvalue_bfgs_scaling) instead of starting from the identity");
 DEFINE_string(opt_warm_start, "regression",
               "denoise --mode optimize: start from 'regression' (the denoiser's posterior means) or 'prior'");
 DEFINE_int32(finetune_clip_iterations, 50, "denoise --mode finetune-clip: Adamax iterations per clip");
@@ -93,6 +96,7 @@ LatentFitOptions OptimizeOptionsFromFlags() {
   o.time_budget_s = FLAGS_opt_time_budget;
   o.line_search = FLAGS_opt_line_search;
   o.lbfgs_memory = FLAGS_opt_lbfgs_memory;
+  o.eigenvalue_scaling = FLAGS_opt_eigenvalue_scaling;
   o.warm_start = ParseLatentWarmStart(FLAGS_opt_warm_start, "--opt_warm_start");
   o.stride = FLAGS_denoise_stride;
   o.log = false;  // the command prints the summary line itself

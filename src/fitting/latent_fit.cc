@@ -159,6 +159,7 @@ LatentFitResult FitClipLatents(MotionDenoiser& model, const BodyModel& body, con
   ceres::GradientProblemSolver::Options o;
   o.line_search_direction_type = ParseLineSearchDirection(options.line_search, "latent fit options");
   o.max_lbfgs_rank = options.lbfgs_memory;
+  o.use_approximate_eigenvalue_bfgs_scaling = options.eigenvalue_scaling;
   o.max_num_iterations = options.max_iterations;
   if (options.time_budget_s > 0) o.max_solver_time_in_seconds = options.time_budget_s;
   o.function_tolerance = options.function_tolerance;

@@ -31,6 +31,9 @@ struct LatentFitOptions {
   double time_budget_s = 0;         // per clip, the solver's wall clock; 0 = none
   std::string line_search = "lbfgs";  // lbfgs | bfgs (dense: <= 8192 parameters) | steepest
   int lbfgs_memory = 20;
+  // Ceres's use_approximate_eigenvalue_bfgs_scaling: start each (L-)BFGS step from
+  // gamma I, gamma = s'y / y'y (Nocedal & Wright 7.20, as PyTorch's LBFGS), not from I.
+  bool eigenvalue_scaling = true;
   LatentWarmStart warm_start = LatentWarmStart::kRegression;
   double function_tolerance = 1e-7;   // Ceres's relative cost change for convergence
   int64_t stride = 15;                // window stride, as regression mode's --denoise_stride

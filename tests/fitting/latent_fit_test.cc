@@ -248,6 +248,16 @@ TEST(LatentFitTest, RecoversAClipSampledFromThePrior) {
   EXPECT_LT(fit_error, warm_error);
   EXPECT_GT(fit.summary.iterations, 0);
   EXPECT_EQ(fit.summary.parameters, 135 + 6 * 4);
+
+  // The same short solve without the eigenvalue scaling of the initial inverse Hessian takes
+  // other steps: the option reaches Ceres. (Which gets further depends on the problem; on
+  // the shipped model's 1-s clips the scaled start reaches 95% of 100 iterations' cost drop
+  // in 30, the identity 87%: docs/denoising.md.)
+  options.max_iterations = 8;
+  const double scaled = FitClipLatents(model, body, batch, options).summary.final_cost;
+  options.eigenvalue_scaling = false;
+  const double unscaled = FitClipLatents(model, body, batch, options).summary.final_cost;
+  EXPECT_NE(scaled, unscaled);
 }
 
 TEST(LatentFitOptionsTest, BadSettingsGiveOneLineErrors) {
