@@ -11,7 +11,8 @@
 # NOISY_ROOT/<protocol>/test. Reports: OUT_DIR/<protocol>/<row>.{csv,md}, and
 # OUT_DIR/summary.md, one line per protocol and method (means over the test files).
 # Extra denoise flags: $DENOISE_FLAGS (e.g. "--opt_iterations 20"); $TEST_LIMIT > 0 keeps
-# only the first N test files (optimisation is slow on 2 cores). $DECODER_VARIANCES (e.g.
+# only the first N test files (optimisation is slow on 2 cores); $PROTOCOLS (default
+# "joints-gaussian estimator") picks the protocols. $DECODER_VARIANCES (e.g.
 # "4 9 16 36 64"): sigma_x^2 of Eq. 11 is tuned on val like the smoother's width (lowest
 # regression MPJPE of the fused joints) and used for every mode on test; unset: the model's.
 set -euo pipefail
@@ -49,7 +50,7 @@ summary="$out/summary.md"
   echo "| protocol | method | MPJPE (mm) | V2V (mm) | accel err (m/s^2) |"
   echo "|---|---|---|---|---|"
 } > "$summary.tmp"
-for p in joints-gaussian estimator; do
+for p in ${PROTOCOLS:-joints-gaussian estimator}; do
   dir="$out/$p"
   mkdir -p "$dir"
   test_in="$noisy/$p/test"

@@ -6,6 +6,7 @@
 #include "denoise/denoiser_config.h"
 #include "denoise/shape_from_joints.h"
 #include "eval/gaussian_smoother.h"
+#include "geometry/rotations.h"
 #include "motion/motion_state.h"
 #include "motion/resample.h"
 #include "motion/windows.h"
@@ -67,8 +68,11 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
     smooth.sigma_frames = ik.canonical_sigma_frames;
     auto smoothed = GaussianSmoothJoints(clip.joints, ik_weights, smooth);
     smoothed = torch::where(torch::isfinite(smoothed), smoothed, clip.joints);  // never-observed joints
+    // Only the root of each frame matters here, so no states (FK) for the smoothed IK: the
+    // pelvis is trans + J_0(beta) (SMPL rotates about it).
     const MotionSequence frames = FitJointsIk(body, smoothed, ik_weights, clip.betas, kDefaultTargetFps, ik);
-    clip.frame_states = StateFromSequence(frames, body, torch::kFloat32);
+    clip.frame_transforms = CanonicalTransformsOfRoots(AxisAngleToMatrix(frames.root_orient),
+                                                       frames.trans + RestPelvis(body, frames.betas));
   }
   return clip;
 }
@@ -109,7 +113,7 @@ ClipWindows MakeClipWindows(const ObservationClip& clip, int64_t T, int64_t stri
   options.frames = std::min<int64_t>(T, n - 1);
   options.stride = stride;
   options.cover_end = cover_end;
-  const StateWindows w = MakeStateWindows(clip.states, options, clip.frame_states);
+  const StateWindows w = MakeStateWindows(clip.states, options, clip.frame_transforms);
   ClipWindows out;
   out.length = options.frames + 1;
   out.starts = w.starts;

@@ -26,9 +26,10 @@ struct ObservationClip {
   torch::Tensor joints;  // [N,22,3] float64 metres world, filled
   torch::Tensor mask;    // [N,22] bool
   torch::Tensor betas;   // [K] float64 (K may be 0: mean shape)
-  // [N,D] float32 or undefined (= states): the states whose frames set each window's
-  // canonical frame (the IK of the smoothed joints; JointIkOptions::canonical_sigma_frames).
-  torch::Tensor frame_states;
+  // One per frame, or empty (= the states' own): the transforms that canonicalise a window
+  // starting there, from the root of the IK of the smoothed joints
+  // (JointIkOptions::canonical_sigma_frames).
+  std::vector<CanonicalTransform> frame_transforms;
   int64_t num_frames() const { return states.size(0); }
 };
 

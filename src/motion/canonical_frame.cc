@@ -93,15 +93,25 @@ std::vector<CanonicalTransform> CanonicalTransformsOfStates(const torch::Tensor&
   if (!x.defined() || x.dim() != 2 || x.size(1) != StateLayout::kDim) {
     throw MakeError("canonical frame", "states must be [W,", StateLayout::kDim, "]");
   }
-  const torch::Tensor R =
-      Rot6dToMatrix(StateLayout::kRootOrient.Of(x).to(torch::kFloat64) / kRotationScale).contiguous();
-  const torch::Tensor pelvis =
-      (StateLayout::kJoints.Of(x).narrow(-1, 0, 3).to(torch::kFloat64) / kStateUnitsPerMetre).contiguous();
+  return CanonicalTransformsOfRoots(Rot6dToMatrix(StateLayout::kRootOrient.Of(x).to(torch::kFloat64) / kRotationScale),
+                                    StateLayout::kJoints.Of(x).narrow(-1, 0, 3).to(torch::kFloat64) /
+                                        kStateUnitsPerMetre);
+}
+
+std::vector<CanonicalTransform> CanonicalTransformsOfRoots(const torch::Tensor& root_rotations,
+                                                           const torch::Tensor& pelvis_positions) {
+  if (!root_rotations.defined() || root_rotations.dim() != 3 || root_rotations.size(1) != 3 ||
+      root_rotations.size(2) != 3 || !pelvis_positions.defined() ||
+      pelvis_positions.sizes() != torch::IntArrayRef({root_rotations.size(0), 3})) {
+    throw MakeError("canonical frame", "root rotations must be [W,3,3] and pelvis positions [W,3]");
+  }
+  const torch::Tensor R = root_rotations.to(torch::kFloat64).contiguous();
+  const torch::Tensor pelvis = pelvis_positions.to(torch::kFloat64).contiguous();
   const auto r = R.accessor<double, 3>();
   const auto p = pelvis.accessor<double, 2>();
   std::vector<CanonicalTransform> out;
-  out.reserve(x.size(0));
-  for (int64_t k = 0; k < x.size(0); ++k) {
+  out.reserve(R.size(0));
+  for (int64_t k = 0; k < R.size(0); ++k) {
     out.push_back(TransformFromAxes(r[k][0][2], r[k][1][2], r[k][0][0], r[k][1][0], p[k][0], p[k][1]));
   }
   return out;

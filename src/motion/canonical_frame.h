@@ -62,6 +62,9 @@ torch::Tensor TransformStates(const std::vector<CanonicalTransform>& t, const to
 torch::Tensor TransformPointSets(const std::vector<CanonicalTransform>& t, const torch::Tensor& points);
 // The canonicalising transforms of frames x [W,D] (CanonicalizeState's of each row).
 std::vector<CanonicalTransform> CanonicalTransformsOfStates(const torch::Tensor& x);
+// The same rule from root rotations [W,3,3] and pelvis positions [W,3] (metres).
+std::vector<CanonicalTransform> CanonicalTransformsOfRoots(const torch::Tensor& root_rotations,
+                                                           const torch::Tensor& pelvis_positions);
 std::vector<CanonicalTransform> InverseTransforms(const std::vector<CanonicalTransform>& t);
 
 // J_0(beta) of the body model for the sequence's betas: [3] float64, metres.

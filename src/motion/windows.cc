@@ -20,12 +20,12 @@ std::vector<int64_t> WindowStarts(int64_t num_frames, const WindowOptions& optio
 }
 
 StateWindows MakeStateWindows(const torch::Tensor& x, const WindowOptions& options,
-                              const torch::Tensor& frame_states) {
+                              const std::vector<CanonicalTransform>& frame_transforms) {
   if (!x.defined() || x.dim() != 2 || x.size(1) != StateLayout::kDim) {
     throw MakeError("windows", "states must be [N,", StateLayout::kDim, "]");
   }
-  if (frame_states.defined() && frame_states.sizes() != x.sizes()) {
-    throw MakeError("windows", "frame states ", frame_states.sizes(), " do not match the states ", x.sizes());
+  if (!frame_transforms.empty() && static_cast<int64_t>(frame_transforms.size()) != x.size(0)) {
+    throw MakeError("windows", frame_transforms.size(), " frame transforms for ", x.size(0), " states");
   }
   StateWindows w;
   w.starts = WindowStarts(x.size(0), options);
@@ -37,8 +37,11 @@ StateWindows MakeStateWindows(const torch::Tensor& x, const WindowOptions& optio
   // All windows at once: frame indices [W, L], the first frames' transforms, one batched transform.
   const auto starts = torch::tensor(w.starts, torch::kInt64);
   const auto index = (starts.unsqueeze(1) + torch::arange(length, torch::kInt64)).reshape({-1});
-  const torch::Tensor& reference = frame_states.defined() ? frame_states : x;
-  w.transforms = CanonicalTransformsOfStates(reference.index_select(0, starts));
+  if (frame_transforms.empty()) {
+    w.transforms = CanonicalTransformsOfStates(x.index_select(0, starts));
+  } else {
+    for (int64_t s : w.starts) w.transforms.push_back(frame_transforms[s]);
+  }
   w.x = TransformStates(w.transforms, x.index_select(0, index).view({-1, length, StateLayout::kDim}));
   return w;
 }

@@ -39,12 +39,13 @@ struct StateWindows {
   std::vector<int64_t> starts;                 // [W] first frame in the sequence
   std::vector<CanonicalTransform> transforms;  // [W] world -> that window's canonical frame
 };
-// Windows of world states x [N,D] (motion/motion_state.h), each canonicalised from its first
-// frame of `frame_states` [N,D] (undefined: of x itself). Denoising passes the states of the
-// smoothed observation there: the heading of one noisy frame is off by ~30 degrees under
-// 4 cm joint noise (the hips are 13 cm apart), and the prior only ever saw heading 0 at x_0.
+// Windows of world states x [N,D] (motion/motion_state.h), each canonicalised by the
+// transform of its first frame: frame_transforms[start] when given (one per frame of x),
+// else x's own (CanonicalTransformsOfStates). Denoising passes the frames of the smoothed
+// observation there: the heading of one noisy frame is off by ~30 degrees under 4 cm joint
+// noise (the hips are 13 cm apart), and the prior only ever saw heading 0 at x_0.
 StateWindows MakeStateWindows(const torch::Tensor& x, const WindowOptions& options = {},
-                              const torch::Tensor& frame_states = {});
+                              const std::vector<CanonicalTransform>& frame_transforms = {});
 
 struct SequenceWindow {
   int64_t start = 0;

@@ -42,9 +42,8 @@ TEST(ObservationClip, SmoothedFrameStatesGiveCanonicalHeadingsCloserToTheCleanOn
     const Observation noisy = NoisyJointObservation(motion, body, 0.04, 10 + seed);  // the 4 cm protocol
     const ObservationClip a = ClipFromObservation(noisy, body, "noisy", raw);
     const ObservationClip b = ClipFromObservation(noisy, body, "noisy", smoothed);
-    EXPECT_FALSE(a.frame_states.defined());
-    ASSERT_TRUE(b.frame_states.defined());
-    EXPECT_EQ(b.frame_states.sizes(), b.states.sizes());
+    EXPECT_TRUE(a.frame_transforms.empty());
+    ASSERT_EQ(static_cast<int64_t>(b.frame_transforms.size()), b.num_frames());
     EXPECT_TRUE(torch::equal(a.states, b.states));  // the encoder's input is unchanged
     raw_error += RmsAngleError(WindowYaws(a), truth) / 3;
     smoothed_error += RmsAngleError(WindowYaws(b), truth) / 3;
@@ -64,16 +63,19 @@ TEST(ObservationClip, FramesWithNothingObservedTakeTheFilledJointsNotTheOrigin) 
   JointIkOptions ik;
   ik.canonical_sigma_frames = 3;
   const ObservationClip clip = ClipFromObservation(obs, body, "dropped", ik);
-  const auto root = [](const torch::Tensor& states, int64_t t) {
-    return UnpackState(states.to(torch::kFloat64)).trans[t];
+  const auto pelvis = [&](int64_t t) { return UnpackState(clip.states.to(torch::kFloat64)).joints[t][0]; };
+  const auto origin = [&](int64_t t) {
+    const auto& o = clip.frame_transforms.at(t).origin;
+    return torch::tensor({o[0], o[1], 0.0}, torch::kFloat64);
   };
+  const auto horizontal = torch::tensor({1.0, 1.0, 0.0}, torch::kFloat64);
   // Frame 0 holds frame 8's pose; frame 21 lies between frames 19 and 24.
-  for (const torch::Tensor& states : {clip.states, clip.frame_states}) {
-    EXPECT_LT((root(states, 0) - root(clip.states, 8)).norm().item<double>(), 0.02);
-    EXPECT_LT((root(states, 21) - 0.6 * root(clip.states, 19) - 0.4 * root(clip.states, 24)).norm().item<double>(),
-              0.02);
-  }
-  EXPECT_GT(root(clip.states, 0).norm().item<double>(), 3.0);
+  EXPECT_LT((pelvis(0) - pelvis(8)).norm().item<double>(), 0.02);
+  EXPECT_LT((pelvis(21) - 0.6 * pelvis(19) - 0.4 * pelvis(24)).norm().item<double>(), 0.02);
+  EXPECT_GT(pelvis(0).norm().item<double>(), 3.0);
+  // The windows' canonical frames (smoothed observation) start there too, not at the origin.
+  EXPECT_LT((origin(0) - horizontal * pelvis(8)).norm().item<double>(), 0.03);
+  EXPECT_LT((origin(21) - horizontal * pelvis(21)).norm().item<double>(), 0.03);
 }
 
 TEST(ObservationClip, IkOptionsTakeTheDenoisersCanonicalSmoothingUnlessSet) {

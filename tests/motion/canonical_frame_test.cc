@@ -113,6 +113,16 @@ TEST(CanonicalFrameTest, BatchedTransformsEqualTheOneWindowForms) {
     EXPECT_LT(MaxAbsDiff(batched_points[k], TransformPoints(transforms[k], points[k])), 1e-12);
   }
   EXPECT_LT(MaxAbsDiff(TransformStates(InverseTransforms(transforms), batched), x), 1e-10);
+  // From roots: the rotation of the axis-angle root and the pelvis joint give the same.
+  const UnpackedState first = UnpackState(x.select(1, 0));
+  const std::vector<CanonicalTransform> of_roots =
+      CanonicalTransformsOfRoots(AxisAngleToMatrix(first.root_orient), first.joints.select(1, 0));
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(of_roots[k].yaw, transforms[k].yaw, 1e-12);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(of_roots[k].origin[i], transforms[k].origin[i], 1e-12);
+  }
+  EXPECT_EQ(testing::ErrorOf([&] { CanonicalTransformsOfRoots(torch::eye(3, kF64), torch::zeros({3}, kF64)); }),
+            "canonical frame: root rotations must be [W,3,3] and pelvis positions [W,3]");
   EXPECT_EQ(testing::ErrorOf([&] { TransformStates({transforms[0]}, x); }),
             "canonical frame: states must be [W,...,201] with one transform per row");
 }

@@ -94,12 +94,12 @@ TEST(WindowsTest, StateWindowsAreEachCanonicalAndStitchBackToTheSequence) {
   EXPECT_LT(MaxAbsDiff(StitchWindows(torch::stack(cuts), w.starts, 75), x), 1e-12);
 }
 
-TEST(WindowsTest, FrameStatesSetTheCanonicalFrames) {
+TEST(WindowsTest, FrameTransformsSetTheCanonicalFrames) {
   const torch::Tensor x = RandomStates(40, 43), reference = RandomStates(40, 44);
   WindowOptions options;
   options.cover_end = true;
   const StateWindows own = MakeStateWindows(reference, options);
-  const StateWindows w = MakeStateWindows(x, options, reference);
+  const StateWindows w = MakeStateWindows(x, options, CanonicalTransformsOfStates(reference));
   ASSERT_EQ(w.starts, own.starts);
   for (size_t k = 0; k < w.starts.size(); ++k) {
     // The reference's transform, applied to x's frames.
@@ -110,8 +110,8 @@ TEST(WindowsTest, FrameStatesSetTheCanonicalFrames) {
   // x's first frames are then not canonical themselves, but the windows still stitch back.
   EXPECT_GT(UnpackState(w.x[0][0]).joints[0].narrow(0, 0, 2).abs().max().item<double>(), 1e-3);
   EXPECT_LT(MaxAbsDiff(StitchStateWindows(w.x, w.starts, w.transforms, 40), x), 1e-10);
-  EXPECT_EQ(ErrorOf([&] { MakeStateWindows(x, options, reference.narrow(0, 0, 39)); }),
-            "windows: frame states [39, 201] do not match the states [40, 201]");
+  EXPECT_EQ(ErrorOf([&] { MakeStateWindows(x, options, CanonicalTransformsOfStates(reference.narrow(0, 0, 39))); }),
+            "windows: 39 frame transforms for 40 states");
 }
 
 TEST(WindowsTest, SequenceWindows) {
