@@ -1,6 +1,7 @@
 // Regression-mode denoising speed with random weights on the open body, END TO END from
 // joint observations: PrepareObservation, the analytic joint IK (or LBFGS refinement),
-// state packing, windows, both predictors, encoder, decoder, body joints (M_beta),
+// state packing, the smoothed observation's IK for the canonical frames (as the shipped
+// model: bench_denoise_fixtures.h), windows, both predictors, encoder, decoder, body joints (M_beta),
 // variance fusion, stitching.
 //  - BM_DenoiseBatched/<config>/<clips>/<stride>/<ik iterations>: RegressionDenoiseBatch over
 //    many clips of 300 frames (their windows share forward passes of DenoiseOptions::batch_size);
@@ -24,34 +25,19 @@
 #include "motion/motion_state.h"
 #include "motion/windows.h"
 #include "prior/dvae_config.h"
-#include "bench_walk.h"
+#include "bench_denoise_fixtures.h"
 #include "smpl/body_model.h"
 #include "smpl/open_body.h"
 
 namespace mdvae {
 namespace {
 
-const BodyModel& Body() {
-  static const BodyModel body(MakeOpenBody());
-  return body;
-}
+using bench::NoisyWalkObservation;
+using bench::RandomDenoiser;
 
-Observation Noisy(int64_t n, double phase) {
-  Observation o;
-  o.joints = SequenceJoints(bench::SyntheticWalk(n, phase), Body()).to(torch::kFloat64);
-  o.joints = o.joints + 0.04 * torch::randn_like(o.joints);
-  o.mask = torch::ones({n, 22}, torch::kBool);
-  o.fps = 30.0;
-  return o;
-}
+const BodyModel& Body() { return bench::OpenBody(); }
 
 const char* kConfigs[] = {"cpu", "paper"};
-
-MotionDenoiser RandomDenoiser(const std::string& config) {
-  torch::manual_seed(0);
-  DenoiserConfig d;
-  return MotionDenoiser(MotionDvae(LoadDvaeConfig(config)), d);
-}
 
 // Matmul FLOPs (2 per multiply-add) of one denoiser window of T+1 frames in regression mode:
 // q_omega's LSTM over T+1 frames and its head, the encoder's data LSTM over T frames, e_ini,
@@ -88,7 +74,7 @@ void BM_DenoiseBatched(benchmark::State& state) {
   std::vector<Observation> obs;
   std::vector<std::string> names;
   for (int64_t k = 0; k < clips; ++k) {
-    obs.push_back(Noisy(frames, 0.37 * k));
+    obs.push_back(NoisyWalkObservation(frames, 0.37 * k));
     names.push_back("bench" + std::to_string(k));
   }
   DenoiseOptions options;
@@ -112,7 +98,7 @@ void BM_DenoiseOneClip(benchmark::State& state) {
   at::set_num_threads(static_cast<int>(state.range(1)));
   SetBlasThreads(static_cast<int>(state.range(3)));
   MotionDenoiser model = RandomDenoiser(config);
-  const Observation obs = Noisy(30, 0.0);
+  const Observation obs = NoisyWalkObservation(30, 0.0);
   DenoiseOptions options;
   options.ik.iterations = static_cast<int>(state.range(2));
   for (auto _ : state) benchmark::DoNotOptimize(RegressionDenoise(model, Body(), obs, "bench", options));

@@ -2,7 +2,7 @@
 // same input as denoise_bench's BM_DenoiseBatched (64 clips of 300 frames, random `cpu`
 // weights, open body, 4 cm joint noise), stride 30, all intra-op threads:
 //  - BM_StageClipFromObservation: PrepareObservation, betas from bone lengths, joint IK,
-//    state packing, for every clip;
+//    state packing, the smoothed observation's IK (canonical frames), for every clip;
 //  - BM_StageWindows: MakeClipWindows (canonicalisation) + ConcatBatches;
 //  - BM_StageNetworks: MotionDenoiser::Forward over every window (one batch);
 //  - BM_StageStateJoints: M_beta of the decoded states (StateJointsCm);
@@ -12,7 +12,7 @@
 
 #include <torch/torch.h>
 
-#include "bench_walk.h"
+#include "bench_denoise_fixtures.h"
 #include "denoise/denoise_result_assembly.h"
 #include "denoise/regression_denoise.h"
 #include "denoise/state_joints.h"
@@ -27,32 +27,17 @@ namespace {
 
 constexpr int64_t kClips = 64, kFrames = 300, kStride = 30;
 
-const BodyModel& Body() {
-  static const BodyModel body(MakeOpenBody());
-  return body;
-}
+const BodyModel& Body() { return bench::OpenBody(); }
 
 MotionDenoiser& Model() {
-  static MotionDenoiser model = [] {
-    torch::manual_seed(0);
-    MotionDenoiser m(MotionDvae(LoadDvaeConfig("cpu")), DenoiserConfig{});
-    m->eval();
-    return m;
-  }();
+  static MotionDenoiser model = bench::RandomDenoiser("cpu");
   return model;
 }
 
 const std::vector<Observation>& Observations() {
   static const std::vector<Observation> obs = [] {
     std::vector<Observation> v;
-    for (int64_t k = 0; k < kClips; ++k) {
-      Observation o;
-      o.joints = SequenceJoints(bench::SyntheticWalk(kFrames, 0.37 * k), Body()).to(torch::kFloat64);
-      o.joints = o.joints + 0.04 * torch::randn_like(o.joints);
-      o.mask = torch::ones({kFrames, 22}, torch::kBool);
-      o.fps = 30.0;
-      v.push_back(o);
-    }
+    for (int64_t k = 0; k < kClips; ++k) v.push_back(bench::NoisyWalkObservation(kFrames, 0.37 * k));
     return v;
   }();
   return obs;
@@ -60,7 +45,7 @@ const std::vector<Observation>& Observations() {
 
 std::vector<ObservationClip> Clips() {
   std::vector<ObservationClip> clips;
-  for (const auto& o : Observations()) clips.push_back(ClipFromObservation(o, Body(), "bench", {}));
+  for (const auto& o : Observations()) clips.push_back(ClipFromObservation(o, Body(), "bench", ResolveIkOptions({}, Model()->config())));
   return clips;
 }
 

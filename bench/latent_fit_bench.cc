@@ -6,6 +6,11 @@
 //  - BM_LatentFitSolve/I: FitClipLatents from the regression warm start with at most I
 //    iterations; counters: iterations, gradient evaluations, seconds per iteration, and
 //    per_iter_over_fb = seconds per iteration / seconds of one forward+backward (goal <= 1.5).
+//  - BM_ShippedModelBudget/I: the shipped model (data/models/default) on one second (frames
+//    30..59) of each committed sample clip (data/samples: 4 cm and estimator noise),
+//    OptimizeDenoise with at most I iterations; counters: solve_s, cost_drop_share (the
+//    share of the 100-iteration cost drop reached), fused and decoded MPJPE (mm) against the
+//    sample's ground truth: how many iterations the accuracy of 100 needs.
 // Wall clock; the machine's load changes the numbers (run with --benchmark_repetitions).
 #include <benchmark/benchmark.h>
 
@@ -15,6 +20,7 @@
 #include <cmath>
 #include <map>
 
+#include "denoise/denoiser_checkpoint.h"
 #include "denoise/observation_clip.h"
 #include "fitting/latent_fit.h"
 #include "motion/motion_state.h"
@@ -125,6 +131,64 @@ void BM_LatentFitSolve(benchmark::State& state, const std::string& config) {
   state.counters["cost_drop"] = last.initial_cost - last.final_cost;
 }
 
+struct ShippedCase {
+  Observation obs;
+  double initial_cost = 0, cost_at_100 = 0;
+};
+
+MotionDenoiser& ShippedModel() {
+  static MotionDenoiser model = LoadDenoiserFolder(std::string(MDVAE_SOURCE_DIR) + "/data/models/default");
+  return model;
+}
+
+const std::vector<ShippedCase>& ShippedCases() {
+  static const std::vector<ShippedCase> cases = [] {
+    std::vector<ShippedCase> v;
+    for (const char* name : {"dataset-1_bye_active_001_joints-gaussian", "dataset-1_bye_active_001_estimator"}) {
+      Observation o = ReadObservation(std::string(MDVAE_SOURCE_DIR) + "/data/samples/" + name + ".npz");
+      o.joints = o.joints.narrow(0, 30, 30).contiguous();
+      o.mask = o.mask.narrow(0, 30, 30).contiguous();
+      o.gt_joints = o.gt_joints.narrow(0, 30, 30).contiguous();
+      LatentFitOptions options;
+      options.log = false;
+      LatentFitSummary s;
+      OptimizeDenoise(ShippedModel(), Body(), o, name, options, &s);  // 100 iterations
+      v.push_back({o, s.initial_cost, s.final_cost});
+    }
+    return v;
+  }();
+  return cases;
+}
+
+double MpjpeMm(const torch::Tensor& a, const torch::Tensor& b) {
+  return 1000.0 * (a - b).norm(2, -1).mean().item<double>();
+}
+
+void BM_ShippedModelBudget(benchmark::State& state) {
+  const auto& cases = ShippedCases();
+  LatentFitOptions options;
+  options.max_iterations = static_cast<int>(state.range(0));
+  options.log = false;
+  double solve = 0, share = 0, fused = 0, decoded = 0;
+  for (auto _ : state) {
+    solve = share = fused = decoded = 0;
+    for (const ShippedCase& c : cases) {
+      LatentFitSummary s;
+      const DenoiseResult r = OptimizeDenoise(ShippedModel(), Body(), c.obs, "sample", options, &s);
+      solve += s.solve_seconds / cases.size();
+      share += (c.initial_cost - s.final_cost) / (c.initial_cost - c.cost_at_100) / cases.size();
+      fused += MpjpeMm(r.joints, c.obs.gt_joints) / cases.size();
+      decoded += MpjpeMm(r.decoded_joints, c.obs.gt_joints) / cases.size();
+    }
+  }
+  state.counters["solve_s"] = solve;
+  state.counters["cost_drop_share"] = share;
+  state.counters["fused_mpjpe_mm"] = fused;
+  state.counters["decoded_mpjpe_mm"] = decoded;
+}
+
+BENCHMARK(BM_ShippedModelBudget)->Arg(5)->Arg(10)->Arg(20)->Arg(30)->Arg(50)->Arg(100)
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_LatentFitForwardBackward, cpu, std::string("cpu"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LatentFitCost, cpu, std::string("cpu"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LatentFitSolve, cpu, std::string("cpu"))

@@ -73,7 +73,8 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   config.noise_prior_scale_cm = FLAGS_noise_prior_scale_cm;
   config.full_elbo = FLAGS_full_elbo;
   if (FLAGS_decoder_variance_cm2 != 0.0) config.decoder_variance_cm2 = FLAGS_decoder_variance_cm2;
-  config.canonical_sigma_frames = FLAGS_canonical_sigma_frames == -1.0 ? 3.0 : FLAGS_canonical_sigma_frames;
+  config.canonical_sigma_frames = FLAGS_canonical_sigma_frames == -1.0 ? kFinetuneCanonicalSigmaFrames
+                                                                        : FLAGS_canonical_sigma_frames;
   config.window = dvae->config().window;
   config.stride = FLAGS_finetune_stride;
   config.prior_config = DvaeConfigToJson(dvae->config());

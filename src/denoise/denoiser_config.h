@@ -5,6 +5,9 @@
 
 namespace mdvae {
 
+// What `mdvae finetune` stores as canonical_sigma_frames by default (frames at 30 Hz).
+constexpr double kFinetuneCanonicalSigmaFrames = 3.0;
+
 struct DenoiserConfig {
   // "joints3d": y_t = the 22 body joints (cm, canonical), states from per-frame IK;
   // "smpl": AMASS-format parameters, states via StateFromSequence (y_t = their FK joints).
@@ -27,7 +30,7 @@ struct DenoiserConfig {
   // taken from the IK of the observed joints smoothed by a Gaussian of this many frames:
   // one noisy frame's heading is ~30 degrees off under 4 cm joint noise, while the prior
   // only saw heading 0 at x_0. 0: the raw observation (models fine-tuned before session 4).
-  // Fine-tuning stores it; denoising uses the same.
+  // Fine-tuning stores it (kFinetuneCanonicalSigmaFrames unless told); denoising uses the same.
   double canonical_sigma_frames = 0.0;
   bool full_elbo = true;     // keep +0.5 E[log v] in the data term (the seed drops it)
   double alpha_floor = 1e-3; // alpha = 1 + floor + softplus(.), beta = floor + softplus(.)
