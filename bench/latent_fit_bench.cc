@@ -1,7 +1,9 @@
 // Optimisation-mode speed (fitting/latent_fit.h) with random weights on data/body/neutral.npz,
 // one 1-s clip (30 frames at 30 Hz = one window, T = 29), for the "cpu" and "paper" configs:
-//  - BM_LatentFitForwardBackward: one LatentFitProblem::Evaluate with gradient, i.e. one
-//    forward + backward pass through decoder, prior and body (the per-iteration floor);
+//  - BM_LatentFitForwardBackward/<frames>: one LatentFitProblem::Evaluate with gradient, i.e.
+//    one forward + backward pass through decoder, prior and body (the per-iteration floor), for a
+//    1-s clip (30 frames, one window) and a 10-s take (300 frames: 19 windows at stride 15 in one
+//    batch; s_per_window shows what batching saves);
 //  - BM_LatentFitCost: the cost alone (forward pass, no graph);
 //  - BM_LatentFitSolve/I: FitClipLatents from the regression warm start with at most I
 //    iterations; counters: iterations, gradient evaluations, seconds per iteration, and
@@ -54,21 +56,22 @@ struct Fixture {
   ClipWindows windows;
 };
 
-Fixture& Get(const std::string& config) {
-  static std::map<std::string, Fixture> cache;
-  auto it = cache.find(config);
+// One clip of `frames` frames (30 = one 1-s window; longer: windows at stride 15, solved as one batch).
+Fixture& Get(const std::string& config, int64_t frames = 30) {
+  static std::map<std::pair<std::string, int64_t>, Fixture> cache;
+  auto it = cache.find({config, frames});
   if (it != cache.end()) return it->second;
   Fixture f;
   f.model = RandomDenoiser(config);
   Observation o;
   torch::manual_seed(1);
-  o.joints = SequenceJoints(bench::SyntheticWalk(30), Body()).to(torch::kFloat64);
+  o.joints = SequenceJoints(bench::SyntheticWalk(frames), Body()).to(torch::kFloat64);
   o.joints = o.joints + 0.01 * torch::randn_like(o.joints);  // 1 cm
-  o.mask = torch::ones({30, 22}, torch::kBool);
+  o.mask = torch::ones({frames, 22}, torch::kBool);
   o.fps = 30.0;
   const ObservationClip clip = ClipFromObservation(o, Body(), "bench");
   f.windows = MakeClipWindows(clip, f.model->config().window, 15, true);
-  return cache.emplace(config, std::move(f)).first->second;
+  return cache.emplace(std::make_pair(config, frames), std::move(f)).first->second;
 }
 
 double ForwardBackwardSeconds(const LatentFitProblem& p, const std::vector<double>& x, int reps) {
@@ -81,7 +84,7 @@ double ForwardBackwardSeconds(const LatentFitProblem& p, const std::vector<doubl
 }
 
 void BM_LatentFitForwardBackward(benchmark::State& state, const std::string& config) {
-  Fixture& f = Get(config);
+  Fixture& f = Get(config, state.range(0));
   torch::Tensor x0, z;
   WarmStartLatents(f.model, Body(), f.windows.batch, LatentWarmStart::kRegression, &x0, &z);
   const LatentFitProblem p(f.model->dvae(), Body(), f.windows.batch, LatentNoiseModel{});
@@ -93,6 +96,11 @@ void BM_LatentFitForwardBackward(benchmark::State& state, const std::string& con
     benchmark::DoNotOptimize(cost);
   }
   state.counters["parameters"] = static_cast<double>(x.size());
+  state.counters["windows"] = static_cast<double>(p.windows());
+  // Per window: flat when the batch is BLAS-bound, the 1-window time when weights are re-streamed.
+  state.counters["s_per_window"] = benchmark::Counter(static_cast<double>(p.windows()),
+                                                      benchmark::Counter::kIsIterationInvariantRate |
+                                                          benchmark::Counter::kInvert);
 }
 
 void BM_LatentFitCost(benchmark::State& state, const std::string& config) {
@@ -189,11 +197,12 @@ void BM_ShippedModelBudget(benchmark::State& state) {
 
 BENCHMARK(BM_ShippedModelBudget)->Arg(5)->Arg(10)->Arg(20)->Arg(30)->Arg(50)->Arg(100)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_LatentFitForwardBackward, cpu, std::string("cpu"))->Unit(benchmark::kMillisecond);
+// Arg: frames of the clip (30: one window; 300: a 10-s take, 19 windows at stride 15).
+BENCHMARK_CAPTURE(BM_LatentFitForwardBackward, cpu, std::string("cpu"))->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LatentFitCost, cpu, std::string("cpu"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LatentFitSolve, cpu, std::string("cpu"))
     ->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_LatentFitForwardBackward, paper, std::string("paper"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LatentFitForwardBackward, paper, std::string("paper"))->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LatentFitCost, paper, std::string("paper"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LatentFitSolve, paper, std::string("paper"))
     ->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(1);
