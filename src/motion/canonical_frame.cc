@@ -82,11 +82,7 @@ CanonicalTransform CanonicalTransformFromFrame(const torch::Tensor& root_rotatio
     throw MakeError("canonical frame", "root rotation must be [3,3]");
   }
   if (!pelvis.defined() || pelvis.numel() != 3) throw MakeError("canonical frame", "pelvis must be [3]");
-  const torch::Tensor R = root_rotation.to(torch::kFloat64).cpu().contiguous();
-  const torch::Tensor p = pelvis.to(torch::kFloat64).cpu().reshape({3});
-  const auto r = R.accessor<double, 2>();
-  const auto q = p.accessor<double, 1>();
-  return TransformFromAxes(r[0][2], r[1][2], r[0][0], r[1][0], q[0], q[1]);
+  return CanonicalTransformsOfRoots(root_rotation.unsqueeze(0), pelvis.reshape({1, 3}))[0];  // one rule
 }
 
 std::vector<CanonicalTransform> CanonicalTransformsOfStates(const torch::Tensor& x) {

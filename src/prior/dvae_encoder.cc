@@ -25,10 +25,6 @@ torch::Tensor DvaeEncoderImpl::DataStates(const torch::Tensor& x) {
   return LstmUnroll(data_lstm_, normalizer_->Normalize(x).flip({1})).flip({1});
 }
 
-GaussianParams DvaeEncoderImpl::Posterior(const torch::Tensor& h_lat_prev, const torch::Tensor& h_data_t) {
-  return PosteriorStep(h_lat_prev, PosteriorDataTerm(h_data_t));
-}
-
 torch::Tensor DvaeEncoderImpl::PosteriorDataTerm(const torch::Tensor& h_data) {
   return posterior_->FirstLayerPart(h_data, posterior_->in_features() - h_data.size(-1), true);
 }

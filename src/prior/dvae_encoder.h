@@ -21,10 +21,8 @@ class DvaeEncoderImpl : public torch::nn::Module {
   LstmState Initial(const torch::Tensor& x0);                        // e_ini
   // x_{1:T} [B,T,D] -> h^data [B,T,H]; row t summarises x_{t..T} only.
   torch::Tensor DataStates(const torch::Tensor& x);
-  // e_glob on [h^lat_{t-1} (B,H), h^data_t (B,H)].
-  GaussianParams Posterior(const torch::Tensor& h_lat_prev, const torch::Tensor& h_data_t);
-  // Posterior in two parts: h^data's share of e_glob's first layer (any leading dims,
-  // e.g. all t at once), then the step; Posterior(a, b) == PosteriorStep(a, PosteriorDataTerm(b)).
+  // e_glob on [h^lat_{t-1} (B,H), h^data_t (B,H)], in two parts: h^data's share of its first
+  // layer (any leading dims, e.g. all t at once), then the step on h^lat_{t-1}.
   torch::Tensor PosteriorDataTerm(const torch::Tensor& h_data);
   GaussianParams PosteriorStep(const torch::Tensor& h_lat_prev, const torch::Tensor& data_term_t);
   LstmState Step(const torch::Tensor& z_t, const LstmState& state);  // e_lat
