@@ -1,6 +1,6 @@
 // Fixtures shared by the denoising benchmarks: the open body, a noisy synthetic walk as a
 // joint observation, and a denoiser with random weights whose inference settings are the
-// shipped model's (canonical frames from a 3-frame smoothing, so the second IK is counted).
+// shipped model's (canonical frames from a 3-frame smoothing, so the second IK is counted, and the temporal fusion).
 #pragma once
 
 #include <torch/torch.h>
@@ -37,6 +37,8 @@ inline MotionDenoiser RandomDenoiser(const std::string& config) {
   torch::manual_seed(0);
   DenoiserConfig d;
   d.canonical_sigma_frames = kFinetuneCanonicalSigmaFrames;
+  d.fusion_observation_sigma_frames = kFinetuneFusionObservationSigmaFrames;
+  d.fusion_decoder_sigma_frames = kFinetuneFusionDecoderSigmaFrames;
   MotionDenoiser m(MotionDvae(LoadDvaeConfig(config)), d);
   m->eval();
   return m;

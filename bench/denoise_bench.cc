@@ -63,7 +63,8 @@ int64_t WindowsOf(int64_t frames, int64_t T, int64_t stride) {
   return static_cast<int64_t>(WindowStarts(frames, o).size());
 }
 
-// args: config index, clips, stride, IK refinement iterations, intra-op threads, BLAS threads.
+// args: config index, clips, stride, IK refinement iterations, intra-op threads, BLAS threads,
+// workers (DenoiseOptions::workers: groups of clips on threads of their own).
 void BM_DenoiseBatched(benchmark::State& state) {
   const std::string config = kConfigs[state.range(0)];
   const int previous = at::get_num_threads();
@@ -80,6 +81,7 @@ void BM_DenoiseBatched(benchmark::State& state) {
   DenoiseOptions options;
   options.stride = stride;
   options.ik.iterations = static_cast<int>(state.range(3));
+  options.workers = state.range(6);
   for (auto _ : state) benchmark::DoNotOptimize(RegressionDenoiseBatch(model, Body(), obs, names, options));
   const DvaeConfig& c = model->dvae()->config();
   const double windows = static_cast<double>(clips * WindowsOf(frames, c.window, stride));
@@ -114,17 +116,15 @@ void BM_DenoiseOneClip(benchmark::State& state) {
 // cpu: 64 clips; paper: 16 clips (a 64-clip paper pass takes ~10 s here). Strides 15 (the
 // default: every frame in two windows) and 30 (= T: windows meet at one shared frame).
 BENCHMARK(BM_DenoiseBatched)
-    ->ArgNames({"config", "clips", "stride", "ik_iters", "threads", "blas"})
-    ->Args({0, 64, 30, 0, 2, 2})
-    ->Args({0, 64, 30, 0, 2, 1})
-    ->Args({0, 64, 30, 0, 1, 2})
-    ->Args({0, 64, 30, 0, 1, 1})
-    ->Args({0, 64, 15, 0, 1, 1})
-    ->Args({1, 16, 30, 0, 2, 2})
-    ->Args({1, 16, 30, 0, 1, 2})
-    ->Args({1, 16, 30, 0, 1, 1})
-    ->Args({1, 16, 15, 0, 1, 1})
-    ->Args({0, 16, 30, 20, 1, 1})
+    ->ArgNames({"config", "clips", "stride", "ik_iters", "threads", "blas", "workers"})
+    ->Args({0, 64, 30, 0, 1, 1, 2})
+    ->Args({0, 64, 30, 0, 1, 2, 1})
+    ->Args({0, 64, 30, 0, 1, 1, 1})
+    ->Args({0, 64, 15, 0, 1, 1, 2})
+    ->Args({1, 16, 30, 0, 1, 1, 2})
+    ->Args({1, 16, 30, 0, 1, 2, 1})
+    ->Args({1, 16, 15, 0, 1, 1, 2})
+    ->Args({0, 16, 30, 20, 1, 1, 2})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

@@ -112,7 +112,8 @@ void BM_StageAssemble(benchmark::State& state) {
   for (auto _ : state) {
     int64_t first = 0;
     for (size_t c = 0; c < windows.size(); ++c) {
-      benchmark::DoNotOptimize(ToInputRate(AssembleDenoiseResult(CachedClips()[c], windows[c], e, first), 30.0, kFrames));
+      benchmark::DoNotOptimize(ToInputRate(AssembleDenoiseResult(CachedClips()[c], windows[c], e,
+                                                                   FusionOptionsOf(Model()->config()), first), 30.0, kFrames));
       first += static_cast<int64_t>(windows[c].starts.size());
     }
   }

@@ -15,6 +15,30 @@ if(MDVAE_USE_PCH)
   target_precompile_headers(mdvae_pch PRIVATE ${PROJECT_SOURCE_DIR}/cmake/pch.h)
 endif()
 
+# OpenBLAS first in every program's list of needed libraries. Debian's Ceres exports ATLAS's
+# libf77blas/libatlas in its link interface, and the dynamic linker binds each BLAS symbol to the
+# first library in load order that defines it: without this, LibTorch's sgemm_/sgemv_ in every
+# program that links Ceres resolved to ATLAS (LD_DEBUG=bindings), not to the libblas.so.3 that
+# LibTorch itself needs and scripts/install-deps.sh points at OpenBLAS. Where OpenBLAS is not
+# installed, the order is left alone (the BLAS the alternatives system picks).
+find_library(MDVAE_OPENBLAS NAMES openblas libopenblas.so.0
+             PATHS /usr/lib/x86_64-linux-gnu /usr/lib/aarch64-linux-gnu /usr/lib64 /usr/lib)
+if(MDVAE_OPENBLAS)
+  message(STATUS "mdvae: OpenBLAS bound first: ${MDVAE_OPENBLAS}")
+  set(MDVAE_BLAS_FIRST "-Wl,--no-as-needed,${MDVAE_OPENBLAS},--as-needed")
+else()
+  message(STATUS "mdvae: OpenBLAS not found; BLAS symbols bind in the default order")
+  set(MDVAE_BLAS_FIRST "")
+endif()
+
+# mdvae_executable(target sources... LIBS libs...): a program linked with OpenBLAS first.
+function(mdvae_executable target)
+  cmake_parse_arguments(E "" "" "LIBS" ${ARGN})
+  add_executable(${target} ${E_UNPARSED_ARGUMENTS})
+  target_link_libraries(${target} PRIVATE ${MDVAE_BLAS_FIRST} ${E_LIBS})
+  mdvae_apply_defaults(${target})
+endfunction()
+
 # NO_PCH: the target's sources include no LibTorch header, so loading the
 # ~570 MB PCH (~7 s per translation unit) would only cost time.
 function(mdvae_apply_defaults target)
@@ -52,14 +76,13 @@ endfunction()
 # module halves the number of PCH loads and links in a clean build.
 function(mdvae_test_program)
   file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*/*.cc)
-  add_executable(mdvae_tests ${srcs} ${PROJECT_SOURCE_DIR}/tests/test_support.cc)
-  target_link_libraries(mdvae_tests PRIVATE mdvae_lib GTest::gtest GTest::gtest_main GTest::gmock)
+  mdvae_executable(mdvae_tests ${srcs} ${PROJECT_SOURCE_DIR}/tests/test_support.cc
+                   LIBS mdvae_lib GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(mdvae_tests PRIVATE MDVAE_BINARY="$<TARGET_FILE:mdvae>")
   add_dependencies(mdvae_tests mdvae)
   target_include_directories(mdvae_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   # The library PCH serves the tests too (GoogleTest's -DGTEST_HAS_PTHREAD does not touch
   # the precompiled headers): a second ~600 MB PCH costs more than parsing gtest per batch.
-  mdvae_apply_defaults(mdvae_tests)
   set_target_properties(mdvae_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   gtest_discover_tests(mdvae_tests DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

@@ -15,6 +15,9 @@
 # "joints-gaussian estimator") picks the protocols. $DECODER_VARIANCES (e.g.
 # "4 9 16 36 64"): sigma_x^2 of Eq. 11 is tuned on val like the smoother's width (lowest
 # regression MPJPE of the fused joints) and used for every mode on test; unset: the model's.
+# $FUSION_GRID (e.g. "0:0 3:3 4:3"): pairs OBS:DEC of --fusion_observation_sigma_frames and
+# --fusion_decoder_sigma_frames (temporal fusion, docs/denoising.md), tuned on val jointly with
+# $DECODER_VARIANCES the same way; unset: the model's.
 set -euo pipefail
 model=${1:?usage: evaluate-corpus.sh MODEL_DIR NOISY_ROOT OUT_DIR [MDVAE] [MODES]}
 noisy=${2:?usage}
@@ -75,20 +78,31 @@ for p in ${PROTOCOLS:-joints-gaussian estimator}; do
   echo "| $p | Gaussian smoother (sigma $best_sigma frames, tuned on val) | $(row_of "$dir/smoother" "fused joints") |" >> "$summary.tmp"
   add_observed_row "$dir/smoother" "$p" "Gaussian smoother" "fused joints"
   variance_flag="" variance_note=""
-  if [[ -n "$variances" ]]; then
-    best_v="" best=""
-    for v in $variances; do
-      rm -rf "$dir/val_regression_$v"
-      # shellcheck disable=SC2086
-      "$mdvae" denoise --model "$model" "$noisy/$p/val" -o "$dir/val_regression_$v" --decoder_variance_cm2 "$v" \
-        ${DENOISE_FLAGS:-} > /dev/null
-      "$mdvae" evaluate --gt "$noisy/$p/val" --pred "$dir/val_regression_$v" -o "$dir/val_regression_$v" > /dev/null
-      m=$(mean_of "$dir/val_regression_$v" mpjpe_mm)
-      echo "evaluate-corpus: $p decoder variance $v cm^2: val MPJPE (regression, fused) $m mm"
-      if [[ -z "$best" ]] || awk -v a="$m" -v b="$best" 'BEGIN { exit !(a < b) }'; then best=$m; best_v=$v; fi
+  if [[ -n "$variances" || -n "${FUSION_GRID:-}" ]]; then
+    best_flags="" best="" best_note=""
+    for v in ${variances:-model}; do
+      for g in ${FUSION_GRID:-model}; do
+        flags="" note="" tag="v${v}_f${g/:/-}"
+        if [[ "$v" != model ]]; then flags="--decoder_variance_cm2 $v"; note="sigma_x^2 $v cm^2"; fi
+        if [[ "$g" != model ]]; then
+          flags="$flags --fusion_observation_sigma_frames ${g%%:*} --fusion_decoder_sigma_frames ${g#*:}"
+          note="${note:+$note, }fusion widths ${g%%:*}/${g#*:} frames"
+        fi
+        rm -rf "$dir/val_regression_$tag"
+        # shellcheck disable=SC2086
+        "$mdvae" denoise --model "$model" "$noisy/$p/val" -o "$dir/val_regression_$tag" $flags \
+          ${DENOISE_FLAGS:-} > /dev/null
+        "$mdvae" evaluate --gt "$noisy/$p/val" --pred "$dir/val_regression_$tag" -o "$dir/val_regression_$tag" > /dev/null
+        m=$(mean_of "$dir/val_regression_$tag" mpjpe_mm)
+        a=$(mean_of "$dir/val_regression_$tag" accel_err_m_s2)
+        echo "evaluate-corpus: $p $note: val regression fused MPJPE $m mm, accel err $a m/s^2"
+        if [[ -z "$best" ]] || awk -v a="$m" -v b="$best" 'BEGIN { exit !(a < b) }'; then
+          best=$m; best_flags=$flags; best_note=$note
+        fi
+      done
     done
-    variance_flag="--decoder_variance_cm2 $best_v"
-    variance_note=", sigma_x^2 $best_v cm^2 tuned on val"
+    variance_flag="$best_flags"
+    variance_note=", $best_note tuned on val"
   fi
   for entry in $modes; do
     mode=${entry%%:*} budget_flag="" name=$entry

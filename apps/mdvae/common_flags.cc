@@ -13,7 +13,7 @@ DEFINE_string(config, "cpu", "Network config: 'cpu', 'paper', 'tiny' or a config
 DEFINE_int32(seed, 0, "Random seed");
 DEFINE_int32(threads, 0,
              "Threads for LibTorch and OpenBLAS (0: all cores; denoise --mode regression keeps LibTorch "
-             "at 1 and gives these to OpenBLAS)");
+             "at 1 and shares these between --regression_workers pipelines and OpenBLAS)");
 DEFINE_bool(progress, true, "Show progress bars on stderr");
 DEFINE_string(noisy, "",
               "finetune: folder(s), comma-separated, of noisy observation .npz files (docs/denoising.md); "
@@ -26,6 +26,14 @@ DEFINE_double(canonical_sigma_frames, -1.0,
               "finetune: Gaussian sigma (frames) of the joint smoothing whose IK sets each window's canonical "
               "frame, stored in the denoiser (-1: 3; 0: the raw observation); denoise: override the model's "
               "(-1: keep)");
+
+DEFINE_double(fusion_observation_sigma_frames, -1.0,
+              "Temporal fusion (docs/denoising.md): Gaussian sigma (frames at 30 Hz) over which Eq. 11 pools "
+              "the observation's residuals; 0 with --fusion_decoder_sigma_frames 0: Eq. 11 frame by frame. "
+              "finetune stores it (-1: 3); denoise overrides the model's (-1: keep)");
+DEFINE_double(fusion_decoder_sigma_frames, -1.0,
+              "Temporal fusion: Gaussian sigma (frames at 30 Hz) of the decoded motion's smoothing before "
+              "fusion. finetune stores it (-1: 3); denoise overrides the model's (-1: keep)");
 
 namespace mdvae::app {
 

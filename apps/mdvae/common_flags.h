@@ -14,6 +14,8 @@ DECLARE_int32(threads);     // LibTorch + OpenBLAS threads (0: all cores)
 DECLARE_bool(progress);     // progress bars on stderr
 DECLARE_string(noisy);      // noisy observations (finetune: folders; evaluate: file or folder)
 DECLARE_double(decoder_variance_cm2);  // sigma_x^2 of Eq. 11 (finetune stores, denoise overrides)
+DECLARE_double(fusion_observation_sigma_frames);  // temporal fusion widths (finetune stores, denoise overrides)
+DECLARE_double(fusion_decoder_sigma_frames);
 DECLARE_double(canonical_sigma_frames);  // canonical-frame smoothing (finetune stores, denoise overrides)
 
 namespace mdvae::app {

@@ -14,12 +14,14 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <thread>
 
 #include "bvh/bvh_writer.h"
 #include "bvh_export.h"
 #include "command.h"
 #include "npz_inputs.h"
 #include "common/atomic_file.h"
+#include "common/blas_threads.h"
 #include "common/error.h"
 #include "common_flags.h"
 #include "denoise/denoiser_checkpoint.h"
@@ -33,6 +35,10 @@ DEFINE_string(mode, "regression",
               "denoise: 'regression' (one forward pass per window), 'optimize' (Ceres fit of x0 and z per "
               "clip under the learned prior) or 'finetune-clip' (fine-tune a copy on each clip, then regression)");
 DEFINE_int32(denoise_stride, 15, "denoise: frames between window starts (overlaps are cross-faded)");
+DEFINE_int32(regression_workers, 0,
+             "denoise --mode regression over several files: groups of files denoised side by side on this "
+             "many threads, OpenBLAS at --threads / workers each (0: one per thread of --threads, or per "
+             "core; 1: one pipeline with OpenBLAS at --threads)");
 DEFINE_int32(opt_iterations, 100, "denoise --mode optimize: maximum solver iterations per clip");
 DEFINE_double(opt_time_budget, 0, "denoise --mode optimize: solver wall-clock seconds per clip (0: none)");
 DEFINE_string(opt_line_search, "lbfgs", "denoise --mode optimize: line search direction lbfgs|bfgs|steepest");
@@ -71,6 +77,10 @@ std::vector<std::pair<std::string, ModeOutput>> RegressionBatch(MotionDenoiser& 
   for (const std::string& in : names) observations.push_back(ReadObservation(in));
   DenoiseOptions options;
   options.stride = FLAGS_denoise_stride;
+  if (FLAGS_regression_workers < 0) throw Error("--regression_workers", "must be >= 0");
+  const int threads = FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options.workers = FLAGS_regression_workers > 0 ? FLAGS_regression_workers : threads;
+  SetBlasThreads(std::max<int>(1, threads / static_cast<int>(options.workers)));
   std::vector<DenoiseResult> denoised = RegressionDenoiseBatch(model, body, observations, names, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   double frames = 0;
@@ -187,6 +197,10 @@ MDVAE_COMMAND(denoise, "denoise",
   CheckModelMatchesBody(model, body, FLAGS_model);
   if (FLAGS_decoder_variance_cm2 != 0.0) model->SetDecoderVariance(FLAGS_decoder_variance_cm2);
   if (FLAGS_canonical_sigma_frames != -1.0) model->SetCanonicalSigmaFrames(FLAGS_canonical_sigma_frames);
+  if (FLAGS_fusion_observation_sigma_frames != -1.0) {
+    model->SetFusionObservationSigmaFrames(FLAGS_fusion_observation_sigma_frames);
+  }
+  if (FLAGS_fusion_decoder_sigma_frames != -1.0) model->SetFusionDecoderSigmaFrames(FLAGS_fusion_decoder_sigma_frames);
   // Every input is denoised before anything is written, so a bad input leaves no output.
   std::vector<std::pair<std::string, ModeOutput>> results;
   if (FLAGS_mode == "regression" && !SmplInput(model)) {

@@ -1,16 +1,19 @@
 // mdvae evaluate: scores denoised motions against ground truth (metrics in
 // docs/evaluation.md): rows "ground truth", "noisy input", "fused joints" and
 // "decoded params"; a markdown table on stdout, -o REPORT writes REPORT.csv + REPORT.md.
+#include <ATen/Parallel.h>
 #include <gflags/gflags.h>
 
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <mutex>
 
 #include "command.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common_flags.h"
+#include "common/blas_threads.h"
 #include "eval/eval_case.h"
 #include "eval/eval_report.h"
 #include "smpl/body_model.h"
@@ -38,9 +41,11 @@ MDVAE_COMMAND(evaluate, "evaluate", "--gt GT.npz|DIR --pred PRED.npz|DIR [--nois
   if (!(contact.height_margin > 0) || !(contact.max_vertical_speed > 0)) {
     throw Error("--eval_contact_height", "contact thresholds must be positive");
   }
+  // Loaded on first use (joint-only files need no body), once, from any worker thread.
   std::unique_ptr<BodyModel> body;
-  const BodyProvider provider = [&body]() -> const BodyModel& {
-    if (!body) body = std::make_unique<BodyModel>(BodyModel::Load(BodyPathFromFlags()));
+  std::once_flag body_once;
+  const BodyProvider provider = [&]() -> const BodyModel& {
+    std::call_once(body_once, [&] { body = std::make_unique<BodyModel>(BodyModel::Load(BodyPathFromFlags())); });
     return *body;
   };
 
@@ -62,12 +67,22 @@ MDVAE_COMMAND(evaluate, "evaluate", "--gt GT.npz|DIR --pred PRED.npz|DIR [--nois
     }
   }
 
+  // Files are independent: scored side by side on the intra-op threads (each one's torch ops
+  // then run inline), with one BLAS thread each so the two pools do not oversubscribe.
+  // 156 files of the shared corpus's val split: 58 s in one thread (session 6).
   torch::NoGradGuard no_grad;
+  const int64_t count = static_cast<int64_t>(files.size());
+  std::vector<std::vector<ReportRow>> per_file(files.size());
+  if (count > 1) SetBlasThreads(1);
+  at::parallel_for(0, count, 1, [&](int64_t begin, int64_t end) {
+    torch::NoGradGuard worker_no_grad;  // thread-local
+    for (int64_t k = begin; k < end; ++k) {
+      const EvalFiles& f = files[k];
+      per_file[k] = ScoreEvalCase(LoadEvalCase(f.gt, f.pred, f.noisy, provider), provider, contact);
+    }
+  });
   std::vector<ReportRow> rows;
-  for (const EvalFiles& f : files) {
-    const std::vector<ReportRow> r = ScoreEvalCase(LoadEvalCase(f.gt, f.pred, f.noisy, provider), provider, contact);
-    rows.insert(rows.end(), r.begin(), r.end());
-  }
+  for (const auto& r : per_file) rows.insert(rows.end(), r.begin(), r.end());
   if (folders) {
     const std::vector<ReportRow> mean = MeanRows(rows);
     rows.insert(rows.end(), mean.begin(), mean.end());

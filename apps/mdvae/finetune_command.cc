@@ -75,6 +75,11 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   if (FLAGS_decoder_variance_cm2 != 0.0) config.decoder_variance_cm2 = FLAGS_decoder_variance_cm2;
   config.canonical_sigma_frames = FLAGS_canonical_sigma_frames == -1.0 ? kFinetuneCanonicalSigmaFrames
                                                                         : FLAGS_canonical_sigma_frames;
+  config.fusion_observation_sigma_frames = FLAGS_fusion_observation_sigma_frames == -1.0
+                                               ? kFinetuneFusionObservationSigmaFrames
+                                               : FLAGS_fusion_observation_sigma_frames;
+  config.fusion_decoder_sigma_frames = FLAGS_fusion_decoder_sigma_frames == -1.0 ? kFinetuneFusionDecoderSigmaFrames
+                                                                                 : FLAGS_fusion_decoder_sigma_frames;
   config.window = dvae->config().window;
   config.stride = FLAGS_finetune_stride;
   config.prior_config = DvaeConfigToJson(dvae->config());

@@ -10,9 +10,16 @@
 
 namespace mdvae {
 
+TemporalFusionOptions FusionOptionsOf(const DenoiserConfig& config) {
+  TemporalFusionOptions o;
+  o.observation_sigma_frames = config.fusion_observation_sigma_frames;
+  o.decoder_sigma_frames = config.fusion_decoder_sigma_frames;
+  o.decoder_variance = config.decoder_variance_cm2 / (kStateUnitsPerMetre * kStateUnitsPerMetre);
+  return o;
+}
 
-DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindows& w,
-                                    const WindowEstimates& e, int64_t first) {
+DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindows& w, const WindowEstimates& e,
+                                    const TemporalFusionOptions& fusion, int64_t first) {
   torch::NoGradGuard no_grad;
   const int64_t n = clip.num_frames(), count = static_cast<int64_t>(w.starts.size());
   const auto rows = [&](const torch::Tensor& t) { return t.narrow(0, first, count); };
@@ -29,6 +36,7 @@ DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindo
   r.joints = pair.select(1, 0).contiguous();
   r.decoded_joints = pair.select(1, 1).contiguous();
   r.noise_variance = stitched.narrow(1, 132, 22) / (kStateUnitsPerMetre * kStateUnitsPerMetre);
+  if (!fusion.PerFrame()) r.joints = TemporalFusion(r.decoded_joints, clip.joints, clip.mask, r.noise_variance, fusion);
   const auto states = StitchStateWindows(rows(e.states).to(torch::kFloat64), w.starts, w.transforms, n);
   const UnpackedState u = UnpackState(states);
   r.motion.root_orient = u.root_orient.contiguous();

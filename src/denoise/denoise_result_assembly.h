@@ -10,6 +10,7 @@
 #include "denoise/observation.h"
 #include "denoise/observation_clip.h"
 #include "denoise/regression_denoise.h"
+#include "denoise/temporal_fusion.h"
 #include "motion/motion_sequence.h"
 
 namespace mdvae {
@@ -22,10 +23,16 @@ struct WindowEstimates {
   torch::Tensor variance;  // [W,L,22] E[v] averaged over x, y, z, cm^2
 };
 
+// The model's temporal fusion settings in metres (the unit of DenoiseResult's joints).
+TemporalFusionOptions FusionOptionsOf(const DenoiserConfig& config);
+
 // 30 Hz result of the clip from its windows' estimates (rows [first, first + W) of each
-// tensor, W = windows.starts.size()).
+// tensor, W = windows.starts.size()). The fused joints: the windows' Eq. 11 estimates stitched
+// when fusion.PerFrame(), else TemporalFusion of the stitched decoded joints and the clip's
+// observation.
 DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindows& windows,
-                                    const WindowEstimates& estimates, int64_t first = 0);
+                                    const WindowEstimates& estimates, const TemporalFusionOptions& fusion,
+                                    int64_t first = 0);
 
 // 30 Hz results -> fps with n frames (states blended linearly, rotations re-projected by
 // UnpackState's Gram-Schmidt). The identity at 30 Hz with n frames.

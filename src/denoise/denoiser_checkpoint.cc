@@ -54,10 +54,9 @@ MotionDenoiser LoadDenoiserFolder(const std::string& model_dir) {
   if (!std::filesystem::exists(json_path)) return model;
   const std::string where = json_path.string();
   const DenoiserConfig json = DenoiserConfigFromJson(ReadFileToString(where), where);
-  // Compare everything else through the serialised form, with the two settings taken over.
+  // Compare everything else through the serialised form, with the inference settings taken over.
   DenoiserConfig expected = model->config();
-  expected.decoder_variance_cm2 = json.decoder_variance_cm2;
-  expected.canonical_sigma_frames = json.canonical_sigma_frames;
+  CopyInferenceSettings(json, &expected);
   const auto a = nlohmann::json::parse(DenoiserConfigToJson(expected));
   const auto b = nlohmann::json::parse(DenoiserConfigToJson(json));
   for (const auto& [key, value] : a.items()) {
@@ -66,8 +65,7 @@ MotionDenoiser LoadDenoiserFolder(const std::string& model_dir) {
                       value.dump(), " (a denoiser.json of another model?)");
     }
   }
-  model->SetDecoderVariance(json.decoder_variance_cm2);
-  model->SetCanonicalSigmaFrames(json.canonical_sigma_frames);
+  model->SetInferenceSettings(json, where);
   return model;
 }
 

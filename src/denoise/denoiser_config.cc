@@ -23,7 +23,17 @@ void DenoiserConfig::Validate(const std::string& where) const {
   if (!(canonical_sigma_frames >= 0) || !std::isfinite(canonical_sigma_frames)) {
     throw MakeError(where, "canonical_sigma_frames must be >= 0, got ", canonical_sigma_frames);
   }
+  for (double w : {fusion_observation_sigma_frames, fusion_decoder_sigma_frames}) {
+    if (!(w >= 0) || !std::isfinite(w)) throw MakeError(where, "fusion kernel widths must be >= 0, got ", w);
+  }
   if (window < 1 || stride < 1) throw MakeError(where, "window and stride must be >= 1");
+}
+
+void CopyInferenceSettings(const DenoiserConfig& from, DenoiserConfig* to) {
+  to->decoder_variance_cm2 = from.decoder_variance_cm2;
+  to->canonical_sigma_frames = from.canonical_sigma_frames;
+  to->fusion_observation_sigma_frames = from.fusion_observation_sigma_frames;
+  to->fusion_decoder_sigma_frames = from.fusion_decoder_sigma_frames;
 }
 
 std::string DenoiserConfigToJson(const DenoiserConfig& c) {
@@ -35,6 +45,8 @@ std::string DenoiserConfigToJson(const DenoiserConfig& c) {
   j["noise_prior_scale_cm"] = c.noise_prior_scale_cm;
   j["decoder_variance_cm2"] = c.decoder_variance_cm2;
   j["canonical_sigma_frames"] = c.canonical_sigma_frames;
+  j["fusion_observation_sigma_frames"] = c.fusion_observation_sigma_frames;
+  j["fusion_decoder_sigma_frames"] = c.fusion_decoder_sigma_frames;
   j["full_elbo"] = c.full_elbo;
   j["alpha_floor"] = c.alpha_floor;
   j["window"] = c.window;
@@ -57,6 +69,8 @@ DenoiserConfig DenoiserConfigFromJson(const std::string& text, const std::string
       else if (key == "full_elbo") c.full_elbo = value.get<bool>();
       else if (key == "decoder_variance_cm2") c.decoder_variance_cm2 = value.get<double>();
       else if (key == "canonical_sigma_frames") c.canonical_sigma_frames = value.get<double>();
+      else if (key == "fusion_observation_sigma_frames") c.fusion_observation_sigma_frames = value.get<double>();
+      else if (key == "fusion_decoder_sigma_frames") c.fusion_decoder_sigma_frames = value.get<double>();
       else if (key == "alpha_floor") c.alpha_floor = value.get<double>();
       else if (key == "window") c.window = value.get<int>();
       else if (key == "stride") c.stride = value.get<int>();

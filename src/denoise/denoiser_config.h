@@ -7,6 +7,10 @@ namespace mdvae {
 
 // What `mdvae finetune` stores as canonical_sigma_frames by default (frames at 30 Hz).
 constexpr double kFinetuneCanonicalSigmaFrames = 3.0;
+// What `mdvae finetune` stores as the temporal fusion's kernel widths (frames at 30 Hz; tuned on
+// the shared corpus's validation split in session 6, docs/denoising.md "Temporal fusion").
+constexpr double kFinetuneFusionObservationSigmaFrames = 3.0;
+constexpr double kFinetuneFusionDecoderSigmaFrames = 3.0;
 
 struct DenoiserConfig {
   // "joints3d": y_t = the 22 body joints (cm, canonical), states from per-frame IK;
@@ -32,6 +36,11 @@ struct DenoiserConfig {
   // only saw heading 0 at x_0. 0: the raw observation (models fine-tuned before session 4).
   // Fine-tuning stores it (kFinetuneCanonicalSigmaFrames unless told); denoising uses the same.
   double canonical_sigma_frames = 0.0;
+  // The final estimate (denoise/temporal_fusion.h): Eq. 11 over a Gaussian kernel of
+  // fusion_observation_sigma_frames frames, against the decoded motion smoothed by
+  // fusion_decoder_sigma_frames. Both 0: Eq. 11 frame by frame (models before session 6).
+  double fusion_observation_sigma_frames = 0.0;
+  double fusion_decoder_sigma_frames = 0.0;
   bool full_elbo = true;     // keep +0.5 E[log v] in the data term (the seed drops it)
   double alpha_floor = 1e-3; // alpha = 1 + floor + softplus(.), beta = floor + softplus(.)
   int window = 30;           // T (frames after x0)
@@ -40,6 +49,10 @@ struct DenoiserConfig {
 
   void Validate(const std::string& where) const;
 };
+
+// The settings denoising reads that fine-tuning did not depend on (MODEL_DIR/denoiser.json may
+// change them): decoder_variance_cm2, canonical_sigma_frames and the two fusion widths.
+void CopyInferenceSettings(const DenoiserConfig& from, DenoiserConfig* to);
 
 std::string DenoiserConfigToJson(const DenoiserConfig& config);
 // Unknown keys or wrong types throw mdvae::Error("<where>: ...").

@@ -38,6 +38,21 @@ void MotionDenoiserImpl::SetCanonicalSigmaFrames(double frames) {
   SetSetting(&DenoiserConfig::canonical_sigma_frames, frames, "--canonical_sigma_frames");
 }
 
+void MotionDenoiserImpl::SetFusionObservationSigmaFrames(double frames) {
+  SetSetting(&DenoiserConfig::fusion_observation_sigma_frames, frames, "--fusion_observation_sigma_frames");
+}
+
+void MotionDenoiserImpl::SetFusionDecoderSigmaFrames(double frames) {
+  SetSetting(&DenoiserConfig::fusion_decoder_sigma_frames, frames, "--fusion_decoder_sigma_frames");
+}
+
+void MotionDenoiserImpl::SetInferenceSettings(const DenoiserConfig& from, const std::string& where) {
+  DenoiserConfig c = config_;
+  CopyInferenceSettings(from, &c);
+  c.Validate(where);
+  config_ = c;
+}
+
 void MotionDenoiserImpl::train(bool on) {
   torch::nn::Module::train(on);
   dvae_->decoder()->eval();

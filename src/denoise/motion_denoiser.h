@@ -54,6 +54,12 @@ class MotionDenoiserImpl : public torch::nn::Module {
   // Inference-time override of canonical_sigma_frames (`mdvae denoise --canonical_sigma_frames`);
   // throws mdvae::Error unless >= 0.
   void SetCanonicalSigmaFrames(double frames);
+  // Inference-time overrides of the temporal fusion's widths (`--fusion_observation_sigma_frames`,
+  // `--fusion_decoder_sigma_frames`); throw mdvae::Error unless >= 0.
+  void SetFusionObservationSigmaFrames(double frames);
+  void SetFusionDecoderSigmaFrames(double frames);
+  // All of CopyInferenceSettings's fields from `from` (MODEL_DIR/denoiser.json), validated.
+  void SetInferenceSettings(const DenoiserConfig& from, const std::string& where);
   MotionDvae dvae() const { return dvae_; }
 
  private:

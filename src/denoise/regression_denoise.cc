@@ -7,6 +7,7 @@
 #include <map>
 
 #include "common/error.h"
+#include "common/worker_threads.h"
 #include "denoise/denoise_result_assembly.h"
 #include "denoise/state_joints.h"
 #include "denoise/variance_fusion.h"
@@ -43,6 +44,50 @@ WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const D
 
 }  // namespace
 
+std::vector<DenoiseResult> RegressionDenoiseBatch(MotionDenoiser& model, const BodyModel& body,
+                                                  const std::vector<Observation>& observations,
+                                                  const std::vector<std::string>& where,
+                                                  const DenoiseOptions& options);
+
+namespace {
+
+// RegressionDenoiseBatch over options.workers contiguous groups of the clips, balanced by frames.
+std::vector<DenoiseResult> DenoiseOnWorkers(MotionDenoiser& model, const BodyModel& body,
+                                            const std::vector<Observation>& observations,
+                                            const std::vector<std::string>& where, const DenoiseOptions& options) {
+  const int64_t count = static_cast<int64_t>(observations.size());
+  const int64_t parts = std::min<int64_t>(options.workers, count);
+  // prefix[k]: frames of clips 0..k-1. Group p starts at the first clip whose prefix reaches p
+  // shares of the total (every group keeps at least one clip).
+  std::vector<double> prefix{0};
+  for (const auto& o : observations) prefix.push_back(prefix.back() + static_cast<double>(o.num_frames()));
+  std::vector<int64_t> bounds{0};
+  for (int64_t p = 1; p < parts; ++p) {
+    const double share = prefix.back() * static_cast<double>(p) / static_cast<double>(parts);
+    const auto k = static_cast<int64_t>(std::lower_bound(prefix.begin(), prefix.end(), share) - prefix.begin());
+    bounds.push_back(std::clamp<int64_t>(k, bounds.back() + 1, count - (parts - p)));
+  }
+  bounds.push_back(count);
+  if (model->is_training()) model->eval();
+  DenoiseOptions one = options;
+  one.workers = 1;
+  std::vector<std::vector<DenoiseResult>> results(bounds.size() - 1);
+  RunWorkers(static_cast<int64_t>(results.size()), [&](int64_t p) {
+    torch::NoGradGuard no_grad;  // thread-local
+    const auto begin = bounds[p], end = bounds[p + 1];
+    const std::vector<Observation> obs(observations.begin() + begin, observations.begin() + end);
+    const std::vector<std::string> names(where.begin() + begin, where.begin() + end);
+    results[p] = RegressionDenoiseBatch(model, body, obs, names, one);
+  });
+  std::vector<DenoiseResult> all;
+  for (auto& r : results) {
+    for (auto& x : r) all.push_back(std::move(x));
+  }
+  return all;
+}
+
+}  // namespace
+
 void CheckModelMatchesBody(const MotionDenoiser& model, const BodyModel& body, const std::string& where) {
   const int64_t d = model->dvae()->config().state_dim;
   if (d != StateLayout::kDim) {
@@ -59,7 +104,7 @@ std::vector<DenoiseResult> DenoiseClips(MotionDenoiser& model, const BodyModel& 
   // NoGradGuard rather than InferenceMode: results may feed autograd later (latent_fit's
   // warm start), and inference tensors cannot be saved for backward.
   torch::NoGradGuard no_grad;
-  model->eval();
+  if (model->is_training()) model->eval();  // only when needed: workers share the model read-only
   // The per-clip work around the forward passes (windows, stitching) is many small ops:
   // clips run on the intra-op threads side by side (their torch ops then run inline).
   const int64_t count = static_cast<int64_t>(clips.size());
@@ -87,7 +132,8 @@ std::vector<DenoiseResult> DenoiseClips(MotionDenoiser& model, const BodyModel& 
     at::parallel_for(0, static_cast<int64_t>(members.size()), 1, [&](int64_t begin, int64_t end) {
       torch::NoGradGuard worker_no_grad;
       for (int64_t m = begin; m < end; ++m) {
-        results[members[m]] = AssembleDenoiseResult(clips[members[m]], windows[members[m]], out, first[m]);
+        results[members[m]] = AssembleDenoiseResult(clips[members[m]], windows[members[m]], out,
+                                                     FusionOptionsOf(model->config()), first[m]);
       }
     });
   }
@@ -107,6 +153,7 @@ std::vector<DenoiseResult> RegressionDenoiseBatch(MotionDenoiser& model, const B
     throw MakeError("regression denoise", observations.size(), " observations but ", where.size(), " names");
   }
   for (const auto& w : where) CheckModelMatchesBody(model, body, w);
+  if (options.workers > 1 && observations.size() > 1) return DenoiseOnWorkers(model, body, observations, where, options);
   // Clips are independent: the IK and packing of each run on the intra-op threads side by
   // side (an error in any clip is rethrown here).
   const int64_t count = static_cast<int64_t>(observations.size());

@@ -25,6 +25,12 @@ struct DenoiseOptions {
   // Windows per forward pass: 64 keeps each pass's activations in cache (640 cpu-size windows
   // took 1.35 s in passes of 64 against 2.17 s in one pass of 640; bench/denoise_stages_bench).
   int64_t batch_size = 64;
+  // RegressionDenoiseBatch only: the clips are split into this many contiguous groups of about
+  // equal frame count, denoised side by side on threads of their own (common/worker_threads.h),
+  // each group batched as above. With LibTorch's intra-op pool and OpenBLAS at one thread each,
+  // the groups are independent pipelines on separate cores: the dispatch-bound small ops of the
+  // IK, windows and LSTM steps scale with the cores, which more BLAS threads cannot do.
+  int64_t workers = 1;
   JointIkOptions ik;
 };
 

@@ -71,7 +71,7 @@ torch::Tensor PosedJoints(const SmplParams& params, const BodyModel& body, torch
   torch::Tensor pose = torch::zeros({n, j, 3}, torch::kFloat64);
   pose.narrow(1, 0, kNumBodyJoints).copy_(params.poses.narrow(1, 0, 3 * kNumBodyJoints).view({n, -1, 3}));
   torch::NoGradGuard no_grad;
-  constexpr int64_t kChunk = 256;
+  constexpr int64_t kChunk = 64;
   std::vector<torch::Tensor> joints, verts;
   for (int64_t begin = 0; begin < n; begin += kChunk) {
     const int64_t len = std::min(kChunk, n - begin);

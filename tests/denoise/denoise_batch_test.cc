@@ -125,6 +125,34 @@ TEST(DenoiseBatch, AnUnusableClipAmongGoodOnesNamesItself) {
   obs[2].joints.fill_(NAN);
   EXPECT_EQ(testing::ErrorOf([&] { RegressionDenoiseBatch(model, body, obs, {"a", "b", "c.npz", "d"}); }),
             "c.npz: no observed joint in 10 frames");
+  // Split over worker threads: the same error, whichever worker holds the clip.
+  DenoiseOptions options;
+  options.stride = 3;
+  options.workers = 3;
+  EXPECT_EQ(testing::ErrorOf([&] { RegressionDenoiseBatch(model, body, obs, {"a", "b", "c.npz", "d"}, options); }),
+            "c.npz: no observed joint in 10 frames");
+}
+
+TEST(DenoiseBatch, WorkersGiveTheSameResultsInTheSameOrder) {
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser();
+  std::vector<Observation> obs;
+  std::vector<std::string> names;
+  for (int k = 0; k < 5; ++k) {
+    obs.push_back(NoisyJointObservation(SyntheticMotion(8 + 5 * k), body, 0.02, k));
+    names.push_back("clip" + std::to_string(k));
+  }
+  DenoiseOptions options;
+  options.stride = 3;
+  const std::vector<DenoiseResult> one = RegressionDenoiseBatch(model, body, obs, names, options);
+  for (int64_t workers : {2, 3, 8}) {
+    options.workers = workers;
+    const std::vector<DenoiseResult> split = RegressionDenoiseBatch(model, body, obs, names, options);
+    ASSERT_EQ(split.size(), obs.size());
+    for (size_t k = 0; k < obs.size(); ++k) {
+      ExpectSameResult(split[k], one[k], names[k] + " with " + std::to_string(workers) + " workers");
+    }
+  }
 }
 
 }  // namespace

@@ -32,9 +32,13 @@ TEST(LoadDenoiserFolder, InferenceSettingsComeFromDenoiserJson) {
   EXPECT_DOUBLE_EQ(LoadDenoiserFolder(ModelFolder(""))->config().decoder_variance_cm2, 6.85);
   c.decoder_variance_cm2 = 9.0;
   c.canonical_sigma_frames = 3.0;
+  c.fusion_observation_sigma_frames = 4.5;
+  c.fusion_decoder_sigma_frames = 2.5;
   const MotionDenoiser m = LoadDenoiserFolder(ModelFolder(JsonOf(c)));
   EXPECT_DOUBLE_EQ(m->config().decoder_variance_cm2, 9.0);
   EXPECT_DOUBLE_EQ(m->config().canonical_sigma_frames, 3.0);
+  EXPECT_DOUBLE_EQ(m->config().fusion_observation_sigma_frames, 4.5);
+  EXPECT_DOUBLE_EQ(m->config().fusion_decoder_sigma_frames, 2.5);
 }
 
 TEST(LoadDenoiserFolder, RefusesTheJsonOfAnotherModel) {
@@ -47,6 +51,9 @@ TEST(LoadDenoiserFolder, RefusesTheJsonOfAnotherModel) {
   const std::string bad = ModelFolder("{\"decoder_variance_cm2\": -2}");
   EXPECT_EQ(ErrorOf([&] { LoadDenoiserFolder(bad); }),
             bad + "/denoiser.json: decoder_variance_cm2 must be > 0, got -2");
+  const std::string bad_width = ModelFolder("{\"fusion_decoder_sigma_frames\": -1}");
+  EXPECT_EQ(ErrorOf([&] { LoadDenoiserFolder(bad_width); }),
+            bad_width + "/denoiser.json: fusion kernel widths must be >= 0, got -1");
 }
 
 }  // namespace

@@ -1,0 +1,128 @@
+#include "denoise/temporal_fusion.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "denoise/variance_fusion.h"
+#include "test_support.h"
+
+namespace mdvae {
+namespace {
+
+// Random clip: decoded, observed [N,J,3], mask [N,J] with some entries off, variance [N,J] > 0.
+struct Clip {
+  torch::Tensor decoded, observed, mask, variance;
+};
+
+Clip RandomClip(int64_t n, int64_t j, int seed) {
+  torch::manual_seed(seed);
+  Clip c;
+  c.decoded = torch::randn({n, j, 3}, kF64);
+  c.observed = c.decoded + 0.3 * torch::randn({n, j, 3}, kF64);
+  c.mask = torch::rand({n, j}, kF64) > 0.2;
+  c.variance = 0.05 + torch::rand({n, j}, kF64);
+  return c;
+}
+
+TEST(TemporalFusion, ZeroWidthsAreEquationEleven) {
+  const Clip c = RandomClip(12, 4, 1);
+  TemporalFusionOptions o;
+  o.decoder_variance = 0.4;
+  ASSERT_TRUE(o.PerFrame());
+  const auto per_coordinate = c.variance.unsqueeze(-1).expand({12, 4, 3});
+  const auto eq11 = FuseEstimate(c.decoded, c.observed, c.mask.unsqueeze(-1).expand({12, 4, 3}).to(torch::kFloat64),
+                                 per_coordinate, o.decoder_variance);
+  EXPECT_LT((TemporalFusion(c.decoded, c.observed, c.mask, c.variance, o) - eq11).abs().max().item<double>(), 1e-12);
+}
+
+TEST(TemporalFusion, MatchesHandComputation) {
+  // One joint, three frames, sigma_o 1 (taps e^-0.5 and e^-2 at distance 1 and 2), no decoder
+  // smoothing; frame 1 unobserved. x_t = d_t + sum_u K w_u r_u / (sum_u K w_u + 1/sx2).
+  const auto d = torch::zeros({3, 1, 3}, kF64);
+  auto y = torch::zeros({3, 1, 3}, kF64);
+  y[0][0][0] = 1.0;
+  y[1][0][0] = NAN;  // unobserved: may be NaN
+  y[2][0][0] = 4.0;
+  const auto mask = torch::tensor({1, 0, 1}, torch::kBool).view({3, 1});
+  const auto v = torch::tensor({1.0, 1.0, 2.0}, kF64).view({3, 1});
+  TemporalFusionOptions o;
+  o.observation_sigma_frames = 1.0;
+  o.decoder_variance = 2.0;
+  const auto x = TemporalFusion(d, y, mask, v, o);
+  const double k1 = std::exp(-0.5), k2 = std::exp(-2.0);
+  EXPECT_NEAR(x[0][0][0].item<double>(), (1.0 * 1 + k2 * 4.0 / 2) / (1.0 + k2 / 2 + 0.5), 1e-12);
+  EXPECT_NEAR(x[1][0][0].item<double>(), (k1 * 1 + k1 * 4.0 / 2) / (k1 + k1 / 2 + 0.5), 1e-12);
+  EXPECT_NEAR(x[2][0][0].item<double>(), (k2 * 1 + 4.0 / 2) / (k2 + 1.0 / 2 + 0.5), 1e-12);
+  EXPECT_NEAR(x[1][0][1].item<double>(), 0.0, 1e-12);
+}
+
+TEST(TemporalFusion, RecoversASlowOffsetOfTheDecoder) {
+  // The decoder is right up to a constant offset per joint; with a weak prior on the
+  // correction the fusion removes the offset whatever the kernel widths.
+  const Clip c = RandomClip(40, 3, 2);
+  const auto truth = torch::cumsum(0.1 * torch::randn({40, 3, 3}, kF64), 0);
+  const auto decoded = truth + torch::tensor({0.2, -0.1, 0.05}, kF64);
+  TemporalFusionOptions o;
+  o.observation_sigma_frames = 4.0;
+  o.decoder_variance = 1e12;
+  const auto all = torch::ones({40, 3}, torch::kBool);
+  EXPECT_LT((TemporalFusion(decoded, truth, all, c.variance, o) - truth).abs().max().item<double>(), 1e-9);
+}
+
+TEST(TemporalFusion, PoolsWhiteNoiseOverTime) {
+  // White noise of variance s^2 on a decoder that is exactly right: frame-by-frame Eq. 11 with
+  // an uninformative prior returns the observation; pooling over sigma_o frames cuts the error.
+  torch::manual_seed(3);
+  const int64_t n = 400;
+  const auto truth = torch::zeros({n, 2, 3}, kF64);
+  const auto y = truth + 0.1 * torch::randn({n, 2, 3}, kF64);
+  const auto v = torch::full({n, 2}, 0.01, kF64);
+  const auto all = torch::ones({n, 2}, torch::kBool);
+  TemporalFusionOptions o;
+  o.decoder_variance = 1e12;
+  const double per_frame = (TemporalFusion(truth, y, all, v, o) - truth).pow(2).mean().item<double>();
+  o.observation_sigma_frames = 4.0;
+  const double pooled = (TemporalFusion(truth, y, all, v, o) - truth).pow(2).mean().item<double>();
+  EXPECT_NEAR(per_frame, 0.01, 0.0015);
+  // A normalised Gaussian of sigma 4 keeps 1 / (2 sqrt(pi) sigma) = 7% of white noise's variance.
+  EXPECT_NEAR(pooled / per_frame, 1.0 / (2.0 * std::sqrt(M_PI) * 4.0), 0.02);
+}
+
+TEST(TemporalFusion, UnobservedEntriesCarryNoWeightAndLongGapsFollowTheDecoder) {
+  Clip c = RandomClip(30, 2, 4);
+  c.mask.fill_(true);
+  c.mask.narrow(0, 5, 20).select(1, 0).fill_(false);  // joint 0 unobserved on frames 5..24
+  TemporalFusionOptions o;
+  o.observation_sigma_frames = 2.0;  // kernel radius 6 frames
+  o.decoder_sigma_frames = 1.5;
+  o.decoder_variance = 0.5;
+  const auto a = TemporalFusion(c.decoded, c.observed, c.mask, c.variance, o);
+  auto changed = c.observed.clone();
+  changed.narrow(0, 5, 20).select(1, 0).fill_(1e6);
+  changed[3][1][2] = 50.0;  // an observed entry: must matter
+  const auto b = TemporalFusion(c.decoded, changed, c.mask, c.variance, o);
+  EXPECT_LT((a.select(1, 0) - b.select(1, 0)).abs().max().item<double>(), 1e-12);
+  EXPECT_GT((a[3][1][2] - b[3][1][2]).abs().item<double>(), 1.0);
+  // Frames 11..18 of joint 0 have no observation within 6 frames: the smoothed decoder alone.
+  o.observation_sigma_frames = 0.0;
+  o.decoder_variance = 1e-30;  // Eq. 11 trusting the decoder: S_d(d)
+  const auto smoothed = TemporalFusion(c.decoded, c.observed, c.mask, c.variance, o);
+  EXPECT_LT((a.narrow(0, 11, 8).select(1, 0) - smoothed.narrow(0, 11, 8).select(1, 0)).abs().max().item<double>(), 1e-12);
+}
+
+TEST(TemporalFusion, RejectsBadInput) {
+  const Clip c = RandomClip(5, 2, 5);
+  TemporalFusionOptions o;
+  o.observation_sigma_frames = -1;
+  EXPECT_EQ(ErrorOf([&] { TemporalFusion(c.decoded, c.observed, c.mask, c.variance, o); }),
+            "TemporalFusion: kernel widths must be finite and >= 0, got -1 and 0");
+  o.observation_sigma_frames = 1;
+  EXPECT_EQ(ErrorOf([&] { TemporalFusion(c.decoded, c.observed.narrow(0, 0, 4), c.mask, c.variance, o); }),
+            "TemporalFusion: observed must be [5, 2, 3], got [4, 2, 3]");
+  EXPECT_EQ(ErrorOf([&] { TemporalFusion(c.decoded, c.observed, c.mask, c.variance.narrow(1, 0, 1), o); }),
+            "TemporalFusion: mask and noise_variance must be [5,2], got [5, 1]");
+}
+
+}  // namespace
+}  // namespace mdvae
