@@ -1,9 +1,11 @@
 #include "denoise/temporal_fusion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "common/error.h"
+#include "eval/gaussian_smoother.h"
 
 namespace mdvae {
 namespace {
@@ -50,58 +52,136 @@ void CheckOptions(const TemporalFusionOptions& o) {
   }
 }
 
-}  // namespace
-
-torch::Tensor TemporalFusion(const torch::Tensor& decoded, const torch::Tensor& observed, const torch::Tensor& mask,
-                             const torch::Tensor& noise_variance, const TemporalFusionOptions& options) {
-  CheckOptions(options);
+void CheckShapes(const torch::Tensor& decoded, const torch::Tensor& observed, const torch::Tensor& mask,
+                 const torch::Tensor& noise_variance) {
   if (!decoded.defined() || decoded.dim() != 3 || decoded.size(2) != 3) {
     throw MakeError(kWhere, "decoded must be [N,J,3], got ", decoded.defined() ? decoded.sizes() : c10::IntArrayRef{});
   }
-  const int64_t n = decoded.size(0), joints = decoded.size(1);
   if (!observed.defined() || observed.sizes() != decoded.sizes()) {
     throw MakeError(kWhere, "observed must be ", decoded.sizes(), ", got ",
                     observed.defined() ? observed.sizes() : c10::IntArrayRef{});
   }
   for (const auto* t : {&mask, &noise_variance}) {
-    if (!t->defined() || t->dim() != 2 || t->size(0) != n || t->size(1) != joints) {
-      throw MakeError(kWhere, "mask and noise_variance must be [", n, ",", joints, "], got ",
+    if (!t->defined() || t->dim() != 2 || t->size(0) != decoded.size(0) || t->size(1) != decoded.size(1)) {
+      throw MakeError(kWhere, "mask and noise_variance must be [", decoded.size(0), ",", decoded.size(1), "], got ",
                       t->defined() ? t->sizes() : c10::IntArrayRef{});
     }
   }
+}
+
+// The clip's residuals against the base, with the weight of each entry.
+struct Residuals {
+  std::vector<double> residual;  // [N*J*3] weight * (y - base), 0 where the weight is 0
+  std::vector<double> weight;    // [N*J] precision 1/v; bridged entries the joint's mean precision
+  std::vector<bool> used;        // [N*J] observed with a usable variance
+};
+
+Residuals MakeResiduals(const torch::Tensor& y, const torch::Tensor& m, const torch::Tensor& v,
+                        const std::vector<double>& base, bool bridge) {
+  const int64_t n = y.size(0), joints = y.size(1);
+  const double* py = y.data_ptr<double>();
+  const double* pm = m.data_ptr<double>();
+  const double* pv = v.data_ptr<double>();
+  Residuals r;
+  r.residual.assign(static_cast<size_t>(n * joints * 3), 0.0);
+  r.weight.assign(static_cast<size_t>(n * joints), 0.0);
+  r.used.assign(static_cast<size_t>(n * joints), false);
+  auto e = torch::full({n, joints, 3}, NAN, torch::kFloat64);
+  double* pe = e.data_ptr<double>();
+  for (int64_t i = 0; i < n * joints; ++i) {
+    const bool finite = std::isfinite(py[3 * i]) && std::isfinite(py[3 * i + 1]) && std::isfinite(py[3 * i + 2]);
+    r.used[i] = pm[i] != 0 && finite && std::isfinite(pv[i]) && pv[i] > 0;
+    if (!r.used[i]) continue;
+    r.weight[i] = 1.0 / pv[i];
+    for (int64_t k = 0; k < 3; ++k) {
+      pe[3 * i + k] = py[3 * i + k] - base[3 * i + k];
+      r.residual[3 * i + k] = r.weight[i] * pe[3 * i + k];
+    }
+  }
+  if (!bridge) return r;
+  // Gaps: the residual interpolated linearly between the nearest observed frames (held at the
+  // clip's ends), weighted like the joint's observed entries on average.
+  auto used = torch::zeros({n, joints}, torch::kBool);
+  for (int64_t i = 0; i < n * joints; ++i) used.data_ptr<bool>()[i] = r.used[i];
+  const auto filled = InterpolateMissingJoints(e, used).contiguous();
+  const double* pf = filled.data_ptr<double>();
+  for (int64_t j = 0; j < joints; ++j) {
+    double sum = 0;
+    int64_t count = 0;
+    for (int64_t t = 0; t < n; ++t) {
+      if (r.used[t * joints + j]) sum += r.weight[t * joints + j], ++count;
+    }
+    if (count == 0 || count == n) continue;  // never observed: nothing to bridge from
+    for (int64_t t = 0; t < n; ++t) {
+      const int64_t i = t * joints + j;
+      if (r.used[i]) continue;
+      r.weight[i] = sum / static_cast<double>(count);
+      for (int64_t k = 0; k < 3; ++k) r.residual[3 * i + k] = r.weight[i] * pf[3 * i + k];
+    }
+  }
+  return r;
+}
+
+// Per entry: the prior variance of the correction, max(sigma_x^2, local mean |e|^2 / 3 minus the
+// local mean noise variance) over a kernel of `sigma` frames on the observed entries.
+std::vector<double> LocalDecoderVariance(const Residuals& r, const double* pv, int64_t n, int64_t joints,
+                                         double sigma, const TemporalFusionOptions& o) {
+  std::vector<double> out(static_cast<size_t>(n * joints), o.decoder_variance);
+  const std::vector<double> taps = GaussianTaps(sigma, o.truncate);
+  const auto radius = static_cast<int64_t>(taps.size() / 2);
+  for (int64_t t = 0; t < n; ++t) {
+    const int64_t lo = std::max<int64_t>(0, t - radius), hi = std::min<int64_t>(n - 1, t + radius);
+    for (int64_t j = 0; j < joints; ++j) {
+      double mass = 0, power = 0, noise = 0;
+      for (int64_t u = lo; u <= hi; ++u) {
+        const int64_t i = u * joints + j;
+        if (!r.used[i]) continue;
+        const double k = taps[u - t + radius], w = r.weight[i];
+        double e2 = 0;  // residual = w * e
+        for (int64_t a = 0; a < 3; ++a) e2 += (r.residual[3 * i + a] / w) * (r.residual[3 * i + a] / w);
+        mass += k;
+        power += k * e2 / 3.0;
+        noise += k * pv[i];
+      }
+      if (mass > 0) out[t * joints + j] = std::max(o.decoder_variance, (power - noise) / mass);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+torch::Tensor TemporalFusion(const torch::Tensor& decoded, const torch::Tensor& observed, const torch::Tensor& mask,
+                             const torch::Tensor& noise_variance, const TemporalFusionOptions& options) {
+  CheckOptions(options);
+  CheckShapes(decoded, observed, mask, noise_variance);
+  const int64_t n = decoded.size(0), joints = decoded.size(1), c = joints * 3;
   const auto d = decoded.to(torch::kFloat64).contiguous();
   const auto y = observed.to(torch::kFloat64).contiguous();
   const auto m = mask.to(torch::kFloat64).contiguous();
   const auto v = noise_variance.to(torch::kFloat64).contiguous();
-  const int64_t c = joints * 3;
   const double* pd = d.data_ptr<double>();
   const std::vector<double> base =
       options.decoder_sigma_frames > 0 ? SmoothFrames(pd, n, c, GaussianTaps(options.decoder_sigma_frames, options.truncate))
                                        : std::vector<double>(pd, pd + n * c);
-  // Precision-weighted residuals, per joint weight 1 / v (0 where unobserved).
-  std::vector<double> weight(static_cast<size_t>(n * joints)), residual(static_cast<size_t>(n * c));
-  const double* py = y.data_ptr<double>();
-  const double* pm = m.data_ptr<double>();
-  const double* pv = v.data_ptr<double>();
-  for (int64_t i = 0; i < n * joints; ++i) {
-    const bool finite = std::isfinite(py[3 * i]) && std::isfinite(py[3 * i + 1]) && std::isfinite(py[3 * i + 2]);
-    const bool used = pm[i] != 0 && finite && std::isfinite(pv[i]) && pv[i] > 0;
-    weight[i] = used ? 1.0 / pv[i] : 0.0;
-    for (int64_t k = 0; k < 3; ++k) residual[3 * i + k] = used ? weight[i] * (py[3 * i + k] - base[3 * i + k]) : 0.0;
-  }
+  const Residuals r = MakeResiduals(y, m, v, base, options.bridge_gaps);
+  const double adapt_sigma = 2.0 * options.observation_sigma_frames;
+  const std::vector<double> prior_variance =
+      options.adapt_decoder_variance && adapt_sigma > 0
+          ? LocalDecoderVariance(r, v.data_ptr<double>(), n, joints, adapt_sigma, options)
+          : std::vector<double>(static_cast<size_t>(n * joints), options.decoder_variance);
   const std::vector<double> taps = GaussianTaps(options.observation_sigma_frames, options.truncate);
   const auto radius = static_cast<int64_t>(taps.size() / 2);
-  const double prior_precision = 1.0 / options.decoder_variance;
   auto out = torch::empty({n, joints, 3}, torch::kFloat64);
   double* po = out.data_ptr<double>();
   for (int64_t t = 0; t < n; ++t) {
     const int64_t lo = std::max<int64_t>(0, t - radius), hi = std::min<int64_t>(n - 1, t + radius);
     for (int64_t j = 0; j < joints; ++j) {
-      double precision = prior_precision, sum[3] = {0, 0, 0};
+      double precision = 1.0 / prior_variance[t * joints + j], sum[3] = {0, 0, 0};
       for (int64_t u = lo; u <= hi; ++u) {
         const double k = taps[u - t + radius];
-        precision += k * weight[u * joints + j];
-        for (int64_t a = 0; a < 3; ++a) sum[a] += k * residual[(u * joints + j) * 3 + a];
+        precision += k * r.weight[u * joints + j];
+        for (int64_t a = 0; a < 3; ++a) sum[a] += k * r.residual[(u * joints + j) * 3 + a];
       }
       for (int64_t a = 0; a < 3; ++a) {
         const int64_t i = (t * joints + j) * 3 + a;

@@ -29,6 +29,8 @@ TEST(TemporalFusion, ZeroWidthsAreEquationEleven) {
   const Clip c = RandomClip(12, 4, 1);
   TemporalFusionOptions o;
   o.decoder_variance = 0.4;
+  o.adapt_decoder_variance = false;
+  o.bridge_gaps = false;
   ASSERT_TRUE(o.PerFrame());
   const auto per_coordinate = c.variance.unsqueeze(-1).expand({12, 4, 3});
   const auto eq11 = FuseEstimate(c.decoded, c.observed, c.mask.unsqueeze(-1).expand({12, 4, 3}).to(torch::kFloat64),
@@ -38,7 +40,8 @@ TEST(TemporalFusion, ZeroWidthsAreEquationEleven) {
 
 TEST(TemporalFusion, MatchesHandComputation) {
   // One joint, three frames, sigma_o 1 (taps e^-0.5 and e^-2 at distance 1 and 2), no decoder
-  // smoothing; frame 1 unobserved. x_t = d_t + sum_u K w_u r_u / (sum_u K w_u + 1/sx2).
+  // smoothing, no adaptation; frame 1 unobserved. Residuals e = 1 and 4 with precision 1 and 1/2,
+  // prior precision 1/2. x_t = sum_u K w_u e_u / (sum_u K w_u + 1/2).
   const auto d = torch::zeros({3, 1, 3}, kF64);
   auto y = torch::zeros({3, 1, 3}, kF64);
   y[0][0][0] = 1.0;
@@ -49,12 +52,43 @@ TEST(TemporalFusion, MatchesHandComputation) {
   TemporalFusionOptions o;
   o.observation_sigma_frames = 1.0;
   o.decoder_variance = 2.0;
-  const auto x = TemporalFusion(d, y, mask, v, o);
+  o.adapt_decoder_variance = false;
+  o.bridge_gaps = false;
   const double k1 = std::exp(-0.5), k2 = std::exp(-2.0);
+  auto x = TemporalFusion(d, y, mask, v, o);
   EXPECT_NEAR(x[0][0][0].item<double>(), (1.0 * 1 + k2 * 4.0 / 2) / (1.0 + k2 / 2 + 0.5), 1e-12);
   EXPECT_NEAR(x[1][0][0].item<double>(), (k1 * 1 + k1 * 4.0 / 2) / (k1 + k1 / 2 + 0.5), 1e-12);
   EXPECT_NEAR(x[2][0][0].item<double>(), (k2 * 1 + 4.0 / 2) / (k2 + 1.0 / 2 + 0.5), 1e-12);
   EXPECT_NEAR(x[1][0][1].item<double>(), 0.0, 1e-12);
+  // Bridged: frame 1 gets the interpolated residual 2.5 with the mean precision 0.75.
+  o.bridge_gaps = true;
+  x = TemporalFusion(d, y, mask, v, o);
+  EXPECT_NEAR(x[0][0][0].item<double>(), (1.0 + k1 * 0.75 * 2.5 + k2 * 0.5 * 4) / (1.0 + k1 * 0.75 + k2 * 0.5 + 0.5),
+              1e-12);
+  EXPECT_NEAR(x[1][0][0].item<double>(), (k1 * 1 + 0.75 * 2.5 + k1 * 0.5 * 4) / (k1 + 0.75 + k1 * 0.5 + 0.5), 1e-12);
+  EXPECT_NEAR(x[2][0][0].item<double>(), (k2 * 1 + k1 * 0.75 * 2.5 + 0.5 * 4) / (k2 + k1 * 0.75 + 0.5 + 0.5),
+              1e-12);
+}
+
+TEST(TemporalFusion, AdaptedDecoderVarianceStopsTrustingADecoderThatIsFarOff) {
+  // A noise-free observation and a decoder 1 unit off everywhere, with sigma_x^2 claiming the
+  // decoder is right to 0.01: the fixed prior keeps ~12% of the offset (precision 1e4 against
+  // the observation's 7.5e4); the adapted prior sees |e|^2 / 3 = 1 and follows the observation.
+  torch::manual_seed(6);
+  const int64_t n = 60;
+  const auto truth = torch::cumsum(0.05 * torch::randn({n, 2, 3}, kF64), 0);
+  const auto decoded = truth + 1.0;
+  const auto all = torch::ones({n, 2}, torch::kBool);
+  const auto v = torch::full({n, 2}, 1e-4, kF64);
+  TemporalFusionOptions o;
+  o.observation_sigma_frames = 3.0;
+  o.decoder_variance = 1e-4;
+  o.adapt_decoder_variance = false;
+  const double fixed = (TemporalFusion(decoded, truth, all, v, o) - truth).abs().mean().item<double>();
+  o.adapt_decoder_variance = true;
+  const double adapted = (TemporalFusion(decoded, truth, all, v, o) - truth).abs().mean().item<double>();
+  EXPECT_GT(fixed, 0.08);
+  EXPECT_LT(adapted, 1e-3);
 }
 
 TEST(TemporalFusion, RecoversASlowOffsetOfTheDecoder) {
@@ -89,26 +123,32 @@ TEST(TemporalFusion, PoolsWhiteNoiseOverTime) {
   EXPECT_NEAR(pooled / per_frame, 1.0 / (2.0 * std::sqrt(M_PI) * 4.0), 0.02);
 }
 
-TEST(TemporalFusion, UnobservedEntriesCarryNoWeightAndLongGapsFollowTheDecoder) {
-  Clip c = RandomClip(30, 2, 4);
-  c.mask.fill_(true);
-  c.mask.narrow(0, 5, 20).select(1, 0).fill_(false);  // joint 0 unobserved on frames 5..24
+TEST(TemporalFusion, UnobservedEntriesAreNeverReadAndGapsAreBridged) {
+  // The decoder is the truth plus a constant offset; joint 0 is unobserved on frames 5..24.
+  torch::manual_seed(4);
+  const int64_t n = 30;
+  const auto truth = torch::cumsum(0.05 * torch::randn({n, 2, 3}, kF64), 0);
+  const auto decoded = truth + torch::tensor({0.3, -0.2, 0.1}, kF64);
+  auto mask = torch::ones({n, 2}, torch::kBool);
+  mask.narrow(0, 5, 20).select(1, 0).fill_(false);
+  const auto v = torch::full({n, 2}, 0.01, kF64);
   TemporalFusionOptions o;
   o.observation_sigma_frames = 2.0;  // kernel radius 6 frames
-  o.decoder_sigma_frames = 1.5;
-  o.decoder_variance = 0.5;
-  const auto a = TemporalFusion(c.decoded, c.observed, c.mask, c.variance, o);
-  auto changed = c.observed.clone();
+  o.decoder_variance = 1e12;         // no pull towards the decoder
+  const auto a = TemporalFusion(decoded, truth, mask, v, o);
+  auto changed = truth.clone();
   changed.narrow(0, 5, 20).select(1, 0).fill_(1e6);
+  const auto b = TemporalFusion(decoded, changed, mask, v, o);
+  EXPECT_LT((a - b).abs().max().item<double>(), 1e-12);
   changed[3][1][2] = 50.0;  // an observed entry: must matter
-  const auto b = TemporalFusion(c.decoded, changed, c.mask, c.variance, o);
-  EXPECT_LT((a.select(1, 0) - b.select(1, 0)).abs().max().item<double>(), 1e-12);
-  EXPECT_GT((a[3][1][2] - b[3][1][2]).abs().item<double>(), 1.0);
-  // Frames 11..18 of joint 0 have no observation within 6 frames: the smoothed decoder alone.
-  o.observation_sigma_frames = 0.0;
-  o.decoder_variance = 1e-30;  // Eq. 11 trusting the decoder: S_d(d)
-  const auto smoothed = TemporalFusion(c.decoded, c.observed, c.mask, c.variance, o);
-  EXPECT_LT((a.narrow(0, 11, 8).select(1, 0) - smoothed.narrow(0, 11, 8).select(1, 0)).abs().max().item<double>(), 1e-12);
+  EXPECT_GT((TemporalFusion(decoded, changed, mask, v, o)[3][1][2] - a[3][1][2]).abs().item<double>(), 1.0);
+  // Bridged: the constant correction carries across the gap, so the gap is exact too.
+  EXPECT_LT((a - truth).abs().max().item<double>(), 1e-9);
+  // Not bridged: frames 11..18 of joint 0 have no observation within 6 frames: the bare decoder.
+  o.bridge_gaps = false;
+  const auto c = TemporalFusion(decoded, truth, mask, v, o);
+  EXPECT_LT((c.narrow(0, 11, 8).select(1, 0) - decoded.narrow(0, 11, 8).select(1, 0)).abs().max().item<double>(),
+            1e-12);
 }
 
 TEST(TemporalFusion, RejectsBadInput) {
