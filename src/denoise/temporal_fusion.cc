@@ -12,34 +12,6 @@ namespace {
 
 constexpr const char* kWhere = "TemporalFusion";
 
-// Unnormalised Gaussian taps exp(-k^2 / 2 sigma^2), k = -radius..radius; {1} for sigma 0.
-std::vector<double> GaussianTaps(double sigma, double truncate) {
-  if (sigma == 0.0) return {1.0};
-  const auto radius = static_cast<int64_t>(std::ceil(truncate * sigma));
-  std::vector<double> taps(2 * radius + 1);
-  for (int64_t k = -radius; k <= radius; ++k) {
-    taps[k + radius] = std::exp(-0.5 * static_cast<double>(k * k) / (sigma * sigma));
-  }
-  return taps;
-}
-
-// Gaussian smoothing along the frames of an [N,C] row-major array, renormalised at the ends.
-std::vector<double> SmoothFrames(const double* in, int64_t n, int64_t c, const std::vector<double>& taps) {
-  const auto radius = static_cast<int64_t>(taps.size() / 2);
-  std::vector<double> out(static_cast<size_t>(n * c));
-  for (int64_t t = 0; t < n; ++t) {
-    const int64_t lo = std::max<int64_t>(0, t - radius), hi = std::min<int64_t>(n - 1, t + radius);
-    double norm = 0;
-    for (int64_t u = lo; u <= hi; ++u) norm += taps[u - t + radius];
-    for (int64_t k = 0; k < c; ++k) {
-      double s = 0;
-      for (int64_t u = lo; u <= hi; ++u) s += taps[u - t + radius] * in[u * c + k];
-      out[t * c + k] = s / norm;
-    }
-  }
-  return out;
-}
-
 void CheckOptions(const TemporalFusionOptions& o) {
   const auto ok = [](double v) { return std::isfinite(v) && v >= 0; };
   if (!ok(o.observation_sigma_frames) || !ok(o.decoder_sigma_frames)) {
@@ -160,10 +132,11 @@ torch::Tensor TemporalFusion(const torch::Tensor& decoded, const torch::Tensor& 
   const auto y = observed.to(torch::kFloat64).contiguous();
   const auto m = mask.to(torch::kFloat64).contiguous();
   const auto v = noise_variance.to(torch::kFloat64).contiguous();
-  const double* pd = d.data_ptr<double>();
-  const std::vector<double> base =
-      options.decoder_sigma_frames > 0 ? SmoothFrames(pd, n, c, GaussianTaps(options.decoder_sigma_frames, options.truncate))
-                                       : std::vector<double>(pd, pd + n * c);
+  const auto smoothed = options.decoder_sigma_frames > 0
+                            ? GaussianSmoothFrames(d, options.decoder_sigma_frames, options.truncate).contiguous()
+                            : d;
+  const double* pd = smoothed.data_ptr<double>();
+  const std::vector<double> base(pd, pd + n * c);
   const Residuals r = MakeResiduals(y, m, v, base, options.bridge_gaps);
   const double adapt_sigma = 2.0 * options.observation_sigma_frames;
   const std::vector<double> prior_variance =

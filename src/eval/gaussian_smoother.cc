@@ -1,5 +1,6 @@
 #include "eval/gaussian_smoother.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -52,20 +53,21 @@ torch::Tensor InterpolateMissingJoints(const torch::Tensor& joints, const torch:
   return out;
 }
 
-torch::Tensor GaussianSmoothJoints(const torch::Tensor& joints, const torch::Tensor& observed,
-                                   const GaussianSmootherOptions& options) {
-  if (!(options.sigma_frames > 0) || !(options.truncate > 0)) {
-    throw MakeError("GaussianSmoothJoints", "sigma_frames and truncate must be > 0, got ",
-                    options.sigma_frames, " and ", options.truncate);
-  }
-  const auto filled = InterpolateMissingJoints(joints, observed);
-  const int64_t N = filled.size(0);
-  const int64_t radius = static_cast<int64_t>(std::ceil(options.truncate * options.sigma_frames));
-  std::vector<double> w(2 * radius + 1);
+std::vector<double> GaussianTaps(double sigma_frames, double truncate) {
+  if (sigma_frames == 0.0) return {1.0};
+  const auto radius = static_cast<int64_t>(std::ceil(truncate * sigma_frames));
+  std::vector<double> taps(2 * radius + 1);
   for (int64_t k = -radius; k <= radius; ++k) {
-    w[k + radius] = std::exp(-0.5 * static_cast<double>(k * k) / (options.sigma_frames * options.sigma_frames));
+    taps[k + radius] = std::exp(-0.5 * static_cast<double>(k * k) / (sigma_frames * sigma_frames));
   }
-  const auto flat = filled.reshape({N, -1});  // [N, J*3]
+  return taps;
+}
+
+torch::Tensor GaussianSmoothFrames(const torch::Tensor& values, double sigma_frames, double truncate) {
+  const std::vector<double> w = GaussianTaps(sigma_frames, truncate);
+  const auto radius = static_cast<int64_t>(w.size() / 2);
+  const int64_t N = values.size(0);
+  const auto flat = values.to(torch::kFloat64).contiguous().reshape({N, -1});  // [N, C]
   auto out = torch::empty_like(flat);
   const int64_t C = flat.size(1);
   const auto* in = flat.data_ptr<double>();
@@ -80,7 +82,16 @@ torch::Tensor GaussianSmoothJoints(const torch::Tensor& joints, const torch::Ten
       o[t * C + c] = s / norm;
     }
   }
-  return out.reshape(filled.sizes());
+  return out.reshape(values.sizes());
+}
+
+torch::Tensor GaussianSmoothJoints(const torch::Tensor& joints, const torch::Tensor& observed,
+                                   const GaussianSmootherOptions& options) {
+  if (!(options.sigma_frames > 0) || !(options.truncate > 0)) {
+    throw MakeError("GaussianSmoothJoints", "sigma_frames and truncate must be > 0, got ",
+                    options.sigma_frames, " and ", options.truncate);
+  }
+  return GaussianSmoothFrames(InterpolateMissingJoints(joints, observed), options.sigma_frames, options.truncate);
 }
 
 }  // namespace mdvae

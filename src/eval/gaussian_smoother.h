@@ -7,6 +7,8 @@
 
 #include <torch/torch.h>
 
+#include <vector>
+
 namespace mdvae {
 
 struct GaussianSmootherOptions {
@@ -19,6 +21,14 @@ struct GaussianSmootherOptions {
 // Throws mdvae::Error for bad shapes or sigma_frames <= 0.
 torch::Tensor GaussianSmoothJoints(const torch::Tensor& joints, const torch::Tensor& observed,
                                    const GaussianSmootherOptions& options = {});
+
+// Gaussian smoothing along dimension 0 of an [N, ...] tensor (every entry finite), the kernel
+// truncated at truncate * sigma and renormalised at the ends. Returns float64, same shape.
+torch::Tensor GaussianSmoothFrames(const torch::Tensor& values, double sigma_frames, double truncate = 3.0);
+
+// The unnormalised taps exp(-k^2 / 2 sigma^2), k = -ceil(truncate sigma)..ceil(truncate sigma);
+// {1} for sigma 0.
+std::vector<double> GaussianTaps(double sigma_frames, double truncate);
 
 // The linear-interpolation fill used before smoothing, exposed for tests and other baselines.
 torch::Tensor InterpolateMissingJoints(const torch::Tensor& joints, const torch::Tensor& observed);
