@@ -59,7 +59,7 @@ struct Tree {
 
 // One frame: y [J] observed joints, w [J] weights (0 where missing or non-finite).
 void SolveFrame(const Tree& tree, const std::vector<Vector3d>& rest, const std::vector<Vector3d>& y,
-                const std::vector<double>& w, double* rot_out, double* trans_out) {
+                const std::vector<double>& w, bool root_only, double* rot_out, double* trans_out) {
   const int64_t J = static_cast<int64_t>(rest.size());
   std::vector<Matrix3d> local(J, Matrix3d::Identity()), global(J);
   std::vector<Vector3d> pos(J);
@@ -88,7 +88,7 @@ void SolveFrame(const Tree& tree, const std::vector<Vector3d>& rest, const std::
   pos[0] = w[0] > 0 ? y[0] : Vector3d(b_mean + local[0] * (rest[0] - a_mean));
 
   for (int64_t j = 0; j < J; ++j) {
-    if (j > 0) {
+    if (j > 0 && !root_only) {
       const int64_t p = tree.parents[j];
       pos[j] = pos[p] + global[p] * (rest[j] - rest[p]);
       // Children's targets in the parent's posed frame, from this joint's FK position.
@@ -113,7 +113,7 @@ void SolveFrame(const Tree& tree, const std::vector<Vector3d>& rest, const std::
 }  // namespace
 
 AnalyticIkResult AnalyticJointIk(const std::vector<int64_t>& parents, const torch::Tensor& rest_joints,
-                                 const torch::Tensor& joints, const torch::Tensor& weights) {
+                                 const torch::Tensor& joints, const torch::Tensor& weights, bool root_only) {
   const int64_t J = static_cast<int64_t>(parents.size());
   if (J < 1 || parents[0] != -1) throw MakeError("analytic IK", "parents must start with -1");
   for (int64_t j = 1; j < J; ++j) {
@@ -156,7 +156,7 @@ AnalyticIkResult AnalyticJointIk(const std::vector<int64_t>& parents, const torc
         y[j] = Vector3d(q[0], q[1], q[2]);
         w[j] = wp[f * J + j] > 0 && y[j].allFinite() ? wp[f * J + j] : 0.0;
       }
-      SolveFrame(tree, rest, y, w, rp + 9 * J * f, tp + 3 * f);
+      SolveFrame(tree, rest, y, w, root_only, rp + 9 * J * f, tp + 3 * f);
     }
   });
   return out;

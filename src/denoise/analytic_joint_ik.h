@@ -31,9 +31,10 @@ struct AnalyticIkResult {
 
 // parents [J] (parents[0] = -1, parents[j] < j), rest_joints [J,3] (the body's rest joints
 // for its betas, metres), joints [N,J,3] metres (finite where weights > 0), weights [N,J]
-// (> 0 = observed). Throws mdvae::Error("analytic IK: ...") for bad shapes or a tree
-// that is not in parent-first order.
+// (> 0 = observed). root_only: only the root rotation and trans are solved (the same values
+// as the full walk); every other joint's rotation is the identity. Throws
+// mdvae::Error("analytic IK: ...") for bad shapes or a tree that is not in parent-first order.
 AnalyticIkResult AnalyticJointIk(const std::vector<int64_t>& parents, const torch::Tensor& rest_joints,
-                                 const torch::Tensor& joints, const torch::Tensor& weights);
+                                 const torch::Tensor& joints, const torch::Tensor& weights, bool root_only = false);
 
 }  // namespace mdvae

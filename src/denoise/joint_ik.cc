@@ -31,6 +31,34 @@ void RigidStart(const torch::Tensor& rest, const torch::Tensor& joints, const to
 
 namespace {
 
+// The analytic IK of the 22 body joints for the body's rest joints at `betas` (undefined: mean).
+AnalyticIkResult AnalyticBodyIk(const BodyModel& body, const torch::Tensor& joints, const torch::Tensor& weights,
+                                const torch::Tensor& betas, bool root_only) {
+  const auto zeros = torch::zeros({1, body.num_betas()}, joints.options());
+  const auto rest = body.RestJoints(betas.defined() ? betas.view({1, -1}) : zeros)[0].slice(0, 0, 22);
+  const std::vector<int64_t> parents(body.parents().begin(), body.parents().begin() + 22);
+  return AnalyticJointIk(parents, rest, joints, weights, root_only);
+}
+
+// Betas in the body's dtype, cut to its shape count (undefined: the mean shape).
+torch::Tensor BodyBetas(const BodyModel& body, const torch::Tensor& betas) {
+  return betas.defined() && betas.numel() > 0
+             ? betas.to(body.dtype()).reshape({-1}).slice(0, 0, std::min<int64_t>(betas.numel(), body.num_betas()))
+             : torch::Tensor();
+}
+
+void CheckIkInput(const BodyModel& body, const torch::Tensor& joints, const torch::Tensor& mask) {
+  if (joints.dim() != 3 || joints.size(1) != 22 || joints.size(2) != 3 || joints.size(0) == 0) {
+    throw MakeError("joint IK", "joints must be [N,22,3] with N >= 1, got ", joints.sizes());
+  }
+  if (mask.sizes() != joints.sizes().slice(0, 2)) {
+    throw MakeError("joint IK", "mask must be [N,22], got ", mask.sizes());
+  }
+  if (body.num_joints() < 22) {
+    throw MakeError("joint IK", "body model has ", body.num_joints(), " joints, need >= 22");
+  }
+}
+
 // One chunk of frames; all tensors in the body's dtype.
 void FitChunk(const BodyModel& body, const torch::Tensor& target_cm, const torch::Tensor& weights,
               const torch::Tensor& betas, const JointIkOptions& options, torch::Tensor* root_orient,
@@ -39,10 +67,7 @@ void FitChunk(const BodyModel& body, const torch::Tensor& target_cm, const torch
   const int64_t num_joints = body.num_joints();
   const auto opts = target_cm.options();
   const auto beta_row = betas.defined() ? betas.view({1, -1}).expand({n, -1}) : torch::Tensor();
-  const auto rest = body.RestJoints(betas.defined() ? betas.view({1, -1}) : torch::zeros({1, body.num_betas()}, opts))
-                        [0].slice(0, 0, 22);
-  const std::vector<int64_t> parents(body.parents().begin(), body.parents().begin() + 22);
-  const AnalyticIkResult start = AnalyticJointIk(parents, rest, target_cm / 100.0, weights);
+  const AnalyticIkResult start = AnalyticBodyIk(body, target_cm / 100.0, weights, betas, false);
   const auto r0 = start.rotations.to(opts.dtype());  // [n,22,3,3]
   if (options.iterations <= 0) {
     *root_orient = MatrixToAxisAngle(r0.select(1, 0));
@@ -90,19 +115,9 @@ void FitChunk(const BodyModel& body, const torch::Tensor& target_cm, const torch
 MotionSequence FitJointsIk(const BodyModel& body, const torch::Tensor& joints,
                            const torch::Tensor& mask, const torch::Tensor& betas, double fps,
                            const JointIkOptions& options) {
-  if (joints.dim() != 3 || joints.size(1) != 22 || joints.size(2) != 3 || joints.size(0) == 0) {
-    throw MakeError("joint IK", "joints must be [N,22,3] with N >= 1, got ", joints.sizes());
-  }
-  if (mask.sizes() != joints.sizes().slice(0, 2)) {
-    throw MakeError("joint IK", "mask must be [N,22], got ", mask.sizes());
-  }
-  if (body.num_joints() < 22) {
-    throw MakeError("joint IK", "body model has ", body.num_joints(), " joints, need >= 22");
-  }
+  CheckIkInput(body, joints, mask);
   const auto dt = body.dtype();
-  const auto b = betas.defined() && betas.numel() > 0
-                     ? betas.to(dt).reshape({-1}).slice(0, 0, std::min<int64_t>(betas.numel(), body.num_betas()))
-                     : torch::Tensor();
+  const auto b = BodyBetas(body, betas);
   std::vector<torch::Tensor> ro, pb, tr;
   for (int64_t s = 0; s < joints.size(0); s += options.chunk_frames) {
     const int64_t len = std::min<int64_t>(options.chunk_frames, joints.size(0) - s);
@@ -120,6 +135,14 @@ MotionSequence FitJointsIk(const BodyModel& body, const torch::Tensor& joints,
   seq.betas = betas.defined() ? betas.to(torch::kFloat64).reshape({-1}) : torch::zeros({0}, torch::kFloat64);
   seq.fps = fps;
   return seq;
+}
+
+RootIk FitRootIk(const BodyModel& body, const torch::Tensor& joints, const torch::Tensor& mask,
+                 const torch::Tensor& betas) {
+  CheckIkInput(body, joints, mask);
+  const auto dt = body.dtype();
+  const AnalyticIkResult r = AnalyticBodyIk(body, joints.to(dt), mask.to(dt), BodyBetas(body, betas), true);
+  return {r.rotations.select(1, 0).contiguous(), r.trans};
 }
 
 }  // namespace mdvae

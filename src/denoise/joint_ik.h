@@ -42,6 +42,16 @@ MotionSequence FitJointsIk(const BodyModel& body, const torch::Tensor& joints,
                            const torch::Tensor& mask, const torch::Tensor& betas, double fps,
                            const JointIkOptions& options = {});
 
+// The root alone (what a window's canonical frame needs): the analytic IK's root rotation
+// [N,3,3] and SMPL trans [N,3] (float64), the same values as FitJointsIk with 0 iterations
+// gives, without solving the other joints. Same inputs and errors as FitJointsIk.
+struct RootIk {
+  torch::Tensor rotation;
+  torch::Tensor trans;
+};
+RootIk FitRootIk(const BodyModel& body, const torch::Tensor& joints, const torch::Tensor& mask,
+                 const torch::Tensor& betas);
+
 // The weighted rigid start: rotation [N,3,3] and SMPL trans [N,3] mapping the rest joints
 // (rest [22,3]) onto joints [N,22,3] with weights [N,22]. SMPL rotates about the pelvis, so
 // trans = t_rigid + R J_0 - J_0.

@@ -68,11 +68,17 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
     smooth.sigma_frames = ik.canonical_sigma_frames;
     auto smoothed = GaussianSmoothJoints(clip.joints, ik_weights, smooth);
     smoothed = torch::where(torch::isfinite(smoothed), smoothed, clip.joints);  // never-observed joints
-    // Only the root of each frame matters here, so no states (FK) for the smoothed IK: the
-    // pelvis is trans + J_0(beta) (SMPL rotates about it).
-    const MotionSequence frames = FitJointsIk(body, smoothed, ik_weights, clip.betas, kDefaultTargetFps, ik);
-    clip.frame_transforms = CanonicalTransformsOfRoots(AxisAngleToMatrix(frames.root_orient),
-                                                       frames.trans + RestPelvis(body, frames.betas));
+    // Only the root of each frame matters here, so no states (FK), and without refinement the
+    // analytic IK's root alone; the pelvis is trans + J_0(beta) (SMPL rotates about it).
+    RootIk root;
+    if (ik.iterations > 0) {
+      const MotionSequence frames = FitJointsIk(body, smoothed, ik_weights, clip.betas, kDefaultTargetFps, ik);
+      root = {AxisAngleToMatrix(frames.root_orient), frames.trans};
+    } else {
+      root = FitRootIk(body, smoothed, ik_weights, clip.betas);
+    }
+    const auto betas = clip.betas.defined() ? clip.betas.to(torch::kFloat64).reshape({-1}) : torch::zeros({0}, torch::kFloat64);
+    clip.frame_transforms = CanonicalTransformsOfRoots(root.rotation, root.trans + RestPelvis(body, betas));
   }
   return clip;
 }

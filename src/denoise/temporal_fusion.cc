@@ -98,24 +98,36 @@ Residuals MakeResiduals(const torch::Tensor& y, const torch::Tensor& m, const to
 // local mean noise variance) over a kernel of `sigma` frames on the observed entries.
 std::vector<double> LocalDecoderVariance(const Residuals& r, const double* pv, int64_t n, int64_t joints,
                                          double sigma, const TemporalFusionOptions& o) {
+  // Per observed entry: 1, |e|^2 / 3 and v (0 elsewhere), so the kernel sums are plain dot products.
+  std::vector<double> used(static_cast<size_t>(n * joints), 0.0), power(used.size(), 0.0), noise(used.size(), 0.0);
+  for (int64_t i = 0; i < n * joints; ++i) {
+    if (!r.used[i]) continue;
+    double e2 = 0;  // residual = w * e
+    for (int64_t a = 0; a < 3; ++a) e2 += (r.residual[3 * i + a] / r.weight[i]) * (r.residual[3 * i + a] / r.weight[i]);
+    used[i] = 1.0;
+    power[i] = e2 / 3.0;
+    noise[i] = pv[i];
+  }
   std::vector<double> out(static_cast<size_t>(n * joints), o.decoder_variance);
   const std::vector<double> taps = GaussianTaps(sigma, o.truncate);
   const auto radius = static_cast<int64_t>(taps.size() / 2);
+  std::vector<double> mass(static_cast<size_t>(joints)), p(mass.size()), v(mass.size());
   for (int64_t t = 0; t < n; ++t) {
     const int64_t lo = std::max<int64_t>(0, t - radius), hi = std::min<int64_t>(n - 1, t + radius);
-    for (int64_t j = 0; j < joints; ++j) {
-      double mass = 0, power = 0, noise = 0;
-      for (int64_t u = lo; u <= hi; ++u) {
+    std::fill(mass.begin(), mass.end(), 0.0);
+    std::fill(p.begin(), p.end(), 0.0);
+    std::fill(v.begin(), v.end(), 0.0);
+    for (int64_t u = lo; u <= hi; ++u) {
+      const double k = taps[u - t + radius];
+      for (int64_t j = 0; j < joints; ++j) {
         const int64_t i = u * joints + j;
-        if (!r.used[i]) continue;
-        const double k = taps[u - t + radius], w = r.weight[i];
-        double e2 = 0;  // residual = w * e
-        for (int64_t a = 0; a < 3; ++a) e2 += (r.residual[3 * i + a] / w) * (r.residual[3 * i + a] / w);
-        mass += k;
-        power += k * e2 / 3.0;
-        noise += k * pv[i];
+        mass[j] += k * used[i];
+        p[j] += k * power[i];
+        v[j] += k * noise[i];
       }
-      if (mass > 0) out[t * joints + j] = std::max(o.decoder_variance, (power - noise) / mass);
+    }
+    for (int64_t j = 0; j < joints; ++j) {
+      if (mass[j] > 0) out[t * joints + j] = std::max(o.decoder_variance, (p[j] - v[j]) / mass[j]);
     }
   }
   return out;
@@ -147,20 +159,19 @@ torch::Tensor TemporalFusion(const torch::Tensor& decoded, const torch::Tensor& 
   const auto radius = static_cast<int64_t>(taps.size() / 2);
   auto out = torch::empty({n, joints, 3}, torch::kFloat64);
   double* po = out.data_ptr<double>();
+  std::vector<double> precision(static_cast<size_t>(joints)), sum(static_cast<size_t>(c));
   for (int64_t t = 0; t < n; ++t) {
     const int64_t lo = std::max<int64_t>(0, t - radius), hi = std::min<int64_t>(n - 1, t + radius);
-    for (int64_t j = 0; j < joints; ++j) {
-      double precision = 1.0 / prior_variance[t * joints + j], sum[3] = {0, 0, 0};
-      for (int64_t u = lo; u <= hi; ++u) {
-        const double k = taps[u - t + radius];
-        precision += k * r.weight[u * joints + j];
-        for (int64_t a = 0; a < 3; ++a) sum[a] += k * r.residual[(u * joints + j) * 3 + a];
-      }
-      for (int64_t a = 0; a < 3; ++a) {
-        const int64_t i = (t * joints + j) * 3 + a;
-        po[i] = base[i] + sum[a] / precision;
-      }
+    for (int64_t j = 0; j < joints; ++j) precision[j] = 1.0 / prior_variance[t * joints + j];
+    std::fill(sum.begin(), sum.end(), 0.0);
+    for (int64_t u = lo; u <= hi; ++u) {
+      const double k = taps[u - t + radius];
+      const double* w = r.weight.data() + u * joints;
+      const double* e = r.residual.data() + u * c;
+      for (int64_t j = 0; j < joints; ++j) precision[j] += k * w[j];
+      for (int64_t i = 0; i < c; ++i) sum[i] += k * e[i];
     }
+    for (int64_t i = 0; i < c; ++i) po[t * c + i] = base[t * c + i] + sum[i] / precision[i / 3];
   }
   return out;
 }

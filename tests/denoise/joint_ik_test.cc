@@ -42,6 +42,21 @@ TEST(JointIk, FitsCleanJointsToWithinTwoMillimetres) {
   EXPECT_EQ(fit.pose_body.sizes(), (std::vector<int64_t>{8, 63}));
 }
 
+TEST(JointIk, RootAloneMatchesTheFullAnalyticIk) {
+  const BodyModel body = TinyBody();
+  const MotionSequence seq = SyntheticMotion(9);
+  const auto target = SequenceJoints(seq, body).to(torch::kFloat64) + 0.01 * torch::randn({9, 22, 3}, kF64);
+  auto mask = torch::ones({9, 22}, torch::kBool);
+  mask[4][1] = false;  // a hip missing: the root set changes on that frame
+  const auto betas = 0.3 * torch::randn({body.num_betas()}, kF64);
+  const MotionSequence full = FitJointsIk(body, target, mask, betas, 30.0);
+  const RootIk root = FitRootIk(body, target, mask, betas);
+  ASSERT_EQ(root.rotation.sizes(), (std::vector<int64_t>{9, 3, 3}));
+  EXPECT_LT((root.rotation - AxisAngleToMatrix(full.root_orient)).abs().max().item<double>(), 1e-6);
+  EXPECT_LT((root.trans - full.trans).abs().max().item<double>(), 1e-6);  // FitJointsIk goes through cm
+  EXPECT_THROW(FitRootIk(body, target.narrow(1, 0, 21), mask.narrow(1, 0, 21), betas), Error);
+}
+
 TEST(JointIk, RejectsBadShapes) {
   const BodyModel body = TinyBody();
   EXPECT_THROW(FitJointsIk(body, torch::zeros({2, 21, 3}), torch::ones({2, 21}, torch::kBool),
