@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/error.h"
 #include "motion/motion_state.h"
 #include "motion/resample.h"
 #include "motion/windows.h"
@@ -23,20 +24,25 @@ DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindo
   torch::NoGradGuard no_grad;
   const int64_t n = clip.num_frames(), count = static_cast<int64_t>(w.starts.size());
   const auto rows = [&](const torch::Tensor& t) { return t.narrow(0, first, count); };
-  // Fused and decoded joints go to the world together, then one stitch for everything.
-  const auto joints = torch::stack({rows(e.fused), rows(e.decoded)}, 2).reshape({count, w.length, 44, 3});
+  // Decoded (and, for the per-frame fusion, fused) joints go to the world together, then one
+  // stitch for everything; the temporal fusion then runs on the stitched clip.
+  const bool per_frame = fusion.PerFrame();
+  if (per_frame && !e.fused.defined()) throw MakeError(clip.name, "per-frame fusion without the windows' estimate");
+  const int64_t sets = per_frame ? 2 : 1;
+  const auto joints = (per_frame ? torch::stack({rows(e.decoded), rows(e.fused)}, 2) : rows(e.decoded).unsqueeze(2))
+                          .reshape({count, w.length, 22 * sets, 3});
   const auto world = TransformPointSets(InverseTransforms(w.transforms), joints.to(torch::kFloat64) / kStateUnitsPerMetre)
-                         .reshape({count, w.length, 132});
-  const auto all = torch::cat({world, rows(e.variance).to(torch::kFloat64)}, -1);  // [W,L,154]
+                         .reshape({count, w.length, 66 * sets});
+  const auto all = torch::cat({world, rows(e.variance).to(torch::kFloat64)}, -1);  // [W,L,66 sets + 22]
   const auto stitched = StitchWindows(all, w.starts, n);
   DenoiseResult r;
   r.fps = kDefaultTargetFps;
   r.mask = clip.mask;
-  const auto pair = stitched.narrow(1, 0, 132).view({n, 2, 22, 3});
-  r.joints = pair.select(1, 0).contiguous();
-  r.decoded_joints = pair.select(1, 1).contiguous();
-  r.noise_variance = stitched.narrow(1, 132, 22) / (kStateUnitsPerMetre * kStateUnitsPerMetre);
-  if (!fusion.PerFrame()) r.joints = TemporalFusion(r.decoded_joints, clip.joints, clip.mask, r.noise_variance, fusion);
+  const auto sets_view = stitched.narrow(1, 0, 66 * sets).view({n, sets, 22, 3});
+  r.decoded_joints = sets_view.select(1, 0).contiguous();
+  r.noise_variance = stitched.narrow(1, 66 * sets, 22) / (kStateUnitsPerMetre * kStateUnitsPerMetre);
+  r.joints = per_frame ? sets_view.select(1, 1).contiguous()
+                       : TemporalFusion(r.decoded_joints, clip.joints, clip.mask, r.noise_variance, fusion);
   const auto states = StitchStateWindows(rows(e.states).to(torch::kFloat64), w.starts, w.transforms, n);
   const UnpackedState u = UnpackState(states);
   r.motion.root_orient = u.root_orient.contiguous();

@@ -19,7 +19,7 @@ namespace mdvae {
 struct WindowEstimates {
   torch::Tensor states;    // [W,L,D] decoded states
   torch::Tensor decoded;   // [W,L,66] M_beta(states), cm
-  torch::Tensor fused;     // [W,L,66] Eq. 11 estimate, cm
+  torch::Tensor fused;     // [W,L,66] Eq. 11 estimate, cm (needed only when the fusion is per frame)
   torch::Tensor variance;  // [W,L,22] E[v] averaged over x, y, z, cm^2
 };
 

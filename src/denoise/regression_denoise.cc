@@ -35,10 +35,15 @@ WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const D
     const auto v = InverseGammaMean(out.noise.alpha, out.noise.beta);  // cm^2
     states.push_back(x);
     decoded.push_back(m);
-    fused.push_back(FuseEstimate(m, b.y, b.mask, v, model->config().decoder_variance_cm2));
+    // The temporal fusion replaces the windows' own Eq. 11 estimate: only computed when used.
+    if (FusionOptionsOf(model->config()).PerFrame()) {
+      fused.push_back(FuseEstimate(m, b.y, b.mask, v, model->config().decoder_variance_cm2));
+    }
     variance.push_back(v.reshape({len, length, 22, 3}).mean(-1));
   }
-  const auto cat = [](std::vector<torch::Tensor>& v) { return v.size() == 1 ? v[0] : torch::cat(v); };
+  const auto cat = [](std::vector<torch::Tensor>& v) {
+    return v.empty() ? torch::Tensor() : v.size() == 1 ? v[0] : torch::cat(v);
+  };
   return {cat(states), cat(decoded), cat(fused), cat(variance)};
 }
 

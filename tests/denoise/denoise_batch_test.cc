@@ -7,6 +7,8 @@
 #include "denoise/denoise_test_util.h"
 #include "denoise/regression_denoise.h"
 #include "denoise/state_joints.h"
+#include "denoise/temporal_fusion.h"
+#include "denoise/denoise_result_assembly.h"
 #include "denoise/variance_fusion.h"
 #include "motion/windows.h"
 #include "test_support.h"
@@ -106,6 +108,28 @@ TEST(DenoiseBatch, ObservationBatchEqualsOneByOneAtAnyRate) {
     EXPECT_EQ(batched[k].joints.size(0), obs[k].num_frames());
   }
   EXPECT_FALSE(batched[1].mask[4][7].item<bool>());
+}
+
+TEST(DenoiseBatch, TemporalFusionReplacesTheFusedJointsOnly) {
+  // The model's fusion widths switch the output's joints to TemporalFusion of the stitched
+  // decoded joints and the clip's observation; everything else is as with the per-frame fusion.
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser();
+  Observation obs = NoisyJointObservation(SyntheticMotion(20), body, 0.02, 3);
+  obs.mask[6][3] = false;
+  const ObservationClip clip = ClipFromObservation(obs, body, "clip.npz");
+  DenoiseOptions options;
+  options.stride = 3;
+  const DenoiseResult per_frame = DenoiseClip(model, body, clip, options);
+  model->SetFusionObservationSigmaFrames(2.0);
+  model->SetFusionDecoderSigmaFrames(1.0);
+  const DenoiseResult temporal = DenoiseClip(model, body, clip, options);
+  EXPECT_LT((temporal.decoded_joints - per_frame.decoded_joints).abs().max().item<double>(), 1e-9);
+  EXPECT_LT((temporal.noise_variance - per_frame.noise_variance).abs().max().item<double>(), 1e-12);
+  const auto expected = TemporalFusion(temporal.decoded_joints, clip.joints, clip.mask, temporal.noise_variance,
+                                       FusionOptionsOf(model->config()));
+  EXPECT_LT((temporal.joints - expected).abs().max().item<double>(), 1e-12);
+  EXPECT_GT((temporal.joints - per_frame.joints).abs().max().item<double>(), 1e-4);
 }
 
 TEST(DenoiseBatch, NamesMustMatchObservations) {
