@@ -1,8 +1,8 @@
 // Regression-mode denoising (seed Sec. 4): one forward pass of the fine-tuned denoiser per
-// window (posterior means of x0 and z), the final estimate fused per coordinate with the
-// observation by variance (denoise/variance_fusion.h), windows cross-faded onto the clip
-// (motion/windows.h StitchWindows) and brought back to the input's frame rate.
-// (`--mode optimize`, test-time optimisation of z, will be a sibling OptimizeDenoise.)
+// window (posterior means of x0 and z), windows cross-faded onto the clip (motion/windows.h
+// StitchWindows), the final estimate fused with the observation by variance (per frame,
+// denoise/variance_fusion.h, or over time, denoise/temporal_fusion.h, as the model's config
+// says) and brought back to the input's frame rate. `--mode optimize` is fitting/latent_fit.h.
 #pragma once
 
 #include <torch/torch.h>
