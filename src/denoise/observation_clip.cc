@@ -77,8 +77,8 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
     } else {
       root = FitRootIk(body, smoothed, ik_weights, clip.betas);
     }
-    const auto betas = clip.betas.defined() ? clip.betas.to(torch::kFloat64).reshape({-1}) : torch::zeros({0}, torch::kFloat64);
-    clip.frame_transforms = CanonicalTransformsOfRoots(root.rotation, root.trans + RestPelvis(body, betas));
+    clip.frame_transforms = CanonicalTransformsOfRoots(
+        root.rotation, root.trans + RestPelvis(body, clip.betas.to(torch::kFloat64).reshape({-1})));
   }
   return clip;
 }

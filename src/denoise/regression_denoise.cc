@@ -24,6 +24,8 @@ WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const D
                          int64_t batch_size) {
   const int64_t count = batch.states.size(0), length = batch.states.size(1);
   std::vector<torch::Tensor> states, decoded, fused, variance;
+  // The temporal fusion replaces the windows' own Eq. 11 estimate: only computed when used.
+  const bool per_frame = FusionOptionsOf(model->config()).PerFrame();
   for (int64_t s = 0; s < count; s += batch_size) {
     const int64_t len = std::min<int64_t>(batch_size, count - s);
     const DenoiserBatch b = len == count ? batch
@@ -35,10 +37,7 @@ WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const D
     const auto v = InverseGammaMean(out.noise.alpha, out.noise.beta);  // cm^2
     states.push_back(x);
     decoded.push_back(m);
-    // The temporal fusion replaces the windows' own Eq. 11 estimate: only computed when used.
-    if (FusionOptionsOf(model->config()).PerFrame()) {
-      fused.push_back(FuseEstimate(m, b.y, b.mask, v, model->config().decoder_variance_cm2));
-    }
+    if (per_frame) fused.push_back(FuseEstimate(m, b.y, b.mask, v, model->config().decoder_variance_cm2));
     variance.push_back(v.reshape({len, length, 22, 3}).mean(-1));
   }
   const auto cat = [](std::vector<torch::Tensor>& v) {
@@ -47,16 +46,7 @@ WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const D
   return {cat(states), cat(decoded), cat(fused), cat(variance)};
 }
 
-}  // namespace
-
-std::vector<DenoiseResult> RegressionDenoiseBatch(MotionDenoiser& model, const BodyModel& body,
-                                                  const std::vector<Observation>& observations,
-                                                  const std::vector<std::string>& where,
-                                                  const DenoiseOptions& options);
-
-namespace {
-
-// RegressionDenoiseBatch over options.workers contiguous groups of the clips, balanced by frames.
+// RegressionDenoiseBatch (declared in the header) over options.workers contiguous groups of the clips, balanced by frames.
 std::vector<DenoiseResult> DenoiseOnWorkers(MotionDenoiser& model, const BodyModel& body,
                                             const std::vector<Observation>& observations,
                                             const std::vector<std::string>& where, const DenoiseOptions& options) {
@@ -125,6 +115,7 @@ std::vector<DenoiseResult> DenoiseClips(MotionDenoiser& model, const BodyModel& 
   std::map<int64_t, std::vector<size_t>> by_length;
   for (size_t c = 0; c < clips.size(); ++c) by_length[windows[c].length].push_back(c);
   std::vector<DenoiseResult> results(clips.size());
+  const TemporalFusionOptions fusion = FusionOptionsOf(model->config());
   for (const auto& [length, members] : by_length) {
     std::vector<DenoiserBatch> batches;
     for (size_t c : members) batches.push_back(windows[c].batch);
@@ -137,8 +128,7 @@ std::vector<DenoiseResult> DenoiseClips(MotionDenoiser& model, const BodyModel& 
     at::parallel_for(0, static_cast<int64_t>(members.size()), 1, [&](int64_t begin, int64_t end) {
       torch::NoGradGuard worker_no_grad;
       for (int64_t m = begin; m < end; ++m) {
-        results[members[m]] = AssembleDenoiseResult(clips[members[m]], windows[members[m]], out,
-                                                     FusionOptionsOf(model->config()), first[m]);
+        results[members[m]] = AssembleDenoiseResult(clips[members[m]], windows[members[m]], out, fusion, first[m]);
       }
     });
   }

@@ -46,6 +46,7 @@ struct Residuals {
   std::vector<double> residual;  // [N*J*3] weight * (y - base), 0 where the weight is 0
   std::vector<double> weight;    // [N*J] precision 1/v; bridged entries the joint's mean precision
   std::vector<bool> used;        // [N*J] observed with a usable variance
+  std::vector<double> power;     // [N*J] |y - base|^2 / 3 where used, else 0
 };
 
 Residuals MakeResiduals(const torch::Tensor& y, const torch::Tensor& m, const torch::Tensor& v,
@@ -58,6 +59,7 @@ Residuals MakeResiduals(const torch::Tensor& y, const torch::Tensor& m, const to
   r.residual.assign(static_cast<size_t>(n * joints * 3), 0.0);
   r.weight.assign(static_cast<size_t>(n * joints), 0.0);
   r.used.assign(static_cast<size_t>(n * joints), false);
+  r.power.assign(static_cast<size_t>(n * joints), 0.0);
   auto e = torch::full({n, joints, 3}, NAN, torch::kFloat64);
   double* pe = e.data_ptr<double>();
   for (int64_t i = 0; i < n * joints; ++i) {
@@ -68,6 +70,7 @@ Residuals MakeResiduals(const torch::Tensor& y, const torch::Tensor& m, const to
     for (int64_t k = 0; k < 3; ++k) {
       pe[3 * i + k] = py[3 * i + k] - base[3 * i + k];
       r.residual[3 * i + k] = r.weight[i] * pe[3 * i + k];
+      r.power[i] += pe[3 * i + k] * pe[3 * i + k] / 3.0;
     }
   }
   if (!bridge) return r;
@@ -98,16 +101,12 @@ Residuals MakeResiduals(const torch::Tensor& y, const torch::Tensor& m, const to
 // local mean noise variance) over a kernel of `sigma` frames on the observed entries.
 std::vector<double> LocalDecoderVariance(const Residuals& r, const double* pv, int64_t n, int64_t joints,
                                          double sigma, const TemporalFusionOptions& o) {
-  // Per observed entry: 1, |e|^2 / 3 and v (0 elsewhere), so the kernel sums are plain dot products.
-  std::vector<double> used(static_cast<size_t>(n * joints), 0.0), power(used.size(), 0.0), noise(used.size(), 0.0);
+  // Per observed entry 1 and v (0 elsewhere), so the kernel sums are plain dot products.
+  std::vector<double> used(static_cast<size_t>(n * joints), 0.0), noise(used.size(), 0.0);
   for (int64_t i = 0; i < n * joints; ++i) {
-    if (!r.used[i]) continue;
-    double e2 = 0;  // residual = w * e
-    for (int64_t a = 0; a < 3; ++a) e2 += (r.residual[3 * i + a] / r.weight[i]) * (r.residual[3 * i + a] / r.weight[i]);
-    used[i] = 1.0;
-    power[i] = e2 / 3.0;
-    noise[i] = pv[i];
+    if (r.used[i]) used[i] = 1.0, noise[i] = pv[i];
   }
+  const std::vector<double>& power = r.power;
   std::vector<double> out(static_cast<size_t>(n * joints), o.decoder_variance);
   const std::vector<double> taps = GaussianTaps(sigma, o.truncate);
   const auto radius = static_cast<int64_t>(taps.size() / 2);

@@ -201,10 +201,11 @@ DenoiseResult OptimizeDenoiseClip(MotionDenoiser& model, const BodyModel& body, 
   e.states = fit.decoded.states;
   e.decoded = fit.decoded.joints;
   e.variance = v.reshape({v.size(0), v.size(1), 22, 3}).mean(-1);
-  if (FusionOptionsOf(model->config()).PerFrame()) {  // else the temporal fusion replaces it
+  const TemporalFusionOptions fusion = FusionOptionsOf(model->config());
+  if (fusion.PerFrame()) {  // else the temporal fusion replaces it
     e.fused = FuseEstimate(fit.decoded.joints, y, w.batch.mask.to(dtype), v, model->config().decoder_variance_cm2);
   }
-  return AssembleDenoiseResult(clip, w, e, FusionOptionsOf(model->config()));
+  return AssembleDenoiseResult(clip, w, e, fusion);
 }
 
 DenoiseResult OptimizeDenoise(MotionDenoiser& model, const BodyModel& body, const Observation& obs,
