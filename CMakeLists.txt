@@ -28,6 +28,9 @@ find_package(glog REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# prior/inference_layers.cc calls sgemm_/sgemv_ itself (the lean regression path); programs
+# still bind them to OpenBLAS first (cmake/MdvaeTargets.cmake).
+find_package(BLAS REQUIRED)
 
 include(cmake/MdvaeTargets.cmake)
 
@@ -38,7 +41,7 @@ mdvae_module(geometry DEPS mdvae_common)
 mdvae_module(smpl DEPS mdvae_io mdvae_geometry)
 mdvae_module(bvh NO_PCH DEPS mdvae_common mdvae_geometry)
 mdvae_module(motion DEPS mdvae_io mdvae_geometry mdvae_smpl)
-mdvae_module(prior DEPS mdvae_motion mdvae_smpl)
+mdvae_module(prior DEPS mdvae_motion mdvae_smpl BLAS::BLAS)
 mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
 mdvae_module(denoise DEPS mdvae_eval mdvae_prior mdvae_motion mdvae_smpl)
 mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion mdvae_prior mdvae_denoise Ceres::ceres)

@@ -93,7 +93,8 @@ void BM_DenoiseBatched(benchmark::State& state) {
   SetBlasThreads(previous);
 }
 
-// args: config index, intra-op threads, IK refinement iterations, BLAS threads.
+// args: config index, intra-op threads, IK refinement iterations, BLAS threads, network
+// threads (DenoiseOptions::network_threads: each layer split over a ThreadTeam).
 void BM_DenoiseOneClip(benchmark::State& state) {
   const std::string config = kConfigs[state.range(0)];
   const int previous = at::get_num_threads();
@@ -103,6 +104,7 @@ void BM_DenoiseOneClip(benchmark::State& state) {
   const Observation obs = NoisyWalkObservation(30, 0.0);
   DenoiseOptions options;
   options.ik.iterations = static_cast<int>(state.range(2));
+  options.network_threads = static_cast<int>(state.range(4));
   for (auto _ : state) benchmark::DoNotOptimize(RegressionDenoise(model, Body(), obs, "bench", options));
   const DvaeConfig& c = model->dvae()->config();
   state.SetItemsProcessed(state.iterations() * 30);
@@ -129,13 +131,14 @@ BENCHMARK(BM_DenoiseBatched)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_DenoiseOneClip)
-    ->ArgNames({"config", "threads", "ik_iters", "blas"})
-    ->Args({0, 1, 0, 1})
-    ->Args({0, 1, 0, 2})
-    ->Args({0, 2, 0, 2})
-    ->Args({1, 1, 0, 1})
-    ->Args({1, 1, 0, 2})
-    ->Args({0, 1, 20, 1})
+    ->ArgNames({"config", "threads", "ik_iters", "blas", "net_threads"})
+    ->Args({0, 1, 0, 1, 1})
+    ->Args({0, 1, 0, 1, 2})
+    ->Args({0, 1, 0, 2, 1})
+    ->Args({1, 1, 0, 1, 1})
+    ->Args({1, 1, 0, 1, 2})
+    ->Args({1, 1, 0, 2, 1})
+    ->Args({0, 1, 20, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

@@ -80,7 +80,11 @@ std::vector<std::pair<std::string, ModeOutput>> RegressionBatch(MotionDenoiser& 
   if (FLAGS_regression_workers < 0) throw Error("--regression_workers", "must be >= 0");
   const int threads = FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.workers = FLAGS_regression_workers > 0 ? FLAGS_regression_workers : threads;
-  SetBlasThreads(std::max<int>(1, threads / static_cast<int>(options.workers)));
+  // One file is one pipeline: its forward passes are split over the threads instead
+  // (regression_network.h), OpenBLAS at one thread beside them.
+  if (count == 1) options.network_threads = threads;
+  const int pipelines = count == 1 ? threads : static_cast<int>(options.workers);
+  SetBlasThreads(std::max<int>(1, threads / pipelines));
   std::vector<DenoiseResult> denoised = RegressionDenoiseBatch(model, body, observations, names, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   double frames = 0;
@@ -96,6 +100,9 @@ std::vector<std::pair<std::string, ModeOutput>> RegressionBatch(MotionDenoiser& 
 ModeOutput RegressionMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
   DenoiseOptions options;
   options.stride = FLAGS_denoise_stride;
+  options.network_threads =
+      FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  SetBlasThreads(1);
   if (SmplInput(model)) return {RegressionDenoiseSequence(model, body, ReadAmass(path), path, options), "", ""};
   return {RegressionDenoise(model, body, ReadObservation(path), path, options), "", ""};
 }

@@ -1,11 +1,27 @@
 #include "denoise/motion_denoiser.h"
 
 #include "common/error.h"
+#include "denoise/regression_network.h"
 
 namespace mdvae {
 
+void CheckDenoiserBatch(const DenoiserBatch& batch, int64_t state_dim, int64_t observation_dim) {
+  const auto& s = batch.states;
+  if (!s.defined() || s.dim() != 3 || s.size(2) != state_dim || s.size(1) < 2) {
+    throw MakeError("MotionDenoiser", "states must be [B,T+1,", state_dim, "] with T >= 1, got ",
+                    s.defined() ? s.sizes() : c10::IntArrayRef{});
+  }
+  const std::vector<int64_t> obs_shape{s.size(0), s.size(1), observation_dim};
+  if (!batch.y.defined() || !batch.mask.defined() || batch.y.sizes() != c10::IntArrayRef(obs_shape) ||
+      batch.mask.sizes() != c10::IntArrayRef(obs_shape)) {
+    throw MakeError("MotionDenoiser", "y and mask must be ", c10::IntArrayRef(obs_shape), ", got ",
+                    batch.y.defined() ? batch.y.sizes() : c10::IntArrayRef{}, " and ",
+                    batch.mask.defined() ? batch.mask.sizes() : c10::IntArrayRef{});
+  }
+}
+
 MotionDenoiserImpl::MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& config)
-    : config_(config) {
+    : config_(config), regression_cache_(std::make_shared<RegressionNetworkCache>()) {
   config_.Validate("denoiser config");
   const DvaeConfig& c = dvae->config();
   const int64_t hidden = config_.predictor_hidden > 0 ? config_.predictor_hidden : c.lstm_hidden;
@@ -70,15 +86,7 @@ DenoiserOutput MotionDenoiserImpl::Forward(const DenoiserBatch& batch, bool samp
                                            c10::optional<at::Generator> generator) {
   const DvaeConfig& c = dvae_->config();
   const auto& s = batch.states;
-  if (!s.defined() || s.dim() != 3 || s.size(2) != c.state_dim || s.size(1) < 2) {
-    throw MakeError("MotionDenoiser", "states must be [B,T+1,", c.state_dim, "] with T >= 1, got ",
-                    s.defined() ? s.sizes() : c10::IntArrayRef{});
-  }
-  const std::vector<int64_t> obs_shape{s.size(0), s.size(1), config_.observation_dim};
-  if (batch.y.sizes() != c10::IntArrayRef(obs_shape) || batch.mask.sizes() != c10::IntArrayRef(obs_shape)) {
-    throw MakeError("MotionDenoiser", "y and mask must be ", c10::IntArrayRef(obs_shape), ", got ",
-                    batch.y.sizes(), " and ", batch.mask.sizes());
-  }
+  CheckDenoiserBatch(batch, c.state_dim, config_.observation_dim);
   DenoiserOutput out;
   out.x0 = initial_state_->forward(s, dvae_->decoder()->normalizer()->Normalize(s));
   out.x0_sample = sample ? ReparameterisedSample(out.x0, generator) : out.x0.mu;
@@ -98,6 +106,14 @@ DenoiserOutput MotionDenoiserImpl::Forward(const DenoiserBatch& batch, bool samp
   out.h = torch::cat({h0.unsqueeze(1), dec.h}, 1);
   out.noise = noise_->forward(out.h, batch.y, batch.mask);
   return out;
+}
+
+DenoiserOutput MotionDenoiserImpl::ForwardRegression(const DenoiserBatch& batch, int threads) const {
+  return regression_network()->Forward(batch, threads);
+}
+
+std::shared_ptr<const RegressionNetwork> MotionDenoiserImpl::regression_network() const {
+  return regression_cache_->Get(*this);
 }
 
 }  // namespace mdvae

@@ -8,6 +8,7 @@
 
 #include <torch/torch.h>
 
+#include <memory>
 #include <vector>
 
 #include "denoise/denoiser_config.h"
@@ -34,6 +35,13 @@ struct DenoiserOutput {
   InverseGammaParams noise; // [B,L,66] for t = 0..T
 };
 
+// Throws "MotionDenoiser: ..." unless states are [B,T+1,state_dim] with T >= 1 and y and mask
+// [B,T+1,observation_dim].
+void CheckDenoiserBatch(const DenoiserBatch& batch, int64_t state_dim, int64_t observation_dim);
+
+class RegressionNetwork;
+class RegressionNetworkCache;
+
 class MotionDenoiserImpl : public torch::nn::Module {
  public:
   MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& config);
@@ -41,6 +49,13 @@ class MotionDenoiserImpl : public torch::nn::Module {
   // sample: reparameterised draws of x0 and z (fine-tuning); else posterior means.
   DenoiserOutput Forward(const DenoiserBatch& batch, bool sample,
                          c10::optional<at::Generator> generator = c10::nullopt);
+  // Forward(batch, false) without LibTorch ops (denoise/regression_network.h; mu_p and
+  // logvar_p undefined): what regression mode runs. The weights are copied on first use and
+  // again whenever any parameter or buffer changed since (fine-tuning, a checkpoint load).
+  // threads > 1 splits each layer between that many threads (RegressionNetwork::Forward).
+  DenoiserOutput ForwardRegression(const DenoiserBatch& batch, int threads = 1) const;
+  // That copy (thread-safe; shared by every caller until the weights change).
+  std::shared_ptr<const RegressionNetwork> regression_network() const;
 
   // The encoder and both predictors (what fine-tuning optimises).
   std::vector<torch::Tensor> TrainableParameters() const;
@@ -69,6 +84,7 @@ class MotionDenoiserImpl : public torch::nn::Module {
   MotionDvae dvae_{nullptr};
   InitialStatePredictor initial_state_{nullptr};
   NoisePredictor noise_{nullptr};
+  std::shared_ptr<RegressionNetworkCache> regression_cache_;
 };
 TORCH_MODULE(MotionDenoiser);
 

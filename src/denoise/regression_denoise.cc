@@ -21,7 +21,7 @@ namespace mdvae {
 namespace {
 
 WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const DenoiserBatch& batch,
-                         int64_t batch_size) {
+                           int64_t batch_size, int network_threads) {
   const int64_t count = batch.states.size(0), length = batch.states.size(1);
   std::vector<torch::Tensor> states, decoded, fused, variance;
   // The temporal fusion replaces the windows' own Eq. 11 estimate: only computed when used.
@@ -31,7 +31,7 @@ WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const D
     const DenoiserBatch b = len == count ? batch
                                          : DenoiserBatch{batch.states.narrow(0, s, len), batch.y.narrow(0, s, len),
                                                          batch.mask.narrow(0, s, len), batch.betas.narrow(0, s, len)};
-    const DenoiserOutput out = model->Forward(b, false);
+    const DenoiserOutput out = model->ForwardRegression(b, network_threads);
     const auto x = torch::cat({out.x0.mu.unsqueeze(1), out.mu_x}, 1);  // [B,L,D] frames 0..T
     const auto m = StateJointsCm(body, x, b.betas);                    // [B,L,66]
     const auto v = InverseGammaMean(out.noise.alpha, out.noise.beta);  // cm^2
@@ -66,6 +66,7 @@ std::vector<DenoiseResult> DenoiseOnWorkers(MotionDenoiser& model, const BodyMod
   if (model->is_training()) model->eval();
   DenoiseOptions one = options;
   one.workers = 1;
+  one.network_threads = 1;  // the pipelines themselves fill the cores
   std::vector<std::vector<DenoiseResult>> results(bounds.size() - 1);
   RunWorkers(static_cast<int64_t>(results.size()), [&](int64_t p) {
     torch::NoGradGuard no_grad;  // thread-local
@@ -120,7 +121,8 @@ std::vector<DenoiseResult> DenoiseClips(MotionDenoiser& model, const BodyModel& 
     std::vector<DenoiserBatch> batches;
     for (size_t c : members) batches.push_back(windows[c].batch);
     const DenoiserBatch batch = batches.size() == 1 ? batches[0] : ConcatBatches(batches);
-    const WindowEstimates out = RunWindows(model, body, batch, std::max<int64_t>(1, options.batch_size));
+    const WindowEstimates out = RunWindows(model, body, batch, std::max<int64_t>(1, options.batch_size),
+                                           std::max(1, options.network_threads));
     std::vector<int64_t> first(members.size() + 1, 0);
     for (size_t m = 0; m < members.size(); ++m) {
       first[m + 1] = first[m] + static_cast<int64_t>(windows[members[m]].starts.size());

@@ -31,6 +31,11 @@ struct DenoiseOptions {
   // the groups are independent pipelines on separate cores: the dispatch-bound small ops of the
   // IK, windows and LSTM steps scale with the cores, which more BLAS threads cannot do.
   int64_t workers = 1;
+  // Threads each forward pass is split over (denoise/regression_network.h: every layer's
+  // outputs divided between them, a barrier per step): what cuts one clip's latency, where
+  // there is nothing to batch. Used only where one pipeline runs (workers = 1 or one clip);
+  // keep OpenBLAS at one thread then (the CLI does so for a single input file).
+  int network_threads = 1;
   JointIkOptions ik;
 };
 

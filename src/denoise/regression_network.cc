@@ -1,0 +1,271 @@
+#include "denoise/regression_network.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.h"
+
+namespace mdvae {
+namespace {
+
+using Buffer = std::vector<float>;
+
+// [B, steps, width] (any float dtype) -> time-major [steps * B, width] float32.
+Buffer TimeMajor(const torch::Tensor& x) {
+  const torch::Tensor t = x.detach().to(torch::kFloat32).transpose(0, 1).contiguous();
+  return Buffer(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+}
+
+// time-major [steps * B, width] -> a [B, steps, width] tensor of its own (a copy even where
+// the transpose is already contiguous, B = 1: the buffer dies with the call).
+torch::Tensor BatchMajor(const float* data, int64_t steps, int64_t batch, int64_t width) {
+  const auto view = torch::from_blob(const_cast<float*>(data), {steps, batch, width}, torch::kFloat32);
+  return view.transpose(0, 1).clone(at::MemoryFormat::Contiguous);
+}
+
+// (x - mean) / std per column over rows of width mean.size().
+Buffer Normalised(const float* x, int64_t rows, const Buffer& mean, const Buffer& std) {
+  const int64_t D = static_cast<int64_t>(mean.size());
+  Buffer out(static_cast<size_t>(rows * D));
+  for (int64_t r = 0; r < rows; ++r) {
+    for (int64_t d = 0; d < D; ++d) out[r * D + d] = (x[r * D + d] - mean[d]) / std[d];
+  }
+  return out;
+}
+
+// torch::softplus with its default threshold 20.
+float Softplus(float x) { return x > 20.0f ? x : std::log1p(std::exp(x)); }
+
+InferenceLstm LstmNamed(const NamedTensors& t, const std::string& prefix, const std::string& suffix) {
+  return InferenceLstm(TensorNamed(t, prefix + "weight_ih" + suffix), TensorNamed(t, prefix + "weight_hh" + suffix),
+                       TensorNamed(t, prefix + "bias_ih" + suffix), TensorNamed(t, prefix + "bias_hh" + suffix));
+}
+
+Buffer FloatVector(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous();
+  return Buffer(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+}
+
+}  // namespace
+
+RegressionNetwork::RegressionNetwork(const MotionDenoiserImpl& model) {
+  const DvaeConfig& c = model.dvae()->config();
+  state_dim_ = c.state_dim;
+  latent_dim_ = c.latent_dim;
+  hidden_ = c.lstm_hidden;
+  observation_dim_ = model.config().observation_dim;
+  offset_output_ = c.offset_output();
+  alpha_floor_ = static_cast<float>(model.config().alpha_floor);
+  const NamedTensors t = NamedTensorsOf(model);
+  decoder_mean_ = FloatVector(TensorNamed(t, "dvae.decoder.normalizer.mean"));
+  decoder_std_ = FloatVector(TensorNamed(t, "dvae.decoder.normalizer.std"));
+  encoder_mean_ = FloatVector(TensorNamed(t, "dvae.encoder.normalizer.mean"));
+  encoder_std_ = FloatVector(TensorNamed(t, "dvae.encoder.normalizer.std"));
+  initial_lstm_ = LstmNamed(t, "initial_state.lstm.", "_l0");
+  initial_head_ = InferenceMlp(t, "initial_state.head.");
+  encoder_initial_ = InferenceMlp(t, "dvae.encoder.initial_state.mlp.");
+  data_lstm_ = LstmNamed(t, "dvae.encoder.data_lstm.", "_l0");
+  latent_lstm_ = LstmNamed(t, "dvae.encoder.latent_lstm.", "");
+  posterior_ = InferenceMlp(t, "dvae.encoder.posterior.");
+  posterior_latent_part_ = posterior_.FirstLayerPart(0, hidden_, false);
+  posterior_data_part_ = posterior_.FirstLayerPart(hidden_, hidden_, true);
+  decoder_initial_ = InferenceMlp(t, "dvae.decoder.initial_state.mlp.");
+  decoder_lstm_ = LstmNamed(t, "dvae.decoder.lstm.", "");
+  decoder_output_ = InferenceMlp(t, "dvae.decoder.output.");
+  noise_head_ = InferenceMlp(t, "noise.head.");
+}
+
+// Every buffer of one Forward, time-major (row t * B + b), allocated before the team starts.
+struct RegressionNetwork::Buffers {
+  int64_t B, L, T;
+  Buffer states, decoder_in, encoder_in, y, mask;
+  Buffer gates, h, h_next, c;                    // LSTM work
+  Buffer first, second;                          // MLP work
+  Buffer x0_head, x0, x0_logvar, x0_encoder, x0_decoder, lstm_init;
+  Buffer h_data, data_terms, pre, posterior;     // posterior: [T * B, 2Z] = [mu | logvar]
+  Buffer h_all, mu_x, noise_in, noise_out, alpha, beta;
+};
+
+DenoiserOutput RegressionNetwork::Forward(const DenoiserBatch& batch, int threads) const {
+  CheckDenoiserBatch(batch, state_dim_, observation_dim_);
+  const int64_t B = batch.states.size(0), L = batch.states.size(1), T = L - 1;
+  const int64_t D = state_dim_, Z = latent_dim_, H = hidden_, O = observation_dim_, G = 4 * H;
+  Buffers w;
+  w.B = B;
+  w.L = L;
+  w.T = T;
+  w.states = TimeMajor(batch.states);
+  w.decoder_in = Normalised(w.states.data(), L * B, decoder_mean_, decoder_std_);
+  w.encoder_in = Normalised(w.states.data() + B * D, T * B, encoder_mean_, encoder_std_);
+  w.y = TimeMajor(batch.y);
+  w.mask = TimeMajor(batch.mask);
+  const auto rows = [](int64_t n) { return Buffer(static_cast<size_t>(n)); };
+  int64_t widest = 0;
+  for (const InferenceMlp* m : {&initial_head_, &encoder_initial_, &posterior_, &decoder_initial_, &decoder_output_,
+                                &noise_head_}) {
+    widest = std::max(widest, m->hidden());
+  }
+  w.gates = rows(L * B * G);
+  w.h = Buffer(static_cast<size_t>(B * H), 0.0f);
+  w.h_next = rows(B * H);
+  w.c = Buffer(static_cast<size_t>(B * H), 0.0f);
+  w.first = rows(L * B * widest);
+  w.second = rows(L * B * widest);
+  w.x0_head = rows(B * 2 * D);
+  w.x0 = rows(B * D);
+  w.x0_logvar = rows(B * D);
+  w.x0_encoder = rows(B * D);
+  w.x0_decoder = rows(B * D);
+  w.lstm_init = rows(B * 2 * H);
+  w.h_data = rows(T * B * H);
+  w.data_terms = rows(T * B * posterior_.hidden());
+  w.pre = rows(B * posterior_.hidden());
+  w.posterior = rows(T * B * 2 * Z);
+  w.h_all = rows(L * B * H);
+  w.mu_x = rows(T * B * D);
+  w.noise_in = rows(L * B * (H + 2 * O));
+  w.noise_out = rows(L * B * 2 * O);
+  w.alpha = rows(L * B * O);
+  w.beta = rows(L * B * O);
+
+  if (threads <= 1) {
+    RunPhases(w, WorkShare{});
+  } else {
+    ThreadTeam& team = SharedThreadTeam(threads);
+    team.Run([&](int rank) { RunPhases(w, WorkShare{rank, team.size(), &team}); });
+  }
+
+  DenoiserOutput out;
+  out.x0.mu = torch::from_blob(w.x0.data(), {B, D}, torch::kFloat32).clone();
+  out.x0.logvar = torch::from_blob(w.x0_logvar.data(), {B, D}, torch::kFloat32).clone();
+  out.x0_sample = out.x0.mu;
+  const auto posterior = BatchMajor(w.posterior.data(), T, B, 2 * Z);
+  out.z = posterior.narrow(2, 0, Z).contiguous();
+  out.mu_q = out.z;
+  out.logvar_q = posterior.narrow(2, Z, Z).contiguous();
+  out.mu_x = BatchMajor(w.mu_x.data(), T, B, D);
+  out.h = BatchMajor(w.h_all.data(), L, B, H);
+  out.noise.alpha = BatchMajor(w.alpha.data(), L, B, O);
+  out.noise.beta = BatchMajor(w.beta.data(), L, B, O);
+  return out;
+}
+
+void RegressionNetwork::RunPhases(Buffers& w, const WorkShare& share) const {
+  const int64_t B = w.B, L = w.L, T = w.T;
+  const int64_t D = state_dim_, Z = latent_dim_, H = hidden_, O = observation_dim_, G = 4 * H;
+  const bool lead = share.rank == 0;  // does the small serial copies
+  // (h, h_next) ping-pong: with several members, one may still read h_prev while another writes.
+  float* h = w.h.data();
+  float* h_next = w.h_next.data();
+
+  // q_omega: r_h from zero states over s_T .. s_0; its last output h_0 feeds e_ini.
+  initial_lstm_.InputGates(w.decoder_in.data(), L * B, D, w.gates.data(), share);
+  for (int64_t t = L - 1; t >= 0; --t) {
+    initial_lstm_.Step(h, w.c.data(), &w.gates[t * B * G], B, h_next, w.c.data(), share);
+    std::swap(h, h_next);
+  }
+  initial_head_.Forward(h, B, w.x0_head.data(), w.first.data(), w.second.data(), share);
+  if (lead) {
+    for (int64_t b = 0; b < B; ++b) {
+      for (int64_t d = 0; d < D; ++d) {
+        w.x0[b * D + d] = w.states[b * D + d] + w.x0_head[b * 2 * D + d];
+        w.x0_logvar[b * D + d] = w.x0_head[b * 2 * D + D + d];
+        w.x0_encoder[b * D + d] = (w.x0[b * D + d] - encoder_mean_[d]) / encoder_std_[d];
+        w.x0_decoder[b * D + d] = (w.x0[b * D + d] - decoder_mean_[d]) / decoder_std_[d];
+      }
+    }
+    std::fill(w.c.begin(), w.c.end(), 0.0f);
+  }
+  share.Sync();
+
+  // q_phi's data LSTM: h^data_t has read x_T .. x_t (rows t - 1 of h_data); zero start.
+  data_lstm_.InputGates(w.encoder_in.data(), T * B, D, w.gates.data(), share);
+  for (int64_t t = T - 1; t >= 0; --t) {
+    const float* prev = t + 1 < T ? &w.h_data[(t + 1) * B * H] : h;
+    if (t + 1 == T && lead) std::fill(h, h + B * H, 0.0f);
+    if (t + 1 == T) share.Sync();
+    data_lstm_.Step(prev, w.c.data(), &w.gates[t * B * G], B, &w.h_data[t * B * H], w.c.data(), share);
+  }
+
+  // The latent chain: h^data's share of e_glob's first layer for all t at once, then per t
+  // e_glob on [h^lat_{t-1}, h^data_t] and e_lat on z_t = mu.
+  const int64_t M = posterior_.hidden();
+  const auto [m0, m1] = posterior_.HiddenRange(share);
+  posterior_data_part_.ApplyOutputs(w.h_data.data(), T * B, H, w.data_terms.data(), M, false, m0, m1);
+  encoder_initial_.Forward(w.x0_encoder.data(), B, w.lstm_init.data(), w.first.data(), w.second.data(), share);
+  if (lead) {
+    for (int64_t b = 0; b < B; ++b) {
+      std::copy_n(&w.lstm_init[b * 2 * H], H, &h[b * H]);
+      std::copy_n(&w.lstm_init[b * 2 * H + H], H, &w.c[b * H]);
+    }
+  }
+  share.Sync();
+  for (int64_t t = 0; t < T; ++t) {
+    // This member's columns of the first layer: the data term, plus h^lat's product.
+    for (int64_t b = 0; b < B; ++b) {
+      std::copy(&w.data_terms[(t * B + b) * M + m0], &w.data_terms[(t * B + b) * M + m1], &w.pre[b * M + m0]);
+    }
+    posterior_latent_part_.ApplyOutputs(h, B, H, w.pre.data(), M, true, m0, m1);
+    float* q = &w.posterior[t * B * 2 * Z];
+    posterior_.FromFirstLayer(w.pre.data(), B, q, w.second.data(), share);
+    if (t + 1 < T) {  // h^lat_T is never used
+      latent_lstm_.Step(h, w.c.data(), w.gates.data(), B, h_next, w.c.data(), share, q, 2 * Z);
+      std::swap(h, h_next);
+    }
+  }
+
+  // Decoder: h_0 = d_ini(x0), then d_h over z_1..z_T (rows t of h_all are h_t).
+  decoder_initial_.Forward(w.x0_decoder.data(), B, w.lstm_init.data(), w.first.data(), w.second.data(), share);
+  if (lead) {
+    for (int64_t b = 0; b < B; ++b) {
+      std::copy_n(&w.lstm_init[b * 2 * H], H, &w.h_all[b * H]);
+      std::copy_n(&w.lstm_init[b * 2 * H + H], H, &w.c[b * H]);
+    }
+  }
+  share.Sync();
+  decoder_lstm_.InputGates(w.posterior.data(), T * B, 2 * Z, w.gates.data(), share);
+  for (int64_t t = 1; t <= T; ++t) {
+    decoder_lstm_.Step(&w.h_all[(t - 1) * B * H], w.c.data(), &w.gates[(t - 1) * B * G], B, &w.h_all[t * B * H],
+                       w.c.data(), share);
+  }
+  decoder_output_.Forward(&w.h_all[B * H], T * B, w.mu_x.data(), w.first.data(), w.second.data(), share);
+  const auto [r0, r1] = share.Range(T * B);
+  for (int64_t r = r0; r < r1; ++r) {
+    const int64_t b = r % B;
+    float* row = &w.mu_x[r * D];
+    for (int64_t d = 0; d < D; ++d) {
+      row[d] = (offset_output_ ? w.x0[b * D + d] : decoder_mean_[d]) + decoder_std_[d] * row[d];
+    }
+  }
+
+  // q_gamma: e_b([h_t, y_t, m_t]) for t = 0..T.
+  const int64_t E = H + 2 * O;
+  const auto [n0, n1] = share.Range(L * B);
+  for (int64_t r = n0; r < n1; ++r) {
+    std::copy_n(&w.h_all[r * H], H, &w.noise_in[r * E]);
+    std::copy_n(&w.y[r * O], O, &w.noise_in[r * E + H]);
+    std::copy_n(&w.mask[r * O], O, &w.noise_in[r * E + H + O]);
+  }
+  share.Sync();
+  noise_head_.Forward(w.noise_in.data(), L * B, w.noise_out.data(), w.first.data(), w.second.data(), share);
+  for (int64_t r = n0; r < n1; ++r) {
+    for (int64_t o = 0; o < O; ++o) {
+      w.alpha[r * O + o] = 1.0f + alpha_floor_ + Softplus(w.noise_out[r * 2 * O + o]);
+      w.beta[r * O + o] = alpha_floor_ + Softplus(w.noise_out[r * 2 * O + O + o]);
+    }
+  }
+}
+
+std::shared_ptr<const RegressionNetwork> RegressionNetworkCache::Get(const MotionDenoiserImpl& model) {
+  std::vector<std::pair<const void*, int64_t>> now;
+  for (const auto& t : model.parameters()) now.emplace_back(t.data_ptr(), t._version());
+  for (const auto& t : model.buffers()) now.emplace_back(t.data_ptr(), t._version());
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!network_ || now != fingerprint_) {
+    network_ = std::make_shared<const RegressionNetwork>(model);
+    fingerprint_ = std::move(now);
+  }
+  return network_;
+}
+
+}  // namespace mdvae

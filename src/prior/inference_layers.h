@@ -1,0 +1,141 @@
+// Frozen float32 copies of the networks' layers for inference without LibTorch: a Linear, the
+// seed's MLP (Linear -> GroupNorm(16) -> ReLU, twice, then Linear) and an LSTM cell, computed
+// with BLAS (sgemv for one row, sgemm for many) and Eigen loops on caller-owned buffers.
+// Why: one 1-s clip through the denoiser is ~600 small layer calls in sequence; LibTorch
+// spends more time dispatching and allocating for each than the arithmetic takes (the bare
+// cpu-size forward took 7 ms of a 11 ms clip). These classes hold no state between calls, so
+// one copy may serve many threads at once. Row-major buffers throughout: row r of a
+// [rows, n] buffer starts at r * stride.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "common/thread_team.h"
+
+namespace mdvae {
+
+// Parameters and buffers by their full names (Module::named_parameters / named_buffers).
+using NamedTensors = std::unordered_map<std::string, torch::Tensor>;
+NamedTensors NamedTensorsOf(const torch::nn::Module& module);
+// The tensor called `name`; throws mdvae::Error naming it when absent.
+const torch::Tensor& TensorNamed(const NamedTensors& tensors, const std::string& name);
+
+// One member's share of a layer when a ThreadTeam splits it: contiguous blocks of the outputs
+// (whole GroupNorm groups, whole LSTM units), then a barrier. The default is the whole layer
+// on one thread (no barrier).
+struct WorkShare {
+  int rank = 0, size = 1;
+  ThreadTeam* team = nullptr;
+  // This member's part [begin, end) of n outputs, in blocks of `align`.
+  std::pair<int64_t, int64_t> Range(int64_t n, int64_t align = 1) const;
+  void Sync() const {
+    if (team != nullptr) team->Barrier();
+  }
+};
+
+class InferenceLinear {
+ public:
+  InferenceLinear() = default;
+  // weight [out, in] and bias [out] (or undefined); only the columns [first_column,
+  // first_column + columns) of weight when columns >= 0 (a part of a concatenated input).
+  InferenceLinear(const torch::Tensor& weight, const torch::Tensor& bias, int64_t first_column = 0,
+                  int64_t columns = -1);
+
+  // y = x W^T + b (accumulate: y += x W^T + b) for `rows` rows; x rows are ldx apart, y rows ldy.
+  void Apply(const float* x, int64_t rows, int64_t ldx, float* y, int64_t ldy, bool accumulate = false) const {
+    ApplyOutputs(x, rows, ldx, y, ldy, accumulate, 0, out_);
+  }
+  void Apply(const float* x, int64_t rows, float* y, bool accumulate = false) const {
+    Apply(x, rows, in_, y, out_, accumulate);
+  }
+  // Only the output columns [begin, end) of y (a share of the work for one thread).
+  void ApplyOutputs(const float* x, int64_t rows, int64_t ldx, float* y, int64_t ldy, bool accumulate,
+                    int64_t begin, int64_t end) const;
+
+  int64_t in() const { return in_; }
+  int64_t out() const { return out_; }
+  InferenceLinear WithoutBias() const;
+
+ private:
+  int64_t in_ = 0, out_ = 0;
+  std::vector<float> weight_;  // [out, in] row-major
+  std::vector<float> bias_;    // [out] or empty
+};
+
+// GroupNorm(groups) with its affine weight and bias, then ReLU, in place on [rows, channels].
+class InferenceGroupNormRelu {
+ public:
+  InferenceGroupNormRelu() = default;
+  InferenceGroupNormRelu(const torch::Tensor& weight, const torch::Tensor& bias, int64_t groups, double eps);
+  // Channels [begin, end) only (whole groups).
+  void Apply(float* x, int64_t rows, int64_t begin, int64_t end) const;
+  int64_t group_width() const { return channels_ / groups_; }
+
+ private:
+  int64_t groups_ = 0, channels_ = 0;
+  float eps_ = 1e-5f;
+  std::vector<float> weight_, bias_;
+};
+
+// prior/mlp.h's Mlp, read from the tensors named prefix + "hidden1.weight" etc.
+class InferenceMlp {
+ public:
+  InferenceMlp() = default;
+  InferenceMlp(const NamedTensors& tensors, const std::string& prefix);
+
+  // x [rows, in] -> y [rows, out]; first and second are [rows, hidden] work buffers (shared
+  // by the team when split). Returns after the share's last barrier: y is complete.
+  void Forward(const float* x, int64_t rows, float* y, float* first, float* second,
+               const WorkShare& share = {}) const;
+  // The rest of Forward from the first layer's complete output pre [rows, hidden] (overwritten).
+  void FromFirstLayer(float* pre, int64_t rows, float* y, float* second, const WorkShare& share = {}) const;
+  // This member's columns of the first layer's output (whole GroupNorm groups).
+  std::pair<int64_t, int64_t> HiddenRange(const WorkShare& share) const {
+    return share.Range(hidden(), norm1_.group_width());
+  }
+  // Columns [first, first + width) of the first layer (with its bias when with_bias), for an
+  // input that is a concatenation (prior/mlp.h FirstLayerPart).
+  InferenceLinear FirstLayerPart(int64_t first, int64_t width, bool with_bias) const;
+
+  int64_t in() const { return hidden1_.in(); }
+  int64_t hidden() const { return hidden1_.out(); }
+  int64_t out() const { return output_.out(); }
+
+ private:
+  torch::Tensor first_weight_, first_bias_;  // kept for FirstLayerPart
+  InferenceLinear hidden1_, hidden2_, output_;
+  InferenceGroupNormRelu norm1_, norm2_;
+};
+
+// An LSTM cell (gate order i, f, g, o as torch::nn::LSTMCell), its two biases folded into
+// the input product. weight_ih [4H, in], weight_hh [4H, H].
+class InferenceLstm {
+ public:
+  InferenceLstm() = default;
+  InferenceLstm(const torch::Tensor& weight_ih, const torch::Tensor& weight_hh, const torch::Tensor& bias_ih,
+                const torch::Tensor& bias_hh);
+
+  // gates [rows, 4H] = x W_ih^T + b_ih + b_hh: every step's input product at once (x rows
+  // ldx apart). Returns after the share's barrier.
+  void InputGates(const float* x, int64_t rows, int64_t ldx, float* gates, const WorkShare& share = {}) const;
+  // One step for `batch` rows: gates (the step's input gates, overwritten) += h_prev W_hh^T,
+  // then c = s(f) c_prev + s(i) tanh(g), h = s(o) tanh(c). x_t (rows ldx apart), when given,
+  // adds its input product first (gates then need no prior content). A member computes its
+  // own units; returns after the share's barrier. h may alias h_prev only on one thread.
+  void Step(const float* h_prev, const float* c_prev, float* gates, int64_t batch, float* h, float* c,
+            const WorkShare& share = {}, const float* x_t = nullptr, int64_t ldx = 0) const;
+
+  int64_t in() const { return input_.in(); }
+  int64_t hidden() const { return hidden_; }
+
+ private:
+  int64_t hidden_ = 0;
+  InferenceLinear input_, recurrent_;
+};
+
+}  // namespace mdvae
