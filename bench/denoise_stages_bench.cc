@@ -5,7 +5,8 @@
 //    state packing, the smoothed observation's IK (canonical frames), for every clip;
 //  - BM_StageWindows: MakeClipWindows (canonicalisation) + ConcatBatches;
 //  - BM_StageNetworks: MotionDenoiser::Forward over every window (one batch, LibTorch ops);
-//  - BM_StageNetworksLean: the same through ForwardRegression (what regression mode runs);
+//  - BM_StageNetworksLean: the same through ForwardRegression (what regression mode runs),
+//    on one thread or split over two (net_threads);
 //  - BM_StageStateJoints: M_beta of the decoded states (StateJointsCm);
 //  - BM_StageAssemble: AssembleDenoiseResult + ToInputRate for every clip.
 // items_per_second = output frames per second of that stage alone.
@@ -111,7 +112,8 @@ void BM_StageNetworks(benchmark::State& state) {
 void BM_StageNetworksLean(benchmark::State& state) {
   const StageInput& in = Input(state);
   torch::NoGradGuard no_grad;
-  for (auto _ : state) benchmark::DoNotOptimize(Model()->ForwardRegression(in.batch));
+  const int threads = static_cast<int>(state.range(2));
+  for (auto _ : state) benchmark::DoNotOptimize(Model()->ForwardRegression(in.batch, threads));
   state.counters["windows"] = static_cast<double>(in.batch.states.size(0));
   Frames(state, in);
 }
@@ -153,7 +155,14 @@ void BM_StageAssemble(benchmark::State& state) {
 MDVAE_STAGE(BM_StageClipFromObservation);
 MDVAE_STAGE(BM_StageWindows);
 MDVAE_STAGE(BM_StageNetworks);
-MDVAE_STAGE(BM_StageNetworksLean);
+// Third argument: the threads each forward pass is split over (DenoiseOptions::network_threads).
+BENCHMARK(BM_StageNetworksLean)
+    ->ArgNames({"clips", "frames", "net_threads"})
+    ->Args({64, 300, 1})
+    ->Args({1, 30, 1})
+    ->Args({1, 30, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 MDVAE_STAGE(BM_StageStateJoints);
 MDVAE_STAGE(BM_StageAssemble);
 

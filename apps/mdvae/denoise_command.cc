@@ -39,6 +39,10 @@ DEFINE_int32(regression_workers, 0,
              "denoise --mode regression over several files: groups of files denoised side by side on this "
              "many threads, OpenBLAS at --threads / workers each (0: one per thread of --threads, or per "
              "core; 1: one pipeline with OpenBLAS at --threads)");
+DEFINE_int32(network_threads, 1,
+             "denoise --mode regression of ONE file: threads each forward pass is split over (every layer "
+             "divided, a barrier per step; OpenBLAS at 1 thread then). Pays only on an otherwise idle "
+             "machine: with another job on the cores the barriers wait for descheduled threads");
 DEFINE_int32(opt_iterations, 100, "denoise --mode optimize: maximum solver iterations per clip");
 DEFINE_double(opt_time_budget, 0, "denoise --mode optimize: solver wall-clock seconds per clip (0: none)");
 DEFINE_string(opt_line_search, "lbfgs", "denoise --mode optimize: line search direction lbfgs|bfgs|steepest");
@@ -80,11 +84,11 @@ std::vector<std::pair<std::string, ModeOutput>> RegressionBatch(MotionDenoiser& 
   if (FLAGS_regression_workers < 0) throw Error("--regression_workers", "must be >= 0");
   const int threads = FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.workers = FLAGS_regression_workers > 0 ? FLAGS_regression_workers : threads;
-  // One file is one pipeline: its forward passes are split over the threads instead
-  // (regression_network.h), OpenBLAS at one thread beside them.
-  if (count == 1) options.network_threads = threads;
-  const int pipelines = count == 1 ? threads : static_cast<int>(options.workers);
-  SetBlasThreads(std::max<int>(1, threads / pipelines));
+  if (FLAGS_network_threads < 1) throw Error("--network_threads", "must be >= 1");
+  // One file is one pipeline: its forward passes may be split over threads (regression_network.h).
+  // Its small products gain nothing from OpenBLAS's own threads, so BLAS stays at one there.
+  if (count == 1) options.network_threads = FLAGS_network_threads;
+  SetBlasThreads(count == 1 ? 1 : std::max<int>(1, threads / static_cast<int>(options.workers)));
   std::vector<DenoiseResult> denoised = RegressionDenoiseBatch(model, body, observations, names, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   double frames = 0;
@@ -100,9 +104,9 @@ std::vector<std::pair<std::string, ModeOutput>> RegressionBatch(MotionDenoiser& 
 ModeOutput RegressionMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
   DenoiseOptions options;
   options.stride = FLAGS_denoise_stride;
-  options.network_threads =
-      FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  SetBlasThreads(1);
+  if (FLAGS_network_threads < 1) throw Error("--network_threads", "must be >= 1");
+  options.network_threads = FLAGS_network_threads;
+  if (options.network_threads > 1) SetBlasThreads(1);
   if (SmplInput(model)) return {RegressionDenoiseSequence(model, body, ReadAmass(path), path, options), "", ""};
   return {RegressionDenoise(model, body, ReadObservation(path), path, options), "", ""};
 }

@@ -7,12 +7,26 @@
 namespace mdvae {
 namespace {
 
-inline void CpuRelax() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#else
-  std::this_thread::yield();
-#endif
+// How long a waiting member spins before it sleeps. The spin is a plain load loop, with no
+// PAUSE and no sched_yield: on this project's VM either one handed the core to the hypervisor
+// and a 12 us phase between two barriers took 106 us instead of 13 us (measured).
+constexpr auto kSpinLimit = std::chrono::microseconds(200);
+
+// Spins while `waiting()`, then sleeps on `cv` (its waker changes the condition under `mutex`
+// and notifies when `sleepers` > 0): a loaded machine's descheduled member costs a sleep, not
+// a core.
+template <typename Waiting>
+void WaitWhile(const Waiting& waiting, std::mutex& mutex, std::condition_variable& cv, std::atomic<int>& sleepers) {
+  const auto until = std::chrono::steady_clock::now() + kSpinLimit;
+  for (int spins = 0; waiting(); ++spins) {
+    if ((spins & 255) == 255 && std::chrono::steady_clock::now() > until) {
+      std::unique_lock<std::mutex> lock(mutex);
+      sleepers.fetch_add(1);
+      cv.wait(lock, [&] { return !waiting(); });
+      sleepers.fetch_sub(1);
+      return;
+    }
+  }
 }
 
 }  // namespace
@@ -23,30 +37,22 @@ ThreadTeam::ThreadTeam(int size) : size_(size < 1 ? 1 : size) {
 
 ThreadTeam::~ThreadTeam() {
   {
-    std::lock_guard<std::mutex> lock(wake_mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
+    generation_.fetch_add(1);
   }
-  wake_.notify_all();
+  cv_.notify_all();
   for (auto& t : helpers_) t.join();
 }
 
 void ThreadTeam::HelperLoop(int rank) {
   long seen = 0;
   for (;;) {
-    // Spin a little first: a clip's next task usually follows within microseconds.
-    const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
-    while (generation_.load(std::memory_order_acquire) == seen && !stop_.load() &&
-           std::chrono::steady_clock::now() < spin_until) {
-      CpuRelax();
-    }
-    if (generation_.load(std::memory_order_acquire) == seen) {
-      std::unique_lock<std::mutex> lock(wake_mutex_);
-      wake_.wait(lock, [&] { return stop_.load() || generation_.load(std::memory_order_acquire) != seen; });
-    }
+    WaitWhile([&] { return generation_.load(std::memory_order_acquire) == seen; }, mutex_, cv_, sleepers_);
     if (stop_.load()) return;
     seen = generation_.load(std::memory_order_acquire);
     (*task_)(rank);
-    busy_.fetch_sub(1, std::memory_order_acq_rel);
+    Barrier();  // Run returns once every member is past its task
   }
 }
 
@@ -56,21 +62,14 @@ void ThreadTeam::Run(const std::function<void(int)>& task) {
     return;
   }
   std::lock_guard<std::mutex> run(run_mutex_);
-  busy_.store(size_ - 1);
   {
-    std::lock_guard<std::mutex> lock(wake_mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     task_ = &task;
     generation_.fetch_add(1, std::memory_order_acq_rel);
   }
-  wake_.notify_all();
+  if (sleepers_.load() > 0) cv_.notify_all();
   task(0);
-  for (int spins = 0; busy_.load(std::memory_order_acquire) != 0; ++spins) {
-    if (spins < 4000) {
-      CpuRelax();
-    } else {
-      std::this_thread::yield();
-    }
-  }
+  Barrier();
 }
 
 void ThreadTeam::Barrier() {
@@ -78,17 +77,15 @@ void ThreadTeam::Barrier() {
   const long generation = barrier_generation_.load(std::memory_order_acquire);
   if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == size_) {
     arrived_.store(0, std::memory_order_relaxed);
-    barrier_generation_.fetch_add(1, std::memory_order_acq_rel);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      barrier_generation_.fetch_add(1, std::memory_order_acq_rel);
+    }
+    if (sleepers_.load() > 0) cv_.notify_all();
     return;
   }
-  // Spin briefly, then yield: on a loaded machine the member we wait for may have no core.
-  for (int spins = 0; barrier_generation_.load(std::memory_order_acquire) == generation; ++spins) {
-    if (spins < 4000) {
-      CpuRelax();
-    } else {
-      std::this_thread::yield();
-    }
-  }
+  WaitWhile([&] { return barrier_generation_.load(std::memory_order_acquire) == generation; }, mutex_, cv_,
+            sleepers_);
 }
 
 ThreadTeam& SharedThreadTeam(int size) {

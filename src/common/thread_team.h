@@ -2,8 +2,9 @@
 // phases: rank 0 is the calling thread, ranks 1.. persistent helpers. Why not RunWorkers or
 // LibTorch's pool: the lean regression network (denoise/regression_network.h) splits every
 // LSTM step of one clip between the cores, ~200 phases of ~5 us each, so starting threads or
-// waking them through the kernel per phase would cost more than the phase. Barriers spin;
-// helpers spin ~50 us after a task and then sleep on a condition variable (no idle CPU burn).
+// waking them through the kernel per phase would cost more than the phase. A waiting member
+// (at a barrier, or a helper between tasks) spins up to 200 us and then sleeps on a condition
+// variable: no idle CPU burn, and a descheduled member on a loaded machine costs a sleep.
 // A task must not throw between barriers (the others would wait forever): validate first.
 #pragma once
 
@@ -35,11 +36,12 @@ class ThreadTeam {
   const int size_;
   std::vector<std::thread> helpers_;
   std::mutex run_mutex_;  // serialises Run
-  std::mutex wake_mutex_;
-  std::condition_variable wake_;
+  // Sleeping members wait on cv_; every change they wait for is made under mutex_.
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::atomic<int> sleepers_{0};
   const std::function<void(int)>* task_ = nullptr;
   std::atomic<long> generation_{0};  // bumped per Run
-  std::atomic<int> busy_{0};         // helpers still in the current task
   std::atomic<int> arrived_{0};
   std::atomic<long> barrier_generation_{0};
   std::atomic<bool> stop_{false};

@@ -57,16 +57,39 @@ struct Tree {
   std::vector<std::vector<int64_t>> children;
 };
 
-// One frame: y [J] observed joints, w [J] weights (0 where missing or non-finite).
-void SolveFrame(const Tree& tree, const std::vector<Vector3d>& rest, const std::vector<Vector3d>& y,
-                const std::vector<double>& w, bool root_only, double* rot_out, double* trans_out) {
-  const int64_t J = static_cast<int64_t>(rest.size());
-  std::vector<Matrix3d> local(J, Matrix3d::Identity()), global(J);
-  std::vector<Vector3d> pos(J);
+Tree MakeTree(const std::vector<int64_t>& parents) {
+  const int64_t J = static_cast<int64_t>(parents.size());
+  Tree tree{parents, std::vector<std::vector<int64_t>>(J)};
+  for (int64_t j = 1; j < J; ++j) tree.children[parents[j]].push_back(j);
+  return tree;
+}
 
-  // Root: rigid fit of the root set, or of the whole observed body, or identity.
+// Per-thread buffers reused frame after frame (a frame is too small to pay for allocations).
+struct FrameScratch {
+  explicit FrameScratch(int64_t J) : y(J), w(J), local(J), global(J), pos(J) {}
+  std::vector<Vector3d> y;
+  std::vector<double> w;
+  std::vector<Matrix3d> local, global;
+  std::vector<Vector3d> pos;
   std::vector<Vector3d> a, b;
   std::vector<double> wk;
+};
+
+// One frame: s.y [J] observed joints, s.w [J] weights (0 where missing or non-finite).
+void SolveFrame(const Tree& tree, const std::vector<Vector3d>& rest, bool root_only, FrameScratch& s,
+                double* rot_out, double* trans_out, double* pos_out) {
+  const int64_t J = static_cast<int64_t>(rest.size());
+  const std::vector<Vector3d>& y = s.y;
+  const std::vector<double>& w = s.w;
+  std::vector<Matrix3d>& local = s.local;
+  std::vector<Matrix3d>& global = s.global;
+  std::vector<Vector3d>& pos = s.pos;
+  std::vector<Vector3d>& a = s.a;
+  std::vector<Vector3d>& b = s.b;
+  std::vector<double>& wk = s.wk;
+  for (auto& m : local) m.setIdentity();
+
+  // Root: rigid fit of the root set, or of the whole observed body, or identity.
   auto collect = [&](int64_t count) {
     a.clear(), b.clear(), wk.clear();
     for (int64_t j = 0; j < count; ++j) {
@@ -106,8 +129,33 @@ void SolveFrame(const Tree& tree, const std::vector<Vector3d>& rest, const std::
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) rot_out[9 * j + 3 * r + c] = local[j](r, c);
     }
+    if (pos_out && (j == 0 || !root_only)) {
+      for (int d = 0; d < 3; ++d) pos_out[3 * j + d] = pos[j][d];
+    }
   }
   for (int d = 0; d < 3; ++d) trans_out[d] = pos[0][d] - rest[0][d];
+}
+
+void SolveFrames(const Tree& tree, const std::vector<Vector3d>& rest, const double* yp, const double* wp,
+                 int64_t n, bool root_only, double* rp, double* tp, double* pp) {
+  const int64_t J = static_cast<int64_t>(rest.size());
+  at::parallel_for(0, n, 64, [&](int64_t begin, int64_t end) {
+    FrameScratch s(J);
+    for (int64_t f = begin; f < end; ++f) {
+      for (int64_t j = 0; j < J; ++j) {
+        const double* q = yp + 3 * (f * J + j);
+        s.y[j] = Vector3d(q[0], q[1], q[2]);
+        s.w[j] = wp[f * J + j] > 0 && s.y[j].allFinite() ? wp[f * J + j] : 0.0;
+      }
+      SolveFrame(tree, rest, root_only, s, rp + 9 * J * f, tp + 3 * f, pp ? pp + 3 * J * f : nullptr);
+    }
+  });
+}
+
+std::vector<Vector3d> RestVectors(const double* rest, int64_t J) {
+  std::vector<Vector3d> out(J);
+  for (int64_t j = 0; j < J; ++j) out[j] = Vector3d(rest[3 * j], rest[3 * j + 1], rest[3 * j + 2]);
+  return out;
 }
 
 }  // namespace
@@ -131,35 +179,23 @@ AnalyticIkResult AnalyticJointIk(const std::vector<int64_t>& parents, const torc
     throw MakeError("analytic IK", "weights must be [N,", J, "], got ", weights.sizes());
   }
   const int64_t n = joints.size(0);
-  Tree tree{parents, std::vector<std::vector<int64_t>>(J)};
-  for (int64_t j = 1; j < J; ++j) tree.children[parents[j]].push_back(j);
   const auto rest_t = rest_joints.to(torch::kFloat64).contiguous();
-  std::vector<Vector3d> rest(J);
-  for (int64_t j = 0; j < J; ++j) {
-    rest[j] = Vector3d(rest_t[j][0].item<double>(), rest_t[j][1].item<double>(), rest_t[j][2].item<double>());
-  }
   const auto y_t = joints.to(torch::kFloat64).contiguous();
   const auto w_t = weights.to(torch::kFloat64).contiguous();
   AnalyticIkResult out;
   out.rotations = torch::empty({n, J, 3, 3}, torch::kFloat64);
   out.trans = torch::empty({n, 3}, torch::kFloat64);
-  const double* yp = y_t.data_ptr<double>();
-  const double* wp = w_t.data_ptr<double>();
-  double* rp = out.rotations.data_ptr<double>();
-  double* tp = out.trans.data_ptr<double>();
-  at::parallel_for(0, n, 64, [&](int64_t begin, int64_t end) {
-    std::vector<Vector3d> y(J);
-    std::vector<double> w(J);
-    for (int64_t f = begin; f < end; ++f) {
-      for (int64_t j = 0; j < J; ++j) {
-        const double* q = yp + 3 * (f * J + j);
-        y[j] = Vector3d(q[0], q[1], q[2]);
-        w[j] = wp[f * J + j] > 0 && y[j].allFinite() ? wp[f * J + j] : 0.0;
-      }
-      SolveFrame(tree, rest, y, w, root_only, rp + 9 * J * f, tp + 3 * f);
-    }
-  });
+  SolveFrames(MakeTree(parents), RestVectors(rest_t.data_ptr<double>(), J), y_t.data_ptr<double>(),
+              w_t.data_ptr<double>(), n, root_only, out.rotations.data_ptr<double>(), out.trans.data_ptr<double>(),
+              nullptr);
   return out;
+}
+
+void AnalyticJointIkFrames(const std::vector<int64_t>& parents, const double* rest, const double* joints,
+                           const double* weights, int64_t n, bool root_only, double* rotations, double* trans,
+                           double* positions) {
+  const int64_t J = static_cast<int64_t>(parents.size());
+  SolveFrames(MakeTree(parents), RestVectors(rest, J), joints, weights, n, root_only, rotations, trans, positions);
 }
 
 }  // namespace mdvae

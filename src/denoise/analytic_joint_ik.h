@@ -37,4 +37,13 @@ struct AnalyticIkResult {
 AnalyticIkResult AnalyticJointIk(const std::vector<int64_t>& parents, const torch::Tensor& rest_joints,
                                  const torch::Tensor& joints, const torch::Tensor& weights, bool root_only = false);
 
+// The same solve on contiguous float64 buffers, for callers that already hold plain arrays:
+// rest [J*3], joints [N*J*3], weights [N*J] -> rotations [N*J*9] (row-major 3x3), trans [N*3]
+// and, when `positions` is not null, the joints' posed positions [N*J*3] (the FK of the
+// rotations and trans, which the walk computes anyway; with root_only only joint 0's is
+// set). `parents` must be in parent-first order (not checked here).
+void AnalyticJointIkFrames(const std::vector<int64_t>& parents, const double* rest, const double* joints,
+                           const double* weights, int64_t n, bool root_only, double* rotations, double* trans,
+                           double* positions = nullptr);
+
 }  // namespace mdvae

@@ -1,6 +1,7 @@
 #include "denoise/observation.h"
 
 #include <cmath>
+#include <vector>
 
 #include "common/error.h"
 #include "io/npz.h"
@@ -79,37 +80,54 @@ void WriteObservation(const std::string& path, const Observation& obs) {
 Observation PrepareObservation(const Observation& obs, const std::string& where) {
   const int64_t n = obs.num_frames();
   if (n == 0) throw MakeError(where, "empty clip (0 frames)");
+  if (obs.joints.dim() != 3 || obs.joints.size(1) != kObservedJoints || obs.joints.size(2) != 3 ||
+      !obs.mask.defined() || obs.mask.sizes() != obs.joints.sizes().slice(0, 2)) {
+    throw MakeError(where, "joints must be [N,", kObservedJoints, ",3] with an [N,", kObservedJoints, "] mask");
+  }
+  // Plain loops on the buffers: a 1-s clip is 660 entries, cheaper than one torch op each.
   Observation out = obs;
-  const torch::Tensor finite = torch::isfinite(obs.joints).all(-1);  // [N,22]
-  out.mask = (obs.mask.to(torch::kBool) & finite).contiguous();
-  if (!out.mask.any().item<bool>()) throw MakeError(where, "no observed joint in ", n, " frames");
+  torch::Tensor joints = obs.joints.to(torch::kFloat64, /*non_blocking=*/false, /*copy=*/true).contiguous();
+  const torch::Tensor in_mask = obs.mask.to(torch::kBool).contiguous();
+  out.mask = torch::empty({n, kObservedJoints}, torch::kBool);
+  double* j = joints.data_ptr<double>();
+  bool* m = out.mask.data_ptr<bool>();
+  const bool* mi = in_mask.data_ptr<bool>();
+  bool any = false;
+  for (int64_t i = 0; i < n * kObservedJoints; ++i) {
+    m[i] = mi[i] && std::isfinite(j[3 * i]) && std::isfinite(j[3 * i + 1]) && std::isfinite(j[3 * i + 2]);
+    any = any || m[i];
+  }
+  if (!any) throw MakeError(where, "no observed joint in ", n, " frames");
 
   // Per joint, from one forward and one backward sweep: linear in time between the observed
   // frames either side of a gap, held from the nearest one before the first or after the last.
-  torch::Tensor joints = obs.joints.clone().contiguous();
-  auto j = joints.accessor<double, 3>();
-  auto m = out.mask.accessor<bool, 2>();
+  const auto at = [&](int64_t t, int64_t k) { return j + 3 * (t * kObservedJoints + k); };
   std::vector<bool> seen(kObservedJoints, false);
+  std::vector<int64_t> prev(n), next(n);
   for (int64_t k = 0; k < kObservedJoints; ++k) {
-    std::vector<int64_t> prev(n, -1), next(n, -1);
-    for (int64_t t = 0, last = -1; t < n; ++t) prev[t] = last = m[t][k] ? t : last;
-    for (int64_t t = n - 1, last = -1; t >= 0; --t) next[t] = last = m[t][k] ? t : last;
+    for (int64_t t = 0, last = -1; t < n; ++t) prev[t] = last = m[t * kObservedJoints + k] ? t : last;
+    for (int64_t t = n - 1, last = -1; t >= 0; --t) next[t] = last = m[t * kObservedJoints + k] ? t : last;
     seen[k] = prev[n - 1] >= 0;
     if (!seen[k]) continue;
     for (int64_t t = 0; t < n; ++t) {
-      if (m[t][k]) continue;
+      if (m[t * kObservedJoints + k]) continue;
       const int64_t a = prev[t] >= 0 ? prev[t] : next[t], b = next[t] >= 0 ? next[t] : prev[t];
       const double w = a == b ? 0.0 : static_cast<double>(t - a) / static_cast<double>(b - a);
-      for (int d = 0; d < 3; ++d) j[t][k][d] = (1.0 - w) * j[a][k][d] + w * j[b][k][d];
+      for (int d = 0; d < 3; ++d) at(t, k)[d] = (1.0 - w) * at(a, k)[d] + w * at(b, k)[d];
     }
   }
   // Joints never observed: the mean of the frame's (filled) other joints.
-  std::vector<int64_t> seen_ids;
-  for (int64_t k = 0; k < kObservedJoints; ++k) if (seen[k]) seen_ids.push_back(k);
-  if (static_cast<int64_t>(seen_ids.size()) < kObservedJoints) {
-    const torch::Tensor mean = joints.index_select(1, torch::tensor(seen_ids)).mean(1);  // [N,3]
-    for (int64_t k = 0; k < kObservedJoints; ++k) {
-      if (!seen[k]) joints.select(1, k).copy_(mean);
+  int64_t seen_count = 0;
+  for (int64_t k = 0; k < kObservedJoints; ++k) seen_count += seen[k];
+  if (seen_count < kObservedJoints) {
+    for (int64_t t = 0; t < n; ++t) {
+      double mean[3] = {0, 0, 0};
+      for (int64_t k = 0; k < kObservedJoints; ++k) {
+        if (seen[k]) for (int d = 0; d < 3; ++d) mean[d] += at(t, k)[d];
+      }
+      for (int64_t k = 0; k < kObservedJoints; ++k) {
+        if (!seen[k]) for (int d = 0; d < 3; ++d) at(t, k)[d] = mean[d] / static_cast<double>(seen_count);
+      }
     }
   }
   out.joints = joints;

@@ -1,8 +1,10 @@
 #include "denoise/observation_clip.h"
 
 #include <cmath>
+#include <vector>
 
 #include "common/error.h"
+#include "denoise/analytic_clip_states.h"
 #include "denoise/denoiser_config.h"
 #include "denoise/shape_from_joints.h"
 #include "eval/gaussian_smoother.h"
@@ -40,7 +42,21 @@ namespace {
 
 // Observed only if every frame blended in (with weight > 0) is observed.
 torch::Tensor ResampleMask(const torch::Tensor& mask, double src_fps, double dst_fps) {
+  if (std::abs(src_fps - dst_fps) < 1e-9) return mask.to(torch::kBool);  // ResampleLinear's identity
   return ResampleLinear(mask.to(torch::kFloat64), src_fps, dst_fps).ge(1.0 - 1e-9);
+}
+
+// [N,22] bool: true in every frame for a joint observed in any frame.
+torch::Tensor ObservedSomewhere(const torch::Tensor& mask) {
+  const torch::Tensor m = mask.to(torch::kBool).contiguous();
+  const int64_t n = m.size(0), joints = m.size(1);
+  const bool* p = m.data_ptr<bool>();
+  std::vector<char> any(static_cast<size_t>(joints), 0);
+  for (int64_t i = 0; i < n * joints; ++i) any[i % joints] |= p[i];
+  torch::Tensor out = torch::empty({n, joints}, torch::kBool);
+  bool* o = out.data_ptr<bool>();
+  for (int64_t i = 0; i < n * joints; ++i) o[i] = any[i % joints];
+  return out;
 }
 
 }  // namespace
@@ -60,7 +76,17 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
   // The IK reads the filled joints (PrepareObservation) of every joint observed somewhere in
   // the clip: with the mask alone, a frame with nothing observed gets its root at the origin,
   // and a window starting there a canonical frame and an x0 metres off.
-  const auto ik_weights = clip.mask.any(0, true).expand_as(clip.mask).contiguous();
+  const auto ik_weights = ObservedSomewhere(clip.mask);
+  if (ik.iterations <= 0) {
+    // The analytic IK alone (regression mode): plain loops, the same values to rounding
+    // (denoise/analytic_clip_states.h).
+    clip.states = AnalyticIkStates(body, clip.joints, ik_weights, clip.betas);
+    if (ik.canonical_sigma_frames > 0) {
+      clip.frame_transforms =
+          SmoothedRootCanonicalTransforms(body, clip.joints, ik_weights, clip.betas, ik.canonical_sigma_frames);
+    }
+    return clip;
+  }
   const MotionSequence seq = FitJointsIk(body, clip.joints, ik_weights, clip.betas, kDefaultTargetFps, ik);
   clip.states = StateFromSequence(seq, body, torch::kFloat32);
   if (ik.canonical_sigma_frames > 0) {
@@ -68,17 +94,12 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
     smooth.sigma_frames = ik.canonical_sigma_frames;
     auto smoothed = GaussianSmoothJoints(clip.joints, ik_weights, smooth);
     smoothed = torch::where(torch::isfinite(smoothed), smoothed, clip.joints);  // never-observed joints
-    // Only the root of each frame matters here, so no states (FK), and without refinement the
-    // analytic IK's root alone; the pelvis is trans + J_0(beta) (SMPL rotates about it).
-    RootIk root;
-    if (ik.iterations > 0) {
-      const MotionSequence frames = FitJointsIk(body, smoothed, ik_weights, clip.betas, kDefaultTargetFps, ik);
-      root = {AxisAngleToMatrix(frames.root_orient), frames.trans};
-    } else {
-      root = FitRootIk(body, smoothed, ik_weights, clip.betas);
-    }
+    // Only the root of each frame matters here, so no states (FK); the pelvis is trans +
+    // J_0(beta) (SMPL rotates about it).
+    const MotionSequence frames = FitJointsIk(body, smoothed, ik_weights, clip.betas, kDefaultTargetFps, ik);
     clip.frame_transforms = CanonicalTransformsOfRoots(
-        root.rotation, root.trans + RestPelvis(body, clip.betas.to(torch::kFloat64).reshape({-1})));
+        AxisAngleToMatrix(frames.root_orient),
+        frames.trans + RestPelvis(body, clip.betas.to(torch::kFloat64).reshape({-1})));
   }
   return clip;
 }

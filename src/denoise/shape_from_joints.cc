@@ -1,8 +1,14 @@
 #include "denoise/shape_from_joints.h"
 
+#include <Eigen/Core>
+#include <Eigen/LU>
+
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 #include "common/error.h"
+#include "smpl/body_joint_kernels.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {
@@ -11,18 +17,39 @@ namespace {
 constexpr int64_t kBodyJoints = 22;
 
 // Per-joint, per-coordinate noise variance (cm^2) from second differences over frames where
-// the joint and both neighbours are observed: [22].
-torch::Tensor NoiseVarianceFromSecondDifferences(const torch::Tensor& y_cm, const torch::Tensor& mask) {
-  const int64_t n = y_cm.size(0);
-  if (n < 3) return torch::zeros({kBodyJoints}, torch::kFloat64);
-  const auto d2 = y_cm.slice(0, 2) - 2 * y_cm.slice(0, 1, n - 1) + y_cm.slice(0, 0, n - 2);  // [N-2,22,3]
-  const auto ok = (mask.slice(0, 2) & mask.slice(0, 1, n - 1) & mask.slice(0, 0, n - 2)).to(torch::kFloat64);
-  const auto sum = (d2.square().mean(-1) * ok).sum(0);
-  return sum / ok.sum(0).clamp_min(1.0) / 6.0;
+// the joint and both neighbours are observed: [22]. y [N*22*3] cm, m [N*22].
+std::vector<double> NoiseVarianceFromSecondDifferences(const double* y, const bool* m, int64_t n) {
+  std::vector<double> out(kBodyJoints, 0.0);
+  if (n < 3) return out;
+  std::vector<double> count(kBodyJoints, 0.0);
+  for (int64_t t = 0; t + 2 < n; ++t) {
+    for (int64_t j = 0; j < kBodyJoints; ++j) {
+      const int64_t i0 = t * kBodyJoints + j, i1 = i0 + kBodyJoints, i2 = i1 + kBodyJoints;
+      if (!(m[i2] && m[i1] && m[i0])) continue;
+      double sq = 0;
+      for (int d = 0; d < 3; ++d) {
+        const double d2 = y[3 * i2 + d] - 2 * y[3 * i1 + d] + y[3 * i0 + d];
+        sq += d2 * d2;
+      }
+      out[j] += sq / 3.0;
+      count[j] += 1.0;
+    }
+  }
+  for (int64_t j = 0; j < kBodyJoints; ++j) out[j] = out[j] / std::max(count[j], 1.0) / 6.0;
+  return out;
+}
+
+// The lower median (torch::median's choice for an even count).
+double LowerMedian(std::vector<double>& v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>((v.size() - 1) / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
 }
 
 }  // namespace
 
+// Plain loops and a KxK Eigen solve: the fit runs once per clip, where torch ops on ~20
+// bones cost more in dispatch than in arithmetic.
 torch::Tensor FitBetasToBoneLengths(const BodyModel& body, const torch::Tensor& joints, const torch::Tensor& mask,
                                     const ShapeFromJointsOptions& options) {
   if (body.num_joints() < kBodyJoints) {
@@ -35,23 +62,34 @@ torch::Tensor FitBetasToBoneLengths(const BodyModel& body, const torch::Tensor& 
   const int64_t K = body.num_betas();
   const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
   if (K == 0) return torch::zeros({0}, f64);
-  const auto y = joints.to(torch::kFloat64) * 100.0;  // cm
-  const auto m = mask.to(torch::kBool);
-  const auto noise = options.debias_noise ? NoiseVarianceFromSecondDifferences(y, m)
-                                          : torch::zeros({kBodyJoints}, f64);
+  const int64_t n = joints.size(0);
+  const torch::Tensor joints64 = joints.to(torch::kFloat64).contiguous();
+  const torch::Tensor mask_b = mask.to(torch::kBool).contiguous();
+  std::vector<double> y(joints64.data_ptr<double>(), joints64.data_ptr<double>() + n * kBodyJoints * 3);
+  for (double& v : y) v *= 100.0;  // cm
+  const bool* m = mask_b.data_ptr<bool>();
+  const std::vector<double> noise = options.debias_noise ? NoiseVarianceFromSecondDifferences(y.data(), m, n)
+                                                         : std::vector<double>(kBodyJoints, 0.0);
 
   // Observed squared length of each bone j (joint j to its parent), j = 1..21.
   const auto& parents = body.parents();
   std::vector<int64_t> child, parent;
-  std::vector<double> target;
+  std::vector<double> target, sq;
   for (int64_t j = 1; j < kBodyJoints; ++j) {
     const int64_t p = parents[j];
     if (p < 0 || p >= kBodyJoints) continue;
-    const auto both = m.select(1, j) & m.select(1, p);
-    if (!both.any().item<bool>()) continue;
-    const auto sq = (y.select(1, j) - y.select(1, p)).square().sum(-1).index({both});
-    const double median_sq = sq.median().item<double>();
-    const double share = 3.0 * (noise[j].item<double>() + noise[p].item<double>());
+    sq.clear();
+    for (int64_t t = 0; t < n; ++t) {
+      if (!(m[t * kBodyJoints + j] && m[t * kBodyJoints + p])) continue;
+      const double* a = y.data() + 3 * (t * kBodyJoints + j);
+      const double* b = y.data() + 3 * (t * kBodyJoints + p);
+      double s = 0;
+      for (int d = 0; d < 3; ++d) s += (a[d] - b[d]) * (a[d] - b[d]);
+      sq.push_back(s);
+    }
+    if (sq.empty()) continue;
+    const double median_sq = LowerMedian(sq);
+    const double share = 3.0 * (noise[j] + noise[p]);
     // Never shrink below a quarter of the raw squared length (half the length): a floor
     // for clips whose motion, not noise, dominates the second differences.
     const double l2 = std::max(median_sq - share, 0.25 * median_sq);
@@ -59,27 +97,40 @@ torch::Tensor FitBetasToBoneLengths(const BodyModel& body, const torch::Tensor& 
     parent.push_back(p);
     target.push_back(std::sqrt(l2));
   }
-  auto beta = torch::zeros({K}, f64);
-  if (child.empty()) return beta;
-  const auto ci = torch::tensor(child, torch::kInt64), pi = torch::tensor(parent, torch::kInt64);
-  const auto L = torch::tensor(target, f64);                                   // [Bn] cm
-  const auto rest0 = body.joint_template().to(torch::kFloat64) * 100.0;         // [J,3] cm
-  const auto dirs = body.joint_shapedirs().to(torch::kFloat64) * 100.0;         // [J,3,K] cm per unit
-  const auto b0 = rest0.index_select(0, ci) - rest0.index_select(0, pi);        // [Bn,3]
-  const auto S = dirs.index_select(0, ci) - dirs.index_select(0, pi);           // [Bn,3,K]
-  const auto eye = torch::eye(K, f64);
-  for (int it = 0; it < options.iterations; ++it) {
-    const auto bone = b0 + torch::matmul(S, beta);                              // [Bn,3]
-    const auto len = bone.norm(2, -1).clamp_min(1e-6);
-    const auto r = len - L;                                                     // [Bn]
-    const auto J = torch::matmul((bone / len.unsqueeze(-1)).unsqueeze(1), S).squeeze(1);  // [Bn,K]
-    const auto A = torch::matmul(J.t(), J) + options.prior_weight * eye;
-    const auto g = torch::matmul(J.t(), r) + options.prior_weight * beta;
-    const auto step = torch::linalg_solve(A, -g);
-    beta = beta + step;
-    if (step.abs().max().item<double>() < 1e-6) break;
+  auto beta_t = torch::zeros({K}, f64);
+  if (child.empty()) return beta_t;
+  const int64_t bones = static_cast<int64_t>(child.size());
+  const RestJointBasis basis = MakeRestJointBasis(body, kBodyJoints);
+  // b0 [Bn,3] and S [Bn*3,K], cm (per unit of beta).
+  Eigen::MatrixX3d b0(bones, 3);
+  Eigen::MatrixXd S(3 * bones, K);
+  for (int64_t i = 0; i < bones; ++i) {
+    for (int d = 0; d < 3; ++d) {
+      const int64_t c = 3 * child[i] + d, q = 3 * parent[i] + d;
+      b0(i, d) = basis.base[c] * 100.0 - basis.base[q] * 100.0;
+      for (int64_t k = 0; k < K; ++k) S(3 * i + d, k) = basis.directions[c * K + k] * 100.0 - basis.directions[q * K + k] * 100.0;
+    }
   }
-  return beta;
+  Eigen::VectorXd beta = Eigen::VectorXd::Zero(K);
+  Eigen::MatrixXd Jac(bones, K);
+  Eigen::VectorXd r(bones);
+  const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(K, K);
+  for (int it = 0; it < options.iterations; ++it) {
+    const Eigen::VectorXd sb = S * beta;  // [Bn*3]
+    for (int64_t i = 0; i < bones; ++i) {
+      const Eigen::Vector3d bone(b0(i, 0) + sb(3 * i), b0(i, 1) + sb(3 * i + 1), b0(i, 2) + sb(3 * i + 2));
+      const double len = std::max(bone.norm(), 1e-6);
+      r(i) = len - target[i];
+      Jac.row(i) = (bone / len).transpose() * S.middleRows(3 * i, 3);
+    }
+    const Eigen::MatrixXd A = Jac.transpose() * Jac + options.prior_weight * eye;
+    const Eigen::VectorXd g = Jac.transpose() * r + options.prior_weight * beta;
+    const Eigen::VectorXd step = A.partialPivLu().solve(-g);
+    beta += step;
+    if (step.cwiseAbs().maxCoeff() < 1e-6) break;
+  }
+  std::copy_n(beta.data(), K, beta_t.data_ptr<double>());
+  return beta_t;
 }
 
 }  // namespace mdvae

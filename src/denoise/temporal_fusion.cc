@@ -60,8 +60,7 @@ Residuals MakeResiduals(const torch::Tensor& y, const torch::Tensor& m, const to
   r.weight.assign(static_cast<size_t>(n * joints), 0.0);
   r.used.assign(static_cast<size_t>(n * joints), false);
   r.power.assign(static_cast<size_t>(n * joints), 0.0);
-  auto e = torch::full({n, joints, 3}, NAN, torch::kFloat64);
-  double* pe = e.data_ptr<double>();
+  std::vector<double> pe(static_cast<size_t>(n * joints * 3), NAN);
   for (int64_t i = 0; i < n * joints; ++i) {
     const bool finite = std::isfinite(py[3 * i]) && std::isfinite(py[3 * i + 1]) && std::isfinite(py[3 * i + 2]);
     r.used[i] = pm[i] != 0 && finite && std::isfinite(pv[i]) && pv[i] > 0;
@@ -75,17 +74,26 @@ Residuals MakeResiduals(const torch::Tensor& y, const torch::Tensor& m, const to
   }
   if (!bridge) return r;
   // Gaps: the residual interpolated linearly between the nearest observed frames (held at the
-  // clip's ends), weighted like the joint's observed entries on average.
+  // clip's ends), weighted like the joint's observed entries on average. Only joints with a
+  // gap need the fill (a fully observed clip has none).
+  std::vector<double> sums(static_cast<size_t>(joints), 0.0);
+  std::vector<int64_t> counts(static_cast<size_t>(joints), 0);
+  bool any_gap = false;
+  for (int64_t j = 0; j < joints; ++j) {
+    for (int64_t t = 0; t < n; ++t) {
+      if (r.used[t * joints + j]) sums[j] += r.weight[t * joints + j], ++counts[j];
+    }
+    any_gap = any_gap || (counts[j] > 0 && counts[j] < n);
+  }
+  if (!any_gap) return r;
   auto used = torch::zeros({n, joints}, torch::kBool);
   for (int64_t i = 0; i < n * joints; ++i) used.data_ptr<bool>()[i] = r.used[i];
+  const auto e = torch::from_blob(pe.data(), {n, joints, 3}, torch::kFloat64);
   const auto filled = InterpolateMissingJoints(e, used).contiguous();
   const double* pf = filled.data_ptr<double>();
   for (int64_t j = 0; j < joints; ++j) {
-    double sum = 0;
-    int64_t count = 0;
-    for (int64_t t = 0; t < n; ++t) {
-      if (r.used[t * joints + j]) sum += r.weight[t * joints + j], ++count;
-    }
+    const double sum = sums[j];
+    const int64_t count = counts[j];
     if (count == 0 || count == n) continue;  // never observed: nothing to bridge from
     for (int64_t t = 0; t < n; ++t) {
       const int64_t i = t * joints + j;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "common/error.h"
 #include "io/npz.h"
@@ -21,6 +22,53 @@ Observation Simple(int64_t n) {
 }
 
 using testing::ErrorOf;
+
+// The torch implementation PrepareObservation replaced, kept as the reference.
+Observation TorchPrepareObservation(const Observation& obs) {
+  const int64_t n = obs.num_frames();
+  Observation out = obs;
+  out.mask = (obs.mask.to(torch::kBool) & torch::isfinite(obs.joints).all(-1)).contiguous();
+  torch::Tensor joints = obs.joints.clone().contiguous();
+  auto j = joints.accessor<double, 3>();
+  auto m = out.mask.accessor<bool, 2>();
+  std::vector<bool> seen(22, false);
+  for (int64_t k = 0; k < 22; ++k) {
+    std::vector<int64_t> prev(n, -1), next(n, -1);
+    for (int64_t t = 0, last = -1; t < n; ++t) prev[t] = last = m[t][k] ? t : last;
+    for (int64_t t = n - 1, last = -1; t >= 0; --t) next[t] = last = m[t][k] ? t : last;
+    seen[k] = prev[n - 1] >= 0;
+    if (!seen[k]) continue;
+    for (int64_t t = 0; t < n; ++t) {
+      if (m[t][k]) continue;
+      const int64_t a = prev[t] >= 0 ? prev[t] : next[t], b = next[t] >= 0 ? next[t] : prev[t];
+      const double w = a == b ? 0.0 : static_cast<double>(t - a) / static_cast<double>(b - a);
+      for (int d = 0; d < 3; ++d) j[t][k][d] = (1.0 - w) * j[a][k][d] + w * j[b][k][d];
+    }
+  }
+  std::vector<int64_t> seen_ids;
+  for (int64_t k = 0; k < 22; ++k) if (seen[k]) seen_ids.push_back(k);
+  const torch::Tensor mean = joints.index_select(1, torch::tensor(seen_ids)).mean(1);
+  for (int64_t k = 0; k < 22; ++k) if (!seen[k]) joints.select(1, k).copy_(mean);
+  out.joints = joints;
+  return out;
+}
+
+TEST(Observation, PrepareMatchesTheTorchReference) {
+  torch::manual_seed(5);
+  Observation o;
+  o.joints = torch::randn({12, 22, 3}, kF64);
+  o.mask = torch::rand({12, 22}, kF64) > 0.3;
+  o.joints[4][3][1] = std::nan("");  // non-finite under a 1 mask: missing too
+  o.mask.select(1, 9).fill_(false);  // never observed
+  o.fps = 30.0;
+  const Observation fast = PrepareObservation(o, "x");
+  const Observation slow = TorchPrepareObservation(o);
+  EXPECT_TRUE(torch::equal(fast.mask, slow.mask));
+  EXPECT_FALSE(fast.mask[4][3].item<bool>());
+  EXPECT_TRUE(torch::allclose(fast.joints, slow.joints, 0, 1e-14));
+  EXPECT_TRUE(torch::isfinite(fast.joints).all().item<bool>());
+  EXPECT_TRUE(torch::isnan(o.joints[4][3][1]).item<bool>());  // the input is not modified
+}
 
 TEST(Observation, WriteReadRoundTrip) {
   Observation o = Simple(4);

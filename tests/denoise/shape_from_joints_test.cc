@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "denoise/denoise_test_util.h"
 #include "test_support.h"
 
@@ -23,6 +27,68 @@ torch::Tensor PerformerJoints(const BodyModel& body, const torch::Tensor& betas,
   MotionSequence seq = SyntheticMotion(n);
   seq.betas = betas;
   return SequenceJoints(seq, body).to(torch::kFloat64);
+}
+
+// The torch implementation the plain-loop fit replaced, kept as the reference.
+torch::Tensor TorchBetasToBoneLengths(const BodyModel& body, const torch::Tensor& joints, const torch::Tensor& mask,
+                                      const ShapeFromJointsOptions& options = {}) {
+  const int64_t K = body.num_betas();
+  const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
+  const auto y = joints.to(torch::kFloat64) * 100.0;
+  const auto m = mask.to(torch::kBool);
+  const int64_t n = y.size(0);
+  torch::Tensor noise = torch::zeros({22}, f64);
+  if (options.debias_noise && n >= 3) {
+    const auto d2 = y.slice(0, 2) - 2 * y.slice(0, 1, n - 1) + y.slice(0, 0, n - 2);
+    const auto ok = (m.slice(0, 2) & m.slice(0, 1, n - 1) & m.slice(0, 0, n - 2)).to(torch::kFloat64);
+    noise = (d2.square().mean(-1) * ok).sum(0) / ok.sum(0).clamp_min(1.0) / 6.0;
+  }
+  std::vector<int64_t> child, parent;
+  std::vector<double> target;
+  for (int64_t j = 1; j < 22; ++j) {
+    const int64_t p = body.parents()[j];
+    const auto both = m.select(1, j) & m.select(1, p);
+    if (!both.any().item<bool>()) continue;
+    const double median_sq = (y.select(1, j) - y.select(1, p)).square().sum(-1).index({both}).median().item<double>();
+    const double share = 3.0 * (noise[j].item<double>() + noise[p].item<double>());
+    child.push_back(j);
+    parent.push_back(p);
+    target.push_back(std::sqrt(std::max(median_sq - share, 0.25 * median_sq)));
+  }
+  auto beta = torch::zeros({K}, f64);
+  const auto ci = torch::tensor(child, torch::kInt64), pi = torch::tensor(parent, torch::kInt64);
+  const auto L = torch::tensor(target, f64);
+  const auto rest0 = body.joint_template().to(torch::kFloat64) * 100.0;
+  const auto dirs = body.joint_shapedirs().to(torch::kFloat64) * 100.0;
+  const auto b0 = rest0.index_select(0, ci) - rest0.index_select(0, pi);
+  const auto S = dirs.index_select(0, ci) - dirs.index_select(0, pi);
+  for (int it = 0; it < options.iterations; ++it) {
+    const auto bone = b0 + torch::matmul(S, beta);
+    const auto len = bone.norm(2, -1).clamp_min(1e-6);
+    const auto J = torch::matmul((bone / len.unsqueeze(-1)).unsqueeze(1), S).squeeze(1);
+    const auto A = torch::matmul(J.t(), J) + options.prior_weight * torch::eye(K, f64);
+    const auto g = torch::matmul(J.t(), len - L) + options.prior_weight * beta;
+    const auto step = torch::linalg_solve(A, -g);
+    beta = beta + step;
+    if (step.abs().max().item<double>() < 1e-6) break;
+  }
+  return beta;
+}
+
+TEST(ShapeFromJoints, MatchesTheTorchReferenceWithGapsAndOddFrameCounts) {
+  const BodyModel body = TinyBody();
+  torch::manual_seed(10);
+  const auto truth = torch::randn({body.num_betas()}, torch::kFloat64);
+  for (int64_t n : {2, 31, 40}) {  // n = 2: no noise estimate; 31 / 40: odd and even medians
+    const auto joints = PerformerJoints(body, truth, n) + torch::randn({n, 22, 3}, torch::kFloat64) * 0.03;
+    auto mask = torch::ones({n, 22}, torch::kBool);
+    mask.narrow(0, 0, n / 2).select(1, 4).fill_(false);
+    mask.select(1, 20).fill_(false);
+    const auto fast = FitBetasToBoneLengths(body, joints, mask);
+    const auto slow = TorchBetasToBoneLengths(body, joints, mask);
+    EXPECT_LT((fast - slow).abs().max().item<double>(), 1e-9) << n;
+    EXPECT_GT(fast.abs().max().item<double>(), 0.05) << n;  // a real fit, not the zero start
+  }
 }
 
 TEST(ShapeFromJoints, CleanJointsGiveThePerformersBoneLengths) {
