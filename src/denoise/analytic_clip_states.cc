@@ -54,19 +54,8 @@ double InBodyDtype(bool to_float, double x) { return to_float ? static_cast<doub
 
 // Gaussian smoothing of every column of values [n, C] (GaussianSmoothFrames' sums in its order).
 std::vector<double> SmoothColumns(const std::vector<double>& values, int64_t n, int64_t C, double sigma) {
-  const std::vector<double> w = GaussianTaps(sigma, GaussianSmootherOptions{}.truncate);
-  const auto radius = static_cast<int64_t>(w.size() / 2);
   std::vector<double> out(values.size());
-  for (int64_t t = 0; t < n; ++t) {
-    const int64_t lo = std::max<int64_t>(0, t - radius), hi = std::min<int64_t>(n - 1, t + radius);
-    double norm = 0;
-    for (int64_t u = lo; u <= hi; ++u) norm += w[u - t + radius];
-    for (int64_t c = 0; c < C; ++c) {
-      double s = 0;
-      for (int64_t u = lo; u <= hi; ++u) s += w[u - t + radius] * values[u * C + c];
-      out[t * C + c] = s / norm;
-    }
-  }
+  GaussianSmoothRows(values.data(), n, C, sigma, GaussianSmootherOptions{}.truncate, out.data());
   return out;
 }
 

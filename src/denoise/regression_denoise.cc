@@ -26,8 +26,12 @@ WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const D
   std::vector<torch::Tensor> states, decoded, fused, variance;
   // The temporal fusion replaces the windows' own Eq. 11 estimate: only computed when used.
   const bool per_frame = FusionOptionsOf(model->config()).PerFrame();
-  for (int64_t s = 0; s < count; s += batch_size) {
-    const int64_t len = std::min<int64_t>(batch_size, count - s);
+  // Passes of equal size (80 windows: 2 x 40, not 64 + 16): a small last pass runs its
+  // GEMMs at a fraction of the rate.
+  const int64_t passes = (count + batch_size - 1) / batch_size;
+  const int64_t per_pass = (count + passes - 1) / passes;
+  for (int64_t s = 0; s < count; s += per_pass) {
+    const int64_t len = std::min<int64_t>(per_pass, count - s);
     const DenoiserBatch b = len == count ? batch
                                          : DenoiserBatch{batch.states.narrow(0, s, len), batch.y.narrow(0, s, len),
                                                          batch.mask.narrow(0, s, len), batch.betas.narrow(0, s, len)};

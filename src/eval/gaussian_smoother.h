@@ -25,6 +25,9 @@ torch::Tensor GaussianSmoothJoints(const torch::Tensor& joints, const torch::Ten
 // Gaussian smoothing along dimension 0 of an [N, ...] tensor (every entry finite), the kernel
 // truncated at truncate * sigma and renormalised at the ends. Returns float64, same shape.
 torch::Tensor GaussianSmoothFrames(const torch::Tensor& values, double sigma_frames, double truncate = 3.0);
+// The same on a raw row-major buffer in [n, columns] -> out [n, columns] (out must not alias in).
+void GaussianSmoothRows(const double* in, int64_t n, int64_t columns, double sigma_frames, double truncate,
+                        double* out);
 
 // The unnormalised taps exp(-k^2 / 2 sigma^2), k = -ceil(truncate sigma)..ceil(truncate sigma);
 // {1} for sigma 0.
