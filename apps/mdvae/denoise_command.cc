@@ -84,7 +84,6 @@ std::vector<std::pair<std::string, ModeOutput>> RegressionBatch(MotionDenoiser& 
   if (FLAGS_regression_workers < 0) throw Error("--regression_workers", "must be >= 0");
   const int threads = FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.workers = FLAGS_regression_workers > 0 ? FLAGS_regression_workers : threads;
-  if (FLAGS_network_threads < 1) throw Error("--network_threads", "must be >= 1");
   // One file is one pipeline: its forward passes may be split over threads (regression_network.h).
   // Its small products gain nothing from OpenBLAS's own threads, so BLAS stays at one there.
   if (count == 1) options.network_threads = FLAGS_network_threads;
@@ -104,7 +103,6 @@ std::vector<std::pair<std::string, ModeOutput>> RegressionBatch(MotionDenoiser& 
 ModeOutput RegressionMode(MotionDenoiser& model, const BodyModel& body, const std::string& path) {
   DenoiseOptions options;
   options.stride = FLAGS_denoise_stride;
-  if (FLAGS_network_threads < 1) throw Error("--network_threads", "must be >= 1");
   options.network_threads = FLAGS_network_threads;
   if (options.network_threads > 1) SetBlasThreads(1);
   if (SmplInput(model)) return {RegressionDenoiseSequence(model, body, ReadAmass(path), path, options), "", ""};
@@ -196,6 +194,7 @@ MDVAE_COMMAND(denoise, "denoise",
   if (FLAGS_model.empty()) throw Error("--model", "a fine-tuned denoiser folder is required");
   if (args.empty()) throw Error("denoise", "no input file given");
   if (FLAGS_denoise_stride < 1) throw MakeError("--denoise_stride", "must be >= 1, got ", FLAGS_denoise_stride);
+  if (FLAGS_network_threads < 1) throw MakeError("--network_threads", "must be >= 1, got ", FLAGS_network_threads);
   const std::string out = RequireOutputFlag("denoise");
   const DenoiseFn run = ModeFunction(FLAGS_mode);
   const NpzInputs in_files = CollectNpzInputs(args, "denoise");

@@ -34,6 +34,7 @@ TEST(DenoiseModesCli, BadFlagsGiveOneLine) {
   ExpectOneErrorLine(with({"--mode", "optimize", "--opt_iterations", "-1"}), {"--opt_iterations: must be >= 0, got -1"});
   ExpectOneErrorLine(with({"--mode", "optimize", "--opt_time_budget", "-2"}), {"--opt_time_budget: must be >= 0 seconds, got -2"});
   ExpectOneErrorLine(with({"--mode", "finetune-clip", "--finetune_clip_iterations", "-3"}), {"--finetune_clip_iterations: must be >= 0, got -3"});
+  ExpectOneErrorLine(with({"--network_threads", "0"}), {"--network_threads: must be >= 1, got 0"});
   EXPECT_FALSE(fs::exists(dir + "/out.npz"));
 }
 
@@ -61,6 +62,26 @@ TEST(DenoiseModesCli, OptimizeAndFinetuneClipWriteResultAndSummary) {
     EXPECT_NE(summary.find("\"mode\": \"" + mode + "\""), std::string::npos) << summary;
     EXPECT_NE(summary.find("\"iterations\""), std::string::npos) << summary;
   }
+}
+
+// One file's forward passes split over a thread team give the one-thread result.
+TEST(DenoiseModesCli, RegressionSplitOverNetworkThreadsMatchesOneThread) {
+  const std::string dir = TempDir();
+  fs::create_directories(dir + "/model");
+  MotionDenoiser model = denoise_test::TinyDenoiser();
+  SaveDenoiser(dir + "/model/best.npz", model, 1);
+  const BodyModel body = BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz");
+  WriteObservation(dir + "/in.npz", denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(40), body, 0.02));
+  std::vector<torch::Tensor> joints;
+  for (const std::string threads : {"1", "2"}) {
+    const std::string out = dir + "/out" + threads + ".npz";
+    const auto r = RunMdvae({"denoise", "--model", dir + "/model", "--network_threads", threads, "--denoise_stride",
+                             "3", dir + "/in.npz", "-o", out});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    joints.push_back(ReadNpz(out).Tensor("joints"));
+  }
+  EXPECT_LT((joints[0] - joints[1]).abs().max().item<double>(), 1e-5);
+  EXPECT_GT(joints[0].abs().max().item<double>(), 0.1);  // a real motion, not zeros
 }
 
 }  // namespace
