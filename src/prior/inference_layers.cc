@@ -66,12 +66,6 @@ InferenceLinear::InferenceLinear(const torch::Tensor& weight, const torch::Tenso
   }
 }
 
-InferenceLinear InferenceLinear::WithoutBias() const {
-  InferenceLinear copy = *this;
-  copy.bias_.clear();
-  return copy;
-}
-
 void InferenceLinear::ApplyOutputs(const float* x, int64_t rows, int64_t ldx, float* y, int64_t ldy,
                                    bool accumulate, int64_t begin, int64_t end) const {
   const int64_t width = end - begin;

@@ -59,7 +59,6 @@ class InferenceLinear {
 
   int64_t in() const { return in_; }
   int64_t out() const { return out_; }
-  InferenceLinear WithoutBias() const;
 
  private:
   int64_t in_ = 0, out_ = 0;

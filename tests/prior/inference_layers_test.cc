@@ -1,0 +1,92 @@
+#include "prior/inference_layers.h"
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "prior/mlp.h"
+
+namespace mdvae {
+namespace {
+
+torch::Tensor FromBuffer(const std::vector<float>& v, std::vector<int64_t> shape) {
+  return torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32).clone();
+}
+
+std::vector<float> ToBuffer(const torch::Tensor& t) {
+  const auto c = t.contiguous();
+  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+}
+
+TEST(WorkShare, SplitsIntoAlignedContiguousBlocksThatCoverEverything) {
+  for (int size : {1, 2, 3}) {
+    int64_t next = 0;
+    for (int rank = 0; rank < size; ++rank) {
+      const auto [begin, end] = WorkShare{rank, size, nullptr}.Range(100, 8);
+      EXPECT_EQ(begin, next);
+      EXPECT_TRUE(begin % 8 == 0 || begin == 100);
+      next = end;
+    }
+    EXPECT_EQ(next, 100);
+  }
+  // 13 blocks of 8 over 3 members: 4, 4, 5 blocks; the last one ends at 100, not 104.
+  const WorkShare last{2, 3, nullptr};
+  const std::pair<int64_t, int64_t> want(64, 100);
+  EXPECT_EQ(last.Range(100, 8), want);
+}
+
+TEST(InferenceLinear, ColumnSlicesOutputRangesAndAccumulationMatchTorch) {
+  torch::manual_seed(1);
+  const auto w = torch::randn({12, 10}), b = torch::randn({12});
+  for (int64_t rows : {1, 5}) {
+    const auto x = torch::randn({rows, 4});
+    // Columns 3..6 of the weight: the share of an input concatenated at offset 3.
+    const InferenceLinear part(w, b, 3, 4);
+    std::vector<float> y = ToBuffer(torch::full({rows, 12}, 2.0f));
+    part.ApplyOutputs(ToBuffer(x).data(), rows, 4, y.data(), 12, true, 5, 9);  // outputs 5..8 only
+    auto want = torch::full({rows, 12}, 2.0f);
+    want.narrow(1, 5, 4).add_(torch::linear(x, w.narrow(1, 3, 4), b).narrow(1, 5, 4));
+    EXPECT_LT((FromBuffer(y, {rows, 12}) - want).abs().max().item<double>(), 1e-5) << rows;
+  }
+}
+
+TEST(InferenceMlp, MatchesTheLibTorchMlp) {
+  torch::manual_seed(2);
+  Mlp mlp(7, 32, 5);
+  NamedTensors t;
+  for (const auto& p : mlp->named_parameters()) t.emplace("head." + p.key(), p.value());
+  const InferenceMlp copy(t, "head.");
+  for (int64_t rows : {1, 6}) {
+    const auto x = torch::randn({rows, 7}) * 3;
+    std::vector<float> y(rows * 5), first(rows * 32), second(rows * 32);
+    copy.Forward(ToBuffer(x).data(), rows, y.data(), first.data(), second.data());
+    torch::NoGradGuard no_grad;
+    EXPECT_LT((FromBuffer(y, {rows, 5}) - mlp->forward(x)).abs().max().item<double>(), 1e-5) << rows;
+  }
+}
+
+TEST(InferenceLstm, StepMatchesLstmCellWithAndWithoutTheInputProduct) {
+  torch::manual_seed(3);
+  torch::nn::LSTMCell cell(6, 8);
+  const InferenceLstm copy(cell->weight_ih, cell->weight_hh, cell->bias_ih, cell->bias_hh);
+  const int64_t B = 3;
+  const auto x = torch::randn({B, 6}), h = torch::randn({B, 8}), c = torch::randn({B, 8});
+  torch::NoGradGuard no_grad;
+  const auto [h_ref, c_ref] = cell(x, std::make_tuple(h, c));
+  for (bool fused : {false, true}) {
+    std::vector<float> gates(B * 32), h_out(B * 8), c_out = ToBuffer(c);
+    const std::vector<float> x_buf = ToBuffer(x), h_buf = ToBuffer(h);
+    if (!fused) copy.InputGates(x_buf.data(), B, 6, gates.data());
+    copy.Step(h_buf.data(), c_out.data(), gates.data(), B, h_out.data(), c_out.data(), {},
+              fused ? x_buf.data() : nullptr, 6);
+    EXPECT_LT((FromBuffer(h_out, {B, 8}) - h_ref).abs().max().item<double>(), 1e-6) << fused;
+    EXPECT_LT((FromBuffer(c_out, {B, 8}) - c_ref).abs().max().item<double>(), 1e-6) << fused;
+  }
+}
+
+TEST(InferenceLinear, RefusesColumnsOutsideTheWeight) {
+  EXPECT_THROW(InferenceLinear(torch::zeros({4, 6}), torch::Tensor(), 4, 3), Error);
+  EXPECT_THROW(InferenceLinear(torch::zeros({4, 6}), torch::zeros({5})), Error);
+}
+
+}  // namespace
+}  // namespace mdvae
