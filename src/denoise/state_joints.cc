@@ -10,6 +10,7 @@
 #include "geometry/rotations.h"
 #include "motion/motion_state.h"
 #include "smpl/body_joint_kernels.h"
+#include "smpl/joint_chain_fk.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {
@@ -84,7 +85,8 @@ torch::Tensor StateJointsLoops(const BodyModel& body, const torch::Tensor& x, co
       }
       for (int d = 0; d < 3; ++d) trans[d] = s[StateLayout::kTrans.offset + d] / kStateUnitsPerMetre;
       double* o = po + f * 3 * kStateJoints;
-      PosedJoints(basis.parents, rest.data() + (f / per_row) * kStateJoints * 3, rot, trans, o, global);
+      ChainJointPositions(basis.parents, kStateJoints, rest.data() + (f / per_row) * kStateJoints * 3, rot, trans, o,
+                          global);
       for (int64_t i = 0; i < 3 * kStateJoints; ++i) o[i] *= kStateUnitsPerMetre;
     }
   });

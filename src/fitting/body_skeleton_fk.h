@@ -8,6 +8,7 @@
 #include <ceres/rotation.h>
 
 #include "fitting/body_skeleton.h"
+#include "smpl/joint_chain_fk.h"
 
 namespace mdvae {
 
@@ -16,30 +17,11 @@ namespace mdvae {
 template <typename T, typename R>
 void PoseSkeletonJoints(const std::vector<int>& parents, const R* rest, const T* pose,
                         const T* trans, T* joints) {
-  T global[kFitJoints][9];  // row-major world rotation of each joint
+  T local[kFitJoints * 9], global[kFitJoints * 9];  // row-major
   for (int j = 0; j < kFitJoints; ++j) {
-    T local[9];
-    ceres::AngleAxisToRotationMatrix(pose + 3 * j, ceres::RowMajorAdapter3x3(local));
-    const int p = parents[j];
-    if (p < 0) {
-      for (int k = 0; k < 9; ++k) global[j][k] = local[k];
-      for (int k = 0; k < 3; ++k) joints[3 * j + k] = T(rest[3 * j + k]) + trans[k];
-      continue;
-    }
-    const T* gp = global[p];
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        global[j][3 * r + c] =
-            gp[3 * r] * local[c] + gp[3 * r + 1] * local[3 + c] + gp[3 * r + 2] * local[6 + c];
-      }
-    }
-    const T ox = T(rest[3 * j] - rest[3 * p]);
-    const T oy = T(rest[3 * j + 1] - rest[3 * p + 1]);
-    const T oz = T(rest[3 * j + 2] - rest[3 * p + 2]);
-    for (int r = 0; r < 3; ++r) {
-      joints[3 * j + r] = joints[3 * p + r] + gp[3 * r] * ox + gp[3 * r + 1] * oy + gp[3 * r + 2] * oz;
-    }
+    ceres::AngleAxisToRotationMatrix(pose + 3 * j, ceres::RowMajorAdapter3x3(local + 9 * j));
   }
+  ChainJointPositions(parents, kFitJoints, rest, local, trans, joints, global);
 }
 
 // Rest joints [kFitJoints*3] = template + shapedirs . betas ([kFitBetas]).

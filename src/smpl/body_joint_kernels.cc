@@ -61,24 +61,4 @@ std::vector<double> RestJointsAt(const RestJointBasis& basis, const torch::Tenso
   return rest;
 }
 
-void PosedJoints(const std::vector<int64_t>& parents, const double* rest, const double* rot, const double* trans,
-                 double* out, double* global) {
-  const int64_t J = static_cast<int64_t>(parents.size());
-  for (int i = 0; i < 9; ++i) global[i] = rot[i];
-  for (int d = 0; d < 3; ++d) out[d] = rest[d] + trans[d];
-  for (int64_t j = 1; j < J; ++j) {
-    const int64_t p = parents[j];
-    const double* gp = global + 9 * p;
-    const double* r = rot + 9 * j;
-    double* g = global + 9 * j;
-    for (int a = 0; a < 3; ++a) {
-      for (int c = 0; c < 3; ++c) g[3 * a + c] = gp[3 * a] * r[c] + gp[3 * a + 1] * r[3 + c] + gp[3 * a + 2] * r[6 + c];
-    }
-    const double off[3] = {rest[3 * j] - rest[3 * p], rest[3 * j + 1] - rest[3 * p + 1], rest[3 * j + 2] - rest[3 * p + 2]};
-    for (int a = 0; a < 3; ++a) {
-      out[3 * j + a] = out[3 * p + a] + gp[3 * a] * off[0] + gp[3 * a + 1] * off[1] + gp[3 * a + 2] * off[2];
-    }
-  }
-}
-
 }  // namespace mdvae

@@ -1,6 +1,5 @@
-// The body model's joints (no mesh) as plain loops on float64 arrays: the rest joints at some
-// betas and forward kinematics of local rotations. BodyModel::RestJoints / ForwardRotations
-// compute the same with batched torch ops, which on a 30-frame clip cost far more in per-op
+// The body model's rest joints at some betas as plain loops on float64 arrays (their forward
+// kinematics: smpl/joint_chain_fk.h). BodyModel::RestJoints computes the same with batched torch ops, which on a 30-frame clip cost far more in per-op
 // dispatch than in arithmetic (the per-clip stages of denoising, denoise/observation_clip.h).
 #pragma once
 
@@ -31,12 +30,5 @@ void RestJointsAt(const RestJointBasis& basis, const double* betas, int64_t coun
 // The same for a betas tensor ([K] or [1,K] float, or undefined / empty: the mean shape),
 // first converted to the body's dtype like BodyModel's inputs.
 std::vector<double> RestJointsAt(const RestJointBasis& basis, const torch::Tensor& betas);
-
-// Forward kinematics of joints 0..J-1 (parents in parent-first order): local rotations
-// rot [J*9] (row-major), rest [J*3], trans [3] -> posed joints out [J*3] (metres), the SMPL
-// convention of BodyModel (joint 0 at rest_0 + trans, rotating about itself). global [J*9]
-// receives the world rotations (the caller's buffer: no allocation per frame).
-void PosedJoints(const std::vector<int64_t>& parents, const double* rest, const double* rot, const double* trans,
-                 double* out, double* global);
 
 }  // namespace mdvae

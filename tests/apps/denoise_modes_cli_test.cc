@@ -38,12 +38,19 @@ TEST(DenoiseModesCli, BadFlagsGiveOneLine) {
   EXPECT_FALSE(fs::exists(dir + "/out.npz"));
 }
 
-TEST(DenoiseModesCli, OptimizeAndFinetuneClipWriteResultAndSummary) {
-  const std::string dir = TempDir();
+// A denoiser folder (best.npz as `mdvae finetune` writes it) at dir/model, a tiny model.
+void WriteTinyModelFolder(const std::string& dir) {
   fs::create_directories(dir + "/model");
   MotionDenoiser model = denoise_test::TinyDenoiser();
   SaveDenoiser(dir + "/model/best.npz", model, 1);
-  const BodyModel body = BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz");
+}
+
+BodyModel ShippedBody() { return BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz"); }
+
+TEST(DenoiseModesCli, OptimizeAndFinetuneClipWriteResultAndSummary) {
+  const std::string dir = TempDir();
+  WriteTinyModelFolder(dir);
+  const BodyModel body = ShippedBody();
   Observation obs = denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(25), body, 0.01);
   obs.mask[5][3] = false;  // one missing joint
   WriteObservation(dir + "/in.npz", obs);
@@ -67,10 +74,8 @@ TEST(DenoiseModesCli, OptimizeAndFinetuneClipWriteResultAndSummary) {
 // One file's forward passes split over a thread team give the one-thread result.
 TEST(DenoiseModesCli, RegressionSplitOverNetworkThreadsMatchesOneThread) {
   const std::string dir = TempDir();
-  fs::create_directories(dir + "/model");
-  MotionDenoiser model = denoise_test::TinyDenoiser();
-  SaveDenoiser(dir + "/model/best.npz", model, 1);
-  const BodyModel body = BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz");
+  WriteTinyModelFolder(dir);
+  const BodyModel body = ShippedBody();
   WriteObservation(dir + "/in.npz", denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(40), body, 0.02));
   std::vector<torch::Tensor> joints;
   for (const std::string threads : {"1", "2"}) {

@@ -1,4 +1,5 @@
 #include "smpl/body_joint_kernels.h"
+#include "smpl/joint_chain_fk.h"
 
 #include <gtest/gtest.h>
 
@@ -48,7 +49,7 @@ TEST(BodyJointKernels, PosedJointsMatchForwardRotations) {
   for (int64_t f = 0; f < n; ++f) {
     const std::vector<double> rest = RestJointsAt(basis, betas[f]);
     double out[66], global[22 * 9];
-    PosedJoints(basis.parents, rest.data(), rot.data_ptr<double>() + f * J * 9, trans[f].contiguous().data_ptr<double>(),
+    ChainJointPositions(basis.parents, 22, rest.data(), rot.data_ptr<double>() + f * J * 9, trans[f].contiguous().data_ptr<double>(),
                 out, global);
     for (int64_t j = 0; j < 22; ++j) {
       for (int d = 0; d < 3; ++d) EXPECT_NEAR(out[3 * j + d], expected[f][j][d].item<double>(), 1e-12) << f << " " << j;
