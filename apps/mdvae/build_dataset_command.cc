@@ -33,6 +33,7 @@ struct TakeRow {
   std::string take, source, split;
   int64_t frames = 0;
   double fps = 0, mean_mm = 0, max_mm = 0;
+  int jump_frames_dropped = 0;  // at the take's own rate (RetargetOptions::trim_jumps)
   std::string error;
 };
 
@@ -105,6 +106,16 @@ MDVAE_COMMAND(build_dataset, "build-dataset",
   options.fit.num_threads = 1;  // parallel over takes instead
   options.fit.log_summaries = false;
 
+  std::vector<std::string> take_paths;
+  std::vector<bool> forced_test;
+  for (const auto& t : takes) {
+    bool in_test = false;
+    for (const auto& d : test_dirs) in_test = in_test || IsUnder(t, d);
+    take_paths.push_back(t.string());
+    forced_test.push_back(in_test);
+  }
+  const std::vector<DatasetSplit> splits = AssignTakeSplits(take_paths, forced_test);
+
   std::vector<TakeRow> rows(takes.size());
   std::atomic<size_t> next{0};
   std::atomic<int> done{0};
@@ -115,15 +126,14 @@ MDVAE_COMMAND(build_dataset, "build-dataset",
       const fs::path& src = takes[i];
       row.take = src.stem().string();
       row.source = src.string();
-      bool in_test = false;
-      for (const auto& d : test_dirs) in_test = in_test || IsUnder(src, d);
-      row.split = in_test ? "test" : DatasetSplitName(SplitForGroup(TakeGroup(src.string())));
+      row.split = DatasetSplitName(splits[i]);
       const std::string out = (out_dir / (row.take + ".npz")).string();
       try {
         if (fs::exists(out)) {
           ReadExistingRow(out, &row);
         } else {
           RetargetResult r = RetargetBvhFile(src.string(), skeleton, options);
+          row.jump_frames_dropped = r.jump_frames_dropped;
           r = ResampleRetargetResult(r, skeleton, kDefaultTargetFps);
           WriteRetargetResult(out, r);
           row.frames = r.sequence.num_frames();
@@ -167,10 +177,12 @@ MDVAE_COMMAND(build_dataset, "build-dataset",
     worst_mean = std::max(worst_mean, row.mean_mm);
   }
   WriteFileAtomically((out_dir / "manifest.csv").string(), csv.str());
+  int trimmed = 0;
+  for (const auto& row : rows) trimmed += row.jump_frames_dropped > 0;
   std::printf("%d takes -> %s (train %d, val %d, test %d); mean joint residual %.1f mm "
-              "(worst take %.1f mm)%s\n",
+              "(worst take %.1f mm); %d trimmed at jumps%s\n",
               imported, out_dir.c_str(), split_counts["train"], split_counts["val"],
-              split_counts["test"], imported ? sum_mean / imported : 0.0, worst_mean,
+              split_counts["test"], imported ? sum_mean / imported : 0.0, worst_mean, trimmed,
               failed ? (", " + std::to_string(failed) + " failed").c_str() : "");
   return failed ? 1 : 0;
 }

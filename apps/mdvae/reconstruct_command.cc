@@ -128,6 +128,7 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
   torch::NoGradGuard no_grad;
   auto rng = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(FLAGS_seed));
   std::vector<torch::Tensor> mbeta_sq, slot, mbeta, gt_mbeta, rot, trans, first, last, prior_slot;
+  std::vector<torch::Tensor> posterior_means, kl_per_dim;  // [n*T, Z] each
   const int64_t B = 256;
   for (int64_t s = 0; s < W; s += B) {
     const int64_t n = std::min(B, W - s);
@@ -147,6 +148,12 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
     const int64_t T = gt.size(1);
     last.push_back(JointErrorMm(StateLayout::kJoints.Of(out.mu_x).narrow(1, T - 1, 1),
                                 gt_joints.narrow(1, T - 1, 1)));
+    const int64_t Z = out.mu_q.size(-1);
+    posterior_means.push_back(out.mu_q.reshape({-1, Z}));
+    // The textbook Gaussian KL per entry (prior/dvae_loss.h), against the decoder's prior.
+    kl_per_dim.push_back((0.5 * (out.logvar_p - out.logvar_q +
+                                 (out.logvar_q.exp() + (out.mu_q - out.mu_p).square()) * (-out.logvar_p).exp() - 1.0))
+                             .reshape({-1, Z}));
     const PriorRollout roll = model->SamplePrior(x.select(1, 0), T, rng);
     prior_slot.push_back(JointErrorMm(StateLayout::kJoints.Of(roll.decoded.mu_x), gt_joints));
   }
@@ -165,6 +172,20 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
   std::cout << "| joint slots, prior rollout from x0 (mm) | " << mean(prior_slot) << " |\n";
   std::cout << "| M_beta per-coordinate mean squared error (cm^2): finetune --decoder_variance_cm2 | "
             << mean(mbeta_sq) << " |\n";
+  {
+    // Active units (Burda et al. 2016): a latent dimension whose posterior mean varies over the
+    // data (variance > 0.01) carries information; the rest have collapsed onto the prior.
+    const auto mu = torch::cat(posterior_means).to(torch::kFloat64);
+    const auto activity = mu.var(0, /*unbiased=*/false);
+    const auto kl = torch::cat(kl_per_dim).to(torch::kFloat64).mean(0);  // per frame
+    std::cout << "| KL per frame, all latent dimensions (nats) | " << kl.sum().item<double>() << " |\n";
+    std::cout << "| active latent dimensions (posterior-mean variance > 0.01) | "
+              << (activity > 0.01).sum().item<int64_t>() << " of " << mu.size(1) << " |\n";
+    const auto sorted = std::get<0>(kl.sort(0, /*descending=*/true));
+    std::cout << "| KL per frame of the 8 most used dimensions (nats) |";
+    for (int64_t i = 0; i < std::min<int64_t>(8, sorted.numel()); ++i) std::cout << " " << sorted[i].item<double>();
+    std::cout << " |\n";
+  }
   if (FLAGS_reconstruct_ik) {
     ReportIkRoute(model, body, takes, paths, true);
     ReportIkRoute(model, body, takes, paths, false);

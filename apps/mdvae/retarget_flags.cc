@@ -6,6 +6,9 @@
 DEFINE_double(unit_scale, 0.0, "Metres per BVH length unit (0: guess from the take)");
 DEFINE_string(up_axis, "", "Up axis of the BVH: x, y or z, optionally signed (default: guess)");
 DEFINE_int32(max_frames, 0, "Import only the first N frames of a take (0: all)");
+DEFINE_bool(trim_jumps, true,
+            "Keep only the longest run of frames without a jump (e.g. an inserted T-pose the "
+            "motion leaves in one frame)");
 // Solver budget (0: RealTakeFitOptions(), fitting/fit_targets.h).
 // The "(0: ...)" defaults quote RealTakeFitOptions() (fitting/fit_targets.cc): keep them in step.
 DEFINE_int32(fit_shape_frames, 0, "Frames (evenly spaced) the shape stage fits (0: 10)");
@@ -26,6 +29,7 @@ RetargetOptions RetargetOptionsFromFlags() {
   o.unit_scale = FLAGS_unit_scale;
   if (FLAGS_max_frames < 0) throw MakeError("--max_frames", FLAGS_max_frames, " is negative");
   o.max_frames = FLAGS_max_frames;
+  o.trim_jumps = FLAGS_trim_jumps;
   o.joint_map_path = FLAGS_joint_map;
   o.fit = RealTakeFitOptions();
   if (FLAGS_threads > 0) o.fit.num_threads = FLAGS_threads;

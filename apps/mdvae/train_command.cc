@@ -33,6 +33,12 @@ DEFINE_int32(train_vertex_stride, 0,
              "train: also regularise every Nth mesh vertex, as the seed does with all of them "
              "(0: joints only, the default: vertices make a step ~20x slower)");
 
+DEFINE_double(train_beta2, 0.999, "train: Adamax's beta2 (decay of its infinity norm)");
+DEFINE_double(train_grad_clip, 0.0, "train: clip the global gradient norm to this (0: off)");
+DEFINE_int32(train_kl_anneal, 50,
+             "train: KL weight annealed 0 -> 1 over this many epochs of a 200-epoch run, scaled "
+             "to --epochs (0: no annealing)");
+
 namespace mdvae::app {
 namespace {
 
@@ -105,6 +111,9 @@ MDVAE_COMMAND(train, "train",
   options.time_budget_minutes = FLAGS_time_budget_minutes;
   options.max_steps = FLAGS_train_max_steps;
   options.reg_weight = FLAGS_train_reg_weight;
+  options.adamax_beta2 = FLAGS_train_beta2;
+  options.grad_clip_norm = FLAGS_train_grad_clip;
+  options.kl_anneal_epochs_of_200 = FLAGS_train_kl_anneal;
 
   InstallTrainingSignalHandlers();
   Trainer trainer(config, options, body, dist.get());

@@ -55,10 +55,15 @@ RegressionNetwork::RegressionNetwork(const MotionDenoiserImpl& model) {
   hidden_ = c.lstm_hidden;
   observation_dim_ = model.config().observation_dim;
   offset_output_ = c.offset_output();
+  velocity_output_ = c.velocity_output();
   alpha_floor_ = static_cast<float>(model.config().alpha_floor);
   const NamedTensors t = NamedTensorsOf(model);
   decoder_mean_ = FloatVector(TensorNamed(t, "dvae.decoder.normalizer.mean"));
   decoder_std_ = FloatVector(TensorNamed(t, "dvae.decoder.normalizer.std"));
+  if (velocity_output_) {
+    step_mean_ = FloatVector(TensorNamed(t, "dvae.decoder.step_normalizer.mean"));
+    step_std_ = FloatVector(TensorNamed(t, "dvae.decoder.step_normalizer.std"));
+  }
   encoder_mean_ = FloatVector(TensorNamed(t, "dvae.encoder.normalizer.mean"));
   encoder_std_ = FloatVector(TensorNamed(t, "dvae.encoder.normalizer.std"));
   initial_lstm_ = LstmNamed(t, "initial_state.lstm.", "_l0");
@@ -229,12 +234,25 @@ void RegressionNetwork::RunPhases(Buffers& w, const WorkShare& share) const {
                        w.c.data(), share);
   }
   decoder_output_.Forward(&w.h_all[B * H], T * B, w.mu_x.data(), w.first.data(), w.second.data(), share);
-  const auto [r0, r1] = share.Range(T * B);
-  for (int64_t r = r0; r < r1; ++r) {
-    const int64_t b = r % B;
-    float* row = &w.mu_x[r * D];
-    for (int64_t d = 0; d < D; ++d) {
-      row[d] = (offset_output_ ? w.x0[b * D + d] : decoder_mean_[d]) + decoder_std_[d] * row[d];
+  if (velocity_output_) {
+    // A running sum over time: split over clips, not rows, so one thread owns each sum.
+    const auto [b0, b1] = share.Range(B);
+    for (int64_t b = b0; b < b1; ++b) {
+      const float* previous = &w.x0[b * D];
+      for (int64_t t = 0; t < T; ++t) {
+        float* row = &w.mu_x[(t * B + b) * D];
+        for (int64_t d = 0; d < D; ++d) row[d] = previous[d] + step_mean_[d] + step_std_[d] * row[d];
+        previous = row;
+      }
+    }
+  } else {
+    const auto [r0, r1] = share.Range(T * B);
+    for (int64_t r = r0; r < r1; ++r) {
+      const int64_t b = r % B;
+      float* row = &w.mu_x[r * D];
+      for (int64_t d = 0; d < D; ++d) {
+        row[d] = (offset_output_ ? w.x0[b * D + d] : decoder_mean_[d]) + decoder_std_[d] * row[d];
+      }
     }
   }
 

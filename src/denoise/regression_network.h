@@ -43,8 +43,10 @@ class RegressionNetwork {
 
   int64_t state_dim_, latent_dim_, hidden_, observation_dim_;
   bool offset_output_;
+  bool velocity_output_;
   float alpha_floor_;
   std::vector<float> decoder_mean_, decoder_std_, encoder_mean_, encoder_std_;
+  std::vector<float> step_mean_, step_std_;  // "velocity" decoders only
   // q_omega
   InferenceLstm initial_lstm_;
   InferenceMlp initial_head_;

@@ -81,6 +81,23 @@ JointMap Cmu3dsMax() {
                    {{"LeftToeBase", "RightToeBase"}, {"", "left_foot", 1.0}}});
 }
 
+JointMap CmuDaz() {
+  // cgspeed's "Daz-friendly" CMU rig: hip (the root) sits 2.6 cm below the hip joints and
+  // r/lButtock at it, so neither is mapped; r/lThigh are the hip joints, r/lShin the knees,
+  // r/lFoot the ankles (the rig has no toes, so SMPL's *_foot stays free). abdomen is about
+  // where SMPL's spine1 is, chest between spine2 and spine3 (half weight on spine2).
+  return Mirrored("cmu_daz",
+                  {{"abdomen", "spine1", 0.5}, {"chest", "spine2", 0.5}, {"neck", "neck", 1.0},
+                   {"head", "head", 1.0}},
+                  {{{"lCollar", "rCollar"}, {"", "left_collar", 0.5}},
+                   {{"lShldr", "rShldr"}, {"", "left_shoulder", 1.0}},
+                   {{"lForeArm", "rForeArm"}, {"", "left_elbow", 1.0}},
+                   {{"lHand", "rHand"}, {"", "left_wrist", 1.0}},
+                   {{"lThigh", "rThigh"}, {"", "left_hip", 1.0}},
+                   {{"lShin", "rShin"}, {"", "left_knee", 1.0}},
+                   {{"lFoot", "rFoot"}, {"", "left_ankle", 1.0}}});
+}
+
 JointMap Smpl() {
   JointMap m;
   m.name = "smpl";
@@ -92,7 +109,7 @@ JointMap Smpl() {
 }  // namespace
 
 const std::vector<JointMap>& BuiltinJointMaps() {
-  static const std::vector<JointMap> maps = {Bandai(), Cmu(), Cmu3dsMax(), Smpl()};
+  static const std::vector<JointMap> maps = {Bandai(), Cmu(), Cmu3dsMax(), CmuDaz(), Smpl()};
   return maps;
 }
 

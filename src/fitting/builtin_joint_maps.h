@@ -2,6 +2,7 @@
 //  - "bandai": Bandai Namco Research Motion (joint_Root, Hips, Spine, ..., Toes_R);
 //  - "cmu": CMU subject takes as converted here (Hips, LHipJoint, LeftHip, LeftKnee, ...);
 //  - "cmu_3dsmax": cgspeed's 3dsMax-friendly CMU naming (LeftUpLeg, LeftLeg, LeftArm, ...);
+//  - "cmu_daz": cgspeed's Daz-friendly CMU naming (hip, abdomen, lThigh, lShin, lShldr, ...);
 //  - "smpl": the body's own skeleton (SMPL joint names, as export-bvh writes them).
 // docs/joint_maps.md explains each correspondence.
 #pragma once

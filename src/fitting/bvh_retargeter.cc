@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "bvh/bvh_discontinuities.h"
 #include "bvh/bvh_forward_kinematics.h"
 #include "bvh/bvh_reader.h"
 #include "bvh/bvh_skeleton_guess.h"
@@ -203,6 +204,19 @@ RetargetResult RetargetBvh(const BvhClip& clip_in, const std::string& where,
   r.up_axis = axes.up_axis;
   r.unit_scale = axes.unit_scale;
   const Eigen::Matrix3d to_world = axes.to_world;
+  BvhClip continuous;
+  if (options.trim_jumps) {
+    const BvhContinuousRange range = LongestContinuousRange(*clip, GuessBvhUnit(*clip).height, where);
+    if (range.begin > 0 || range.end < clip->num_frames()) {
+      LOG(WARNING) << where << ": " << range.jumps.size() << " jump(s) in the motion (first at frame "
+                   << range.jumps.front() << "); keeping frames " << range.begin << ".." << range.end - 1
+                   << " of " << clip->num_frames();
+      r.source_first_frame = range.begin;
+      r.jump_frames_dropped = clip->num_frames() - (range.end - range.begin);
+      continuous = SliceBvhFrames(*clip, range.begin, range.end);
+      clip = &continuous;
+    }
+  }
 
   // Targets in the world: z up, metres.
   const std::vector<Eigen::Matrix3Xd> positions = BvhForwardKinematics(*clip);

@@ -25,6 +25,9 @@ struct RetargetOptions {
   std::string up_axis;         // "x", "y", "z" (optional sign, "-y"); "": guessed
   std::string joint_map_path;  // JSON map; "": the best built-in map
   int max_frames = 0;          // fit only the first max_frames frames (0: all)
+  // Keep only the longest run of frames without a jump (bvh/bvh_discontinuities.h): drops
+  // an inserted reference pose that the motion leaves in one frame.
+  bool trim_jumps = true;
   FitOptions fit;
 };
 
@@ -39,6 +42,8 @@ struct RetargetResult {
   std::string joint_map_name;
   double unit_scale = 0.0;               // metres per BVH unit used
   std::string up_axis;                   // used, e.g. "y"
+  int source_first_frame = 0;            // the take's frame that became frame 0 (trim_jumps)
+  int jump_frames_dropped = 0;           // frames left out around jumps (trim_jumps)
   double mean_residual = 0.0;            // metres, over all frames and mapped joints
   double max_residual = 0.0;
   // Solver reports (Ceres BriefReport + totals) and wall time of the two stages.

@@ -2,6 +2,10 @@
 
 #include <cctype>
 #include <filesystem>
+#include <map>
+#include <set>
+
+#include "common/error.h"
 
 namespace mdvae {
 namespace {
@@ -54,6 +58,40 @@ DatasetSplit SplitForGroup(const std::string& group) {
   const uint64_t bucket = Fnv1a64(group) % 10;
   if (bucket < 8) return DatasetSplit::kTrain;
   return bucket == 8 ? DatasetSplit::kVal : DatasetSplit::kTest;
+}
+
+std::vector<DatasetSplit> AssignTakeSplits(const std::vector<std::string>& paths,
+                                           const std::vector<bool>& forced_test, int min_groups_to_top_up) {
+  if (paths.size() != forced_test.size()) {
+    throw MakeError("AssignTakeSplits", paths.size(), " paths but ", forced_test.size(), " forced_test flags");
+  }
+  std::map<std::string, DatasetSplit> group_split;           // group -> split
+  std::map<std::string, std::set<std::string>> folder_groups;  // folder -> its groups
+  std::vector<std::string> groups(paths.size());
+  for (size_t i = 0; i < paths.size(); ++i) {
+    groups[i] = TakeGroup(paths[i]);
+    if (forced_test[i]) continue;
+    group_split.emplace(groups[i], SplitForGroup(groups[i]));
+    folder_groups[std::filesystem::path(paths[i]).parent_path().string()].insert(groups[i]);
+  }
+  for (const auto& [folder, members] : folder_groups) {
+    if (static_cast<int>(members.size()) < min_groups_to_top_up) continue;
+    for (DatasetSplit wanted : {DatasetSplit::kTest, DatasetSplit::kVal}) {
+      const std::string* pick = nullptr;
+      bool present = false;
+      for (const std::string& g : members) {
+        const DatasetSplit s = group_split.at(g);
+        present = present || s == wanted;
+        if (s == DatasetSplit::kTrain && (pick == nullptr || Fnv1a64(g) < Fnv1a64(*pick))) pick = &g;
+      }
+      if (!present && pick != nullptr) group_split[*pick] = wanted;
+    }
+  }
+  std::vector<DatasetSplit> out(paths.size(), DatasetSplit::kTest);
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (!forced_test[i]) out[i] = group_split.at(groups[i]);
+  }
+  return out;
 }
 
 }  // namespace mdvae

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace mdvae {
 
@@ -21,5 +22,15 @@ uint64_t Fnv1a64(const std::string& text);
 
 // FNV-1a(group) mod 10: 0-7 train, 8 val, 9 test (80/10/10).
 DatasetSplit SplitForGroup(const std::string& group);
+
+// Splits for many takes at once: SplitForGroup of each take's group, except that
+// forced_test[i] puts take i in test, and within each folder of takes (a BVH's parent
+// folder) that holds at least `min_groups_to_top_up` groups, a split that got no group
+// from the hash receives one train group (the one with the smallest FNV-1a(group)), so
+// that val and test each hold a whole subject or style that training never sees, for
+// every source. paths and forced_test have one entry per take.
+std::vector<DatasetSplit> AssignTakeSplits(const std::vector<std::string>& paths,
+                                           const std::vector<bool>& forced_test,
+                                           int min_groups_to_top_up = 5);
 
 }  // namespace mdvae

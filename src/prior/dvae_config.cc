@@ -45,8 +45,9 @@ void DvaeConfig::Validate(const std::string& where) const {
   if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) {
     throw MakeError(where, "learning_rate must be positive, got ", learning_rate);
   }
-  if (decoder_output != "absolute" && decoder_output != "offset") {
-    throw MakeError(where, "decoder_output must be \"absolute\" or \"offset\", got \"", decoder_output, "\"");
+  if (decoder_output != "absolute" && decoder_output != "offset" && decoder_output != "velocity") {
+    throw MakeError(where, "decoder_output must be \"absolute\", \"offset\" or \"velocity\", got \"",
+                    decoder_output, "\"");
   }
 }
 

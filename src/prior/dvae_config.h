@@ -9,6 +9,7 @@ namespace mdvae {
 
 struct DvaeConfig {
   bool offset_output() const { return decoder_output == "offset"; }
+  bool velocity_output() const { return decoder_output == "velocity"; }
   std::string name = "paper";
   std::string comment;     // free text: why these sizes
   int state_dim = 201;     // D, the size of one frame's state x_t (motion/motion_state.h)
@@ -25,6 +26,8 @@ struct DvaeConfig {
   //              the window's first frame. Still a function of (h_t, x0), so p(x_t | z_{1:t}, x0)
   //              keeps its form; the decoder no longer has to carry x0 through d_ini and the
   //              LSTM to reproduce it (see docs/ARCHITECTURE.md, "Decoder output").
+  //  "velocity": mu_x(t) = x0 + sum_{s<=t} (step_mean + step_std * d_x(h_s)), d_x read as
+  //              the step from frame s-1 to s, scaled by the training steps' spread (docs/prior.md).
   // Configs without the key are "absolute" (checkpoints written before the key existed).
   std::string decoder_output = "absolute";
 

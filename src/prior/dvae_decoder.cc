@@ -4,8 +4,10 @@
 
 namespace mdvae {
 
-DvaeDecoderImpl::DvaeDecoderImpl(const DvaeConfig& c) : offset_output_(c.offset_output()) {
+DvaeDecoderImpl::DvaeDecoderImpl(const DvaeConfig& c)
+    : offset_output_(c.offset_output()), velocity_output_(c.velocity_output()) {
   normalizer_ = register_module("normalizer", StateNormalizer(c.state_dim));
+  if (velocity_output_) step_normalizer_ = register_module("step_normalizer", StateNormalizer(c.state_dim));
   initial_state_ = register_module(
       "initial_state", DecoderInitialState(c.state_dim, c.mlp_hidden, c.lstm_hidden));
   lstm_ = register_module("lstm", torch::nn::LSTMCell(c.latent_dim, c.lstm_hidden));
@@ -25,6 +27,12 @@ torch::Tensor DvaeDecoderImpl::Unroll(const torch::Tensor& z, const LstmState& i
 }
 
 torch::Tensor DvaeDecoderImpl::Mean(const torch::Tensor& h, const torch::Tensor& x0) {
+  if (velocity_output_) {
+    // Each step in the training steps' own scale, summed from x0: frame 1 is x0 plus one
+    // small step, so the decoder never has to carry x0's value through d_ini and the LSTM.
+    const auto steps = step_normalizer_->Denormalize(output_(h));
+    return h.dim() == 3 ? x0.unsqueeze(1) + steps.cumsum(1) : x0 + steps;
+  }
   if (!offset_output_) return normalizer_->Denormalize(output_(h));
   // The state's own std scales the displacement: unit-scale network outputs, as "absolute".
   const auto start = h.dim() == 3 ? x0.unsqueeze(1) : x0;

@@ -20,6 +20,12 @@ MotionDvaeImpl::MotionDvaeImpl(const DvaeConfig& config) : config_(config) {
 void MotionDvaeImpl::SetStateStatistics(const StateStatistics& stats) {
   decoder_->normalizer()->Set(stats.mean, stats.std);
   encoder_->normalizer()->Set(stats.mean, stats.std);
+  if (decoder_->step_normalizer()) {
+    if (!stats.step_mean.defined() || !stats.step_std.defined()) {
+      throw Error("MotionDvae", "the \"velocity\" decoder needs the statistics of the frame steps");
+    }
+    decoder_->step_normalizer()->Set(stats.step_mean, stats.step_std);
+  }
 }
 
 void MotionDvaeImpl::CheckState(const torch::Tensor& x, int64_t dims, const char* what) const {

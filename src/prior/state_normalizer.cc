@@ -32,7 +32,8 @@ void StateNormalizerImpl::Set(const torch::Tensor& mean, const torch::Tensor& st
   std_.copy_(std.reshape({D}).to(std_.dtype()));
 }
 
-StateStatistics ComputeStateStatistics(const torch::Tensor& windows, double min_std) {
+StateStatistics ComputeStateStatistics(const torch::Tensor& windows, double min_std,
+                                       double min_step_std) {
   if (!windows.defined() || windows.dim() != 3 || windows.size(0) * windows.size(1) < 2) {
     throw MakeError("ComputeStateStatistics", "windows must be [W,T+1,D] with at least 2 frames, got ",
                     windows.defined() ? windows.sizes() : c10::IntArrayRef{});
@@ -41,6 +42,12 @@ StateStatistics ComputeStateStatistics(const torch::Tensor& windows, double min_
   StateStatistics s;
   s.mean = frames.mean(0).to(windows.dtype());
   s.std = frames.std(0, /*unbiased=*/false).clamp_min(min_std).to(windows.dtype());
+  if (windows.size(1) >= 2) {
+    const auto w64 = windows.to(torch::kFloat64);
+    const auto steps = (w64.slice(1, 1) - w64.slice(1, 0, -1)).reshape({-1, windows.size(2)});
+    s.step_mean = steps.mean(0).to(windows.dtype());
+    s.step_std = steps.std(0, /*unbiased=*/false).clamp_min(min_step_std).to(windows.dtype());
+  }
   return s;
 }
 

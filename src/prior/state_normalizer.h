@@ -34,11 +34,18 @@ TORCH_MODULE(StateNormalizer);
 struct StateStatistics {
   torch::Tensor mean;  // [D]
   torch::Tensor std;   // [D], at least min_std
+  // Of the frame-to-frame steps x_t - x_{t-1} within windows (the "velocity" decoder's
+  // output scale); undefined where not computed (a model without that form ignores them).
+  torch::Tensor step_mean;  // [D]
+  torch::Tensor step_std;   // [D], at least min_step_std
 };
 
 // Mean and standard deviation per dimension over every frame of windows
 // [W, T+1, D]; std is floored at min_std (state units) so that near-constant
-// dimensions (canonical frame-0 translation) are not blown up.
-StateStatistics ComputeStateStatistics(const torch::Tensor& windows, double min_std = 1.0);
+// dimensions (canonical frame-0 translation) are not blown up. The same of the
+// steps between consecutive frames of each window, floored at min_step_std (a
+// step is ~1/30 of a second: centimetres, not tens of them).
+StateStatistics ComputeStateStatistics(const torch::Tensor& windows, double min_std = 1.0,
+                                       double min_step_std = 0.05);
 
 }  // namespace mdvae

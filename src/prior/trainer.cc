@@ -155,7 +155,16 @@ Trainer::Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody b
   torch::manual_seed(static_cast<uint64_t>(options_.seed));
   model_ = MotionDvae(config_);
   if (dist_) dist_->Broadcast(model_->parameters());
-  optimizer_ = std::make_unique<Adamax>(model_->parameters(), AdamaxOptions(config_.learning_rate));
+  if (!(options_.adamax_beta2 > 0 && options_.adamax_beta2 < 1)) {
+    throw MakeError("--train_beta2", "must be in (0, 1), got ", options_.adamax_beta2);
+  }
+  if (options_.grad_clip_norm < 0) throw MakeError("--train_grad_clip", "must be >= 0, got ", options_.grad_clip_norm);
+  if (options_.kl_anneal_epochs_of_200 < 0) {
+    throw MakeError("--train_kl_anneal", "must be >= 0, got ", options_.kl_anneal_epochs_of_200);
+  }
+  optimizer_ = std::make_unique<Adamax>(
+      model_->parameters(),
+      AdamaxOptions(config_.learning_rate).betas(std::make_tuple(0.9, options_.adamax_beta2)));
   // Each rank draws its own noise (its shard differs anyway).
   rng_ = at::make_generator<at::CPUGeneratorImpl>(
       static_cast<uint64_t>(options_.seed) * 1000003ull + 17ull * static_cast<uint64_t>(rank()) + 1);
@@ -263,7 +272,8 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
     while (p.batch < num_batches) {
       const int64_t b0 = p.batch * B, n = std::min(W, b0 + B) - b0;
       const auto [s0, s1] = ShardOfBatch(n, rank(), world());
-      kl_weight = KlAnnealingWeight(e + static_cast<double>(p.batch) / num_batches, config_.epochs);
+      kl_weight = KlAnnealingWeight(e + static_cast<double>(p.batch) / num_batches, config_.epochs,
+                                    options_.kl_anneal_epochs_of_200);
       loss_options.kl_weight = kl_weight;
       optimizer_->zero_grad();
       if (s1 > s0) {
@@ -281,6 +291,7 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
         p.epoch_sums[kWindows] += m;
       }
       if (dist_) dist_->AverageGradients(params);
+      if (options_.grad_clip_norm > 0) torch::nn::utils::clip_grad_norm_(params, options_.grad_clip_norm);
       optimizer_->step();
       ++p.batch;
       ++p.step;

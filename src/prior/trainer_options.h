@@ -19,6 +19,10 @@ struct TrainerOptions {
   int64_t max_steps = 0;             // > 0: stop after this many steps in this invocation
   double reg_weight = 1.0;           // SMPL regulariser weight (seed: 1)
   int64_t eval_batch_size = 256;     // validation batch (no gradients)
+  // Recipe knobs measured in docs/prior.md ("Ablations"); the defaults are the seed's.
+  double adamax_beta2 = 0.999;       // decay of Adamax's infinity norm u
+  double grad_clip_norm = 0.0;       // > 0: clip the global gradient norm to this before each step
+  int kl_anneal_epochs_of_200 = 50;  // KL weight 0 -> 1 over this share of a 200-epoch run (0: no annealing)
 };
 
 }  // namespace mdvae

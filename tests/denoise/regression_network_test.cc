@@ -18,7 +18,9 @@ MotionDenoiser TinyModel(const std::string& decoder_output, int seed) {
   c.decoder_output = decoder_output;
   torch::manual_seed(seed);
   MotionDvae dvae(c);
-  dvae->SetStateStatistics({torch::randn({201}) * 5, torch::rand({201}) * 3 + 0.5});
+  // The step statistics are read by the "velocity" form only.
+  dvae->SetStateStatistics({torch::randn({201}) * 5, torch::rand({201}) * 3 + 0.5, torch::randn({201}) * 0.3,
+                            torch::rand({201}) + 0.2});
   MotionDenoiser model(dvae, TinyDenoiserConfig());
   model->eval();
   return model;
@@ -54,7 +56,7 @@ void ExpectSameAsLibTorch(MotionDenoiser& model, const DenoiserBatch& batch, int
 }
 
 TEST(RegressionNetwork, MatchesTheLibTorchForwardForManyWindowsAndForOne) {
-  for (const char* form : {"absolute", "offset"}) {
+  for (const char* form : {"absolute", "offset", "velocity"}) {
     SCOPED_TRACE(form);
     MotionDenoiser model = TinyModel(form, 3);
     ExpectSameAsLibTorch(model, RandomBatch(3, 7, 4));  // sgemm path

@@ -44,6 +44,17 @@ TEST(BuiltinJointMaps, SelectsEachRigByName) {
       "neck", "left_collar", "right_collar", "head", "left_shoulder", "right_shoulder",
       "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hand", "right_hand"};
   EXPECT_EQ(SelectBuiltinJointMap(smpl, "d.bvh").name, "smpl");
+  // cgspeed's Daz-friendly rig (fingers and eyes unmapped).
+  const std::vector<std::string> daz = {"hip", "abdomen", "chest", "neck", "head", "leftEye", "rightEye",
+      "rCollar", "rShldr", "rForeArm", "rHand", "rThumb1", "rIndex1", "lCollar", "lShldr", "lForeArm",
+      "lHand", "rButtock", "rThigh", "rShin", "rFoot", "lButtock", "lThigh", "lShin", "lFoot"};
+  const JointMap& daz_map = SelectBuiltinJointMap(daz, "e.bvh");
+  EXPECT_EQ(daz_map.name, "cmu_daz");
+  const ResolvedJointMap resolved = ResolveJointMap(daz_map, daz, "cmu_daz", "e.bvh");
+  EXPECT_EQ(resolved.size(), 18);  // 4 centre joints + 7 per side; no toes, no root
+  EXPECT_EQ(BodyOf(resolved, "lThigh"), std::to_string(1));   // SMPL left_hip
+  EXPECT_EQ(BodyOf(resolved, "rShin"), std::to_string(5));    // right_knee
+  EXPECT_EQ(BodyOf(resolved, "hip"), "none");
 }
 
 TEST(BuiltinJointMaps, AnatomicalCorrespondence) {

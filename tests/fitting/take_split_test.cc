@@ -4,6 +4,8 @@
 
 #include <map>
 
+#include "common/error.h"
+
 namespace mdvae {
 namespace {
 
@@ -43,6 +45,47 @@ TEST(TakeSplit, SplitIsDeterministicAndRoughly80_10_10) {
             static_cast<DatasetSplit>(Fnv1a64("dataset-1_bow_angry") % 10 < 8 ? 0
                                       : Fnv1a64("dataset-1_bow_angry") % 10 == 8 ? 1 : 2));
   EXPECT_STREQ(DatasetSplitName(DatasetSplit::kVal), "val");
+}
+
+}  // namespace
+}  // namespace mdvae
+
+namespace mdvae {
+namespace {
+
+std::vector<std::string> TakesOfGroups(int groups) {
+  std::vector<std::string> paths;
+  for (int g = 0; g < groups; ++g) {
+    for (int take = 1; take <= 2; ++take) paths.push_back("/d/src/s0" + std::to_string(g) + "_0" + std::to_string(take) + ".bvh");
+  }
+  return paths;
+}
+
+TEST(TakeSplit, AFolderWithEnoughGroupsGetsAWholeGroupInValAndInTest) {
+  // Groups src/s00..src/s04 all hash to train (FNV-1a mod 10: 1, 0, 3, 2, 5); by FNV-1a
+  // itself src/s01 is the smallest, src/s00 the next.
+  for (int g = 0; g < 5; ++g) ASSERT_EQ(SplitForGroup("src/s0" + std::to_string(g)), DatasetSplit::kTrain);
+  const auto paths = TakesOfGroups(5);
+  const auto splits = AssignTakeSplits(paths, std::vector<bool>(paths.size(), false));
+  ASSERT_EQ(splits.size(), 10u);
+  for (size_t i = 0; i < paths.size(); ++i) {
+    const int g = static_cast<int>(i / 2);
+    const DatasetSplit want = g == 1 ? DatasetSplit::kTest : g == 0 ? DatasetSplit::kVal : DatasetSplit::kTrain;
+    EXPECT_EQ(splits[i], want) << paths[i];
+  }
+  // Four groups are below the threshold: the hash alone decides.
+  const auto few = TakesOfGroups(4);
+  for (DatasetSplit s : AssignTakeSplits(few, std::vector<bool>(few.size(), false))) EXPECT_EQ(s, DatasetSplit::kTrain);
+}
+
+TEST(TakeSplit, ForcedTestTakesStayInTestAndMismatchedFlagsAreRefused) {
+  const auto paths = TakesOfGroups(5);
+  std::vector<bool> forced(paths.size(), false);
+  forced[9] = true;  // one take of src/s04
+  const auto splits = AssignTakeSplits(paths, forced);
+  EXPECT_EQ(splits[9], DatasetSplit::kTest);
+  EXPECT_EQ(splits[8], DatasetSplit::kTrain);  // its group-mate keeps the group's split
+  EXPECT_THROW(AssignTakeSplits(paths, std::vector<bool>(3, false)), Error);
 }
 
 }  // namespace

@@ -95,6 +95,35 @@ TEST(MotionDvae, OffsetOutputIsADisplacementFromX0ScaledByTheStateStd) {
   EXPECT_TRUE(torch::allclose(absolute->Decode(x0, z).mu_x, (0.5 * std).expand({2, 4, c.state_dim})));
 }
 
+TEST(MotionDvae, VelocityOutputSumsScaledStepsFromX0) {
+  torch::manual_seed(12);
+  DvaeConfig c = TinyConfig();
+  c.decoder_output = "velocity";
+  MotionDvae model(c);
+  const auto step_mean = torch::randn({c.state_dim}) * 0.1;
+  const auto step_std = torch::rand({c.state_dim}) + 0.5;
+  model->SetStateStatistics({torch::randn({c.state_dim}), torch::rand({c.state_dim}) + 0.5, step_mean, step_std});
+  const auto x0 = torch::randn({2, c.state_dim});
+  const auto z = torch::randn({2, 4, c.latent_dim});
+  {
+    torch::NoGradGuard g;
+    model->decoder()->output()->named_parameters()["output.weight"].zero_();
+    model->decoder()->output()->named_parameters()["output.bias"].fill_(0.5);
+  }
+  // Zero weights, bias 0.5: frame t (1-based) is x0 + t * (step_mean + 0.5 * step_std).
+  const auto mu = model->Decode(x0, z).mu_x;
+  const auto step = step_mean + 0.5 * step_std;
+  for (int64_t t = 0; t < 4; ++t) {
+    EXPECT_TRUE(torch::allclose(mu.select(1, t), x0 + static_cast<double>(t + 1) * step, 1e-5, 1e-5)) << t;
+  }
+  // Without step statistics the form cannot be set up.
+  MotionDvae other(c);
+  EXPECT_THROW(other->SetStateStatistics({torch::zeros({c.state_dim}), torch::ones({c.state_dim})}), Error);
+  // The other forms have no step buffers, so their checkpoints keep their keys.
+  c.decoder_output = "offset";
+  for (const auto& b : MotionDvae(c)->named_buffers()) EXPECT_EQ(b.key().find("step_normalizer"), std::string::npos);
+}
+
 TEST(MotionDvae, SamplingIsReproducibleWithAGenerator) {
   torch::manual_seed(2);
   const DvaeConfig c = TinyConfig();

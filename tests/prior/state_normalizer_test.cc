@@ -22,6 +22,14 @@ TEST(StateNormalizer, StatisticsMatchAHandComputationAndFloorTheStd) {
   EXPECT_FLOAT_EQ(s.mean[1].item<float>(), 4.f);
   EXPECT_FLOAT_EQ(s.std[0].item<float>(), std::sqrt(5.f));  // (9+1+1+9)/4
   EXPECT_FLOAT_EQ(s.std[1].item<float>(), 0.5f);           // 0 floored
+  // Steps within windows only (1->3 and 5->7, never 3->5 across windows): 2 and 2; 0 and 0.
+  EXPECT_FLOAT_EQ(s.step_mean[0].item<float>(), 2.f);
+  EXPECT_FLOAT_EQ(s.step_mean[1].item<float>(), 0.f);
+  EXPECT_FLOAT_EQ(s.step_std[0].item<float>(), 0.05f);  // 0 floored at the default min_step_std
+  const auto uneven = torch::tensor({0.f, 1.f, 4.f}).reshape({1, 3, 1});  // steps 1 and 3
+  const StateStatistics u = ComputeStateStatistics(uneven, 0.5, 0.01);
+  EXPECT_FLOAT_EQ(u.step_mean[0].item<float>(), 2.f);
+  EXPECT_FLOAT_EQ(u.step_std[0].item<float>(), 1.f);
 }
 
 TEST(StateNormalizer, RoundTripAndBadStatisticsRefused) {
