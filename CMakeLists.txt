@@ -41,10 +41,12 @@ mdvae_module(geometry DEPS mdvae_common)
 mdvae_module(smpl DEPS mdvae_io mdvae_geometry)
 mdvae_module(bvh NO_PCH DEPS mdvae_common mdvae_geometry)
 mdvae_module(motion DEPS mdvae_io mdvae_geometry mdvae_smpl)
+# fitting/ fits a body to targets (mocap retargeting, the parameter fit of an export).
+mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion Ceres::ceres)
 mdvae_module(prior DEPS mdvae_motion mdvae_smpl BLAS::BLAS)
 mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
-mdvae_module(denoise DEPS mdvae_eval mdvae_prior mdvae_motion mdvae_smpl)
-mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion mdvae_prior mdvae_denoise Ceres::ceres)
+# denoise/ holds every denoising mode (the optimisation mode solves with Ceres).
+mdvae_module(denoise DEPS mdvae_eval mdvae_prior mdvae_motion mdvae_smpl Ceres::ceres)
 
 # One library target for users of the project.
 add_library(mdvae_lib INTERFACE)

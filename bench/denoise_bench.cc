@@ -3,9 +3,9 @@
 // state packing, the smoothed observation's IK for the canonical frames (as the shipped
 // model: bench_denoise_fixtures.h), windows, both predictors, encoder, decoder, body joints (M_beta),
 // variance fusion, stitching.
-//  - BM_DenoiseBatched/<config>/<clips>/<stride>/<ik iterations>: RegressionDenoiseBatch over
+//  - BM_DenoiseBatched/<config>/<clips>/<stride>/<ik iterations>: regression Denoise over
 //    many clips of 300 frames (their windows share forward passes of DenoiseOptions::batch_size);
-//  - BM_DenoiseOneClip/<config>/<threads>/<ik iterations>: RegressionDenoise of one 1 s
+//  - BM_DenoiseOneClip/<config>/<threads>/<ik iterations>: regression Denoise of one 1 s
 //    clip (30 frames = one window), the latency a user sees per short clip.
 // Counters: items_per_second = output frames per wall-clock second; net_GFLOPs = the
 // network's matmul FLOPs (NetworkFlopsPerWindow) per wall-clock second over the whole
@@ -21,7 +21,7 @@
 #include <cmath>
 
 #include "common/blas_threads.h"
-#include "denoise/regression_denoise.h"
+#include "denoise/denoise.h"
 #include "motion/motion_state.h"
 #include "motion/windows.h"
 #include "prior/dvae_config.h"
@@ -82,7 +82,7 @@ void BM_DenoiseBatched(benchmark::State& state) {
   options.stride = stride;
   options.ik.iterations = static_cast<int>(state.range(3));
   options.workers = state.range(6);
-  for (auto _ : state) benchmark::DoNotOptimize(RegressionDenoiseBatch(model, Body(), obs, names, options));
+  for (auto _ : state) benchmark::DoNotOptimize(Denoise(model, Body(), obs, names, options));
   const DvaeConfig& c = model->dvae()->config();
   const double windows = static_cast<double>(clips * WindowsOf(frames, c.window, stride));
   state.SetItemsProcessed(state.iterations() * clips * frames);
@@ -105,7 +105,7 @@ void BM_DenoiseOneClip(benchmark::State& state) {
   DenoiseOptions options;
   options.ik.iterations = static_cast<int>(state.range(2));
   options.network_threads = static_cast<int>(state.range(4));
-  for (auto _ : state) benchmark::DoNotOptimize(RegressionDenoise(model, Body(), obs, "bench", options));
+  for (auto _ : state) benchmark::DoNotOptimize(Denoise(model, Body(), obs, "bench", options));
   const DvaeConfig& c = model->dvae()->config();
   state.SetItemsProcessed(state.iterations() * 30);
   state.counters["net_GFLOPs"] = benchmark::Counter(NetworkFlopsPerWindow(c, 29) * 1e-9,

@@ -1,4 +1,4 @@
-// Where regression-mode time goes: each stage of RegressionDenoiseBatch timed alone, on the
+// Where regression-mode time goes: each stage of a regression Denoise timed alone, on the
 // same inputs as denoise_bench (64 clips of 300 frames, and one 1-s clip; random `cpu`
 // weights, open body, 4 cm joint noise), stride 30, all intra-op threads:
 //  - BM_StageClipFromObservation: PrepareObservation, betas from bone lengths, joint IK,
@@ -18,7 +18,7 @@
 
 #include "bench_denoise_fixtures.h"
 #include "denoise/denoise_result_assembly.h"
-#include "denoise/regression_denoise.h"
+#include "denoise/inference_options.h"
 #include "denoise/state_joints.h"
 #include "denoise/variance_fusion.h"
 #include "motion/motion_state.h"
@@ -49,8 +49,8 @@ struct StageInput {
 
 std::vector<ObservationClip> Clips(const std::vector<Observation>& observations) {
   std::vector<ObservationClip> clips;
-  const JointIkOptions ik = ResolveIkOptions({}, Model()->config());
-  for (const auto& o : observations) clips.push_back(ClipFromObservation(o, Body(), "bench", ik));
+  const double sigma = Model()->config().canonical_sigma_frames;
+  for (const auto& o : observations) clips.push_back(ClipFromObservation(o, Body(), "bench", {}, sigma));
   return clips;
 }
 
@@ -137,7 +137,7 @@ void BM_StageAssemble(benchmark::State& state) {
   const auto v = InverseGammaMean(out.noise.alpha, out.noise.beta);
   e.fused = FuseEstimate(e.decoded, in.batch.y, in.batch.mask, v, 1.0);
   e.variance = v.reshape({v.size(0), v.size(1), 22, 3}).mean(-1);
-  const TemporalFusionOptions fusion = FusionOptionsOf(Model()->config());
+  const TemporalFusionOptions fusion = FusionOptionsOf(InferenceOptionsOf(Model()->config()));
   for (auto _ : state) {
     int64_t first = 0;
     for (size_t c = 0; c < in.windows.size(); ++c) {

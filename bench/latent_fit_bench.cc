@@ -1,4 +1,4 @@
-// Optimisation-mode speed (fitting/latent_fit.h) with random weights on data/body/neutral.npz,
+// Optimisation-mode speed (denoise/latent_fit.h) with random weights on data/body/neutral.npz,
 // one 1-s clip (30 frames at 30 Hz = one window, T = 29), for the "cpu" and "paper" configs:
 //  - BM_LatentFitForwardBackward/<frames>: one LatentFitProblem::Evaluate with gradient, i.e.
 //    one forward + backward pass through decoder, prior and body (the per-iteration floor), for a
@@ -10,7 +10,7 @@
 //    per_iter_over_fb = seconds per iteration / seconds of one forward+backward (goal <= 1.5).
 //  - BM_ShippedModelBudget/I: the shipped model (data/models/default) on one second (frames
 //    30..59) of each committed sample clip (data/samples: 4 cm and estimator noise),
-//    OptimizeDenoise with at most I iterations; counters: solve_s, cost_drop_share (the
+//    optimize-mode Denoise with at most I iterations; counters: solve_s, cost_drop_share (the
 //    share of the 100-iteration cost drop reached), fused and decoded MPJPE (mm) against the
 //    sample's ground truth: how many iterations the accuracy of 100 needs.
 // Wall clock; the machine's load changes the numbers (run with --benchmark_repetitions).
@@ -24,7 +24,8 @@
 
 #include "denoise/denoiser_checkpoint.h"
 #include "denoise/observation_clip.h"
-#include "fitting/latent_fit.h"
+#include "denoise/denoise.h"
+#include "denoise/latent_fit.h"
 #include "motion/motion_state.h"
 #include "prior/dvae_config.h"
 #include "prior/state_normalizer.h"
@@ -119,7 +120,7 @@ void BM_LatentFitCost(benchmark::State& state, const std::string& config) {
 void BM_LatentFitSolve(benchmark::State& state, const std::string& config) {
   Fixture& f = Get(config);
   LatentFitOptions options;
-  options.max_iterations = static_cast<int>(state.range(0));
+  options.solver.max_num_iterations = static_cast<int>(state.range(0));
   options.log = false;
   LatentFitSummary last;
   for (auto _ : state) {
@@ -129,10 +130,10 @@ void BM_LatentFitSolve(benchmark::State& state, const std::string& config) {
   WarmStartLatents(f.model, Body(), f.windows.batch, LatentWarmStart::kRegression, &x0, &z);
   const LatentFitProblem p(f.model->dvae(), Body(), f.windows.batch, LatentNoiseModel{});
   const double fb = ForwardBackwardSeconds(p, p.Pack(x0, z), 5);
-  const double per_iter = last.solve_seconds / std::max(1, last.iterations);
-  state.counters["iterations"] = last.iterations;
-  state.counters["gradients"] = last.gradient_evaluations;
-  state.counters["solve_s"] = last.solve_seconds;
+  const double per_iter = last.solver.total_time_in_seconds / std::max(1, last.iterations());
+  state.counters["iterations"] = last.iterations();
+  state.counters["gradients"] = last.solver.num_gradient_evaluations;
+  state.counters["solve_s"] = last.solver.total_time_in_seconds;
   state.counters["s_per_iter"] = per_iter;
   state.counters["fb_s"] = fb;
   state.counters["per_iter_over_fb"] = per_iter / fb;
@@ -157,11 +158,12 @@ const std::vector<ShippedCase>& ShippedCases() {
       o.joints = o.joints.narrow(0, 30, 30).contiguous();
       o.mask = o.mask.narrow(0, 30, 30).contiguous();
       o.gt_joints = o.gt_joints.narrow(0, 30, 30).contiguous();
-      LatentFitOptions options;
-      options.log = false;
-      LatentFitSummary s;
-      OptimizeDenoise(ShippedModel(), Body(), o, name, options, &s);  // 100 iterations
-      v.push_back({o, s.initial_cost, s.final_cost});
+      DenoiseOptions options;
+      options.mode = DenoiseMode::kOptimize;
+      options.latent_fit.log = false;
+      DenoiseSummary s;
+      Denoise(ShippedModel(), Body(), o, name, options, &s);  // 100 iterations
+      v.push_back({o, s.latent_fit.initial_cost, s.latent_fit.final_cost});
     }
     return v;
   }();
@@ -174,16 +176,18 @@ double MpjpeMm(const torch::Tensor& a, const torch::Tensor& b) {
 
 void BM_ShippedModelBudget(benchmark::State& state) {
   const auto& cases = ShippedCases();
-  LatentFitOptions options;
-  options.max_iterations = static_cast<int>(state.range(0));
-  options.log = false;
+  DenoiseOptions options;
+  options.mode = DenoiseMode::kOptimize;
+  options.latent_fit.solver.max_num_iterations = static_cast<int>(state.range(0));
+  options.latent_fit.log = false;
   double solve = 0, share = 0, fused = 0, decoded = 0;
   for (auto _ : state) {
     solve = share = fused = decoded = 0;
     for (const ShippedCase& c : cases) {
-      LatentFitSummary s;
-      const DenoiseResult r = OptimizeDenoise(ShippedModel(), Body(), c.obs, "sample", options, &s);
-      solve += s.solve_seconds / cases.size();
+      DenoiseSummary summary;
+      const DenoiseResult r = Denoise(ShippedModel(), Body(), c.obs, "sample", options, &summary);
+      const LatentFitSummary& s = summary.latent_fit;
+      solve += s.solver.total_time_in_seconds / cases.size();
       share += (c.initial_cost - s.final_cost) / (c.initial_cost - c.cost_at_100) / cases.size();
       fused += MpjpeMm(r.joints, c.obs.gt_joints) / cases.size();
       decoded += MpjpeMm(r.decoded_joints, c.obs.gt_joints) / cases.size();

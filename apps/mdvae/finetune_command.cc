@@ -91,8 +91,8 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   std::vector<std::string> too_short;
   for (const std::string& file : NpzFiles(FLAGS_noisy)) {
     ObservationClip clip = config.observation == "smpl" ? ClipFromSequence(ReadAmass(file), body, file)
-                                                        : ClipFromObservation(ReadObservation(file), body, file,
-                                                                              ResolveIkOptions({}, config));
+                                                        : ClipFromObservation(ReadObservation(file), body, file, {},
+                                                                              config.canonical_sigma_frames);
     // A corpus may hold takes shorter than one window: they cannot train, so they are
     // listed and left out rather than failing the whole run.
     if (clip.num_frames() < config.window + 1) {

@@ -13,14 +13,6 @@
 
 namespace mdvae {
 
-TemporalFusionOptions FusionOptionsOf(const DenoiserConfig& config) {
-  TemporalFusionOptions o;
-  o.observation_sigma_frames = config.fusion_observation_sigma_frames;
-  o.decoder_sigma_frames = config.fusion_decoder_sigma_frames;
-  o.decoder_variance = config.decoder_variance_cm2 / (kStateUnitsPerMetre * kStateUnitsPerMetre);
-  return o;
-}
-
 namespace {
 
 // Rows [first, first + count) of a [W,L,C] tensor as contiguous float64 [count*L*C].

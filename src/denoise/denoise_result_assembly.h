@@ -9,7 +9,7 @@
 
 #include "denoise/observation.h"
 #include "denoise/observation_clip.h"
-#include "denoise/regression_denoise.h"
+#include "denoise/denoise_result.h"
 #include "denoise/temporal_fusion.h"
 #include "motion/motion_sequence.h"
 
@@ -22,9 +22,6 @@ struct WindowEstimates {
   torch::Tensor fused;     // [W,L,66] Eq. 11 estimate, cm (needed only when the fusion is per frame)
   torch::Tensor variance;  // [W,L,22] E[v] averaged over x, y, z, cm^2
 };
-
-// The model's temporal fusion settings in metres (the unit of DenoiseResult's joints).
-TemporalFusionOptions FusionOptionsOf(const DenoiserConfig& config);
 
 // 30 Hz result of the clip from its windows' estimates (rows [first, first + W) of each
 // tensor, W = windows.starts.size()). The fused joints: the windows' Eq. 11 estimates stitched

@@ -1,11 +1,13 @@
 #include "denoise/denoiser_checkpoint.h"
 
 #include <filesystem>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "denoise/inference_options.h"
 #include "io/npz.h"
 #include "prior/dvae_config.h"
 
@@ -25,10 +27,16 @@ void SaveDenoiser(const std::string& path, MotionDenoiser& model, int64_t epoch)
   WriteNpz(path, npz);
 }
 
-MotionDenoiser LoadDenoiser(const std::string& path) {
+namespace {
+
+// The model of the file, built with the file's config after `adjust` (when given) has seen it:
+// the config is the model's for good once it is built.
+MotionDenoiser LoadDenoiserAdjusted(const std::string& path,
+                                    const std::function<void(DenoiserConfig*)>& adjust) {
   const Npz npz = ReadNpz(path);
   const DvaeConfig prior = DvaeConfigFromJson(npz.Get("prior_config").text, path + ": 'prior_config'");
-  const DenoiserConfig config = DenoiserConfigFromJson(npz.Get("config").text, path + ": 'config'");
+  DenoiserConfig config = DenoiserConfigFromJson(npz.Get("config").text, path + ": 'config'");
+  if (adjust) adjust(&config);
   MotionDenoiser model(MotionDvae(prior), config);
   torch::NoGradGuard no_grad;
   auto load = [&](const torch::OrderedDict<std::string, torch::Tensor>& named) {
@@ -48,25 +56,30 @@ MotionDenoiser LoadDenoiser(const std::string& path) {
   return model;
 }
 
+}  // namespace
+
+MotionDenoiser LoadDenoiser(const std::string& path) { return LoadDenoiserAdjusted(path, nullptr); }
+
 MotionDenoiser LoadDenoiserFolder(const std::string& model_dir) {
-  MotionDenoiser model = LoadDenoiser(FindDenoiserCheckpoint(model_dir));
+  const std::string checkpoint = FindDenoiserCheckpoint(model_dir);
   const std::filesystem::path json_path = std::filesystem::path(model_dir) / "denoiser.json";
-  if (!std::filesystem::exists(json_path)) return model;
+  if (!std::filesystem::exists(json_path)) return LoadDenoiser(checkpoint);
   const std::string where = json_path.string();
   const DenoiserConfig json = DenoiserConfigFromJson(ReadFileToString(where), where);
-  // Compare everything else through the serialised form, with the inference settings taken over.
-  DenoiserConfig expected = model->config();
-  CopyInferenceSettings(json, &expected);
-  const auto a = nlohmann::json::parse(DenoiserConfigToJson(expected));
-  const auto b = nlohmann::json::parse(DenoiserConfigToJson(json));
-  for (const auto& [key, value] : a.items()) {
-    if (b[key] != value) {
-      throw MakeError(where, "'", key, "' is ", b[key].dump(), " but the checkpoint was fine-tuned with ",
-                      value.dump(), " (a denoiser.json of another model?)");
+  return LoadDenoiserAdjusted(checkpoint, [&](DenoiserConfig* config) {
+    // Compare everything else through the serialised form, with the inference settings taken over.
+    DenoiserConfig expected = *config;
+    SetInferenceOptions(InferenceOptionsOf(json), &expected);
+    const auto a = nlohmann::json::parse(DenoiserConfigToJson(expected));
+    const auto b = nlohmann::json::parse(DenoiserConfigToJson(json));
+    for (const auto& [key, value] : a.items()) {
+      if (b[key] != value) {
+        throw MakeError(where, "'", key, "' is ", b[key].dump(), " but the checkpoint was fine-tuned with ",
+                        value.dump(), " (a denoiser.json of another model?)");
+      }
     }
-  }
-  model->SetInferenceSettings(json, where);
-  return model;
+    *config = expected;
+  });
 }
 
 std::string FindDenoiserCheckpoint(const std::string& model_dir) {

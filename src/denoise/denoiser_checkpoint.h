@@ -20,12 +20,11 @@ void SaveDenoiser(const std::string& path, MotionDenoiser& model, int64_t epoch)
 MotionDenoiser LoadDenoiser(const std::string& path);
 // MODEL_DIR/best.npz if present, else MODEL_DIR/checkpoint.npz; throws if neither exists.
 std::string FindDenoiserCheckpoint(const std::string& model_dir);
-// The model of a folder: FindDenoiserCheckpoint's weights, with the inference settings
-// (decoder_variance_cm2, canonical_sigma_frames) of MODEL_DIR/denoiser.json when present, so
-// that a value tuned after fine-tuning is set by editing that file (session 3 shipped a json
-// with 16 cm^2 that nothing read: the checkpoint's 6.85 ran). Any other key of the json that
-// differs from the checkpoint's config throws "MODEL_DIR/denoiser.json: ..." (a json from
-// another model).
+// The model of a folder: FindDenoiserCheckpoint's weights, built with the inference settings
+// (denoise/inference_options.h) of MODEL_DIR/denoiser.json when present, so that a value tuned
+// after fine-tuning is set by editing that file; they are what Denoise uses unless its options
+// say otherwise. Any other key of the json that differs from the checkpoint's config throws
+// "MODEL_DIR/denoiser.json: ..." (a json from another model).
 MotionDenoiser LoadDenoiserFolder(const std::string& model_dir);
 
 }  // namespace mdvae

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "denoise/inference_options.h"
 
 namespace mdvae {
 
@@ -17,23 +18,8 @@ void DenoiserConfig::Validate(const std::string& where) const {
   if (!(noise_prior_lambda > 0)) throw MakeError(where, "noise_prior_lambda must be > 0");
   if (!(noise_prior_scale_cm > 0)) throw MakeError(where, "noise_prior_scale_cm must be > 0");
   if (!(alpha_floor > 0)) throw MakeError(where, "alpha_floor must be > 0");
-  if (!(decoder_variance_cm2 > 0) || !std::isfinite(decoder_variance_cm2)) {
-    throw MakeError(where, "decoder_variance_cm2 must be > 0, got ", decoder_variance_cm2);
-  }
-  if (!(canonical_sigma_frames >= 0) || !std::isfinite(canonical_sigma_frames)) {
-    throw MakeError(where, "canonical_sigma_frames must be >= 0, got ", canonical_sigma_frames);
-  }
-  for (double w : {fusion_observation_sigma_frames, fusion_decoder_sigma_frames}) {
-    if (!(w >= 0) || !std::isfinite(w)) throw MakeError(where, "fusion kernel widths must be >= 0, got ", w);
-  }
+  InferenceOptionsOf(*this).Validate(where);
   if (window < 1 || stride < 1) throw MakeError(where, "window and stride must be >= 1");
-}
-
-void CopyInferenceSettings(const DenoiserConfig& from, DenoiserConfig* to) {
-  to->decoder_variance_cm2 = from.decoder_variance_cm2;
-  to->canonical_sigma_frames = from.canonical_sigma_frames;
-  to->fusion_observation_sigma_frames = from.fusion_observation_sigma_frames;
-  to->fusion_decoder_sigma_frames = from.fusion_decoder_sigma_frames;
 }
 
 std::string DenoiserConfigToJson(const DenoiserConfig& c) {

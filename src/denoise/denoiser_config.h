@@ -50,10 +50,6 @@ struct DenoiserConfig {
   void Validate(const std::string& where) const;
 };
 
-// The settings denoising reads that fine-tuning did not depend on (MODEL_DIR/denoiser.json may
-// change them): decoder_variance_cm2, canonical_sigma_frames and the two fusion widths.
-void CopyInferenceSettings(const DenoiserConfig& from, DenoiserConfig* to);
-
 std::string DenoiserConfigToJson(const DenoiserConfig& config);
 // Unknown keys or wrong types throw mdvae::Error("<where>: ...").
 DenoiserConfig DenoiserConfigFromJson(const std::string& text, const std::string& where);

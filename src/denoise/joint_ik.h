@@ -29,10 +29,6 @@ struct JointIkOptions {
   int iterations = 0;
   double pose_prior_weight = 0.5; // per unit^2 of a body joint's 6D deviation from identity
   int64_t chunk_frames = 2048;
-  // Not IK proper: ClipFromObservation also runs the IK on the joints smoothed by a Gaussian
-  // of this many frames, for the windows' canonical frames (DenoiserConfig::
-  // canonical_sigma_frames). < 0: the denoiser's own value (ResolveIkOptions); 0: none.
-  double canonical_sigma_frames = -1.0;
 };
 
 // joints [N,22,3] metres world (filled, finite), mask [N,22] (bool; 0 = no data term),

@@ -5,21 +5,6 @@
 
 namespace mdvae {
 
-void CheckDenoiserBatch(const DenoiserBatch& batch, int64_t state_dim, int64_t observation_dim) {
-  const auto& s = batch.states;
-  if (!s.defined() || s.dim() != 3 || s.size(2) != state_dim || s.size(1) < 2) {
-    throw MakeError("MotionDenoiser", "states must be [B,T+1,", state_dim, "] with T >= 1, got ",
-                    s.defined() ? s.sizes() : c10::IntArrayRef{});
-  }
-  const std::vector<int64_t> obs_shape{s.size(0), s.size(1), observation_dim};
-  if (!batch.y.defined() || !batch.mask.defined() || batch.y.sizes() != c10::IntArrayRef(obs_shape) ||
-      batch.mask.sizes() != c10::IntArrayRef(obs_shape)) {
-    throw MakeError("MotionDenoiser", "y and mask must be ", c10::IntArrayRef(obs_shape), ", got ",
-                    batch.y.defined() ? batch.y.sizes() : c10::IntArrayRef{}, " and ",
-                    batch.mask.defined() ? batch.mask.sizes() : c10::IntArrayRef{});
-  }
-}
-
 MotionDenoiserImpl::MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& config)
     : config_(config), regression_cache_(std::make_shared<RegressionNetworkCache>()) {
   config_.Validate("denoiser config");
@@ -36,37 +21,6 @@ MotionDenoiserImpl::MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& co
   for (auto& p : dvae_->decoder()->parameters()) p.set_requires_grad(false);
   for (auto& p : dvae_->prior()->parameters()) p.set_requires_grad(false);
   train(true);
-}
-
-// An inference setting changed on a copy, validated, then kept (a refused value changes nothing).
-void MotionDenoiserImpl::SetSetting(double DenoiserConfig::*field, double value, const char* flag) {
-  DenoiserConfig c = config_;
-  c.*field = value;
-  c.Validate(flag);
-  config_ = c;
-}
-
-void MotionDenoiserImpl::SetDecoderVariance(double cm2) {
-  SetSetting(&DenoiserConfig::decoder_variance_cm2, cm2, "--decoder_variance_cm2");
-}
-
-void MotionDenoiserImpl::SetCanonicalSigmaFrames(double frames) {
-  SetSetting(&DenoiserConfig::canonical_sigma_frames, frames, "--canonical_sigma_frames");
-}
-
-void MotionDenoiserImpl::SetFusionObservationSigmaFrames(double frames) {
-  SetSetting(&DenoiserConfig::fusion_observation_sigma_frames, frames, "--fusion_observation_sigma_frames");
-}
-
-void MotionDenoiserImpl::SetFusionDecoderSigmaFrames(double frames) {
-  SetSetting(&DenoiserConfig::fusion_decoder_sigma_frames, frames, "--fusion_decoder_sigma_frames");
-}
-
-void MotionDenoiserImpl::SetInferenceSettings(const DenoiserConfig& from, const std::string& where) {
-  DenoiserConfig c = config_;
-  CopyInferenceSettings(from, &c);
-  c.Validate(where);
-  config_ = c;
 }
 
 void MotionDenoiserImpl::train(bool on) {

@@ -11,19 +11,12 @@
 #include <memory>
 #include <vector>
 
+#include "denoise/denoiser_batch.h"
 #include "denoise/denoiser_config.h"
 #include "denoise/denoiser_networks.h"
 #include "prior/motion_dvae.h"
 
 namespace mdvae {
-
-// One batch of windows, all canonical from each window's noisy first frame.
-struct DenoiserBatch {
-  torch::Tensor states;  // [B,L,D] observation states s_{0:T} (L = T+1)
-  torch::Tensor y;       // [B,L,66] observed joints, cm (missing entries already filled)
-  torch::Tensor mask;    // [B,L,66] 1 observed / 0 missing (float)
-  torch::Tensor betas;   // [B,K] or undefined (mean shape)
-};
 
 struct DenoiserOutput {
   GaussianParams x0;        // q_omega: [B,D]
@@ -34,10 +27,6 @@ struct DenoiserOutput {
   torch::Tensor h;          // [B,L,H] decoder hidden states h_0 = d_ini(x0).h, h_1..h_T
   InverseGammaParams noise; // [B,L,66] for t = 0..T
 };
-
-// Throws "MotionDenoiser: ..." unless states are [B,T+1,state_dim] with T >= 1 and y and mask
-// [B,T+1,observation_dim].
-void CheckDenoiserBatch(const DenoiserBatch& batch, int64_t state_dim, int64_t observation_dim);
 
 class RegressionNetwork;
 class RegressionNetworkCache;
@@ -62,24 +51,12 @@ class MotionDenoiserImpl : public torch::nn::Module {
   // Keeps the frozen decoder and prior in eval mode whatever `on` says.
   void train(bool on = true) override;
 
+  // The settings it was built with; the inference settings among them are only the defaults
+  // of Denoise (denoise/inference_options.h), which takes them with each call.
   const DenoiserConfig& config() const { return config_; }
-  // Inference-time override of sigma_x^2 in Eq. 11 (`mdvae denoise --decoder_variance_cm2`);
-  // throws mdvae::Error unless > 0.
-  void SetDecoderVariance(double cm2);
-  // Inference-time override of canonical_sigma_frames (`mdvae denoise --canonical_sigma_frames`);
-  // throws mdvae::Error unless >= 0.
-  void SetCanonicalSigmaFrames(double frames);
-  // Inference-time overrides of the temporal fusion's widths (`--fusion_observation_sigma_frames`,
-  // `--fusion_decoder_sigma_frames`); throw mdvae::Error unless >= 0.
-  void SetFusionObservationSigmaFrames(double frames);
-  void SetFusionDecoderSigmaFrames(double frames);
-  // All of CopyInferenceSettings's fields from `from` (MODEL_DIR/denoiser.json), validated.
-  void SetInferenceSettings(const DenoiserConfig& from, const std::string& where);
   MotionDvae dvae() const { return dvae_; }
 
  private:
-  void SetSetting(double DenoiserConfig::*field, double value, const char* flag);
-
   DenoiserConfig config_;
   MotionDvae dvae_{nullptr};
   InitialStatePredictor initial_state_{nullptr};

@@ -62,7 +62,8 @@ torch::Tensor ObservedSomewhere(const torch::Tensor& mask) {
 }  // namespace
 
 ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& body,
-                                    const std::string& where, const JointIkOptions& ik) {
+                                    const std::string& where, const JointIkOptions& ik,
+                                    double canonical_sigma_frames) {
   const Observation prepared = PrepareObservation(obs, where);
   ObservationClip clip;
   clip.name = where;
@@ -81,17 +82,17 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
     // The analytic IK alone (regression mode): plain loops, the same values to rounding
     // (denoise/analytic_clip_states.h).
     clip.states = AnalyticIkStates(body, clip.joints, ik_weights, clip.betas);
-    if (ik.canonical_sigma_frames > 0) {
+    if (canonical_sigma_frames > 0) {
       clip.frame_transforms =
-          SmoothedRootCanonicalTransforms(body, clip.joints, ik_weights, clip.betas, ik.canonical_sigma_frames);
+          SmoothedRootCanonicalTransforms(body, clip.joints, ik_weights, clip.betas, canonical_sigma_frames);
     }
     return clip;
   }
   const MotionSequence seq = FitJointsIk(body, clip.joints, ik_weights, clip.betas, kDefaultTargetFps, ik);
   clip.states = StateFromSequence(seq, body, torch::kFloat32);
-  if (ik.canonical_sigma_frames > 0) {
+  if (canonical_sigma_frames > 0) {
     GaussianSmootherOptions smooth;
-    smooth.sigma_frames = ik.canonical_sigma_frames;
+    smooth.sigma_frames = canonical_sigma_frames;
     auto smoothed = GaussianSmoothJoints(clip.joints, ik_weights, smooth);
     smoothed = torch::where(torch::isfinite(smoothed), smoothed, clip.joints);  // never-observed joints
     // Only the root of each frame matters here, so no states (FK); the pelvis is trans +
@@ -102,11 +103,6 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
         frames.trans + RestPelvis(body, clip.betas.to(torch::kFloat64).reshape({-1})));
   }
   return clip;
-}
-
-JointIkOptions ResolveIkOptions(JointIkOptions ik, const DenoiserConfig& config) {
-  if (ik.canonical_sigma_frames < 0) ik.canonical_sigma_frames = config.canonical_sigma_frames;
-  return ik;
 }
 
 ObservationClip ClipFromSequence(const MotionSequence& input, const BodyModel& body,
@@ -158,24 +154,6 @@ ClipWindows MakeClipWindows(const ObservationClip& clip, int64_t T, int64_t stri
                         ? clip.betas.to(torch::kFloat32).view({1, -1}).expand({count, -1}).contiguous()
                         : torch::zeros({count, 1}, torch::kFloat32);
   return out;
-}
-
-DenoiserBatch ConcatBatches(const std::vector<DenoiserBatch>& batches) {
-  std::vector<torch::Tensor> s, y, m, b;
-  int64_t k = 1;
-  for (const auto& x : batches) k = std::max<int64_t>(k, x.betas.size(1));
-  for (const auto& x : batches) {
-    s.push_back(x.states);
-    y.push_back(x.y);
-    m.push_back(x.mask);
-    b.push_back(torch::constant_pad_nd(x.betas, {0, k - x.betas.size(1)}));
-  }
-  return {torch::cat(s), torch::cat(y), torch::cat(m), torch::cat(b)};
-}
-
-DenoiserBatch SelectBatch(const DenoiserBatch& batch, const torch::Tensor& index) {
-  return {batch.states.index_select(0, index), batch.y.index_select(0, index),
-          batch.mask.index_select(0, index), batch.betas.index_select(0, index)};
 }
 
 }  // namespace mdvae

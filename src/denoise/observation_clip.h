@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "denoise/joint_ik.h"
-#include "denoise/motion_denoiser.h"
+#include "denoise/denoiser_batch.h"
 #include "denoise/observation.h"
 #include "motion/canonical_frame.h"
 #include "motion/motion_sequence.h"
@@ -18,7 +18,6 @@
 namespace mdvae {
 
 class BodyModel;
-struct DenoiserConfig;
 
 struct ObservationClip {
   std::string name;      // file it came from (error messages, output names)
@@ -27,8 +26,8 @@ struct ObservationClip {
   torch::Tensor mask;    // [N,22] bool
   torch::Tensor betas;   // [K] float64 (K may be 0: mean shape)
   // One per frame, or empty (= the states' own): the transforms that canonicalise a window
-  // starting there, from the root of the IK of the smoothed joints
-  // (JointIkOptions::canonical_sigma_frames).
+  // starting there, from the root of the IK of the smoothed joints (ClipFromObservation's
+  // canonical_sigma_frames).
   std::vector<CanonicalTransform> frame_transforms;
   int64_t num_frames() const { return states.size(0); }
 };
@@ -43,11 +42,13 @@ torch::Tensor ResampleLinear(const torch::Tensor& values, double src_fps, double
 // every input frame it blends is), runs the joint IK and packs states. Betas: the
 // observation's `betas` when present (the mean observed shape), else fitted to the bone
 // lengths (denoise/shape_from_joints.h).
-// Throws "<where>: ..." for an empty, all-missing or single-frame clip.
+// canonical_sigma_frames > 0: each window's canonical frame comes from the IK of the joints
+// smoothed by a Gaussian of that many frames (InferenceOptions::canonical_sigma_frames; one
+// noisy frame's heading is far off, while the prior only saw heading 0 at x_0); 0: the raw
+// observation's. Throws "<where>: ..." for an empty, all-missing or single-frame clip.
 ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& body,
-                                    const std::string& where, const JointIkOptions& ik = {});
-// `ik` with canonical_sigma_frames < 0 replaced by the denoiser's own.
-JointIkOptions ResolveIkOptions(JointIkOptions ik, const DenoiserConfig& config);
+                                    const std::string& where, const JointIkOptions& ik = {},
+                                    double canonical_sigma_frames = 0.0);
 // SMPL-parameter observations: states via StateFromSequence, joints = their FK, mask all 1.
 ObservationClip ClipFromSequence(const MotionSequence& seq, const BodyModel& body,
                                  const std::string& where);
@@ -62,9 +63,5 @@ struct ClipWindows {
 // Windows of T+1 frames (one window of N frames when N < T+1). cover_end adds a last window
 // ending at frame N-1 (inference). Throws for N < 2.
 ClipWindows MakeClipWindows(const ObservationClip& clip, int64_t T, int64_t stride, bool cover_end);
-
-// Concatenates the batches of several clips along dimension 0 (same L).
-DenoiserBatch ConcatBatches(const std::vector<DenoiserBatch>& batches);
-DenoiserBatch SelectBatch(const DenoiserBatch& batch, const torch::Tensor& index);
 
 }  // namespace mdvae

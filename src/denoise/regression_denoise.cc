@@ -11,7 +11,6 @@
 #include "denoise/denoise_result_assembly.h"
 #include "denoise/state_joints.h"
 #include "denoise/variance_fusion.h"
-#include "io/npz.h"
 #include "motion/motion_state.h"
 #include "motion/resample.h"
 #include "motion/windows.h"
@@ -20,12 +19,12 @@
 namespace mdvae {
 namespace {
 
-WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const DenoiserBatch& batch,
-                           int64_t batch_size, int network_threads) {
+WindowEstimates RunWindows(const MotionDenoiser& model, const BodyModel& body, const DenoiserBatch& batch,
+                           const InferenceOptions& inference, int64_t batch_size, int network_threads) {
   const int64_t count = batch.states.size(0), length = batch.states.size(1);
   std::vector<torch::Tensor> states, decoded, fused, variance;
   // The temporal fusion replaces the windows' own Eq. 11 estimate: only computed when used.
-  const bool per_frame = FusionOptionsOf(model->config()).PerFrame();
+  const bool per_frame = FusionOptionsOf(inference).PerFrame();
   // Passes of equal size (80 windows: 2 x 40, not 64 + 16): a small last pass runs its
   // GEMMs at a fraction of the rate.
   const int64_t passes = (count + batch_size - 1) / batch_size;
@@ -41,7 +40,7 @@ WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const D
     const auto v = InverseGammaMean(out.noise.alpha, out.noise.beta);  // cm^2
     states.push_back(x);
     decoded.push_back(m);
-    if (per_frame) fused.push_back(FuseEstimate(m, b.y, b.mask, v, model->config().decoder_variance_cm2));
+    if (per_frame) fused.push_back(FuseEstimate(m, b.y, b.mask, v, inference.decoder_variance_cm2));
     variance.push_back(v.reshape({len, length, 22, 3}).mean(-1));
   }
   const auto cat = [](std::vector<torch::Tensor>& v) {
@@ -50,10 +49,11 @@ WindowEstimates RunWindows(MotionDenoiser& model, const BodyModel& body, const D
   return {cat(states), cat(decoded), cat(fused), cat(variance)};
 }
 
-// RegressionDenoiseBatch (declared in the header) over options.workers contiguous groups of the clips, balanced by frames.
-std::vector<DenoiseResult> DenoiseOnWorkers(MotionDenoiser& model, const BodyModel& body,
+// RegressionDenoiseObservations over options.workers contiguous groups of the clips, balanced by frames.
+std::vector<DenoiseResult> DenoiseOnWorkers(const MotionDenoiser& model, const BodyModel& body,
                                             const std::vector<Observation>& observations,
-                                            const std::vector<std::string>& where, const DenoiseOptions& options) {
+                                            const std::vector<std::string>& where, const DenoiseOptions& options,
+                                            const InferenceOptions& inference) {
   const int64_t count = static_cast<int64_t>(observations.size());
   const int64_t parts = std::min<int64_t>(options.workers, count);
   // prefix[k]: frames of clips 0..k-1. Group p starts at the first clip whose prefix reaches p
@@ -67,7 +67,6 @@ std::vector<DenoiseResult> DenoiseOnWorkers(MotionDenoiser& model, const BodyMod
     bounds.push_back(std::clamp<int64_t>(k, bounds.back() + 1, count - (parts - p)));
   }
   bounds.push_back(count);
-  if (model->is_training()) model->eval();
   DenoiseOptions one = options;
   one.workers = 1;
   one.network_threads = 1;  // the pipelines themselves fill the cores
@@ -77,7 +76,7 @@ std::vector<DenoiseResult> DenoiseOnWorkers(MotionDenoiser& model, const BodyMod
     const auto begin = bounds[p], end = bounds[p + 1];
     const std::vector<Observation> obs(observations.begin() + begin, observations.begin() + end);
     const std::vector<std::string> names(where.begin() + begin, where.begin() + end);
-    results[p] = RegressionDenoiseBatch(model, body, obs, names, one);
+    results[p] = RegressionDenoiseObservations(model, body, obs, names, one, inference);
   });
   std::vector<DenoiseResult> all;
   for (auto& r : results) {
@@ -88,23 +87,12 @@ std::vector<DenoiseResult> DenoiseOnWorkers(MotionDenoiser& model, const BodyMod
 
 }  // namespace
 
-void CheckModelMatchesBody(const MotionDenoiser& model, const BodyModel& body, const std::string& where) {
-  const int64_t d = model->dvae()->config().state_dim;
-  if (d != StateLayout::kDim) {
-    throw MakeError(where, "model state_dim ", d, " does not match the body state size ", StateLayout::kDim);
-  }
-  if (body.num_joints() < 22) {
-    throw MakeError(where, "body model has ", body.num_joints(), " joints, the denoiser needs >= 22");
-  }
-}
-
-std::vector<DenoiseResult> DenoiseClips(MotionDenoiser& model, const BodyModel& body,
-                                        const std::vector<ObservationClip>& clips, const DenoiseOptions& options) {
-  for (const auto& clip : clips) CheckModelMatchesBody(model, body, clip.name);
+std::vector<DenoiseResult> RegressionDenoiseClips(const MotionDenoiser& model, const BodyModel& body,
+                                                  const std::vector<ObservationClip>& clips,
+                                                  const DenoiseOptions& options, const InferenceOptions& inference) {
   // NoGradGuard rather than InferenceMode: results may feed autograd later (latent_fit's
   // warm start), and inference tensors cannot be saved for backward.
   torch::NoGradGuard no_grad;
-  if (model->is_training()) model->eval();  // only when needed: workers share the model read-only
   // The per-clip work around the forward passes (windows, stitching) is many small ops:
   // clips run on the intra-op threads side by side (their torch ops then run inline).
   const int64_t count = static_cast<int64_t>(clips.size());
@@ -120,12 +108,12 @@ std::vector<DenoiseResult> DenoiseClips(MotionDenoiser& model, const BodyModel& 
   std::map<int64_t, std::vector<size_t>> by_length;
   for (size_t c = 0; c < clips.size(); ++c) by_length[windows[c].length].push_back(c);
   std::vector<DenoiseResult> results(clips.size());
-  const TemporalFusionOptions fusion = FusionOptionsOf(model->config());
+  const TemporalFusionOptions fusion = FusionOptionsOf(inference);
   for (const auto& [length, members] : by_length) {
     std::vector<DenoiserBatch> batches;
     for (size_t c : members) batches.push_back(windows[c].batch);
     const DenoiserBatch batch = batches.size() == 1 ? batches[0] : ConcatBatches(batches);
-    const WindowEstimates out = RunWindows(model, body, batch, std::max<int64_t>(1, options.batch_size),
+    const WindowEstimates out = RunWindows(model, body, batch, inference, std::max<int64_t>(1, options.batch_size),
                                            std::max(1, options.network_threads));
     std::vector<int64_t> first(members.size() + 1, 0);
     for (size_t m = 0; m < members.size(); ++m) {
@@ -141,29 +129,24 @@ std::vector<DenoiseResult> DenoiseClips(MotionDenoiser& model, const BodyModel& 
   return results;
 }
 
-DenoiseResult DenoiseClip(MotionDenoiser& model, const BodyModel& body, const ObservationClip& clip,
-                          const DenoiseOptions& options) {
-  return std::move(DenoiseClips(model, body, {clip}, options)[0]);
-}
-
-std::vector<DenoiseResult> RegressionDenoiseBatch(MotionDenoiser& model, const BodyModel& body,
-                                                  const std::vector<Observation>& observations,
-                                                  const std::vector<std::string>& where,
-                                                  const DenoiseOptions& options) {
-  if (where.size() != observations.size()) {
-    throw MakeError("regression denoise", observations.size(), " observations but ", where.size(), " names");
+std::vector<DenoiseResult> RegressionDenoiseObservations(const MotionDenoiser& model, const BodyModel& body,
+                                                         const std::vector<Observation>& observations,
+                                                         const std::vector<std::string>& where,
+                                                         const DenoiseOptions& options,
+                                                         const InferenceOptions& inference) {
+  if (options.workers > 1 && observations.size() > 1) {
+    return DenoiseOnWorkers(model, body, observations, where, options, inference);
   }
-  for (const auto& w : where) CheckModelMatchesBody(model, body, w);
-  if (options.workers > 1 && observations.size() > 1) return DenoiseOnWorkers(model, body, observations, where, options);
   // Clips are independent: the IK and packing of each run on the intra-op threads side by
   // side (an error in any clip is rethrown here).
   const int64_t count = static_cast<int64_t>(observations.size());
-  const JointIkOptions ik = ResolveIkOptions(options.ik, model->config());
   std::vector<ObservationClip> clips(observations.size());
   at::parallel_for(0, count, 1, [&](int64_t begin, int64_t end) {
-    for (int64_t k = begin; k < end; ++k) clips[k] = ClipFromObservation(observations[k], body, where[k], ik);
+    for (int64_t k = begin; k < end; ++k) {
+      clips[k] = ClipFromObservation(observations[k], body, where[k], options.ik, inference.canonical_sigma_frames);
+    }
   });
-  std::vector<DenoiseResult> results = DenoiseClips(model, body, clips, options);
+  std::vector<DenoiseResult> results = RegressionDenoiseClips(model, body, clips, options, inference);
   at::parallel_for(0, count, 1, [&](int64_t begin, int64_t end) {
     torch::NoGradGuard worker_no_grad;
     for (int64_t k = begin; k < end; ++k) {
@@ -176,31 +159,6 @@ std::vector<DenoiseResult> RegressionDenoiseBatch(MotionDenoiser& model, const B
     }
   });
   return results;
-}
-
-DenoiseResult RegressionDenoise(MotionDenoiser& model, const BodyModel& body, const Observation& obs,
-                                const std::string& where, const DenoiseOptions& options) {
-  return std::move(RegressionDenoiseBatch(model, body, {obs}, {where}, options)[0]);
-}
-
-DenoiseResult RegressionDenoiseSequence(MotionDenoiser& model, const BodyModel& body,
-                                        const MotionSequence& seq, const std::string& where,
-                                        const DenoiseOptions& options) {
-  CheckModelMatchesBody(model, body, where);
-  const ObservationClip clip = ClipFromSequence(seq, body, where);
-  return FinishSequenceResult(DenoiseClip(model, body, clip, options), seq);
-}
-
-void WriteDenoiseResult(const std::string& path, const DenoiseResult& r) {
-  Npz extra;
-  extra.Set("joints", r.joints.to(torch::kFloat64).contiguous());
-  extra.Set("decoded_joints", r.decoded_joints.to(torch::kFloat64).contiguous());
-  extra.Set("noise_variance", r.noise_variance.to(torch::kFloat64).contiguous());
-  extra.Set("mask", r.mask.to(torch::kUInt8).contiguous());
-  extra.Set("fps", torch::tensor(r.fps, torch::kFloat64));
-  // eval/eval_case.h reads it for the runtime-per-frame column.
-  if (std::isfinite(r.runtime_s)) extra.Set("runtime_s", torch::tensor(r.runtime_s, torch::kFloat64));
-  WriteAmass(path, r.motion, &extra);
 }
 
 }  // namespace mdvae

@@ -1,11 +1,12 @@
-// The batched regression path (DenoiseClips / RegressionDenoiseBatch) against a plain
-// per-clip, per-window reference written from the public pieces the way DenoiseClip was
-// first written (one forward per clip, windows mapped to the world one by one).
+// The batched regression path (Denoise over many clips or observations) against a plain
+// per-clip, per-window reference written from the public pieces the way the one-clip
+// regression was first written (one forward per clip, windows mapped to the world one by one).
 #include <gtest/gtest.h>
 
 #include "common/error.h"
 #include "denoise/denoise_test_util.h"
-#include "denoise/regression_denoise.h"
+#include "denoise/denoise.h"
+#include "denoise/inference_options.h"
 #include "denoise/state_joints.h"
 #include "denoise/temporal_fusion.h"
 #include "denoise/denoise_result_assembly.h"
@@ -81,13 +82,13 @@ TEST(DenoiseBatch, ManyClipsMatchTheReferenceOneByOne) {
   DenoiseOptions options;
   options.stride = 3;
   options.batch_size = 4;  // several forward passes, split across clip boundaries
-  const std::vector<DenoiseResult> batched = DenoiseClips(model, body, clips, options);
+  const std::vector<DenoiseResult> batched = Denoise(model, body, clips, options);
   ASSERT_EQ(batched.size(), clips.size());
   for (size_t c = 0; c < clips.size(); ++c) {
     const DenoiseResult ref = ReferenceDenoiseClip(model, body, clips[c], options.stride);
     ExpectSameResult(batched[c], ref, clips[c].name);
     EXPECT_EQ(batched[c].joints.size(0), clips[c].num_frames());
-    ExpectSameResult(DenoiseClip(model, body, clips[c], options), ref, clips[c].name + " alone");
+    ExpectSameResult(Denoise(model, body, clips[c], options), ref, clips[c].name + " alone");
   }
 }
 
@@ -99,10 +100,10 @@ TEST(DenoiseBatch, ObservationBatchEqualsOneByOneAtAnyRate) {
   obs[1].mask[4][7] = false;
   DenoiseOptions options;
   options.stride = 3;
-  const std::vector<DenoiseResult> batched = RegressionDenoiseBatch(model, body, obs, {"a.npz", "b.npz"}, options);
+  const std::vector<DenoiseResult> batched = Denoise(model, body, obs, {"a.npz", "b.npz"}, options);
   ASSERT_EQ(batched.size(), 2u);
   for (size_t k = 0; k < obs.size(); ++k) {
-    const DenoiseResult one = RegressionDenoise(model, body, obs[k], "x.npz", options);
+    const DenoiseResult one = Denoise(model, body, obs[k], "x.npz", options);
     ExpectSameResult(batched[k], one, "observation " + std::to_string(k));
     EXPECT_TRUE(torch::equal(batched[k].mask, one.mask));
     EXPECT_EQ(batched[k].joints.size(0), obs[k].num_frames());
@@ -111,8 +112,9 @@ TEST(DenoiseBatch, ObservationBatchEqualsOneByOneAtAnyRate) {
 }
 
 TEST(DenoiseBatch, TemporalFusionReplacesTheFusedJointsOnly) {
-  // The model's fusion widths switch the output's joints to TemporalFusion of the stitched
-  // decoded joints and the clip's observation; everything else is as with the per-frame fusion.
+  // Fusion widths in the inference settings switch the output's joints to TemporalFusion of
+  // the stitched decoded joints and the clip's observation; everything else is as with the
+  // per-frame fusion. The model's own settings are not touched.
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser();
   Observation obs = NoisyJointObservation(SyntheticMotion(20), body, 0.02, 3);
@@ -120,14 +122,17 @@ TEST(DenoiseBatch, TemporalFusionReplacesTheFusedJointsOnly) {
   const ObservationClip clip = ClipFromObservation(obs, body, "clip.npz");
   DenoiseOptions options;
   options.stride = 3;
-  const DenoiseResult per_frame = DenoiseClip(model, body, clip, options);
-  model->SetFusionObservationSigmaFrames(2.0);
-  model->SetFusionDecoderSigmaFrames(1.0);
-  const DenoiseResult temporal = DenoiseClip(model, body, clip, options);
+  const DenoiseResult per_frame = Denoise(model, body, clip, options);
+  InferenceOptions inference = InferenceOptionsOf(model->config());
+  inference.fusion_observation_sigma_frames = 2.0;
+  inference.fusion_decoder_sigma_frames = 1.0;
+  options.inference = inference;
+  const DenoiseResult temporal = Denoise(model, body, clip, options);
+  EXPECT_EQ(model->config().fusion_observation_sigma_frames, 0.0);
   EXPECT_LT((temporal.decoded_joints - per_frame.decoded_joints).abs().max().item<double>(), 1e-9);
   EXPECT_LT((temporal.noise_variance - per_frame.noise_variance).abs().max().item<double>(), 1e-12);
   const auto expected = TemporalFusion(temporal.decoded_joints, clip.joints, clip.mask, temporal.noise_variance,
-                                       FusionOptionsOf(model->config()));
+                                       FusionOptionsOf(inference));
   EXPECT_LT((temporal.joints - expected).abs().max().item<double>(), 1e-12);
   EXPECT_GT((temporal.joints - per_frame.joints).abs().max().item<double>(), 1e-4);
 }
@@ -136,8 +141,8 @@ TEST(DenoiseBatch, NamesMustMatchObservations) {
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser();
   const std::vector<Observation> obs{NoisyJointObservation(SyntheticMotion(8), body, 0.02)};
-  EXPECT_EQ(testing::ErrorOf([&] { RegressionDenoiseBatch(model, body, obs, {}); }),
-            "regression denoise: 1 observations but 0 names");
+  EXPECT_EQ(testing::ErrorOf([&] { Denoise(model, body, obs, {}, DenoiseOptions()); }),
+            "denoise: 1 observations but 0 names");
 }
 
 TEST(DenoiseBatch, AnUnusableClipAmongGoodOnesNamesItself) {
@@ -147,13 +152,13 @@ TEST(DenoiseBatch, AnUnusableClipAmongGoodOnesNamesItself) {
   std::vector<Observation> obs;
   for (int k = 0; k < 4; ++k) obs.push_back(NoisyJointObservation(SyntheticMotion(10), body, 0.02, k));
   obs[2].joints.fill_(NAN);
-  EXPECT_EQ(testing::ErrorOf([&] { RegressionDenoiseBatch(model, body, obs, {"a", "b", "c.npz", "d"}); }),
+  EXPECT_EQ(testing::ErrorOf([&] { Denoise(model, body, obs, {"a", "b", "c.npz", "d"}, DenoiseOptions()); }),
             "c.npz: no observed joint in 10 frames");
   // Split over worker threads: the same error, whichever worker holds the clip.
   DenoiseOptions options;
   options.stride = 3;
   options.workers = 3;
-  EXPECT_EQ(testing::ErrorOf([&] { RegressionDenoiseBatch(model, body, obs, {"a", "b", "c.npz", "d"}, options); }),
+  EXPECT_EQ(testing::ErrorOf([&] { Denoise(model, body, obs, {"a", "b", "c.npz", "d"}, options); }),
             "c.npz: no observed joint in 10 frames");
 }
 
@@ -168,10 +173,10 @@ TEST(DenoiseBatch, WorkersGiveTheSameResultsInTheSameOrder) {
   }
   DenoiseOptions options;
   options.stride = 3;
-  const std::vector<DenoiseResult> one = RegressionDenoiseBatch(model, body, obs, names, options);
+  const std::vector<DenoiseResult> one = Denoise(model, body, obs, names, options);
   for (int64_t workers : {2, 3, 8}) {
     options.workers = workers;
-    const std::vector<DenoiseResult> split = RegressionDenoiseBatch(model, body, obs, names, options);
+    const std::vector<DenoiseResult> split = Denoise(model, body, obs, names, options);
     ASSERT_EQ(split.size(), obs.size());
     for (size_t k = 0; k < obs.size(); ++k) {
       ExpectSameResult(split[k], one[k], names[k] + " with " + std::to_string(workers) + " workers");

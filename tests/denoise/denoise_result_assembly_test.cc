@@ -72,9 +72,8 @@ TEST(DenoiseResultAssembly, MatchesTheTorchStitchingForBothFusions) {
   const BodyModel body = TinyBody();
   Observation obs = NoisyJointObservation(SyntheticMotion(23), body, 0.03, 4);
   obs.mask.narrow(0, 5, 4).select(1, 2).fill_(false);  // a gap for the temporal fusion's bridge
-  JointIkOptions ik;
-  ik.canonical_sigma_frames = 2;  // windows with canonical frames of their own
-  const ObservationClip clip = ClipFromObservation(obs, body, "assembly", ik);
+  // canonical_sigma_frames 2: windows with canonical frames of their own.
+  const ObservationClip clip = ClipFromObservation(obs, body, "assembly", {}, /*canonical_sigma_frames=*/2);
   const ClipWindows w = MakeClipWindows(clip, 8, 4, true);  // overlapping windows, a last one at the end
   ASSERT_GE(w.starts.size(), 4u);
   const WindowEstimates e = AssemblyEstimates(w, 2);

@@ -12,13 +12,16 @@ namespace mdvae {
 namespace {
 
 using denoise_test::TinyDenoiser;
+using denoise_test::TinyDenoiserConfig;
+using denoise_test::TinyDvaeConfig;
 using testing::ErrorOf;
 
 // A model folder: best.npz of a tiny denoiser (decoder variance 6.85) and a denoiser.json.
 std::string ModelFolder(const std::string& json) {
   const std::string dir = testing::TempDir();
-  MotionDenoiser model = TinyDenoiser(4);
-  model->SetDecoderVariance(6.85);
+  DenoiserConfig config = TinyDenoiserConfig();
+  config.decoder_variance_cm2 = 6.85;
+  MotionDenoiser model(MotionDvae(TinyDvaeConfig()), config);
   SaveDenoiser(dir + "/best.npz", model, 1);
   if (!json.empty()) WriteFileAtomically(dir + "/denoiser.json", json);
   return dir;

@@ -32,20 +32,6 @@ TEST(MotionDenoiser, NoisePredictorStartsAtTheNoisePrior) {
   EXPECT_LT((out.noise.alpha - 4.0).abs().max().item<double>(), 0.3);
 }
 
-TEST(MotionDenoiser, InferenceOverridesAreValidated) {
-  MotionDenoiser model = TinyDenoiser();
-  EXPECT_DOUBLE_EQ(model->config().decoder_variance_cm2, 1.0);
-  model->SetDecoderVariance(9.0);
-  model->SetCanonicalSigmaFrames(2.0);
-  EXPECT_DOUBLE_EQ(model->config().decoder_variance_cm2, 9.0);
-  EXPECT_DOUBLE_EQ(model->config().canonical_sigma_frames, 2.0);
-  EXPECT_THROW(model->SetDecoderVariance(-1.0), Error);
-  EXPECT_THROW(model->SetCanonicalSigmaFrames(-1.0), Error);
-  // Unchanged by refused values.
-  EXPECT_DOUBLE_EQ(model->config().decoder_variance_cm2, 9.0);
-  EXPECT_DOUBLE_EQ(model->config().canonical_sigma_frames, 2.0);
-}
-
 // Each inference setting of denoiser.json: round trip, the value of files written before the
 // key existed, and the error for a bad value.
 TEST(DenoiserConfig, InferenceSettingsRoundTripDefaultAndAreChecked) {

@@ -33,15 +33,14 @@ TEST(ObservationClip, SmoothedFrameStatesGiveCanonicalHeadingsCloserToTheCleanOn
   const MotionSequence motion = SyntheticMotion(120);
   Observation clean = NoisyJointObservation(motion, body, 0.0);
   clean.joints = clean.gt_joints;
-  JointIkOptions raw, smoothed;
-  raw.canonical_sigma_frames = 0;
-  smoothed.canonical_sigma_frames = 3;
-  const std::vector<double> truth = WindowYaws(ClipFromObservation(clean, body, "clean", raw));
+  const JointIkOptions ik;
+  const double raw = 0, smoothed = 3;  // canonical_sigma_frames
+  const std::vector<double> truth = WindowYaws(ClipFromObservation(clean, body, "clean", ik, raw));
   double raw_error = 0, smoothed_error = 0;
   for (int seed = 0; seed < 3; ++seed) {
     const Observation noisy = NoisyJointObservation(motion, body, 0.04, 10 + seed);  // the 4 cm protocol
-    const ObservationClip a = ClipFromObservation(noisy, body, "noisy", raw);
-    const ObservationClip b = ClipFromObservation(noisy, body, "noisy", smoothed);
+    const ObservationClip a = ClipFromObservation(noisy, body, "noisy", ik, raw);
+    const ObservationClip b = ClipFromObservation(noisy, body, "noisy", ik, smoothed);
     EXPECT_TRUE(a.frame_transforms.empty());
     ASSERT_EQ(static_cast<int64_t>(b.frame_transforms.size()), b.num_frames());
     EXPECT_TRUE(torch::equal(a.states, b.states));  // the encoder's input is unchanged
@@ -60,9 +59,7 @@ TEST(ObservationClip, FramesWithNothingObservedTakeTheFilledJointsNotTheOrigin) 
   obs.joints = obs.gt_joints + torch::tensor({3.0, -2.0, 0.0}, torch::kFloat64);  // metres from the origin
   obs.mask.narrow(0, 0, 8).fill_(false);    // an estimator's dropped burst at the start
   obs.mask.narrow(0, 20, 4).fill_(false);   // and one inside
-  JointIkOptions ik;
-  ik.canonical_sigma_frames = 3;
-  const ObservationClip clip = ClipFromObservation(obs, body, "dropped", ik);
+  const ObservationClip clip = ClipFromObservation(obs, body, "dropped", {}, /*canonical_sigma_frames=*/3);
   const auto pelvis = [&](int64_t t) { return UnpackState(clip.states.to(torch::kFloat64)).joints[t][0]; };
   const auto origin = [&](int64_t t) {
     const auto& o = clip.frame_transforms.at(t).origin;
@@ -76,15 +73,6 @@ TEST(ObservationClip, FramesWithNothingObservedTakeTheFilledJointsNotTheOrigin) 
   // The windows' canonical frames (smoothed observation) start there too, not at the origin.
   EXPECT_LT((origin(0) - horizontal * pelvis(8)).norm().item<double>(), 0.03);
   EXPECT_LT((origin(21) - horizontal * pelvis(21)).norm().item<double>(), 0.03);
-}
-
-TEST(ObservationClip, IkOptionsTakeTheDenoisersCanonicalSmoothingUnlessSet) {
-  DenoiserConfig config;
-  config.canonical_sigma_frames = 2.5;
-  EXPECT_DOUBLE_EQ(ResolveIkOptions({}, config).canonical_sigma_frames, 2.5);
-  JointIkOptions own;
-  own.canonical_sigma_frames = 0;
-  EXPECT_DOUBLE_EQ(ResolveIkOptions(own, config).canonical_sigma_frames, 0.0);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "denoise/regression_denoise.h"
+#include "denoise/denoise.h"
 
 #include <gtest/gtest.h>
 
@@ -27,7 +27,7 @@ TEST(RegressionDenoise, RoundTripWritesTheDocumentedFile) {
   MotionDenoiser model = TinyDenoiser();
   Observation obs = NoisyJointObservation(SyntheticMotion(15), body, 0.02);
   obs.mask[3][2] = false;
-  const DenoiseResult r = RegressionDenoise(model, body, obs, "obs.npz", FastOptions());
+  const DenoiseResult r = Denoise(model, body, obs, "obs.npz", FastOptions());
   EXPECT_EQ(r.joints.sizes(), (std::vector<int64_t>{15, 22, 3}));
   EXPECT_EQ(r.decoded_joints.sizes(), (std::vector<int64_t>{15, 22, 3}));
   EXPECT_EQ(r.noise_variance.sizes(), (std::vector<int64_t>{15, 22}));
@@ -57,14 +57,14 @@ TEST(RegressionDenoise, WindowsAreStitchedAndFramesRateIsKept) {
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser();
   const Observation obs = NoisyJointObservation(SyntheticMotion(40, 60.0), body, 0.02);  // 60 Hz
-  const DenoiseResult r = RegressionDenoise(model, body, obs, "obs.npz", FastOptions());
+  const DenoiseResult r = Denoise(model, body, obs, "obs.npz", FastOptions());
   EXPECT_EQ(r.joints.size(0), 40);
   EXPECT_DOUBLE_EQ(r.fps, 60.0);
   EXPECT_EQ(r.motion.num_frames(), 40);
 
   // At 30 Hz: the stitched result is the cross-fade of the per-window results.
   const ObservationClip clip = ClipFromObservation(obs, body, "obs.npz", FastOptions().ik);
-  const DenoiseResult s = DenoiseClip(model, body, clip, FastOptions());
+  const DenoiseResult s = Denoise(model, body, clip, FastOptions());
   const ClipWindows w = MakeClipWindows(clip, 6, 3, true);
   ASSERT_GT(w.starts.size(), 2u);
   EXPECT_EQ(ErrorOf([&] { MakeClipWindows(clip, 6, 7, true); }),
@@ -75,7 +75,7 @@ TEST(RegressionDenoise, WindowsAreStitchedAndFramesRateIsKept) {
     one.states = clip.states.narrow(0, w.starts[k], 7);
     one.joints = clip.joints.narrow(0, w.starts[k], 7);
     one.mask = clip.mask.narrow(0, w.starts[k], 7);
-    per_window.push_back(DenoiseClip(model, body, one, FastOptions()).decoded_joints);
+    per_window.push_back(Denoise(model, body, one, FastOptions()).decoded_joints);
   }
   const auto expected = StitchWindows(torch::stack(per_window), w.starts, clip.num_frames());
   // Batched and single-window passes differ only by float32 rounding (metres).
@@ -88,26 +88,26 @@ TEST(RegressionDenoise, ErrorCases) {
   Observation obs = NoisyJointObservation(SyntheticMotion(10), body, 0.02);
   Observation nan = obs;
   nan.joints = torch::full_like(obs.joints, std::nan(""));
-  EXPECT_EQ(ErrorOf([&] { RegressionDenoise(model, body, nan, "n.npz", FastOptions()); }),
+  EXPECT_EQ(ErrorOf([&] { Denoise(model, body, nan, "n.npz", FastOptions()); }),
             "n.npz: no observed joint in 10 frames");
   Observation one = obs;
   one.joints = obs.joints.narrow(0, 0, 1);
   one.mask = obs.mask.narrow(0, 0, 1);
-  EXPECT_EQ(ErrorOf([&] { RegressionDenoise(model, body, one, "o.npz", FastOptions()); }),
+  EXPECT_EQ(ErrorOf([&] { Denoise(model, body, one, "o.npz", FastOptions()); }),
             "o.npz: clip too short: 1 frame(s) at 30 Hz, need >= 2");
   Observation empty = obs;
   empty.joints = obs.joints.narrow(0, 0, 0);
   empty.mask = obs.mask.narrow(0, 0, 0);
-  EXPECT_EQ(ErrorOf([&] { RegressionDenoise(model, body, empty, "e.npz", FastOptions()); }),
+  EXPECT_EQ(ErrorOf([&] { Denoise(model, body, empty, "e.npz", FastOptions()); }),
             "e.npz: empty clip (0 frames)");
   // A body with too few joints for the 22-joint state.
   BodyModel small(mdvae::testing::TwoBoneModel());
-  EXPECT_EQ(ErrorOf([&] { RegressionDenoise(model, small, obs, "m.npz", FastOptions()); }),
+  EXPECT_EQ(ErrorOf([&] { Denoise(model, small, obs, "m.npz", FastOptions()); }),
             "m.npz: body model has 3 joints, the denoiser needs >= 22");
   DvaeConfig wrong = TinyDvaeConfig();
   wrong.state_dim = 100;
   MotionDenoiser other(MotionDvae(wrong), TinyDenoiserConfig());
-  EXPECT_EQ(ErrorOf([&] { RegressionDenoise(other, body, obs, "m.npz", FastOptions()); }),
+  EXPECT_EQ(ErrorOf([&] { Denoise(other, body, obs, "m.npz", FastOptions()); }),
             "m.npz: model state_dim 100 does not match the body state size 201");
 }
 

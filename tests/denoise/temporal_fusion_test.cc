@@ -10,6 +10,8 @@
 namespace mdvae {
 namespace {
 
+using testing::ErrorOf;
+
 // Random clip: decoded, observed [N,J,3], mask [N,J] with some entries off, variance [N,J] > 0.
 struct Clip {
   torch::Tensor decoded, observed, mask, variance;

@@ -1,4 +1,4 @@
-#include "fitting/latent_fit_terms.h"
+#include "denoise/latent_fit_terms.h"
 
 namespace mdvae {
 

@@ -1,10 +1,10 @@
-#include "fitting/latent_fit_problem.h"
+#include "denoise/latent_fit_problem.h"
 
 #include <cmath>
 
 #include "common/error.h"
 #include "denoise/state_joints.h"
-#include "fitting/latent_fit_terms.h"
+#include "denoise/latent_fit_terms.h"
 #include "motion/motion_state.h"
 
 namespace mdvae {

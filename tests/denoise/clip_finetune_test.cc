@@ -1,10 +1,10 @@
 // finetune-clip (a tuned COPY, the loaded model untouched) and the optimisation mode end to end
-// on a prepared observation at another frame rate.
+// through Denoise, on a prepared observation at another frame rate.
 #include <gtest/gtest.h>
 
 #include "denoise/denoise_test_util.h"
-#include "fitting/clip_finetune.h"
-#include "fitting/latent_fit.h"
+#include "denoise/clip_finetune.h"
+#include "denoise/denoise.h"
 
 namespace mdvae {
 namespace {
@@ -48,30 +48,36 @@ TEST(ClipFinetuneTest, TunesACopyAndLowersItsLoss) {
   MotionDenoiser model = TinyDenoiser(4);
   const auto before = Snapshot(model);
   const Observation obs = NoisyJointObservation(SyntheticMotion(24), TinyBody(), 0.02);
-  ClipFinetuneOptions options;
-  options.iterations = 30;
+  DenoiseOptions options;
+  options.mode = DenoiseMode::kFinetuneClip;
+  options.finetune_clip.iterations = 30;
   options.stride = 3;
-  ClipFinetuneSummary s;
-  const DenoiseResult r = FinetuneClipDenoise(model, TinyBody(), obs, "clip", options, &s);
+  DenoiseSummary summary;
+  const DenoiseResult r = Denoise(model, TinyBody(), obs, "clip", options, &summary);
+  EXPECT_EQ(summary.mode, DenoiseMode::kFinetuneClip);
+  const ClipFinetuneSummary& s = summary.finetune_clip;
   EXPECT_TRUE(Same(before, Snapshot(model)));  // the loaded model is untouched
   EXPECT_EQ(s.iterations, 30);
   EXPECT_GT(s.windows, 1);
   EXPECT_LT(s.final_loss, s.initial_loss);
   EXPECT_EQ(r.joints.sizes(), (std::vector<int64_t>{24, 22, 3}));
   EXPECT_TRUE(torch::isfinite(r.joints).all().item<bool>());
-  EXPECT_NE(s.ToJson().find("\"mode\": \"finetune-clip\""), std::string::npos);
+  EXPECT_NE(summary.ToJson().find("\"mode\": \"finetune-clip\""), std::string::npos);
+  EXPECT_EQ(summary.OneLine(), s.OneLine());
 }
 
 TEST(OptimizeDenoiseTest, ResultAtTheInputRateWithItsMask) {
   MotionDenoiser model = TinyDenoiser(5);
   Observation obs = NoisyJointObservation(SyntheticMotion(37, 60.0), TinyBody(), 0.01);  // 60 Hz
   obs.mask[10][4] = false;
-  LatentFitOptions options;
-  options.max_iterations = 15;
+  DenoiseOptions options;
+  options.mode = DenoiseMode::kOptimize;
+  options.latent_fit.solver.max_num_iterations = 15;
+  options.latent_fit.log = false;
   options.stride = 3;
-  options.log = false;
-  LatentFitSummary s;
-  const DenoiseResult r = OptimizeDenoise(model, TinyBody(), obs, "clip", options, &s);
+  DenoiseSummary summary;
+  const DenoiseResult r = Denoise(model, TinyBody(), obs, "clip", options, &summary);
+  const LatentFitSummary& s = summary.latent_fit;
   EXPECT_EQ(r.fps, 60.0);
   EXPECT_EQ(r.joints.sizes(), (std::vector<int64_t>{37, 22, 3}));
   EXPECT_EQ(r.motion.pose_body.size(0), 37);
@@ -80,7 +86,13 @@ TEST(OptimizeDenoiseTest, ResultAtTheInputRateWithItsMask) {
   EXPECT_TRUE(torch::isfinite(r.noise_variance).all().item<bool>());
   EXPECT_LT(s.final_cost, s.initial_cost);
   EXPECT_GT(s.windows, 1);
-  EXPECT_EQ(s.warm_start, "regression");
+  EXPECT_EQ(s.warm_start, LatentWarmStart::kRegression);
+  EXPECT_GT(s.iterations(), 0);
+  EXPECT_LE(s.iterations(), 15);
+  // Ceres's own summary is inside, and the JSON the CLI writes reads from it.
+  EXPECT_EQ(s.solver.line_search_direction_type, ceres::LBFGS);
+  EXPECT_NE(summary.ToJson().find("\"iterations\": " + std::to_string(s.iterations())), std::string::npos);
+  EXPECT_NE(summary.ToJson().find("\"line_search\": \"lbfgs\""), std::string::npos);
   EXPECT_NEAR(s.final_cost, s.final_terms.total(), 1e-6 * std::abs(s.final_cost));
 }
 

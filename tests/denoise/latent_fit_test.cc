@@ -13,9 +13,9 @@
 #include "denoise/denoise_test_util.h"
 #include "denoise/observation_clip.h"
 #include "denoise/state_joints.h"
-#include "fitting/latent_fit.h"
-#include "fitting/latent_fit_problem.h"
-#include "fitting/latent_fit_terms.h"
+#include "denoise/latent_fit.h"
+#include "denoise/latent_fit_problem.h"
+#include "denoise/latent_fit_terms.h"
 #include "motion/motion_state.h"
 #include "smpl/body_model.h"
 #include "smpl/open_body.h"
@@ -227,8 +227,8 @@ TEST(LatentFitTest, RecoversAClipSampledFromThePrior) {
 
   LatentFitOptions options;
   options.warm_start = LatentWarmStart::kPrior;
-  options.max_iterations = 300;
-  options.function_tolerance = 1e-10;
+  options.solver.max_num_iterations = 300;
+  options.solver.function_tolerance = 1e-10;
   options.log = false;
   torch::Tensor wx0, wz;
   WarmStartLatents(model, body, batch, LatentWarmStart::kPrior, &wx0, &wz);
@@ -246,16 +246,17 @@ TEST(LatentFitTest, RecoversAClipSampledFromThePrior) {
   EXPECT_LT(fit_error, noise_error) << "warm " << warm_error << " noise " << noise_error;
   EXPECT_LT(fit_error, sigma);
   EXPECT_LT(fit_error, warm_error);
-  EXPECT_GT(fit.summary.iterations, 0);
+  EXPECT_GT(fit.summary.iterations(), 0);
+  EXPECT_EQ(fit.summary.solver.termination_type, ceres::CONVERGENCE);
   EXPECT_EQ(fit.summary.parameters, 135 + 6 * 4);
 
   // The same short solve without the eigenvalue scaling of the initial inverse Hessian takes
   // other steps: the option reaches Ceres. (Which gets further depends on the problem; on
   // the shipped model's 1-s clips the scaled start reaches 95% of 100 iterations' cost drop
   // in 30, the identity 87%: docs/denoising.md.)
-  options.max_iterations = 8;
+  options.solver.max_num_iterations = 8;
   const double scaled = FitClipLatents(model, body, batch, options).summary.final_cost;
-  options.eigenvalue_scaling = false;
+  options.solver.use_approximate_eigenvalue_bfgs_scaling = false;
   const double unscaled = FitClipLatents(model, body, batch, options).summary.final_cost;
   EXPECT_NE(scaled, unscaled);
 }
@@ -269,31 +270,24 @@ TEST(LatentFitOptionsTest, BadSettingsGiveOneLineErrors) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message([] { ParseLineSearchDirection("newton", "--opt_line_search"); }),
-            "--opt_line_search: unknown line search direction 'newton' (lbfgs, bfgs or steepest)");
-  EXPECT_EQ(message([] { ParseLatentWarmStart("zero", "--opt_warm_start"); }),
-            "--opt_warm_start: unknown warm start 'zero' (regression or prior)");
-  LatentFitOptions o;
-  o.lbfgs_memory = 0;
-  EXPECT_EQ(message([&] { o.Validate("opts"); }), "opts: L-BFGS memory must be >= 1, got 0");
-  o = LatentFitOptions();
-  o.max_iterations = -2;
-  EXPECT_EQ(message([&] { o.Validate("opts"); }), "opts: iterations must be >= 0, got -2");
-  o = LatentFitOptions();
-  o.time_budget_s = -1;
-  EXPECT_EQ(message([&] { o.Validate("opts"); }), "opts: time budget must be >= 0 seconds, got -1");
-  // Dense BFGS on a long clip would allocate n^2 doubles: refused with a hint.
+  // Ceres checks its own options, by name; the fit refuses them before any work.
   MotionDenoiser model = DoubleDenoiser();
   const ClipWindows w = DoubleWindows(10, 3);
+  LatentFitOptions o;
+  o.solver.max_num_iterations = -2;
+  const std::string iterations = message([&] { FitClipLatents(model, DoubleBody(), w.batch, o); });
+  EXPECT_EQ(iterations.rfind("latent fit options: ", 0), 0u) << iterations;
+  EXPECT_NE(iterations.find("max_num_iterations"), std::string::npos) << iterations;
+  o = LatentFitOptions();
+  o.solver.max_solver_time_in_seconds = -1;
+  EXPECT_NE(message([&] { o.Validate("opts"); }).find("max_solver_time_in_seconds"), std::string::npos);
+  // Dense BFGS on a long clip would allocate n^2 doubles: refused with a hint.
   const DenoiserBatch many = ConcatBatches(std::vector<DenoiserBatch>(30, w.batch));  // 60 windows
   o = LatentFitOptions();
-  o.line_search = "bfgs";
+  o.solver.line_search_direction_type = ceres::BFGS;
   EXPECT_EQ(message([&] { FitClipLatents(model, DoubleBody(), many, o); }),
             "latent fit: bfgs keeps a dense inverse Hessian: 9540 parameters (60 windows) exceed its limit "
             "of 8192; use lbfgs");
-  EXPECT_EQ(ParseLineSearchDirection("bfgs", "x"), ceres::BFGS);
-  EXPECT_EQ(ParseLineSearchDirection("steepest", "x"), ceres::STEEPEST_DESCENT);
-  EXPECT_EQ(ParseLatentWarmStart("prior", "x"), LatentWarmStart::kPrior);
 }
 
 }  // namespace

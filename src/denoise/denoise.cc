@@ -1,0 +1,119 @@
+#include "denoise/denoise.h"
+
+#include "common/error.h"
+#include "denoise/clip_finetune.h"
+#include "denoise/denoise_result_assembly.h"
+#include "denoise/latent_fit.h"
+#include "denoise/regression_denoise.h"
+#include "motion/motion_state.h"
+#include "smpl/body_model.h"
+
+namespace mdvae {
+namespace {
+
+// The call's inference settings: the options' own, else the model's (denoiser.json).
+InferenceOptions InferenceOf(const MotionDenoiser& model, const DenoiseOptions& options) {
+  return options.inference.value_or(InferenceOptionsOf(model->config()));
+}
+
+// One prepared clip in a mode that solves clips one by one (optimize, finetune-clip).
+DenoiseResult DenoiseOneClip(const MotionDenoiser& model, const BodyModel& body, const ObservationClip& clip,
+                             const DenoiseOptions& options, const InferenceOptions& inference,
+                             DenoiseSummary* summary) {
+  DenoiseSummary s;
+  s.mode = options.mode;
+  DenoiseResult r;
+  switch (options.mode) {
+    case DenoiseMode::kRegression:
+      r = std::move(RegressionDenoiseClips(model, body, {clip}, options, inference)[0]);
+      break;
+    case DenoiseMode::kOptimize:
+      r = OptimizeDenoiseClip(model, body, clip, options, inference, &s.latent_fit);
+      break;
+    case DenoiseMode::kFinetuneClip:
+      r = FinetuneClipDenoiseClip(model, body, clip, options, inference, &s.finetune_clip);
+      break;
+  }
+  if (summary) *summary = s;
+  return r;
+}
+
+}  // namespace
+
+void CheckModelMatchesBody(const MotionDenoiser& model, const BodyModel& body, const std::string& where) {
+  const int64_t d = model->dvae()->config().state_dim;
+  if (d != StateLayout::kDim) {
+    throw MakeError(where, "model state_dim ", d, " does not match the body state size ", StateLayout::kDim);
+  }
+  if (body.num_joints() < 22) {
+    throw MakeError(where, "body model has ", body.num_joints(), " joints, the denoiser needs >= 22");
+  }
+}
+
+std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel& body,
+                                   const std::vector<ObservationClip>& clips, const DenoiseOptions& options,
+                                   std::vector<DenoiseSummary>* summaries) {
+  options.Validate("denoise options");
+  for (const auto& clip : clips) CheckModelMatchesBody(model, body, clip.name);
+  const InferenceOptions inference = InferenceOf(model, options);
+  if (summaries) summaries->assign(clips.size(), DenoiseSummary{options.mode, {}, {}});
+  if (options.mode == DenoiseMode::kRegression) return RegressionDenoiseClips(model, body, clips, options, inference);
+  std::vector<DenoiseResult> results;
+  for (size_t c = 0; c < clips.size(); ++c) {
+    results.push_back(DenoiseOneClip(model, body, clips[c], options, inference, summaries ? &(*summaries)[c] : nullptr));
+  }
+  return results;
+}
+
+DenoiseResult Denoise(const MotionDenoiser& model, const BodyModel& body, const ObservationClip& clip,
+                      const DenoiseOptions& options, DenoiseSummary* summary) {
+  options.Validate("denoise options");
+  CheckModelMatchesBody(model, body, clip.name);
+  return DenoiseOneClip(model, body, clip, options, InferenceOf(model, options), summary);
+}
+
+std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel& body,
+                                   const std::vector<Observation>& observations,
+                                   const std::vector<std::string>& where, const DenoiseOptions& options,
+                                   std::vector<DenoiseSummary>* summaries) {
+  if (where.size() != observations.size()) {
+    throw MakeError("denoise", observations.size(), " observations but ", where.size(), " names");
+  }
+  options.Validate("denoise options");
+  for (const auto& w : where) CheckModelMatchesBody(model, body, w);
+  const InferenceOptions inference = InferenceOf(model, options);
+  if (options.mode == DenoiseMode::kRegression) {
+    if (summaries) summaries->assign(observations.size(), DenoiseSummary{options.mode, {}, {}});
+    return RegressionDenoiseObservations(model, body, observations, where, options, inference);
+  }
+  std::vector<DenoiseResult> results;
+  if (summaries) summaries->assign(observations.size(), DenoiseSummary{});
+  for (size_t k = 0; k < observations.size(); ++k) {
+    const ObservationClip clip =
+        ClipFromObservation(observations[k], body, where[k], options.ik, inference.canonical_sigma_frames);
+    DenoiseSummary* s = summaries ? &(*summaries)[k] : nullptr;
+    results.push_back(FinishObservationResult(DenoiseOneClip(model, body, clip, options, inference, s),
+                                              observations[k], where[k]));
+  }
+  return results;
+}
+
+DenoiseResult Denoise(const MotionDenoiser& model, const BodyModel& body, const Observation& observation,
+                      const std::string& where, const DenoiseOptions& options, DenoiseSummary* summary) {
+  std::vector<DenoiseSummary> summaries;
+  DenoiseResult r = std::move(Denoise(model, body, std::vector<Observation>{observation},
+                                      std::vector<std::string>{where}, options, &summaries)[0]);
+  if (summary) *summary = summaries[0];
+  return r;
+}
+
+DenoiseResult Denoise(const MotionDenoiser& model, const BodyModel& body, const MotionSequence& sequence,
+                      const std::string& where, const DenoiseOptions& options, DenoiseSummary* summary) {
+  options.Validate("denoise options");
+  CheckModelMatchesBody(model, body, where);
+  const ObservationClip clip = ClipFromSequence(sequence, body, where);
+  return FinishSequenceResult(DenoiseOneClip(model, body, clip, options, InferenceOf(model, options), summary),
+                              sequence);
+}
+
+}  // namespace mdvae

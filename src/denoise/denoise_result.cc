@@ -1,0 +1,19 @@
+#include "denoise/denoise_result.h"
+
+#include "io/npz.h"
+
+namespace mdvae {
+
+void WriteDenoiseResult(const std::string& path, const DenoiseResult& r) {
+  Npz extra;
+  extra.Set("joints", r.joints.to(torch::kFloat64).contiguous());
+  extra.Set("decoded_joints", r.decoded_joints.to(torch::kFloat64).contiguous());
+  extra.Set("noise_variance", r.noise_variance.to(torch::kFloat64).contiguous());
+  extra.Set("mask", r.mask.to(torch::kUInt8).contiguous());
+  extra.Set("fps", torch::tensor(r.fps, torch::kFloat64));
+  // eval/eval_case.h reads it for the runtime-per-frame column.
+  if (std::isfinite(r.runtime_s)) extra.Set("runtime_s", torch::tensor(r.runtime_s, torch::kFloat64));
+  WriteAmass(path, r.motion, &extra);
+}
+
+}  // namespace mdvae

@@ -1,0 +1,27 @@
+// What every denoising mode returns, and the .npz it is written as.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cmath>
+#include <string>
+
+#include "motion/motion_sequence.h"
+
+namespace mdvae {
+
+struct DenoiseResult {
+  torch::Tensor joints;          // [N,22,3] fused estimate, metres world
+  torch::Tensor decoded_joints;  // [N,22,3] M_beta(decoded states), metres world
+  torch::Tensor noise_variance;  // [N,22] E[v] averaged over x,y,z, m^2 (large = unreliable)
+  torch::Tensor mask;            // [N,22] bool, the observation's (after PrepareObservation)
+  MotionSequence motion;         // decoded SMPL parameters (root_orient, pose_body, trans, betas)
+  double fps = 30.0;             // the input's rate
+  double runtime_s = NAN;        // wall seconds spent on the clip (set by the caller; key 'runtime_s')
+};
+
+// The output .npz (docs/denoising.md): AMASS keys poses/trans/betas/mocap_framerate plus
+// joints, decoded_joints, noise_variance, mask, fps (and runtime_s when set). Atomic.
+void WriteDenoiseResult(const std::string& path, const DenoiseResult& result);
+
+}  // namespace mdvae

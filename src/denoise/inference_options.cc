@@ -1,0 +1,46 @@
+#include "denoise/inference_options.h"
+
+#include <cmath>
+
+#include "common/error.h"
+#include "motion/state_units.h"
+
+namespace mdvae {
+
+void InferenceOptions::Validate(const std::string& where) const {
+  if (!(decoder_variance_cm2 > 0) || !std::isfinite(decoder_variance_cm2)) {
+    throw MakeError(where, "decoder_variance_cm2 must be > 0, got ", decoder_variance_cm2);
+  }
+  if (!(canonical_sigma_frames >= 0) || !std::isfinite(canonical_sigma_frames)) {
+    throw MakeError(where, "canonical_sigma_frames must be >= 0, got ", canonical_sigma_frames);
+  }
+  for (double w : {fusion_observation_sigma_frames, fusion_decoder_sigma_frames}) {
+    if (!(w >= 0) || !std::isfinite(w)) throw MakeError(where, "fusion kernel widths must be >= 0, got ", w);
+  }
+}
+
+InferenceOptions InferenceOptionsOf(const DenoiserConfig& config) {
+  InferenceOptions o;
+  o.decoder_variance_cm2 = config.decoder_variance_cm2;
+  o.canonical_sigma_frames = config.canonical_sigma_frames;
+  o.fusion_observation_sigma_frames = config.fusion_observation_sigma_frames;
+  o.fusion_decoder_sigma_frames = config.fusion_decoder_sigma_frames;
+  return o;
+}
+
+void SetInferenceOptions(const InferenceOptions& options, DenoiserConfig* config) {
+  config->decoder_variance_cm2 = options.decoder_variance_cm2;
+  config->canonical_sigma_frames = options.canonical_sigma_frames;
+  config->fusion_observation_sigma_frames = options.fusion_observation_sigma_frames;
+  config->fusion_decoder_sigma_frames = options.fusion_decoder_sigma_frames;
+}
+
+TemporalFusionOptions FusionOptionsOf(const InferenceOptions& options) {
+  TemporalFusionOptions o;
+  o.observation_sigma_frames = options.fusion_observation_sigma_frames;
+  o.decoder_sigma_frames = options.fusion_decoder_sigma_frames;
+  o.decoder_variance = options.decoder_variance_cm2 / (kStateUnitsPerMetre * kStateUnitsPerMetre);
+  return o;
+}
+
+}  // namespace mdvae
