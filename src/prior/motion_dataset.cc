@@ -213,9 +213,20 @@ MotionDataset LoadMotionDataset(const std::string& dataset_dir, const MotionData
     if (options.use_cache) WriteCache(cache, key, out);
   }
   if (options.max_windows > 0 && out.size() > options.max_windows) {
-    out.windows = out.windows.slice(0, 0, options.max_windows).contiguous();
-    out.take_index.resize(options.max_windows);
-    out.starts.resize(options.max_windows);
+    // Evenly spaced over the whole set, so that a capped run (an ablation) still sees every
+    // source and style rather than the first takes in manifest order.
+    const int64_t W = out.size(), n = options.max_windows;
+    std::vector<int64_t> keep(n);
+    for (int64_t i = 0; i < n; ++i) keep[i] = i * W / n;
+    std::vector<int64_t> take_index(n);
+    std::vector<int64_t> starts(n);
+    for (int64_t i = 0; i < n; ++i) {
+      take_index[i] = out.take_index[keep[i]];
+      starts[i] = out.starts[keep[i]];
+    }
+    out.windows = out.windows.index_select(0, torch::tensor(keep, torch::kInt64)).contiguous();
+    out.take_index = std::move(take_index);
+    out.starts = std::move(starts);
   }
   return out;
 }

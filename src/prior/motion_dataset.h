@@ -33,7 +33,7 @@ struct MotionDatasetOptions {
   std::string body_path;          // SMPL-family body model used for the joint slots
   int64_t window = 30;            // T (windows hold T+1 frames)
   int64_t stride = 10;
-  int64_t max_windows = 0;        // > 0: keep the first max_windows (after caching)
+  int64_t max_windows = 0;        // > 0: keep max_windows evenly spaced ones (after caching)
   bool use_cache = true;          // read / write windows_<split>.npz
 };
 

@@ -87,6 +87,10 @@ TEST(MotionDatasetTest, ReusesTheCacheUntilTheOptionsChange) {
   EXPECT_TRUE(capped.from_cache);
   EXPECT_EQ(capped.size(), 2);
   EXPECT_EQ(capped.starts.size(), 2u);
+  // Evenly spaced: windows 0 and 2 of the five (a at 0, a at 10).
+  EXPECT_TRUE(torch::equal(capped.windows[0], strided.windows[0]));
+  EXPECT_TRUE(torch::equal(capped.windows[1], strided.windows[2]));
+  EXPECT_EQ(capped.starts, (std::vector<int64_t>{strided.starts[0], strided.starts[2]}));
 
   const MotionDataset val = LoadMotionDataset(d.dir, d.Options("val"));
   EXPECT_EQ(val.size(), 1);
