@@ -39,6 +39,9 @@ DEFINE_int32(train_kl_anneal, 50,
              "train: KL weight annealed 0 -> 1 over this many epochs of a 200-epoch run, scaled "
              "to --epochs (0: no annealing)");
 
+DEFINE_double(train_kl_max, 1.0,
+              "train: final KL weight (beta; the seed's 1); beta < 1 equals a decoder variance of beta");
+
 namespace mdvae::app {
 namespace {
 
@@ -114,6 +117,7 @@ MDVAE_COMMAND(train, "train",
   options.adamax_beta2 = FLAGS_train_beta2;
   options.grad_clip_norm = FLAGS_train_grad_clip;
   options.kl_anneal_epochs_of_200 = FLAGS_train_kl_anneal;
+  options.kl_max = FLAGS_train_kl_max;
 
   InstallTrainingSignalHandlers();
   Trainer trainer(config, options, body, dist.get());

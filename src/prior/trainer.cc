@@ -159,6 +159,7 @@ Trainer::Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody b
     throw MakeError("--train_beta2", "must be in (0, 1), got ", options_.adamax_beta2);
   }
   if (options_.grad_clip_norm < 0) throw MakeError("--train_grad_clip", "must be >= 0, got ", options_.grad_clip_norm);
+  if (!(options_.kl_max > 0)) throw MakeError("--train_kl_max", "must be positive, got ", options_.kl_max);
   if (options_.kl_anneal_epochs_of_200 < 0) {
     throw MakeError("--train_kl_anneal", "must be >= 0, got ", options_.kl_anneal_epochs_of_200);
   }
@@ -248,7 +249,7 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
   loss_options.reg_weight = options_.reg_weight;
   loss_options.body = body_;
   DvaeLossOptions val_options = loss_options;
-  val_options.kl_weight = 1.0;
+  val_options.kl_weight = options_.kl_max;  // the run's own objective, annealing done
 
   const int64_t B = config_.batch_size;
   const int64_t num_batches = (W + B - 1) / B;
@@ -272,8 +273,8 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
     while (p.batch < num_batches) {
       const int64_t b0 = p.batch * B, n = std::min(W, b0 + B) - b0;
       const auto [s0, s1] = ShardOfBatch(n, rank(), world());
-      kl_weight = KlAnnealingWeight(e + static_cast<double>(p.batch) / num_batches, config_.epochs,
-                                    options_.kl_anneal_epochs_of_200);
+      kl_weight = options_.kl_max * KlAnnealingWeight(e + static_cast<double>(p.batch) / num_batches,
+                                                      config_.epochs, options_.kl_anneal_epochs_of_200);
       loss_options.kl_weight = kl_weight;
       optimizer_->zero_grad();
       if (s1 > s0) {

@@ -22,7 +22,11 @@ struct TrainerOptions {
   // Recipe knobs measured in docs/prior.md ("Ablations"); the defaults are the seed's.
   double adamax_beta2 = 0.999;       // decay of Adamax's infinity norm u
   double grad_clip_norm = 0.0;       // > 0: clip the global gradient norm to this before each step
-  int kl_anneal_epochs_of_200 = 50;  // KL weight 0 -> 1 over this share of a 200-epoch run (0: no annealing)
+  int kl_anneal_epochs_of_200 = 50;  // KL weight 0 -> kl_max over this share of a 200-epoch run (0: no annealing)
+  // Final KL weight (beta). With sigma_x = 1 state unit (1 cm) the ELBO's optimum stops
+  // encoding detail finer than about a centimetre per coordinate; beta < 1 is the same
+  // objective with a smaller decoder variance (sigma_x^2 = beta), docs/prior.md.
+  double kl_max = 1.0;
 };
 
 }  // namespace mdvae

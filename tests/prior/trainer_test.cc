@@ -110,6 +110,35 @@ TEST_F(TrainerTest, KillAndResumeGivesBitIdenticalWeights) {
             strip_seconds(Lines(full_dir + "/metrics.csv")));
 }
 
+TEST_F(TrainerTest, RecipeKnobsShapeTheKlWeightAndRefuseBadValues) {
+  // beta 0.5 with 50/200 of the run annealed: 0.5 * (2/3)/0.75 after epoch 0, then 0.5.
+  const std::string dir = testing::TempDir() + "/knobs";
+  std::filesystem::remove_all(dir);
+  TrainerOptions o = Options(dir);
+  o.kl_max = 0.5;
+  o.grad_clip_norm = 1e-3;  // tiny: every step is clipped, the run still trains
+  Trainer t(Config(), o);
+  const TrainResult r = t.Train(Windows(20, 1), Windows(5, 2));
+  ASSERT_EQ(r.epochs.size(), 3u);
+  EXPECT_NEAR(r.epochs[0].kl_weight, 0.5 * (2.0 / 3.0) / 0.75, 1e-12);
+  EXPECT_EQ(r.epochs[2].kl_weight, 0.5);
+  // No annealing: the full weight from the first step.
+  o.kl_max = 1.0;
+  o.kl_anneal_epochs_of_200 = 0;
+  std::filesystem::remove_all(dir);
+  Trainer flat(Config(), o);
+  EXPECT_EQ(flat.Train(Windows(20, 1), Windows(5, 2)).epochs[0].kl_weight, 1.0);
+  TrainerOptions bad = Options(dir);
+  bad.kl_max = 0;
+  EXPECT_THROW({ Trainer refused(Config(), bad); }, Error);
+  bad = Options(dir);
+  bad.adamax_beta2 = 1.0;
+  EXPECT_THROW({ Trainer refused(Config(), bad); }, Error);
+  bad = Options(dir);
+  bad.grad_clip_norm = -1;
+  EXPECT_THROW({ Trainer refused(Config(), bad); }, Error);
+}
+
 TEST_F(TrainerTest, WritesMetricsWithTheScaledScheduleAndCheckpoints) {
   const std::string dir = testing::TempDir();
   Trainer t(Config(), Options(dir));
