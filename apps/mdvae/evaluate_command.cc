@@ -69,7 +69,7 @@ MDVAE_COMMAND(evaluate, "evaluate", "--gt GT.npz|DIR --pred PRED.npz|DIR [--nois
 
   // Files are independent: scored side by side on the intra-op threads (each one's torch ops
   // then run inline), with one BLAS thread each so the two pools do not oversubscribe.
-  // 156 files of the shared corpus's val split: 58 s in one thread (session 6).
+  // 156 files of the shared corpus's val split: 58 s in one thread (measured 2026-12-15).
   torch::NoGradGuard no_grad;
   const int64_t count = static_cast<int64_t>(files.size());
   std::vector<std::vector<ReportRow>> per_file(files.size());

@@ -8,7 +8,7 @@ namespace mdvae {
 // What `mdvae finetune` stores as canonical_sigma_frames by default (frames at 30 Hz).
 constexpr double kFinetuneCanonicalSigmaFrames = 3.0;
 // What `mdvae finetune` stores as the temporal fusion's kernel widths (frames at 30 Hz; tuned on
-// the shared corpus's validation split in session 6, docs/denoising.md "Temporal fusion").
+// the shared corpus's validation split, docs/denoising.md "Inference settings").
 constexpr double kFinetuneFusionObservationSigmaFrames = 3.0;
 constexpr double kFinetuneFusionDecoderSigmaFrames = 3.0;
 
@@ -22,8 +22,9 @@ struct DenoiserConfig {
   // scale mixture, y - M(x) is then Student-t with lambda degrees of freedom and scale s.
   // lambda = 4, s = 3 cm: prior mean E[v] = lambda s^2 / (lambda - 2) = 18 cm^2 (4.2 cm, the
   // size of pose-estimator and the 4 cm protocol's noise) with tails heavy enough for outliers.
-  // The seed's IG(1, 1) (lambda = 2, s = 1 in these units) has no mean and, in session 2, let
-  // q_gamma explain 16 cm of decoder misfit as noise (docs/denoising.md, "Noise prior").
+  // The seed's IG(1, 1) (lambda = 2, s = 1 in these units) has no mean: a denoiser fine-tuned
+  // with it let q_gamma explain 16 cm of decoder misfit as noise (docs/denoising.md, "Pipeline",
+  // step 6 "Noise prior").
   double noise_prior_lambda = 4.0;
   double noise_prior_scale_cm = 3.0;
   // sigma_x^2 of Eq. 11 (cm^2 per coordinate): how far M_beta(mu_x) is from clean motion. The
@@ -33,12 +34,14 @@ struct DenoiserConfig {
   // Each window's canonical frame (heading and horizontal origin, from its first frame) is
   // taken from the IK of the observed joints smoothed by a Gaussian of this many frames:
   // one noisy frame's heading is ~30 degrees off under 4 cm joint noise, while the prior
-  // only saw heading 0 at x_0. 0: the raw observation (models fine-tuned before session 4).
+  // only saw heading 0 at x_0. 0: the raw observation (also denoiser.json files written before
+  // the key existed).
   // Fine-tuning stores it (kFinetuneCanonicalSigmaFrames unless told); denoising uses the same.
   double canonical_sigma_frames = 0.0;
   // The final estimate (denoise/temporal_fusion.h): Eq. 11 over a Gaussian kernel of
   // fusion_observation_sigma_frames frames, against the decoded motion smoothed by
-  // fusion_decoder_sigma_frames. Both 0: Eq. 11 frame by frame (models before session 6).
+  // fusion_decoder_sigma_frames. Both 0: Eq. 11 frame by frame (also denoiser.json files written
+  // before these keys existed).
   double fusion_observation_sigma_frames = 0.0;
   double fusion_decoder_sigma_frames = 0.0;
   bool full_elbo = true;     // keep +0.5 E[log v] in the data term (the seed drops it)

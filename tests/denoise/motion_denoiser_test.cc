@@ -45,7 +45,7 @@ TEST(DenoiserConfig, InferenceSettingsRoundTripDefaultAndAreChecked) {
       // The seed's sigma_x^2 = 1.
       {&DenoiserConfig::decoder_variance_cm2, 6.25, 1.0, "{\"decoder_variance_cm2\": 0}",
        "d.json: decoder_variance_cm2 must be > 0, got 0"},
-      // Models fine-tuned before session 4 used the raw observation's frame.
+      // denoiser.json files written before the key existed: the raw observation's frame.
       {&DenoiserConfig::canonical_sigma_frames, 4.5, 0.0, "{\"canonical_sigma_frames\": -1}",
        "d.json: canonical_sigma_frames must be >= 0, got -1"},
   };
