@@ -42,6 +42,9 @@ DEFINE_int32(train_kl_anneal, 50,
 DEFINE_double(train_kl_max, 1.0,
               "train: final KL weight (beta; the seed's 1); beta < 1 equals a decoder variance of beta");
 
+DEFINE_bool(train_sample, true,
+            "train: draw z from the posterior (false: use its means, a diagnostic without sampling noise)");
+
 namespace mdvae::app {
 namespace {
 
@@ -118,6 +121,7 @@ MDVAE_COMMAND(train, "train",
   options.grad_clip_norm = FLAGS_train_grad_clip;
   options.kl_anneal_epochs_of_200 = FLAGS_train_kl_anneal;
   options.kl_max = FLAGS_train_kl_max;
+  options.sample_latents = FLAGS_train_sample;
 
   InstallTrainingSignalHandlers();
   Trainer trainer(config, options, body, dist.get());

@@ -9,6 +9,10 @@ MotionDenoiserImpl::MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& co
     : config_(config), regression_cache_(std::make_shared<RegressionNetworkCache>()) {
   config_.Validate("denoiser config");
   const DvaeConfig& c = dvae->config();
+  if (c.posterior_from_decoder()) {
+    throw Error("denoiser", "prior config '" + c.name + "' has posterior_state \"decoder\", which the denoiser "
+                            "does not implement yet (train the prior with \"encoder\")");
+  }
   const int64_t hidden = config_.predictor_hidden > 0 ? config_.predictor_hidden : c.lstm_hidden;
   dvae_ = register_module("dvae", dvae);
   initial_state_ = register_module("initial_state",

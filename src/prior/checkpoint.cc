@@ -83,6 +83,11 @@ void CheckConfigMatches(const DvaeConfig& stored, const DvaeConfig& requested,
                       v.second, ")");
     }
   }
+  if (stored.posterior_state != requested.posterior_state) {
+    throw MakeError(where, "checkpoint config '", stored.name, "' (posterior_state ", stored.posterior_state,
+                    ") does not match the requested config '", requested.name, "' (posterior_state ",
+                    requested.posterior_state, ")");
+  }
   if (stored.decoder_output != requested.decoder_output) {
     throw MakeError(where, "checkpoint config '", stored.name, "' (decoder_output ", stored.decoder_output,
                     ") does not match the requested config '", requested.name, "' (decoder_output ",

@@ -49,12 +49,16 @@ void DvaeConfig::Validate(const std::string& where) const {
     throw MakeError(where, "decoder_output must be \"absolute\", \"offset\" or \"velocity\", got \"",
                     decoder_output, "\"");
   }
+  if (posterior_state != "encoder" && posterior_state != "decoder") {
+    throw MakeError(where, "posterior_state must be \"encoder\" or \"decoder\", got \"", posterior_state, "\"");
+  }
 }
 
 DvaeConfig DvaeConfigFromJson(const std::string& text, const std::string& where) {
   DvaeConfig c;
   std::map<std::string, std::string*> strings = {
-      {"name", &c.name}, {"comment", &c.comment}, {"decoder_output", &c.decoder_output}};
+      {"name", &c.name}, {"comment", &c.comment}, {"decoder_output", &c.decoder_output},
+      {"posterior_state", &c.posterior_state}};
   std::map<std::string, int*> ints = {
       {"state_dim", &c.state_dim},   {"latent_dim", &c.latent_dim}, {"lstm_hidden", &c.lstm_hidden},
       {"mlp_hidden", &c.mlp_hidden}, {"window", &c.window},         {"batch_size", &c.batch_size},
@@ -95,7 +99,8 @@ std::string DvaeConfigToJson(const DvaeConfig& c) {
                       {"batch_size", num(c.batch_size)},
                       {"epochs", num(c.epochs)},
                       {"learning_rate", num(c.learning_rate)},
-                      {"decoder_output", str(c.decoder_output)}};
+                      {"decoder_output", str(c.decoder_output)},
+                      {"posterior_state", str(c.posterior_state)}};
   return WriteFlatJson(o);
 }
 

@@ -30,6 +30,15 @@ struct DvaeConfig {
   //              the step from frame s-1 to s, scaled by the training steps' spread (docs/prior.md).
   // Configs without the key are "absolute" (checkpoints written before the key existed).
   std::string decoder_output = "absolute";
+  // Which recurrent state e_glob reads beside h^data_t (seed Eq. 2 writes h^lat_{t-1}):
+  //  "encoder": h^lat_{t-1} = e_lat(h^lat_{t-2}, z_{t-1}), the encoder's own LSTM over z;
+  //  "decoder": the decoder's h_{t-1} = d_h(h_{t-2}, z_{t-1}) from d_ini(x0). Both are
+  //             functions of (z_{1:t-1}, x0), so q keeps the seed's conditioning; the decoder's
+  //             state tells the posterior where the decoded motion already is, so it can
+  //             correct the drift instead of re-deriving it (docs/prior.md, "Ablations").
+  // Training and `reconstruct` only: the denoiser refuses "decoder" (not implemented there).
+  std::string posterior_state = "encoder";
+  bool posterior_from_decoder() const { return posterior_state == "decoder"; }
 
   // Throws mdvae::Error("<where>: ...") on non-positive sizes, an mlp_hidden
   // that is not a multiple of the 16 GroupNorm groups or an unknown decoder_output.

@@ -43,7 +43,8 @@ DvaeOutput MotionDvaeImpl::Forward(const torch::Tensor& window, bool sample,
   const auto x0 = window.select(1, 0);
   const auto x = window.slice(1, 1);
 
-  const LatentPath q = InferLatents(encoder_->DataStates(x), encoder_->Initial(x0), sample, generator);
+  const LstmState start = config_.posterior_from_decoder() ? decoder_->Initial(x0) : encoder_->Initial(x0);
+  const LatentPath q = InferLatents(encoder_->DataStates(x), start, sample, generator);
   DvaeOutput out;
   out.z = q.z;
   out.mu_q = q.mu;
@@ -66,7 +67,9 @@ LatentPath MotionDvaeImpl::InferLatents(const torch::Tensor& h_data, LstmState l
   for (size_t t = 0; t < T; ++t) {
     GaussianParams q = encoder_->PosteriorStep(latent.h, data_terms[t]);
     auto z_t = sample ? ReparameterisedSample(q, generator) : q.mu;
-    if (t + 1 < T) latent = encoder_->Step(z_t, latent);  // h^lat_T is never used
+    if (t + 1 < T) {  // h^lat_T is never used
+      latent = config_.posterior_from_decoder() ? decoder_->Step(z_t, latent) : encoder_->Step(z_t, latent);
+    }
     zs.push_back(z_t);
     mus.push_back(q.mu);
     logvars.push_back(q.logvar);

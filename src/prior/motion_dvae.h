@@ -54,6 +54,8 @@ class MotionDvaeImpl : public torch::nn::Module {
 
   // Eq. 2's posterior chain: from h^data [B,T,H] (encoder()->DataStates) and
   // h^lat_0 = e_ini(x0), z_t ~ q(z_t | h^lat_{t-1}, h^data_t), h^lat_t = e_lat(h^lat_{t-1}, z_t).
+  // With config posterior_state "decoder", `latent` is the decoder's d_ini(x0) and the chain
+  // steps d_h instead of e_lat.
   LatentPath InferLatents(const torch::Tensor& h_data, LstmState latent, bool sample,
                           c10::optional<at::Generator> generator);
 

@@ -279,7 +279,7 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
       optimizer_->zero_grad();
       if (s1 > s0) {
         const auto window = train.index_select(0, order.slice(0, b0 + s0, b0 + s1));
-        const DvaeOutput out = model_->Forward(window, /*sample=*/true, rng_);
+        const DvaeOutput out = model_->Forward(window, options_.sample_latents, rng_);
         const DvaeLossTerms t = DvaeLoss(out, window, loss_options);
         // Each rank's loss is a mean over its shard; weigh it so that the averaged
         // gradient is the mean over the whole batch, whatever the shard sizes.

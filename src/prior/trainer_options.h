@@ -27,6 +27,9 @@ struct TrainerOptions {
   // encoding detail finer than about a centimetre per coordinate; beta < 1 is the same
   // objective with a smaller decoder variance (sigma_x^2 = beta), docs/prior.md.
   double kl_max = 1.0;
+  // false: train on the posterior means (no reparameterised noise), a diagnostic that tells
+  // whether the sampling noise is what keeps the decoder from using z (docs/prior.md).
+  bool sample_latents = true;
 };
 
 }  // namespace mdvae

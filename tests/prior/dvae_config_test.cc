@@ -135,7 +135,7 @@ TEST(DvaeConfig, BadValuesAreErrors) {
   EXPECT_EQ(ErrorOf([] { DvaeConfigFromJson("{\"learning_rate\": \"fast\"}", "c.json"); }),
             "c.json: 'learning_rate' must be a number");
   EXPECT_EQ(ErrorOf([] { DvaeConfigFromJson("{\"decoder_output\": \"delta\"}", "c.json"); }),
-            "c.json: decoder_output must be \"absolute\" or \"offset\", got \"delta\"");
+            "c.json: decoder_output must be \"absolute\", \"offset\" or \"velocity\", got \"delta\"");
 }
 
 TEST(DvaeConfig, DecoderOutputDefaultsToTheSeedsAndRoundTrips) {

@@ -66,6 +66,13 @@ TEST(MotionDvae, ForwardWithoutSamplingUsesPosteriorMeansAndDecodeAgrees) {
   EXPECT_TRUE(torch::allclose(dec.h, out.h));
 }
 
+// d_x's last layer emits `value` whatever h is (zero weights, constant bias).
+void MakeOutputHeadConstant(MotionDvae& model, double value) {
+  torch::NoGradGuard g;
+  model->decoder()->output()->named_parameters()["output.weight"].zero_();
+  model->decoder()->output()->named_parameters()["output.bias"].fill_(value);
+}
+
 TEST(MotionDvae, OffsetOutputIsADisplacementFromX0ScaledByTheStateStd) {
   torch::manual_seed(11);
   DvaeConfig c = TinyConfig();
@@ -75,11 +82,7 @@ TEST(MotionDvae, OffsetOutputIsADisplacementFromX0ScaledByTheStateStd) {
   model->SetStateStatistics({torch::randn({c.state_dim}), std});
   const auto x0 = torch::randn({2, c.state_dim});
   const auto z = torch::randn({2, 4, c.latent_dim});
-  {
-    torch::NoGradGuard g;
-    model->decoder()->output()->named_parameters()["output.weight"].zero_();
-    model->decoder()->output()->named_parameters()["output.bias"].fill_(0.5);
-  }
+  MakeOutputHeadConstant(model, 0.5);
   // Zero weights, bias 0.5: every frame is x0 + 0.5 * std, whatever z is.
   const auto mu = model->Decode(x0, z).mu_x;
   EXPECT_TRUE(torch::allclose(mu, (x0 + 0.5 * std).unsqueeze(1).expand({2, 4, c.state_dim})));
@@ -87,11 +90,7 @@ TEST(MotionDvae, OffsetOutputIsADisplacementFromX0ScaledByTheStateStd) {
   c.decoder_output = "absolute";
   MotionDvae absolute(c);
   absolute->SetStateStatistics({torch::zeros({c.state_dim}), std});
-  {
-    torch::NoGradGuard g;
-    absolute->decoder()->output()->named_parameters()["output.weight"].zero_();
-    absolute->decoder()->output()->named_parameters()["output.bias"].fill_(0.5);
-  }
+  MakeOutputHeadConstant(absolute, 0.5);
   EXPECT_TRUE(torch::allclose(absolute->Decode(x0, z).mu_x, (0.5 * std).expand({2, 4, c.state_dim})));
 }
 
@@ -105,11 +104,7 @@ TEST(MotionDvae, VelocityOutputSumsScaledStepsFromX0) {
   model->SetStateStatistics({torch::randn({c.state_dim}), torch::rand({c.state_dim}) + 0.5, step_mean, step_std});
   const auto x0 = torch::randn({2, c.state_dim});
   const auto z = torch::randn({2, 4, c.latent_dim});
-  {
-    torch::NoGradGuard g;
-    model->decoder()->output()->named_parameters()["output.weight"].zero_();
-    model->decoder()->output()->named_parameters()["output.bias"].fill_(0.5);
-  }
+  MakeOutputHeadConstant(model, 0.5);
   // Zero weights, bias 0.5: frame t (1-based) is x0 + t * (step_mean + 0.5 * step_std).
   const auto mu = model->Decode(x0, z).mu_x;
   const auto step = step_mean + 0.5 * step_std;
@@ -122,6 +117,33 @@ TEST(MotionDvae, VelocityOutputSumsScaledStepsFromX0) {
   // The other forms have no step buffers, so their checkpoints keep their keys.
   c.decoder_output = "offset";
   for (const auto& b : MotionDvae(c)->named_buffers()) EXPECT_EQ(b.key().find("step_normalizer"), std::string::npos);
+}
+
+TEST(MotionDvae, DecoderPosteriorStateStepsTheDecoderLstm) {
+  // With posterior_state "decoder" the posterior chain is the decoder's own recurrence: the
+  // h it reads at step t is the decoded h_{t-1}, so q(z_t) agrees with e_glob applied to the
+  // decoder states of the z drawn (Decode), while the encoder's e_lat plays no part.
+  torch::manual_seed(13);
+  DvaeConfig c = TinyConfig();
+  c.posterior_state = "decoder";
+  MotionDvae model(c);
+  const auto window = torch::randn({2, 5, c.state_dim});
+  const DvaeOutput out = model->Forward(window, /*sample=*/false);
+  const auto x0 = window.select(1, 0);
+  const DecoderOutput dec = model->Decode(x0, out.z);
+  const auto h_prev = torch::cat({model->decoder()->Initial(x0).h.unsqueeze(1), dec.h.slice(1, 0, -1)}, 1);
+  const auto terms = model->encoder()->PosteriorDataTerm(model->encoder()->DataStates(window.slice(1, 1)));
+  for (int64_t t = 0; t < 4; ++t) {
+    const GaussianParams q = model->encoder()->PosteriorStep(h_prev.select(1, t), terms.select(1, t));
+    EXPECT_TRUE(torch::allclose(q.mu, out.mu_q.select(1, t), 1e-5, 1e-6)) << t;
+  }
+  // e_lat gets no gradient in this form.
+  DvaeLoss(model->Forward(window, true, at::detail::createCPUGenerator(1)), window, {}).total.backward();
+  for (const auto& p : model->encoder()->named_parameters()) {
+    if (p.key().rfind("latent_lstm.", 0) == 0) EXPECT_FALSE(p.value().grad().defined() && p.value().grad().abs().sum().item<double>() > 0) << p.key();
+  }
+  c.posterior_state = "sideways";
+  EXPECT_THROW(c.Validate("cfg"), Error);
 }
 
 TEST(MotionDvae, SamplingIsReproducibleWithAGenerator) {
