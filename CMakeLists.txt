@@ -45,8 +45,9 @@ mdvae_module(motion DEPS mdvae_io mdvae_geometry mdvae_smpl)
 mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion Ceres::ceres)
 mdvae_module(prior DEPS mdvae_motion mdvae_smpl BLAS::BLAS)
 mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
-# denoise/ holds every denoising mode (the optimisation mode solves with Ceres).
-mdvae_module(denoise DEPS mdvae_eval mdvae_prior mdvae_motion mdvae_smpl Ceres::ceres)
+# denoise/ holds every denoising mode (the optimisation mode solves with Ceres) and fits the
+# exported parameters with fitting/.
+mdvae_module(denoise DEPS mdvae_fitting mdvae_eval mdvae_prior mdvae_motion mdvae_smpl Ceres::ceres)
 
 # One library target for users of the project.
 add_library(mdvae_lib INTERFACE)

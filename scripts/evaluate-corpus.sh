@@ -29,15 +29,17 @@ limit=${TEST_LIMIT:-0}
 variances=${DECODER_VARIANCES:-}
 mkdir -p "$out"
 
-# mean_of CSV COLUMN: the column of the "mean" row that is not the ground truth's.
+# mean_of CSV COLUMN: the column of the "fused joints" mean row (the smoother's output and
+# the denoiser's fused joints: what the smoother's width and the fusion settings are tuned on).
 mean_of() {
   awk -F, -v col="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == col) c = i; next }
-    $1 == "mean" && $2 != "ground truth" && $2 != "noisy input" { print $c; exit }' "$1.csv"
+    $1 == "mean" && $2 == "fused joints" { print $c; exit }' "$1.csv"
 }
-row_of() {  # CSV LABEL: mpjpe v2v accel_err of that mean row
+row_of() {  # CSV LABEL: mpjpe v2v accel_err skate of that mean row
   awk -F, -v label="$2" 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "mpjpe_mm") m = i; if ($i == "v2v_mm") v = i;
-      if ($i == "accel_err_m_s2") a = i }; next }
-    $1 == "mean" && $2 == label { printf "%.1f | %s | %.2f", $m, ($v == "" || $v == "nan" ? "n/a" : sprintf("%.1f", $v)), $a; exit }' "$1.csv"
+      if ($i == "accel_err_m_s2") a = i; if ($i == "skate_m_s") k = i }; next }
+    $1 == "mean" && $2 == label { printf "%.1f | %s | %.2f | %s", $m, ($v == "" || $v == "nan" ? "n/a" : sprintf("%.1f", $v)), $a,
+      ($k == "" || $k == "nan" ? "n/a" : sprintf("%.3f", $k)); exit }' "$1.csv"
 }
 
 # add_observed_row CSV PROTOCOL METHOD LABEL: the row of LABEL restricted to the entries the
@@ -50,8 +52,8 @@ add_observed_row() {
 
 summary="$out/summary.md"
 {
-  echo "| protocol | method | MPJPE (mm) | V2V (mm) | accel err (m/s^2) |"
-  echo "|---|---|---|---|---|"
+  echo "| protocol | method | MPJPE (mm) | V2V (mm) | accel err (m/s^2) | skate (m/s) |"
+  echo "|---|---|---|---|---|---|"
 } > "$summary.tmp"
 for p in ${PROTOCOLS:-joints-gaussian estimator}; do
   dir="$out/$p"
@@ -121,8 +123,10 @@ for p in ${PROTOCOLS:-joints-gaussian estimator}; do
       $budget_flag > "$dir/$name.log"
     secs=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
     "$mdvae" evaluate --gt "$test_in" --pred "$dir/$name" -o "$dir/$name" > /dev/null
-    echo "| $p | $entry, fused joints (${secs} s wall$variance_note) | $(row_of "$dir/$name" "fused joints") |" >> "$summary.tmp"
+    echo "| $p | $entry, exported motion (${secs} s wall$variance_note) | $(row_of "$dir/$name" "exported motion") |" >> "$summary.tmp"
+    echo "| $p | $entry, fused joints | $(row_of "$dir/$name" "fused joints") |" >> "$summary.tmp"
     echo "| $p | $entry, decoded params | $(row_of "$dir/$name" "decoded params") |" >> "$summary.tmp"
+    add_observed_row "$dir/$name" "$p" "$entry, exported motion" "exported motion"
     add_observed_row "$dir/$name" "$p" "$entry, fused joints" "fused joints"
     add_observed_row "$dir/$name" "$p" "$entry, decoded params" "decoded params"
   done

@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "denoise/clip_finetune.h"
 #include "denoise/denoise_result_assembly.h"
+#include "denoise/export_fit.h"
 #include "denoise/latent_fit.h"
 #include "denoise/regression_denoise.h"
 #include "motion/motion_state.h"
@@ -38,6 +39,18 @@ DenoiseResult DenoiseOneClip(const MotionDenoiser& model, const BodyModel& body,
   return r;
 }
 
+// The parameters every export writes, fitted to the result's joints (denoise/export_fit.h).
+void Export(const BodyModel& body, const DenoiseOptions& options, DenoiseResult* r, DenoiseSummary* summary) {
+  ExportDenoiseResult(body, options.export_fit, r, summary ? &summary->export_fit : nullptr);
+}
+
+void ExportAll(const BodyModel& body, const DenoiseOptions& options, std::vector<DenoiseResult>* results,
+               std::vector<DenoiseSummary>* summaries) {
+  for (size_t k = 0; k < results->size(); ++k) {
+    Export(body, options, &(*results)[k], summaries ? &(*summaries)[k] : nullptr);
+  }
+}
+
 }  // namespace
 
 void CheckModelMatchesBody(const MotionDenoiser& model, const BodyModel& body, const std::string& where) {
@@ -56,12 +69,17 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
   options.Validate("denoise options");
   for (const auto& clip : clips) CheckModelMatchesBody(model, body, clip.name);
   const InferenceOptions inference = InferenceOf(model, options);
-  if (summaries) summaries->assign(clips.size(), DenoiseSummary{options.mode, {}, {}});
-  if (options.mode == DenoiseMode::kRegression) return RegressionDenoiseClips(model, body, clips, options, inference);
+  if (summaries) summaries->assign(clips.size(), DenoiseSummary{options.mode, {}, {}, {}});
   std::vector<DenoiseResult> results;
-  for (size_t c = 0; c < clips.size(); ++c) {
-    results.push_back(DenoiseOneClip(model, body, clips[c], options, inference, summaries ? &(*summaries)[c] : nullptr));
+  if (options.mode == DenoiseMode::kRegression) {
+    results = RegressionDenoiseClips(model, body, clips, options, inference);
+  } else {
+    for (size_t c = 0; c < clips.size(); ++c) {
+      results.push_back(
+          DenoiseOneClip(model, body, clips[c], options, inference, summaries ? &(*summaries)[c] : nullptr));
+    }
   }
+  ExportAll(body, options, &results, summaries);
   return results;
 }
 
@@ -69,7 +87,9 @@ DenoiseResult Denoise(const MotionDenoiser& model, const BodyModel& body, const 
                       const DenoiseOptions& options, DenoiseSummary* summary) {
   options.Validate("denoise options");
   CheckModelMatchesBody(model, body, clip.name);
-  return DenoiseOneClip(model, body, clip, options, InferenceOf(model, options), summary);
+  DenoiseResult r = DenoiseOneClip(model, body, clip, options, InferenceOf(model, options), summary);
+  Export(body, options, &r, summary);
+  return r;
 }
 
 std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel& body,
@@ -82,19 +102,21 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
   options.Validate("denoise options");
   for (const auto& w : where) CheckModelMatchesBody(model, body, w);
   const InferenceOptions inference = InferenceOf(model, options);
-  if (options.mode == DenoiseMode::kRegression) {
-    if (summaries) summaries->assign(observations.size(), DenoiseSummary{options.mode, {}, {}});
-    return RegressionDenoiseObservations(model, body, observations, where, options, inference);
-  }
   std::vector<DenoiseResult> results;
-  if (summaries) summaries->assign(observations.size(), DenoiseSummary{});
-  for (size_t k = 0; k < observations.size(); ++k) {
-    const ObservationClip clip =
-        ClipFromObservation(observations[k], body, where[k], options.ik, inference.canonical_sigma_frames);
-    DenoiseSummary* s = summaries ? &(*summaries)[k] : nullptr;
-    results.push_back(FinishObservationResult(DenoiseOneClip(model, body, clip, options, inference, s),
-                                              observations[k], where[k]));
+  if (options.mode == DenoiseMode::kRegression) {
+    if (summaries) summaries->assign(observations.size(), DenoiseSummary{options.mode, {}, {}, {}});
+    results = RegressionDenoiseObservations(model, body, observations, where, options, inference);
+  } else {
+    if (summaries) summaries->assign(observations.size(), DenoiseSummary{});
+    for (size_t k = 0; k < observations.size(); ++k) {
+      const ObservationClip clip =
+          ClipFromObservation(observations[k], body, where[k], options.ik, inference.canonical_sigma_frames);
+      DenoiseSummary* s = summaries ? &(*summaries)[k] : nullptr;
+      results.push_back(FinishObservationResult(DenoiseOneClip(model, body, clip, options, inference, s),
+                                                observations[k], where[k]));
+    }
   }
+  ExportAll(body, options, &results, summaries);
   return results;
 }
 
@@ -112,8 +134,10 @@ DenoiseResult Denoise(const MotionDenoiser& model, const BodyModel& body, const 
   options.Validate("denoise options");
   CheckModelMatchesBody(model, body, where);
   const ObservationClip clip = ClipFromSequence(sequence, body, where);
-  return FinishSequenceResult(DenoiseOneClip(model, body, clip, options, InferenceOf(model, options), summary),
-                              sequence);
+  DenoiseResult r = FinishSequenceResult(
+      DenoiseOneClip(model, body, clip, options, InferenceOf(model, options), summary), sequence);
+  Export(body, options, &r, summary);
+  return r;
 }
 
 }  // namespace mdvae

@@ -77,6 +77,9 @@ void DenoiseOptions::Validate(const std::string& where) const {
   if (inference) inference->Validate(where);
   if (mode == DenoiseMode::kOptimize) latent_fit.Validate(where);
   if (mode == DenoiseMode::kFinetuneClip) finetune_clip.Validate(where);
+  if (export_fit.enabled) export_fit.Validate(where);
 }
+
+void ExportFitOptions::Validate(const std::string& where) const { fit.Validate(where); }
 
 }  // namespace mdvae

@@ -1,5 +1,6 @@
 #include "denoise/denoise_result.h"
 
+#include "eval/smpl_params.h"
 #include "io/npz.h"
 
 namespace mdvae {
@@ -7,7 +8,14 @@ namespace mdvae {
 void WriteDenoiseResult(const std::string& path, const DenoiseResult& r) {
   Npz extra;
   extra.Set("joints", r.joints.to(torch::kFloat64).contiguous());
+  if (r.motion_joints.defined()) extra.Set("motion_joints", r.motion_joints.to(torch::kFloat64).contiguous());
   extra.Set("decoded_joints", r.decoded_joints.to(torch::kFloat64).contiguous());
+  if (r.decoded_motion.root_orient.defined()) {
+    // The AMASS layout of `poses` (eval/smpl_params.h reads them back with the prefix).
+    const SmplParams decoded = ParamsFromSequence(r.decoded_motion);
+    extra.Set("decoded_poses", decoded.poses.to(torch::kFloat64).contiguous());
+    extra.Set("decoded_trans", decoded.trans.to(torch::kFloat64).contiguous());
+  }
   extra.Set("noise_variance", r.noise_variance.to(torch::kFloat64).contiguous());
   extra.Set("mask", r.mask.to(torch::kUInt8).contiguous());
   extra.Set("fps", torch::tensor(r.fps, torch::kFloat64));

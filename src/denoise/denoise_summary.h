@@ -10,6 +10,7 @@
 
 #include "denoise/denoise_options.h"
 #include "denoise/latent_fit_problem.h"
+#include "fitting/body_joint_fit.h"
 
 namespace mdvae {
 
@@ -42,6 +43,7 @@ struct DenoiseSummary {
   DenoiseMode mode = DenoiseMode::kRegression;
   LatentFitSummary latent_fit;        // kOptimize
   ClipFinetuneSummary finetune_clip;  // kFinetuneClip
+  BodyJointFitSummary export_fit;     // every mode: the fit of the written parameters (frames 0: off)
 
   // The mode's line and JSON; regression has no summary line (empty) and {"mode": "regression"}.
   std::string OneLine() const;

@@ -16,9 +16,11 @@
 namespace mdvae {
 
 const char* const kRowGroundTruth = "ground truth";
-const char* const kRowNoisyInput = "noisy input";
+const char* const kRowExportedMotion = "exported motion";
 const char* const kRowFusedJoints = "fused joints";
 const char* const kRowDecodedParams = "decoded params";
+const char* const kRowNoisyInput = "noisy input";
+const char* const kRowExportedVsFused = "exported vs fused joints";
 const char* const kObservedEntriesSuffix = " (observed entries)";
 
 namespace {
@@ -79,13 +81,20 @@ EvalCase LoadEvalCase(const std::string& gt_path, const std::string& pred_path,
 
   // Prediction rows first: their frame count and rate decide how an AMASS GT is resampled.
   std::vector<std::pair<std::string, MotionSource>> pred_rows;
+  MotionSource exported;
+  exported.params = ReadSmplParams(pred);
+  if (exported.params.defined()) {
+    exported.joints = PosedJoints(exported.params, body());
+    pred_rows.push_back({kRowExportedMotion, exported});
+  }
   if (pred.Has("joints")) pred_rows.push_back({kRowFusedJoints, {ReadJoints(pred, "joints", false), {}}});
   MotionSource decoded;
-  decoded.params = ReadSmplParams(pred);
+  decoded.params = ReadSmplParams(pred, "decoded_");
   if (decoded.params.defined()) {
+    if (!decoded.params.betas.numel() && exported.params.defined()) decoded.params.betas = exported.params.betas;
     decoded.joints = PosedJoints(decoded.params, body());
     pred_rows.push_back({kRowDecodedParams, decoded});
-  } else if (pred.Has("decoded_joints")) {
+  } else if (!exported.params.defined() && pred.Has("decoded_joints")) {
     pred_rows.push_back({kRowDecodedParams, {ReadJoints(pred, "decoded_joints", false), {}}});
   }
   if (pred_rows.empty()) {
@@ -121,6 +130,15 @@ EvalCase LoadEvalCase(const std::string& gt_path, const std::string& pred_path,
     throw MakeError(gt_path, "'gt_poses' has ", c.gt.params.num_frames(), " frames but 'gt_joints' has ", frames);
   }
 
+  for (auto& [label, m] : pred_rows) {
+    CheckFrames(m, frames, pred_path,
+                label == kRowFusedJoints    ? "'joints'"
+                : label == kRowExportedMotion ? "the exported motion"
+                                              : "the decoded motion",
+                gt_path);
+    c.rows.push_back({label, m});
+  }
+  bool has_noisy = true;
   if (!noisy_path.empty()) {
     const Npz noisy = ReadNpz(noisy_path);
     MotionSource m{ReadJoints(noisy, "joints", true), ReadSmplParams(noisy)};
@@ -130,15 +148,13 @@ EvalCase LoadEvalCase(const std::string& gt_path, const std::string& pred_path,
     MotionSource m{ReadJoints(gt, "joints", true), ReadSmplParams(gt)};
     CheckFrames(m, frames, gt_path, "'joints'", gt_path);
     c.rows.push_back({kRowNoisyInput, m});
-  }
-  for (auto& [label, m] : pred_rows) {
-    CheckFrames(m, frames, pred_path, label == kRowFusedJoints ? "'joints'" : "the decoded motion", gt_path);
-    c.rows.push_back({label, m});
+  } else {
+    has_noisy = false;
   }
   // The noisy row is scored only where the observation has data; so that a method is
   // compared with it on the same entries, each prediction is scored there too.
-  if (!c.rows.empty() && c.rows.front().first == kRowNoisyInput) {
-    const torch::Tensor observed = FinitePoints(c.rows.front().second.joints);
+  if (has_noisy) {
+    const torch::Tensor observed = FinitePoints(c.rows.back().second.joints);
     if (!observed.all().item<bool>()) {
       for (const auto& [label, m] : pred_rows) {
         const torch::Tensor joints =
@@ -165,6 +181,21 @@ std::vector<ReportRow> ScoreEvalCase(const EvalCase& c, const BodyProvider& body
     if (needs_vertices(m)) PosedJoints(m.params, body(), &pred.vertices);
     const bool timed = label != kRowNoisyInput;
     rows.push_back({c.name, label, ScoreMotion(pred, gt, c.fps, contact, timed ? c.runtime_s : kNaN)});
+  }
+  const auto find = [&](const char* label) -> const MotionSource* {
+    for (const auto& [l, m] : c.rows) {
+      if (l == label) return &m;
+    }
+    return nullptr;
+  };
+  const MotionSource* exported = find(kRowExportedMotion);
+  const MotionSource* fused = find(kRowFusedJoints);
+  if (exported && fused) {
+    // Contacts from the fused joints do not matter: skating is blanked with the other
+    // columns that describe one motion rather than the difference of two.
+    MotionMetrics d = ScoreMotion({exported->joints, {}}, {fused->joints, {}}, c.fps, contact, kNaN);
+    d.v2v_mm = d.accel_m_s2 = d.skate_m_s = kNaN;
+    rows.push_back({c.name, kRowExportedVsFused, d});
   }
   return rows;
 }

@@ -19,10 +19,15 @@ namespace mdvae {
 class BodyModel;
 
 // Row labels, in table order.
-extern const char* const kRowGroundTruth;   // "ground truth" (reference Accel / skating)
-extern const char* const kRowNoisyInput;    // "noisy input"
-extern const char* const kRowFusedJoints;   // "fused joints"
-extern const char* const kRowDecodedParams; // "decoded params"
+extern const char* const kRowGroundTruth;     // "ground truth" (reference Accel / skating)
+extern const char* const kRowExportedMotion;  // "exported motion": the file's poses/trans (what users take away)
+extern const char* const kRowFusedJoints;     // "fused joints"
+extern const char* const kRowDecodedParams;   // "decoded params"
+extern const char* const kRowNoisyInput;      // "noisy input"
+// The exported motion's joints scored against the fused joints instead of the ground truth:
+// how far what is written is from what is reported (MPJPE, PA-MPJPE and acceleration error
+// only; V2V, Accel and skating n/a).
+extern const char* const kRowExportedVsFused;  // "exported vs fused joints"
 // Appended to a prediction's label for its row restricted to the entries the noisy
 // input observed (added when the noisy input has missing entries).
 extern const char* const kObservedEntriesSuffix;  // " (observed entries)"
@@ -45,9 +50,11 @@ using BodyProvider = std::function<const BodyModel&()>;
 
 // Ground truth, by precedence: `gt_joints` (+ gt_poses/gt_trans/gt_betas) of an
 // observation; an AMASS sequence (joints through the body model; resampled to the
-// prediction's frame rate when that differs); `joints`. Prediction: `joints` ->
-// "fused joints"; `poses`|`root_orient`+`pose_body` with `trans` -> "decoded params"
-// (joints = M_beta of the parameters), else `decoded_joints` -> "decoded params".
+// prediction's frame rate when that differs); `joints`. Prediction, in this row order:
+// `poses`|`root_orient`+`pose_body` with `trans` -> "exported motion" (joints = M_beta of
+// the parameters); `joints` -> "fused joints"; `decoded_poses` + `decoded_trans` (denoise
+// outputs) -> "decoded params", else, for a file without parameters, `decoded_joints` ->
+// "decoded params"; then the noisy input.
 // Noisy input: `noisy_path`'s `joints` (mask applied), or the ground-truth file's own
 // `joints` when it is an observation and `noisy_path` is empty. When the noisy input
 // misses entries (mask 0 or NaN), every prediction row gets a twin "<label> (observed
@@ -64,7 +71,7 @@ struct ReportRow {
 };
 
 // One row per motion: ground truth, then the case's rows (vertices through the body
-// when both sides have parameters).
+// when both sides have parameters), then "exported vs fused joints" when the case has both.
 std::vector<ReportRow> ScoreEvalCase(const EvalCase& c, const BodyProvider& body,
                                      const FootContactOptions& contact);
 

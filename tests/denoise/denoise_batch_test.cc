@@ -58,9 +58,16 @@ void ExpectSameResult(const DenoiseResult& a, const DenoiseResult& b, const std:
   EXPECT_TRUE(close(a.joints, b.joints)) << what;
   EXPECT_TRUE(close(a.decoded_joints, b.decoded_joints)) << what;
   EXPECT_TRUE(close(a.noise_variance, b.noise_variance)) << what;
-  EXPECT_TRUE(close(a.motion.root_orient, b.motion.root_orient)) << what;
-  EXPECT_TRUE(close(a.motion.pose_body, b.motion.pose_body)) << what;
-  EXPECT_TRUE(close(a.motion.trans, b.motion.trans)) << what;
+  // The decoder's parameters (ReferenceDenoiseClip has no export fit: its `motion` is them).
+  const auto decoded = [](const DenoiseResult& r) -> const MotionSequence& {
+    return r.decoded_motion.root_orient.defined() ? r.decoded_motion : r.motion;
+  };
+  EXPECT_TRUE(close(decoded(a).root_orient, decoded(b).root_orient)) << what;
+  EXPECT_TRUE(close(decoded(a).pose_body, decoded(b).pose_body)) << what;
+  EXPECT_TRUE(close(decoded(a).trans, decoded(b).trans)) << what;
+  if (a.motion_joints.defined() && b.motion_joints.defined()) {
+    EXPECT_TRUE(torch::allclose(a.motion_joints, b.motion_joints, 1e-4, 1e-5)) << what;
+  }
 }
 
 Observation WithBetas(Observation o, double value) {

@@ -87,7 +87,7 @@ TEST(DenoiseOutputs, EveryModeGivesTheRecordedOutputsOnTheSamples) {
       const std::string what = sample + " " + DenoiseModeName(mode);
       EXPECT_LT(MaxAbsDifference(r.joints, expected.Tensor("joints")), 1e-6) << what;
       EXPECT_LT(MaxAbsDifference(r.decoded_joints, expected.Tensor("decoded_joints")), 1e-6) << what;
-      EXPECT_LT(MaxAbsDifference(r.motion.trans, expected.Tensor("trans")), 1e-6) << what;
+      EXPECT_LT(MaxAbsDifference(r.decoded_motion.trans, expected.Tensor("trans")), 1e-6) << what;  // fixtures: decoded
       EXPECT_LT(MaxRelativeDifference(r.noise_variance, expected.Tensor("noise_variance"), 1e-8), 1e-6) << what;
       ++compared;
     }

@@ -32,38 +32,52 @@ const MotionMetrics& Row(const std::vector<ReportRow>& rows, const std::string& 
   return rows.front().metrics;
 }
 
-TEST(EvalCase, ScoresNoisyFusedAndDecodedRowsOfAnObservation) {
+TEST(EvalCase, ScoresExportedFusedDecodedAndNoisyRowsOfAnObservation) {
   Fixture f;
   const MotionSequence seq = testing::WavySequence(50, 30.0);
   const NoisyObservation obs = CorruptSequence(seq, f.body, NoiseProtocol::kPoseParams, {}, 1);
   const std::string gt_path = f.dir + "/take.obs.npz", pred_path = f.dir + "/take.npz";
   WriteNpz(gt_path, ObservationNpz(obs));
-  Npz pred;  // a denoise output: fused joints 1 cm off in x, the clean parameters decoded
+  // A denoise output: the clean parameters exported, fused joints 1 cm off in x, the decoded
+  // parameters 2 cm off in y.
+  Npz pred;
   pred.Set("joints", obs.gt_joints + torch::tensor({0.01, 0.0, 0.0}, torch::kFloat64));
   pred.Set("poses", obs.gt.poses);
   pred.Set("trans", obs.gt.trans);
   pred.Set("betas", obs.gt.betas);
+  pred.Set("decoded_poses", obs.gt.poses);
+  pred.Set("decoded_trans", obs.gt.trans + torch::tensor({0.0, 0.02, 0.0}, torch::kFloat64));
   pred.Set("runtime_s", torch::tensor(2.5, torch::kFloat64));
   WriteNpz(pred_path, pred);
 
   const EvalCase c = LoadEvalCase(gt_path, pred_path, "", f.provider);
-  ASSERT_EQ(c.rows.size(), 3u);
-  EXPECT_EQ(c.rows[0].first, "noisy input");
+  ASSERT_EQ(c.rows.size(), 4u);
+  EXPECT_EQ(c.rows[0].first, "exported motion");
   EXPECT_EQ(c.rows[1].first, "fused joints");
   EXPECT_EQ(c.rows[2].first, "decoded params");
+  EXPECT_EQ(c.rows[3].first, "noisy input");
   const std::vector<ReportRow> rows = ScoreEvalCase(c, f.provider, {});
-  ASSERT_EQ(rows.size(), 4u);
+  ASSERT_EQ(rows.size(), 6u);
   EXPECT_EQ(rows[0].label, "ground truth");
+  EXPECT_EQ(rows[1].label, "exported motion");
+  EXPECT_EQ(rows[5].label, "exported vs fused joints");
   EXPECT_NEAR(Row(rows, "noisy input").mpjpe_mm, 129.0, 0.02 * 129.0);
   EXPECT_GT(Row(rows, "noisy input").v2v_mm, 0.0);  // pose-params observations carry parameters
   EXPECT_NEAR(Row(rows, "fused joints").mpjpe_mm, 10.0, 1e-9);
   EXPECT_NEAR(Row(rows, "fused joints").accel_error_m_s2, 0.0, 1e-9);
   EXPECT_TRUE(std::isnan(Row(rows, "fused joints").v2v_mm));
   EXPECT_NEAR(Row(rows, "fused joints").runtime_ms_per_frame, 50.0, 1e-9);
-  EXPECT_NEAR(Row(rows, "decoded params").mpjpe_mm, 0.0, 1e-9);
-  EXPECT_NEAR(Row(rows, "decoded params").v2v_mm, 0.0, 1e-9);
+  EXPECT_NEAR(Row(rows, "exported motion").mpjpe_mm, 0.0, 1e-9);
+  EXPECT_NEAR(Row(rows, "exported motion").v2v_mm, 0.0, 1e-9);
+  EXPECT_NEAR(Row(rows, "decoded params").mpjpe_mm, 20.0, 1e-9);
+  EXPECT_NEAR(Row(rows, "decoded params").v2v_mm, 20.0, 1e-9);
   EXPECT_TRUE(std::isnan(Row(rows, "noisy input").runtime_ms_per_frame));
-  EXPECT_NEAR(Row(rows, "ground truth").accel_m_s2, Row(rows, "decoded params").accel_m_s2, 1e-9);
+  EXPECT_NEAR(Row(rows, "ground truth").accel_m_s2, Row(rows, "exported motion").accel_m_s2, 1e-9);
+  // The difference of what is written and what is reported: 1 cm, moving together.
+  EXPECT_NEAR(Row(rows, "exported vs fused joints").mpjpe_mm, 10.0, 1e-9);
+  EXPECT_NEAR(Row(rows, "exported vs fused joints").accel_error_m_s2, 0.0, 1e-9);
+  EXPECT_TRUE(std::isnan(Row(rows, "exported vs fused joints").skate_m_s));
+  EXPECT_TRUE(std::isnan(Row(rows, "exported vs fused joints").v2v_mm));
 }
 
 TEST(EvalCase, PredictionsAreAlsoScoredOnTheEntriesTheNoisyInputObserved) {

@@ -1,0 +1,86 @@
+// What the export fit (denoise/export_fit.h) costs against the denoising it follows, on the
+// committed samples with the shipped denoiser (data/models/default), one thread:
+//  - BM_RegressionWithoutExportFit/<sample>: Denoise in regression mode, --export_fit=false;
+//  - BM_ExportFit/<sample>: ExportDenoiseResult alone on that result (the default options);
+//  - BM_ExportFitVarianceWeights/<sample>: the same with the noise-variance weights.
+// The goal (issue: "must not undo the speed goals") is BM_ExportFit <= 20% of the first.
+#include <benchmark/benchmark.h>
+
+#include <ATen/Parallel.h>
+
+#include <string>
+
+#include "common/blas_threads.h"
+#include "denoise/denoise.h"
+#include "denoise/denoiser_checkpoint.h"
+#include "denoise/export_fit.h"
+#include "smpl/body_model.h"
+
+namespace mdvae {
+namespace {
+
+const std::string kSource = MDVAE_SOURCE_DIR;
+const char* const kSamples[] = {"dataset-1_bye_active_001_joints-gaussian", "dataset-1_bye_active_001_estimator"};
+
+struct Shipped {
+  MotionDenoiser model = LoadDenoiserFolder(kSource + "/data/models/default");
+  BodyModel body = BodyModel::Load(kSource + "/data/body/neutral.npz");
+};
+
+const Shipped& Models() {
+  static const Shipped shipped;
+  return shipped;
+}
+
+std::string SamplePath(int64_t k) { return kSource + "/data/samples/" + kSamples[k] + ".npz"; }
+
+DenoiseOptions RegressionOnly() {
+  DenoiseOptions o;
+  o.export_fit.enabled = false;
+  return o;
+}
+
+void OneThread() {
+  at::set_num_threads(1);
+  SetBlasThreads(1);
+}
+
+void BM_RegressionWithoutExportFit(benchmark::State& state) {
+  OneThread();
+  const std::string path = SamplePath(state.range(0));
+  const Observation obs = ReadObservation(path);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(Denoise(Models().model, Models().body, obs, path, RegressionOnly()));
+  }
+  state.SetItemsProcessed(state.iterations() * obs.num_frames());
+}
+
+void ExportFitCase(benchmark::State& state, bool variance_weights) {
+  OneThread();
+  const std::string path = SamplePath(state.range(0));
+  const Observation obs = ReadObservation(path);
+  const DenoiseResult decoded = Denoise(Models().model, Models().body, obs, path, RegressionOnly());
+  ExportFitOptions options;
+  options.noise_variance_weights = variance_weights;
+  BodyJointFitSummary summary;
+  for (auto _ : state) {
+    DenoiseResult r = decoded;
+    ExportDenoiseResult(Models().body, options, &r, &summary);
+    benchmark::DoNotOptimize(r.motion_joints);
+  }
+  state.SetItemsProcessed(state.iterations() * obs.num_frames());
+  state.counters["iterations"] = static_cast<double>(summary.solver.iterations.size()) - 1;
+  state.counters["final_mm"] = 1000 * summary.final_joint_error_m;
+}
+
+void BM_ExportFit(benchmark::State& state) { ExportFitCase(state, false); }
+void BM_ExportFitVarianceWeights(benchmark::State& state) { ExportFitCase(state, true); }
+
+BENCHMARK(BM_RegressionWithoutExportFit)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExportFit)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExportFitVarianceWeights)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace mdvae
+
+BENCHMARK_MAIN();

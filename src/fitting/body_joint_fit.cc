@@ -1,0 +1,176 @@
+#include "fitting/body_joint_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+#include "fitting/bone_swing_start.h"
+#include "fitting/body_joint_fit_costs.h"
+
+namespace mdvae {
+namespace {
+
+// Mean joint distance to the targets over the entries of positive weight.
+double MeanJointError(const BodySkeleton& skeleton, const double* betas, const std::vector<FrameParams>& frames,
+                      const std::vector<double>& targets, const std::vector<double>& sqrt_weights) {
+  double sum = 0;
+  int64_t count = 0;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const auto joints = FrameJoints(skeleton, betas, frames[f]);
+    for (int j = 0; j < kFitJoints; ++j) {
+      if (!(sqrt_weights[f * kFitJoints + j] > 0)) continue;
+      const double* y = &targets[(f * kFitJoints + j) * 3];
+      sum += std::sqrt(std::pow(joints[3 * j] - y[0], 2) + std::pow(joints[3 * j + 1] - y[1], 2) +
+                       std::pow(joints[3 * j + 2] - y[2], 2));
+      ++count;
+    }
+  }
+  return count ? sum / static_cast<double>(count) : 0.0;
+}
+
+}  // namespace
+
+ceres::Solver::Options DefaultBodyJointFitSolverOptions() {
+  ceres::Solver::Options o;
+  o.minimizer_type = ceres::TRUST_REGION;
+  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  // Conjugate gradients on the normal equations, preconditioned by their 3x3 diagonal blocks:
+  // each step costs a few products with the sparse Jacobian. Forming and factoring the normal
+  // equations (SPARSE_NORMAL_CHOLESKY) costs 69^2 per data row of a frame instead.
+  o.linear_solver_type = ceres::CGNR;
+  o.preconditioner_type = ceres::JACOBI;
+  // From the swing start (BodyJointFitOptions::swing_start) the cost is within a few per cent
+  // of its minimum after two iterations; each costs a Jacobian of the whole clip.
+  o.max_num_iterations = 2;
+  o.function_tolerance = 1e-4;
+  // The step need not be exact for a trust-region method; Ceres's default cap is 500.
+  o.max_linear_solver_iterations = 10;
+  o.num_threads = 1;
+  o.logging_type = ceres::SILENT;
+  return o;
+}
+
+void BodyJointFitOptions::Validate(const std::string& where) const {
+  for (const auto& [name, value] : {std::pair<const char*, double>{"joint_sigma_m", joint_sigma_m},
+                                    {"pose_sigma_rad", pose_sigma_rad},
+                                    {"rotation_acceleration_sigma", rotation_acceleration_sigma},
+                                    {"translation_acceleration_sigma", translation_acceleration_sigma}}) {
+    if (!(value >= 0) || !std::isfinite(value)) throw MakeError(where, name, " must be >= 0, got ", value);
+  }
+  if (!(joint_sigma_m > 0)) throw MakeError(where, "joint_sigma_m must be > 0, got ", joint_sigma_m);
+  std::string message;
+  if (!solver.IsValid(&message)) throw MakeError(where, message);
+}
+
+std::string BodyJointFitSummary::OneLine() const {
+  std::ostringstream s;
+  s.precision(3);
+  s << "export fit: " << frames << " frames, joint error " << 1000 * initial_joint_error_m << " -> "
+    << 1000 * start_joint_error_m << " (swing start) -> " << 1000 * final_joint_error_m << " mm, " << solver.iterations.size() - (solver.iterations.empty() ? 0 : 1)
+    << " iterations, " << seconds << " s (Jacobians " << solver.jacobian_evaluation_time_in_seconds
+    << " s, linear solves " << solver.linear_solver_time_in_seconds << " s, "
+    << ceres::TerminationTypeToString(solver.termination_type) << ")";
+  return s.str();
+}
+
+std::vector<FrameParams> UnwrapAxisAngles(const std::vector<FrameParams>& frames) {
+  std::vector<FrameParams> out = frames;
+  for (size_t f = 1; f < out.size(); ++f) {
+    for (int j = 0; j < kFitJoints; ++j) {
+      double* v = &out[f][3 * j];
+      const double* prev = &out[f - 1][3 * j];
+      const double angle = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      if (angle < 1e-9) continue;  // no axis to turn about; the identity has no 2 pi twin nearby
+      double best[3] = {v[0], v[1], v[2]};
+      double best_distance = INFINITY;
+      for (int m = -1; m <= 1; ++m) {
+        const double scale = (angle + 2 * M_PI * m) / angle;
+        double d = 0;
+        for (int k = 0; k < 3; ++k) d += std::pow(scale * v[k] - prev[k], 2);
+        if (d < best_distance) {
+          best_distance = d;
+          for (int k = 0; k < 3; ++k) best[k] = scale * v[k];
+        }
+      }
+      for (int k = 0; k < 3; ++k) v[k] = best[k];
+    }
+  }
+  return out;
+}
+
+std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const double* betas,
+                                         const std::vector<double>& targets, const std::vector<double>& weights,
+                                         const std::vector<FrameParams>& start, double fps,
+                                         const BodyJointFitOptions& options, BodyJointFitSummary* summary) {
+  const auto began = std::chrono::steady_clock::now();
+  const std::string where = "body joint fit";
+  options.Validate(where);
+  const size_t n = start.size();
+  if (targets.size() != n * kFitJoints * 3) {
+    throw MakeError(where, targets.size(), " target coordinates for ", n, " frames (expected ", n * kFitJoints * 3,
+                    ")");
+  }
+  if (!weights.empty() && weights.size() != n * kFitJoints) {
+    throw MakeError(where, weights.size(), " weights for ", n, " frames (expected ", n * kFitJoints, ")");
+  }
+  if (!(fps > 0)) throw MakeError(where, "frame rate must be > 0, got ", fps);
+
+  // Non-finite targets (never observed, never filled) are left out by a zero weight; their
+  // coordinates are zeroed so that no NaN reaches Ceres.
+  std::vector<double> y = targets;
+  std::vector<double> w_used(n * kFitJoints), sqrt_w(n * kFitJoints);
+  for (size_t i = 0; i < n * kFitJoints; ++i) {
+    const double w = weights.empty() ? 1.0 : weights[i];
+    if (!(w >= 0)) throw MakeError(where, "weight ", i, " is ", w, ", expected >= 0");
+    const bool finite = std::isfinite(y[3 * i]) && std::isfinite(y[3 * i + 1]) && std::isfinite(y[3 * i + 2]);
+    w_used[i] = finite ? w : 0.0;
+    sqrt_w[i] = std::sqrt(w_used[i]) / options.joint_sigma_m;
+    if (!finite) y[3 * i] = y[3 * i + 1] = y[3 * i + 2] = 0.0;
+  }
+
+  std::vector<FrameParams> prior =
+      UnwrapAxisAngles(options.swing_start ? SwingBonesOntoJoints(skeleton, betas, y, w_used, start) : start);
+  std::vector<FrameParams> frames = prior;
+  const std::vector<double> rest = SkeletonRestJoints(skeleton, betas);
+  BodyJointFitSummary s;
+  s.frames = static_cast<int64_t>(n);
+  s.initial_joint_error_m = MeanJointError(skeleton, betas, UnwrapAxisAngles(start), y, sqrt_w);
+  s.start_joint_error_m = MeanJointError(skeleton, betas, frames, y, sqrt_w);
+
+  if (n > 0) {
+    ceres::Problem problem;
+    const double inv_pose_sigma = options.pose_sigma_rad > 0 ? 1.0 / options.pose_sigma_rad : 0.0;
+    std::vector<double*> blocks(kFrameBlocks);
+    for (size_t f = 0; f < n; ++f) {
+      for (int b = 0; b < kFrameBlocks; ++b) blocks[b] = frames[f].data() + 3 * b;
+      problem.AddResidualBlock(MakeBodyJointFrameCost({&skeleton.parents, rest.data(), &y[f * kFitJoints * 3],
+                                                       &sqrt_w[f * kFitJoints], prior[f].data(), inv_pose_sigma}),
+                               nullptr, blocks);
+    }
+    // Accelerations in per-frame^2 units: sigma per s^2 / fps^2.
+    const double frame2 = 1.0 / (fps * fps);
+    const auto inverse = [frame2](double sigma) { return sigma > 0 ? 1.0 / (sigma * frame2) : 0.0; };
+    const double inv_rot = inverse(options.rotation_acceleration_sigma);
+    const double inv_trans = inverse(options.translation_acceleration_sigma);
+    for (int b = 0; b < kFrameBlocks; ++b) {
+      const double inv = b < kFitJoints ? inv_rot : inv_trans;
+      if (!(inv > 0)) continue;
+      for (size_t f = 1; f + 1 < n; ++f) {
+        problem.AddResidualBlock(new BlockSecondDifferenceCost(inv), nullptr, frames[f - 1].data() + 3 * b,
+                                 frames[f].data() + 3 * b, frames[f + 1].data() + 3 * b);
+      }
+    }
+    ceres::Solve(options.solver, &problem, &s.solver);
+    // An unusable solve (NaN, a failed factorisation) leaves the warm start.
+    if (s.solver.termination_type == ceres::FAILURE || !std::isfinite(s.solver.final_cost)) frames = prior;
+  }
+  s.final_joint_error_m = MeanJointError(skeleton, betas, frames, y, sqrt_w);
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  if (summary) *summary = s;
+  return frames;
+}
+
+}  // namespace mdvae

@@ -1,0 +1,79 @@
+// FitBodyToJoints: the body parameters (root orientation, the 21 body joints' rotations and
+// the translation of every frame; betas fixed) whose forward kinematics best follow target
+// joint positions over a whole clip. What a denoised result is exported as
+// (denoise/export_fit.h): the targets are its fused joints, the warm start its decoded
+// parameters. One Ceres least-squares problem over all frames (Levenberg-Marquardt, conjugate
+// gradients on the normal equations), the cost (residual functors in fitting/body_joint_fit_costs.h):
+//
+//   E = sum_f sum_j w_fj |p_j(theta_f, t_f) - y_fj|^2 / joint_sigma^2                  (data)
+//     + sum_f sum_{j=1..21} |theta_fj - theta0_fj|^2 / pose_sigma^2                  (plausibility)
+//     + sum_{f=1..N-2} |theta_{f-1} - 2 theta_f + theta_{f+1}|^2 / rotation_sigma^2
+//                    + |t_{f-1} - 2 t_f + t_{f+1}|^2 / translation_sigma^2            (smoothness)
+//
+// theta axis-angle (joint 0 the world root orientation), t metres, p_j the joints of
+// PoseSkeletonJoints (smpl/joint_chain_fk.h), theta0 the start: the warm start turned by
+// SwingBonesOntoJoints (fitting/bone_swing_start.h) unless swing_start is off. The smoothness sigmas are
+// per frame^2: the options give them per s^2 and the clip's rate converts them.
+#pragma once
+
+#include <ceres/solver.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fitting/body_skeleton.h"
+#include "fitting/fit_targets.h"
+
+namespace mdvae {
+
+// Levenberg-Marquardt with CGNR (Jacobi preconditioner, at most 10 CG steps), at most 2
+// iterations, a relative cost change of 1e-4 for convergence, one thread, no logging.
+ceres::Solver::Options DefaultBodyJointFitSolverOptions();
+
+struct BodyJointFitOptions {
+  ceres::Solver::Options solver = DefaultBodyJointFitSolverOptions();  // passed to Ceres as is
+  double joint_sigma_m = 0.01;  // a 1-cm joint miss costs 1 (at weight 1)
+  // The plausibility term: no learned pose prior is available to this module (the prior is a
+  // sequence model of whole windows, not a per-frame density), so the warm start stands in
+  // for it: the decoder's pose is one the prior produced. Joint positions leave each bone's
+  // twist and the leaf joints' rotations (head, wrists, feet) free; this term keeps them
+  // at the warm start, and it is weak enough not to pull determined rotations back.
+  double pose_sigma_rad = 0.5;  // 0 = no term
+  // Smoothness of the parameters' accelerations (0 = no term).
+  double rotation_acceleration_sigma = 45.0;    // rad/s^2 (0.05 rad/frame^2 at 30 Hz)
+  double translation_acceleration_sigma = 4.5;  // m/s^2 (5 mm/frame^2 at 30 Hz)
+  // Start from the warm start with every bone turned onto its target (its twist kept).
+  bool swing_start = true;
+
+  // Throws "<where>: ..." for non-positive sigmas or solver options Ceres refuses.
+  void Validate(const std::string& where) const;
+};
+
+struct BodyJointFitSummary {
+  int64_t frames = 0;
+  double initial_joint_error_m = 0;  // mean |p_j - y_j| over the weighted entries, warm start
+  double start_joint_error_m = 0;    // the same after the swing start
+  double final_joint_error_m = 0;    // the same at the result
+  double seconds = 0;                // wall time of the whole fit (set-up included)
+  ceres::Solver::Summary solver;     // the solve, as Ceres reports it
+
+  std::string OneLine() const;
+};
+
+// targets: [N*kFitJoints*3] world metres (z up); weights: [N*kFitJoints] >= 0, or empty for
+// all 1 (a non-finite target entry gets weight 0); start: [N] warm start and theta0; betas:
+// [kFitBetas]; fps > 0. Returns the fitted [N] frames (pose | trans). The start's rotations
+// are first unwrapped in time (each axis-angle moved by 2 pi about its axis where that brings
+// it nearer the previous frame's), so that the smoothness term sees no jump of 2 pi.
+// Throws mdvae::Error("body joint fit: ...") for mismatched sizes or bad options.
+std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const double* betas,
+                                         const std::vector<double>& targets, const std::vector<double>& weights,
+                                         const std::vector<FrameParams>& start, double fps,
+                                         const BodyJointFitOptions& options, BodyJointFitSummary* summary = nullptr);
+
+// The same sequence of axis-angles with each frame's k-th rotation (k = 0..kFitJoints-1)
+// replaced by its equivalent (angle + 2 pi m, m in -1..1) nearest the previous frame's.
+std::vector<FrameParams> UnwrapAxisAngles(const std::vector<FrameParams>& frames);
+
+}  // namespace mdvae

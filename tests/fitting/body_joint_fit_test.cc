@@ -1,0 +1,248 @@
+#include "fitting/body_joint_fit.h"
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "common/error.h"
+#include "fitting/body_joint_fit_costs.h"
+#include "fitting/bone_swing_start.h"
+#include "synthetic_body.h"
+
+namespace mdvae {
+namespace {
+
+// A smooth synthetic clip: every parameter a slow sinusoid of its own phase.
+std::vector<FrameParams> SmoothBodyClip(int frames, uint64_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> phase(0.0, 2 * M_PI), amplitude(0.1, 0.5);
+  FrameParams a{}, p{};
+  for (int i = 0; i < kFrameParams; ++i) {
+    a[i] = amplitude(rng);
+    p[i] = phase(rng);
+  }
+  std::vector<FrameParams> clip(frames);
+  for (int f = 0; f < frames; ++f) {
+    for (int i = 0; i < kFrameParams; ++i) clip[f][i] = a[i] * std::sin(0.15 * f + p[i]);
+    clip[f][0] += M_PI / 2;  // the z-up turn of the root
+  }
+  return clip;
+}
+
+std::vector<double> ClipJoints(const BodySkeleton& s, const double* betas, const std::vector<FrameParams>& clip) {
+  std::vector<double> out;
+  for (const FrameParams& f : clip) {
+    const auto j = FrameJoints(s, betas, f);
+    out.insert(out.end(), j.begin(), j.end());
+  }
+  return out;
+}
+
+double ProbeMaxRelativeError(const ceres::CostFunction& cost, const std::vector<const double*>& blocks) {
+  const ceres::NumericDiffOptions numeric;
+  const ceres::GradientChecker checker(&cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+                                       numeric);
+  ceres::GradientChecker::ProbeResults results;
+  checker.Probe(blocks.data(), 1e-6, &results);
+  return results.maximum_relative_error;
+}
+
+TEST(BodyJointFit, FrameCostJacobianMatchesNumericDifferentiation) {
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {0.3, -0.5};
+  const std::vector<double> rest = SkeletonRestJoints(s, betas);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 0.4);
+  FrameParams frame{}, prior{};
+  for (double& v : frame) v = g(rng);
+  for (double& v : prior) v = g(rng);
+  std::vector<double> target(kFitJoints * 3), sqrt_w(kFitJoints);
+  for (double& v : target) v = g(rng);
+  for (double& v : sqrt_w) v = 50.0 + 100.0 * std::abs(g(rng));
+  const std::unique_ptr<ceres::CostFunction> cost(
+      MakeBodyJointFrameCost({&s.parents, rest.data(), target.data(), sqrt_w.data(), prior.data(), 2.0}));
+  std::vector<const double*> blocks;
+  for (int b = 0; b < kFrameBlocks; ++b) blocks.push_back(frame.data() + 3 * b);
+  EXPECT_LT(ProbeMaxRelativeError(*cost, blocks), 1e-6);
+}
+
+TEST(BodyJointFit, SecondDifferenceJacobianMatchesNumericDifferentiation) {
+  const std::vector<FrameParams> frames = SmoothBodyClip(3, 2);
+  const BlockSecondDifferenceCost cost(20.0);
+  EXPECT_LT(ProbeMaxRelativeError(cost, {frames[0].data() + 6, frames[1].data() + 6, frames[2].data() + 6}), 1e-6);
+  // Hand value: a parameter moving with constant acceleration a has residual a / sigma.
+  const double p0[3] = {0.0, 0.0, 1.0}, p1[3] = {0.1, 0.0, 1.0}, p2[3] = {0.3, 0.0, 1.0};
+  const double* params[3] = {p0, p1, p2};
+  double r[3];
+  ASSERT_TRUE(cost.Evaluate(params, r, nullptr));
+  EXPECT_NEAR(r[0], 20.0 * 0.1, 1e-12);
+  EXPECT_EQ(r[1], 0.0);
+  EXPECT_EQ(r[2], 0.0);
+}
+
+TEST(BodyJointFit, RecoversKnownParametersFromTheirOwnJoints) {
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {0.4, 0.2, -0.3};
+  const std::vector<FrameParams> truth = SmoothBodyClip(40, 9);
+  const std::vector<double> targets = ClipJoints(s, betas, truth);
+  // Start 0.15 rad / 5 cm off on every parameter (smoothly, as a decoder's error is).
+  std::vector<FrameParams> start = truth;
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g(0.0, 1.0);
+  FrameParams offset{};
+  for (int i = 0; i < kFrameParams; ++i) offset[i] = (i < kPoseParams ? 0.15 : 0.05) * g(rng);
+  for (FrameParams& f : start) {
+    for (int i = 0; i < kFrameParams; ++i) f[i] += offset[i];
+  }
+  BodyJointFitOptions options;
+  options.solver.max_num_iterations = 50;
+  options.solver.function_tolerance = 1e-14;
+  options.solver.gradient_tolerance = 1e-14;
+  options.solver.parameter_tolerance = 1e-14;
+  options.pose_sigma_rad = 0;  // nothing pulls toward the (wrong) start
+  options.rotation_acceleration_sigma = 0;
+  options.translation_acceleration_sigma = 0;
+  BodyJointFitSummary summary;
+  const std::vector<FrameParams> fitted =
+      FitBodyToJoints(s, betas, targets, {}, start, 30.0, options, &summary);
+  ASSERT_EQ(fitted.size(), truth.size());
+  EXPECT_GT(summary.initial_joint_error_m, 0.03);
+  EXPECT_LT(summary.final_joint_error_m, 1e-6);
+  const std::vector<double> joints = ClipJoints(s, betas, fitted);
+  for (size_t i = 0; i < joints.size(); ++i) ASSERT_NEAR(joints[i], targets[i], 1e-5) << i;
+  // What joint positions determine comes back: the translation, and every rotation but the
+  // leaves' and the bones' twists, seen here through the root's (three children fix it).
+  for (size_t f = 0; f < truth.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(fitted[f][kPoseParams + k], truth[f][kPoseParams + k], 1e-6);
+      EXPECT_NEAR(fitted[f][k], truth[f][k], 1e-5);
+    }
+  }
+}
+
+TEST(BodyJointFit, PlausibilityTermKeepsWhatTheJointsLeaveFree) {
+  // The wrists (20, 21) move no fitted joint: their rotations stay at the warm start, while
+  // the elbows, which the wrists' positions fix, follow the targets.
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {};
+  const std::vector<FrameParams> truth = SmoothBodyClip(10, 3);
+  std::vector<FrameParams> start = truth;
+  for (FrameParams& f : start) {
+    for (int i = 3 * 18; i < 3 * 22; ++i) f[i] += 0.3;  // elbows and wrists
+  }
+  BodyJointFitOptions options;
+  options.solver.max_num_iterations = 50;
+  options.rotation_acceleration_sigma = options.translation_acceleration_sigma = 0;
+  const std::vector<FrameParams> fitted =
+      FitBodyToJoints(s, betas, ClipJoints(s, betas, truth), {}, start, 30.0, options);
+  for (size_t f = 0; f < truth.size(); ++f) {
+    for (int i = 3 * 20; i < 3 * 22; ++i) EXPECT_NEAR(fitted[f][i], start[f][i], 1e-9) << f << " " << i;
+  }
+  const std::vector<double> joints = ClipJoints(s, betas, fitted), targets = ClipJoints(s, betas, truth);
+  for (int j : {20, 21}) {
+    for (size_t f = 0; f < truth.size(); ++f) {
+      double d = 0;
+      for (int k = 0; k < 3; ++k) d += std::pow(joints[(f * kFitJoints + j) * 3 + k] - targets[(f * kFitJoints + j) * 3 + k], 2);
+      EXPECT_LT(std::sqrt(d), 2e-3) << "wrist " << j << " frame " << f;  // against 0.3 rad * 0.25 m off
+    }
+  }
+}
+
+TEST(BodyJointFit, SmoothnessTermLowersTheAccelerationOfNoisyTargets) {
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {};
+  const std::vector<FrameParams> truth = SmoothBodyClip(30, 6);
+  std::vector<double> targets = ClipJoints(s, betas, truth);
+  std::mt19937 rng(8);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  for (double& v : targets) v += noise(rng);
+  auto acceleration = [&](const std::vector<FrameParams>& clip) {
+    const std::vector<double> j = ClipJoints(s, betas, clip);
+    double sum = 0;
+    for (size_t f = 1; f + 1 < clip.size(); ++f) {
+      for (int i = 0; i < kFitJoints * 3; ++i) {
+        const size_t c = f * kFitJoints * 3 + i;
+        sum += std::abs(j[c - kFitJoints * 3] - 2 * j[c] + j[c + kFitJoints * 3]);
+      }
+    }
+    return sum;
+  };
+  BodyJointFitOptions rough, smooth;
+  rough.rotation_acceleration_sigma = rough.translation_acceleration_sigma = 0;
+  rough.solver.max_num_iterations = smooth.solver.max_num_iterations = 30;
+  const double a_rough = acceleration(FitBodyToJoints(s, betas, targets, {}, truth, 30.0, rough));
+  const double a_smooth = acceleration(FitBodyToJoints(s, betas, targets, {}, truth, 30.0, smooth));
+  EXPECT_LT(a_smooth, 0.7 * a_rough);
+}
+
+TEST(BodyJointFit, ZeroWeightsAndNonFiniteTargetsAreLeftOut) {
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {};
+  const std::vector<FrameParams> truth = SmoothBodyClip(5, 1);
+  std::vector<double> targets = ClipJoints(s, betas, truth);
+  std::vector<double> weights(truth.size() * kFitJoints, 1.0);
+  targets[3 * 7] = NAN;                 // frame 0, joint 7
+  targets[3 * (kFitJoints + 4)] += 1.0;  // frame 1, joint 4: one metre off, weight 0
+  weights[kFitJoints + 4] = 0.0;
+  BodyJointFitOptions options;  // the truth is the optimum only without the smoothness term
+  options.rotation_acceleration_sigma = options.translation_acceleration_sigma = 0;
+  BodyJointFitSummary summary;
+  const std::vector<FrameParams> fitted =
+      FitBodyToJoints(s, betas, targets, weights, truth, 30.0, options, &summary);
+  EXPECT_LT(summary.initial_joint_error_m, 1e-12);  // neither entry counts
+  for (size_t f = 0; f < truth.size(); ++f) {
+    for (int i = 0; i < kFrameParams; ++i) EXPECT_NEAR(fitted[f][i], truth[f][i], 1e-8);
+  }
+}
+
+TEST(BodyJointFit, SwingStartPutsEveryJointOnItsTargetWhenTheBonesFit) {
+  // Targets made by the same skeleton: turning each bone onto its target from the placed
+  // parent lands every joint exactly, whatever the start's rotations were; leaves keep theirs.
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {0.2, -0.4};
+  const std::vector<FrameParams> truth = SmoothBodyClip(6, 12);
+  std::vector<FrameParams> start = SmoothBodyClip(6, 13);  // another motion altogether
+  const std::vector<double> targets = ClipJoints(s, betas, truth);
+  const std::vector<FrameParams> swung = SwingBonesOntoJoints(s, betas, targets, {}, start);
+  const std::vector<double> joints = ClipJoints(s, betas, swung);
+  for (size_t i = 0; i < joints.size(); ++i) ASSERT_NEAR(joints[i], targets[i], 1e-9) << i;
+  for (size_t f = 0; f < start.size(); ++f) {
+    for (int leaf : {10, 11, 15, 20, 21}) {
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(swung[f][3 * leaf + k], start[f][3 * leaf + k], 1e-9);
+    }
+  }
+}
+
+TEST(BodyJointFit, UnwrapsAxisAnglesAcrossPi) {
+  // A turn through pi about z: past pi the axis-angle of [0, pi] flips to -(2 pi - angle) z.
+  std::vector<FrameParams> frames(3);
+  frames[0][2] = M_PI - 0.1;
+  frames[1][2] = -(M_PI - 0.1);  // = pi + 0.1 about +z
+  frames[2][2] = -(M_PI - 0.3);  // = pi + 0.3
+  const std::vector<FrameParams> out = UnwrapAxisAngles(frames);
+  EXPECT_NEAR(out[0][2], M_PI - 0.1, 1e-12);
+  EXPECT_NEAR(out[1][2], M_PI + 0.1, 1e-12);
+  EXPECT_NEAR(out[2][2], M_PI + 0.3, 1e-12);
+}
+
+TEST(BodyJointFit, RejectsMismatchedInputsInOneLine) {
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {};
+  const std::vector<FrameParams> start(4);
+  try {
+    FitBodyToJoints(s, betas, std::vector<double>(5), {}, start, 30.0, {});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "body joint fit: 5 target coordinates for 4 frames (expected 264)");
+  }
+  BodyJointFitOptions bad;
+  bad.pose_sigma_rad = -1;
+  EXPECT_THROW(FitBodyToJoints(s, betas, std::vector<double>(264), {}, start, 30.0, bad), Error);
+  EXPECT_THROW(FitBodyToJoints(s, betas, std::vector<double>(264), {}, start, 0.0, {}), Error);
+}
+
+}  // namespace
+}  // namespace mdvae
