@@ -1,8 +1,11 @@
 // What the export fit (denoise/export_fit.h) costs against the denoising it follows, on the
 // committed samples with the shipped denoiser (data/models/default), one thread:
 //  - BM_RegressionWithoutExportFit/<sample>: Denoise in regression mode, --export_fit=false;
-//  - BM_ExportFit/<sample>: ExportDenoiseResult alone on that result (the default options);
-//  - BM_ExportFitVarianceWeights/<sample>: the same with the noise-variance weights.
+//  - BM_ExportFit/<sample>/<iterations>: ExportDenoiseResult alone on that result (the default
+//    options but the Levenberg-Marquardt iterations; 0 = the betas and the swing start, whose
+//    cost Ceres still evaluates once);
+//  - BM_ExportFitVarianceWeights/<sample>: the defaults with the noise-variance weights.
+// Counters: iterations (Ceres's), final_mm (mean distance of the written joints to the fused ones).
 // The goal (issue: "must not undo the speed goals") is BM_ExportFit <= 20% of the first.
 #include <benchmark/benchmark.h>
 
@@ -55,13 +58,14 @@ void BM_RegressionWithoutExportFit(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * obs.num_frames());
 }
 
-void ExportFitCase(benchmark::State& state, bool variance_weights) {
+void ExportFitCase(benchmark::State& state, bool variance_weights, int iterations) {
   OneThread();
   const std::string path = SamplePath(state.range(0));
   const Observation obs = ReadObservation(path);
   const DenoiseResult decoded = Denoise(Models().model, Models().body, obs, path, RegressionOnly());
   ExportFitOptions options;
   options.noise_variance_weights = variance_weights;
+  if (iterations >= 0) options.fit.solver.max_num_iterations = iterations;
   BodyJointFitSummary summary;
   for (auto _ : state) {
     DenoiseResult r = decoded;
@@ -73,11 +77,11 @@ void ExportFitCase(benchmark::State& state, bool variance_weights) {
   state.counters["final_mm"] = 1000 * summary.final_joint_error_m;
 }
 
-void BM_ExportFit(benchmark::State& state) { ExportFitCase(state, false); }
-void BM_ExportFitVarianceWeights(benchmark::State& state) { ExportFitCase(state, true); }
+void BM_ExportFit(benchmark::State& state) { ExportFitCase(state, false, static_cast<int>(state.range(1))); }
+void BM_ExportFitVarianceWeights(benchmark::State& state) { ExportFitCase(state, true, -1); }
 
 BENCHMARK(BM_RegressionWithoutExportFit)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ExportFit)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExportFit)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ExportFitVarianceWeights)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

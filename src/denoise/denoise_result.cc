@@ -15,6 +15,7 @@ void WriteDenoiseResult(const std::string& path, const DenoiseResult& r) {
     const SmplParams decoded = ParamsFromSequence(r.decoded_motion);
     extra.Set("decoded_poses", decoded.poses.to(torch::kFloat64).contiguous());
     extra.Set("decoded_trans", decoded.trans.to(torch::kFloat64).contiguous());
+    extra.Set("decoded_betas", decoded.betas.to(torch::kFloat64).contiguous());
   }
   extra.Set("noise_variance", r.noise_variance.to(torch::kFloat64).contiguous());
   extra.Set("mask", r.mask.to(torch::kUInt8).contiguous());

@@ -25,7 +25,7 @@ struct DenoiseResult {
 };
 
 // The output .npz (docs/denoising.md): AMASS keys poses/trans/betas/mocap_framerate of
-// `motion`, plus joints, motion_joints, decoded_joints, decoded_poses/decoded_trans (of
+// `motion`, plus joints, motion_joints, decoded_joints, decoded_poses/decoded_trans/decoded_betas (of
 // `decoded_motion`), noise_variance, mask, fps (and runtime_s when set). Keys of fields not
 // set are left out. Atomic.
 void WriteDenoiseResult(const std::string& path, const DenoiseResult& result);

@@ -52,9 +52,9 @@ using BodyProvider = std::function<const BodyModel&()>;
 // observation; an AMASS sequence (joints through the body model; resampled to the
 // prediction's frame rate when that differs); `joints`. Prediction, in this row order:
 // `poses`|`root_orient`+`pose_body` with `trans` -> "exported motion" (joints = M_beta of
-// the parameters); `joints` -> "fused joints"; `decoded_poses` + `decoded_trans` (denoise
-// outputs) -> "decoded params", else, for a file without parameters, `decoded_joints` ->
-// "decoded params"; then the noisy input.
+// the parameters); `joints` -> "fused joints"; `decoded_poses` + `decoded_trans` (+
+// `decoded_betas`, else the file's `betas`; denoise outputs) -> "decoded params", else, for a
+// file without parameters, `decoded_joints` -> "decoded params"; then the noisy input.
 // Noisy input: `noisy_path`'s `joints` (mask applied), or the ground-truth file's own
 // `joints` when it is an observation and `noisy_path` is empty. When the noisy input
 // misses entries (mask 0 or NaN), every prediction row gets a twin "<label> (observed

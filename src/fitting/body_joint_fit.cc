@@ -140,7 +140,9 @@ std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const dou
   s.initial_joint_error_m = MeanJointError(skeleton, betas, UnwrapAxisAngles(start), y, sqrt_w);
   s.start_joint_error_m = MeanJointError(skeleton, betas, frames, y, sqrt_w);
 
-  if (n > 0) {
+  // No iteration allowed: the swing start is the result, and Ceres is not called (it would
+  // still evaluate every frame's Jacobian once, which costs as much as a regression pass).
+  if (n > 0 && options.solver.max_num_iterations > 0) {
     ceres::Problem problem;
     const double inv_pose_sigma = options.pose_sigma_rad > 0 ? 1.0 / options.pose_sigma_rad : 0.0;
     std::vector<double*> blocks(kFrameBlocks);

@@ -32,7 +32,8 @@ namespace mdvae {
 ceres::Solver::Options DefaultBodyJointFitSolverOptions();
 
 struct BodyJointFitOptions {
-  ceres::Solver::Options solver = DefaultBodyJointFitSolverOptions();  // passed to Ceres as is
+  // Passed to Ceres as is; max_num_iterations = 0 skips the solve (the result is the start).
+  ceres::Solver::Options solver = DefaultBodyJointFitSolverOptions();
   double joint_sigma_m = 0.01;  // a 1-cm joint miss costs 1 (at weight 1)
   // The plausibility term: no learned pose prior is available to this module (the prior is a
   // sequence model of whole windows, not a per-frame density), so the warm start stands in

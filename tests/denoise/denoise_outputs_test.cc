@@ -87,7 +87,9 @@ TEST(DenoiseOutputs, EveryModeGivesTheRecordedOutputsOnTheSamples) {
       const std::string what = sample + " " + DenoiseModeName(mode);
       EXPECT_LT(MaxAbsDifference(r.joints, expected.Tensor("joints")), 1e-6) << what;
       EXPECT_LT(MaxAbsDifference(r.decoded_joints, expected.Tensor("decoded_joints")), 1e-6) << what;
-      EXPECT_LT(MaxAbsDifference(r.decoded_motion.trans, expected.Tensor("trans")), 1e-6) << what;  // fixtures: decoded
+      // The decoder's translation: `decoded_trans` in outputs with the export fit, `trans` before.
+      const std::string decoded_trans = expected.Has("decoded_trans") ? "decoded_trans" : "trans";
+      EXPECT_LT(MaxAbsDifference(r.decoded_motion.trans, expected.Tensor(decoded_trans)), 1e-6) << what;
       EXPECT_LT(MaxRelativeDifference(r.noise_variance, expected.Tensor("noise_variance"), 1e-8), 1e-6) << what;
       ++compared;
     }

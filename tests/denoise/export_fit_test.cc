@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "denoise/denoise.h"
+#include "denoise/denoiser_checkpoint.h"
 #include "eval/smpl_params.h"
 #include "io/npz.h"
 #include "../eval/eval_test_helpers.h"
@@ -99,6 +101,26 @@ TEST(ExportFit, TheOutputFileCarriesTheWrittenAndTheDecodedParameters) {
   EXPECT_LT(MaxAbsDiff(decoded.poses.narrow(1, 3, 63), r.decoded_motion.pose_body), 1e-12);
   EXPECT_LT(MaxAbsDiff(decoded.trans, r.decoded_motion.trans), 1e-12);
   EXPECT_LT(MaxAbsDiff(npz.Tensor("motion_joints"), r.motion_joints), 1e-12);
+}
+
+// The bar on the committed samples with the committed model: the motion written by
+// regression mode is no more than 2 mm farther from the ground truth than the fused joints
+// (measured: 1.8-2.9 mm closer), and far closer than the decoder's own parameters.
+TEST(ExportFit, WrittenMotionOfTheSamplesIsAsGoodAsTheFusedJoints) {
+  const std::string source = MDVAE_SOURCE_DIR;
+  const MotionDenoiser model = LoadDenoiserFolder(source + "/data/models/default");
+  const BodyModel body = BodyModel::Load(source + "/data/body/neutral.npz");
+  for (const char* name : {"joints-gaussian", "estimator"}) {
+    const std::string path = source + "/data/samples/dataset-1_bye_active_001_" + name + ".npz";
+    const Observation obs = ReadObservation(path);
+    const torch::Tensor gt = ReadNpz(path).Tensor("gt_joints").to(torch::kFloat64);
+    const DenoiseResult r = Denoise(model, body, obs, path, DenoiseOptions{});
+    const auto mpjpe = [&](const torch::Tensor& j) { return (j.to(torch::kFloat64) - gt).norm(2, -1).mean().item<double>(); };
+    const double written = mpjpe(PosedJoints(ParamsFromSequence(r.motion), body));
+    EXPECT_LT(written, mpjpe(r.joints) + 0.002) << name;
+    EXPECT_LT(written, 0.6 * mpjpe(PosedJoints(ParamsFromSequence(r.decoded_motion), body))) << name;
+    EXPECT_LT(MaxJointDistance(r.motion_joints, PosedJoints(ParamsFromSequence(r.motion), body)), 1e-4) << name;  // float32 body
+  }
 }
 
 }  // namespace
