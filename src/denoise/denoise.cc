@@ -1,6 +1,9 @@
 #include "denoise/denoise.h"
 
+#include <algorithm>
+
 #include "common/error.h"
+#include "common/worker_threads.h"
 #include "denoise/clip_finetune.h"
 #include "denoise/denoise_result_assembly.h"
 #include "denoise/export_fit.h"
@@ -44,11 +47,17 @@ void Export(const BodyModel& body, const DenoiseOptions& options, DenoiseResult*
   ExportDenoiseResult(body, options.export_fit, r, summary ? &summary->export_fit : nullptr);
 }
 
+// Results are independent: split over options.workers threads (every k-th result to one), as
+// regression's pipelines are.
 void ExportAll(const BodyModel& body, const DenoiseOptions& options, std::vector<DenoiseResult>* results,
                std::vector<DenoiseSummary>* summaries) {
-  for (size_t k = 0; k < results->size(); ++k) {
-    Export(body, options, &(*results)[k], summaries ? &(*summaries)[k] : nullptr);
-  }
+  const int64_t count = static_cast<int64_t>(results->size());
+  const int64_t workers = std::max<int64_t>(1, std::min(options.workers, count));
+  RunWorkers(workers, [&](int64_t worker) {
+    for (int64_t k = worker; k < count; k += workers) {
+      Export(body, options, &(*results)[k], summaries ? &(*summaries)[k] : nullptr);
+    }
+  });
 }
 
 }  // namespace

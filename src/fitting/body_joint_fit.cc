@@ -69,7 +69,8 @@ std::string BodyJointFitSummary::OneLine() const {
   std::ostringstream s;
   s.precision(3);
   s << "export fit: " << frames << " frames, joint error " << 1000 * initial_joint_error_m << " -> "
-    << 1000 * start_joint_error_m << " (swing start) -> " << 1000 * final_joint_error_m << " mm, " << solver.iterations.size() - (solver.iterations.empty() ? 0 : 1)
+    << 1000 * start_joint_error_m << " (swing start) -> " << 1000 * final_joint_error_m << " mm, "
+    << solver.iterations.size() - (solver.iterations.empty() ? 0 : 1)
     << " iterations, " << seconds << " s (Jacobians " << solver.jacobian_evaluation_time_in_seconds
     << " s, linear solves " << solver.linear_solver_time_in_seconds << " s, "
     << ceres::TerminationTypeToString(solver.termination_type) << ")";

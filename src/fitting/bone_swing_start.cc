@@ -79,9 +79,8 @@ std::vector<FrameParams> SwingBonesOntoJoints(const BodySkeleton& skeleton, cons
       const int p = skeleton.parents[j];
       const Eigen::Matrix3d local = LocalRotationMatrix(&frames[f][3 * j]);
       if (p < 0) {
-        position[j] = weight(j) > 0 ? target(j)
-                                    : rest_joint(0) + Eigen::Vector3d(frames[f][kPoseParams], frames[f][kPoseParams + 1],
-                                                                      frames[f][kPoseParams + 2]);
+        const Eigen::Vector3d trans(frames[f][kPoseParams], frames[f][kPoseParams + 1], frames[f][kPoseParams + 2]);
+        position[j] = weight(j) > 0 ? target(j) : Eigen::Vector3d(rest_joint(0) + trans);
         global[j] = local;
       } else {
         position[j] = position[p] + global[p] * (rest_joint(j) - rest_joint(p));

@@ -115,11 +115,14 @@ TEST(ExportFit, WrittenMotionOfTheSamplesIsAsGoodAsTheFusedJoints) {
     const Observation obs = ReadObservation(path);
     const torch::Tensor gt = ReadNpz(path).Tensor("gt_joints").to(torch::kFloat64);
     const DenoiseResult r = Denoise(model, body, obs, path, DenoiseOptions{});
-    const auto mpjpe = [&](const torch::Tensor& j) { return (j.to(torch::kFloat64) - gt).norm(2, -1).mean().item<double>(); };
+    const auto mpjpe = [&](const torch::Tensor& j) {
+      return (j.to(torch::kFloat64) - gt).norm(2, -1).mean().item<double>();
+    };
     const double written = mpjpe(PosedJoints(ParamsFromSequence(r.motion), body));
     EXPECT_LT(written, mpjpe(r.joints) + 0.002) << name;
     EXPECT_LT(written, 0.6 * mpjpe(PosedJoints(ParamsFromSequence(r.decoded_motion), body))) << name;
-    EXPECT_LT(MaxJointDistance(r.motion_joints, PosedJoints(ParamsFromSequence(r.motion), body)), 1e-4) << name;  // float32 body
+    const torch::Tensor written_joints = PosedJoints(ParamsFromSequence(r.motion), body);  // float32 body
+    EXPECT_LT(MaxJointDistance(r.motion_joints, written_joints), 1e-4) << name;
   }
 }
 

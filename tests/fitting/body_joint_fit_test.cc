@@ -145,7 +145,10 @@ TEST(BodyJointFit, PlausibilityTermKeepsWhatTheJointsLeaveFree) {
   for (int j : {20, 21}) {
     for (size_t f = 0; f < truth.size(); ++f) {
       double d = 0;
-      for (int k = 0; k < 3; ++k) d += std::pow(joints[(f * kFitJoints + j) * 3 + k] - targets[(f * kFitJoints + j) * 3 + k], 2);
+      for (int k = 0; k < 3; ++k) {
+        const size_t c = (f * kFitJoints + j) * 3 + k;
+        d += std::pow(joints[c] - targets[c], 2);
+      }
       EXPECT_LT(std::sqrt(d), 2e-3) << "wrist " << j << " frame " << f;  // against 0.3 rad * 0.25 m off
     }
   }
