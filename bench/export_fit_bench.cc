@@ -11,6 +11,7 @@
 
 #include <ATen/Parallel.h>
 
+#include <algorithm>
 #include <string>
 
 #include "common/blas_threads.h"
@@ -73,7 +74,7 @@ void ExportFitCase(benchmark::State& state, bool variance_weights, int iteration
     benchmark::DoNotOptimize(r.motion_joints);
   }
   state.SetItemsProcessed(state.iterations() * obs.num_frames());
-  state.counters["iterations"] = static_cast<double>(summary.solver.iterations.size()) - 1;
+  state.counters["iterations"] = std::max(0.0, static_cast<double>(summary.solver.iterations.size()) - 1);
   state.counters["final_mm"] = 1000 * summary.final_joint_error_m;
 }
 
