@@ -13,6 +13,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "prior/dvae_loss.h"
 #include "common/error.h"
 #include "common_flags.h"
 #include "denoise/observation_clip.h"
@@ -150,10 +151,7 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
                                 gt_joints.narrow(1, T - 1, 1)));
     const int64_t Z = out.mu_q.size(-1);
     posterior_means.push_back(out.mu_q.reshape({-1, Z}));
-    // The textbook Gaussian KL per entry (prior/dvae_loss.h), against the decoder's prior.
-    kl_per_dim.push_back((0.5 * (out.logvar_p - out.logvar_q +
-                                 (out.logvar_q.exp() + (out.mu_q - out.mu_p).square()) * (-out.logvar_p).exp() - 1.0))
-                             .reshape({-1, Z}));
+    kl_per_dim.push_back(GaussianKlPerEntry(out.mu_q, out.logvar_q, out.mu_p, out.logvar_p).reshape({-1, Z}));
     const PriorRollout roll = model->SamplePrior(x.select(1, 0), T, rng);
     prior_slot.push_back(JointErrorMm(StateLayout::kJoints.Of(roll.decoded.mu_x), gt_joints));
   }

@@ -23,14 +23,17 @@ torch::Tensor ReconstructionLoss(const torch::Tensor& mu_x, const torch::Tensor&
   return SumPerItemMeanOverBatch((mu_x - x).square());
 }
 
-torch::Tensor GaussianKl(const torch::Tensor& mu_q, const torch::Tensor& logvar_q,
-                         const torch::Tensor& mu_p, const torch::Tensor& logvar_p) {
+torch::Tensor GaussianKlPerEntry(const torch::Tensor& mu_q, const torch::Tensor& logvar_q,
+                                 const torch::Tensor& mu_p, const torch::Tensor& logvar_p) {
   CheckSameShape(mu_q, logvar_q, "GaussianKl");
   CheckSameShape(mu_q, mu_p, "GaussianKl");
   CheckSameShape(mu_q, logvar_p, "GaussianKl");
-  const auto kl = 0.5 * (logvar_p - logvar_q +
-                         (logvar_q.exp() + (mu_q - mu_p).square()) * (-logvar_p).exp() - 1.0);
-  return SumPerItemMeanOverBatch(kl);
+  return 0.5 * (logvar_p - logvar_q + (logvar_q.exp() + (mu_q - mu_p).square()) * (-logvar_p).exp() - 1.0);
+}
+
+torch::Tensor GaussianKl(const torch::Tensor& mu_q, const torch::Tensor& logvar_q,
+                         const torch::Tensor& mu_p, const torch::Tensor& logvar_p) {
+  return SumPerItemMeanOverBatch(GaussianKlPerEntry(mu_q, logvar_q, mu_p, logvar_p));
 }
 
 torch::Tensor SmplRegulariserLoss(const torch::Tensor& mu_x, const torch::Tensor& x,

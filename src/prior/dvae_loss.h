@@ -24,6 +24,10 @@ torch::Tensor ReconstructionLoss(const torch::Tensor& mu_x, const torch::Tensor&
 // (The seed's printed form, supplementary Sec. 3, writes sigma where a variance
 // is meant and carries a leading -1/2, a sign slip: a KL is never negative.
 // This is the correct closed form.)
+// The same closed form per entry, unsummed (same shape as the inputs): e.g. the KL of
+// each latent dimension at each frame (`mdvae reconstruct`).
+torch::Tensor GaussianKlPerEntry(const torch::Tensor& mu_q, const torch::Tensor& logvar_q,
+                                 const torch::Tensor& mu_p, const torch::Tensor& logvar_p);
 torch::Tensor GaussianKl(const torch::Tensor& mu_q, const torch::Tensor& logvar_q,
                          const torch::Tensor& mu_p, const torch::Tensor& logvar_p);
 

@@ -152,9 +152,7 @@ Trainer::Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody b
   if (config_.batch_size < world()) {
     throw MakeError("--batch_size", config_.batch_size, " is smaller than WORLD_SIZE ", world());
   }
-  torch::manual_seed(static_cast<uint64_t>(options_.seed));
-  model_ = MotionDvae(config_);
-  if (dist_) dist_->Broadcast(model_->parameters());
+  // The recipe knobs are checked before any model is built.
   if (!(options_.adamax_beta2 > 0 && options_.adamax_beta2 < 1)) {
     throw MakeError("--train_beta2", "must be in (0, 1), got ", options_.adamax_beta2);
   }
@@ -163,6 +161,9 @@ Trainer::Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody b
   if (options_.kl_anneal_epochs_of_200 < 0) {
     throw MakeError("--train_kl_anneal", "must be >= 0, got ", options_.kl_anneal_epochs_of_200);
   }
+  torch::manual_seed(static_cast<uint64_t>(options_.seed));
+  model_ = MotionDvae(config_);
+  if (dist_) dist_->Broadcast(model_->parameters());
   optimizer_ = std::make_unique<Adamax>(
       model_->parameters(),
       AdamaxOptions(config_.learning_rate).betas(std::make_tuple(0.9, options_.adamax_beta2)));
