@@ -10,8 +10,8 @@ MotionDenoiserImpl::MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& co
   config_.Validate("denoiser config");
   const DvaeConfig& c = dvae->config();
   if (c.posterior_from_decoder()) {
-    throw Error("denoiser", "prior config '" + c.name + "' has posterior_state \"decoder\", which the denoiser "
-                            "does not implement yet (train the prior with \"encoder\")");
+    throw Error("denoiser", "prior config '" + c.name + "' has posterior_state \"" + c.posterior_state +
+                            "\", which the denoiser does not implement yet (train the prior with \"encoder\")");
   }
   const int64_t hidden = config_.predictor_hidden > 0 ? config_.predictor_hidden : c.lstm_hidden;
   dvae_ = register_module("dvae", dvae);

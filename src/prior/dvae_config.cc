@@ -49,8 +49,9 @@ void DvaeConfig::Validate(const std::string& where) const {
     throw MakeError(where, "decoder_output must be \"absolute\", \"offset\" or \"velocity\", got \"",
                     decoder_output, "\"");
   }
-  if (posterior_state != "encoder" && posterior_state != "decoder") {
-    throw MakeError(where, "posterior_state must be \"encoder\" or \"decoder\", got \"", posterior_state, "\"");
+  if (posterior_state != "encoder" && posterior_state != "decoder" && posterior_state != "residual") {
+    throw MakeError(where, "posterior_state must be \"encoder\", \"decoder\" or \"residual\", got \"",
+                    posterior_state, "\"");
   }
 }
 

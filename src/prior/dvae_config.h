@@ -36,9 +36,16 @@ struct DvaeConfig {
   //             functions of (z_{1:t-1}, x0), so q keeps the seed's conditioning; the decoder's
   //             state tells the posterior where the decoded motion already is, so it can
   //             correct the drift instead of re-deriving it (docs/prior.md, "Ablations").
-  // Training and `reconstruct` only: the denoiser refuses "decoder" (not implemented there).
+  //  "residual": as "decoder", and e_glob also reads (x_t - mu_x(t-1)) / scale, how far the
+  //             frame to explain is from where the decoded motion stands (scale: the steps'
+  //             std for "velocity", the state's std otherwise). mu_x(t-1) is a function of
+  //             (z_{1:t-1}, x0), so q(z_t | z_{1:t-1}, x_{t:T}, x0) keeps the seed's
+  //             conditioning; the posterior reads the error it has to encode instead of
+  //             inferring it from two recurrences (docs/prior.md, "Ablations").
+  // Training and `reconstruct` only: the denoiser refuses all but "encoder" (not implemented there).
   std::string posterior_state = "encoder";
-  bool posterior_from_decoder() const { return posterior_state == "decoder"; }
+  bool posterior_from_decoder() const { return posterior_state == "decoder" || posterior_state == "residual"; }
+  bool posterior_reads_residual() const { return posterior_state == "residual"; }
 
   // Throws mdvae::Error("<where>: ...") on non-positive sizes, an mlp_hidden
   // that is not a multiple of the 16 GroupNorm groups or an unknown decoder_output.

@@ -39,6 +39,16 @@ torch::Tensor DvaeDecoderImpl::Mean(const torch::Tensor& h, const torch::Tensor&
   return start + normalizer_->std() * output_(h);
 }
 
+torch::Tensor DvaeDecoderImpl::NextMean(const torch::Tensor& h_t, const torch::Tensor& previous_mean,
+                                        const torch::Tensor& x0) {
+  if (velocity_output_) return previous_mean + step_normalizer_->Denormalize(output_(h_t));
+  return Mean(h_t, x0);  // the other forms read h_t (and x0) alone
+}
+
+torch::Tensor DvaeDecoderImpl::StepScale() const {
+  return velocity_output_ ? step_normalizer_->std() : normalizer_->std();
+}
+
 LatentPriorImpl::LatentPriorImpl(const DvaeConfig& c) : latent_dim_(c.latent_dim) {
   head_ = register_module("head", Mlp(c.lstm_hidden, c.mlp_hidden, 2 * c.latent_dim));
 }

@@ -30,6 +30,12 @@ class DvaeDecoderImpl : public torch::nn::Module {
   // "velocity" only. "velocity" needs the whole sequence h_1..h_T ([B,T,H]): a [B,H] h is
   // read as h_1.
   torch::Tensor Mean(const torch::Tensor& h, const torch::Tensor& x0);
+  // mu_x(t) from h_t [B,H] and mu_x(t-1) [B,D] (x0 for t = 1), one frame at a time, as Mean()
+  // computes it for the whole sequence: the posterior chain of "residual" models needs it.
+  torch::Tensor NextMean(const torch::Tensor& h_t, const torch::Tensor& previous_mean, const torch::Tensor& x0);
+  // The per-dimension scale [D] of a step x_t - mu_x(t-1): the steps' std ("velocity"),
+  // else the state's std.
+  torch::Tensor StepScale() const;
 
   DecoderInitialState initial_state() const { return initial_state_; }
   torch::nn::LSTMCell lstm() const { return lstm_; }

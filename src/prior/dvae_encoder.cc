@@ -1,10 +1,12 @@
 #include "prior/dvae_encoder.h"
 
+#include "common/error.h"
 #include "prior/lstm_arithmetic.h"
 
 namespace mdvae {
 
-DvaeEncoderImpl::DvaeEncoderImpl(const DvaeConfig& c) : latent_dim_(c.latent_dim) {
+DvaeEncoderImpl::DvaeEncoderImpl(const DvaeConfig& c)
+    : latent_dim_(c.latent_dim), lstm_hidden_(c.lstm_hidden), reads_residual_(c.posterior_reads_residual()) {
   normalizer_ = register_module("normalizer", StateNormalizer(c.state_dim));
   initial_state_ = register_module(
       "initial_state", EncoderInitialState(c.state_dim, c.mlp_hidden, c.lstm_hidden));
@@ -12,7 +14,7 @@ DvaeEncoderImpl::DvaeEncoderImpl(const DvaeConfig& c) : latent_dim_(c.latent_dim
   data_lstm_ = register_module(
       "data_lstm",
       torch::nn::LSTM(torch::nn::LSTMOptions(c.state_dim, c.lstm_hidden).batch_first(true)));
-  posterior_ = register_module("posterior", Mlp(2 * c.lstm_hidden, c.mlp_hidden, 2 * c.latent_dim));
+  posterior_ = register_module("posterior", Mlp(2 * c.lstm_hidden + (reads_residual_ ? c.state_dim : 0), c.mlp_hidden, 2 * c.latent_dim));
 }
 
 LstmState DvaeEncoderImpl::Initial(const torch::Tensor& x0) {
@@ -29,8 +31,13 @@ torch::Tensor DvaeEncoderImpl::PosteriorDataTerm(const torch::Tensor& h_data) {
   return posterior_->FirstLayerPart(h_data, posterior_->in_features() - h_data.size(-1), true);
 }
 
-GaussianParams DvaeEncoderImpl::PosteriorStep(const torch::Tensor& h_lat_prev, const torch::Tensor& data_term_t) {
-  const auto pre = posterior_->FirstLayerPart(h_lat_prev, 0, false) + data_term_t;
+GaussianParams DvaeEncoderImpl::PosteriorStep(const torch::Tensor& h_lat_prev, const torch::Tensor& data_term_t,
+                                              const torch::Tensor& residual_t) {
+  auto pre = posterior_->FirstLayerPart(h_lat_prev, 0, false) + data_term_t;
+  if (reads_residual_) {
+    if (!residual_t.defined()) throw Error("DvaeEncoder", "a \"residual\" posterior needs r_t");
+    pre = pre + posterior_->FirstLayerPart(residual_t, lstm_hidden_, false);
+  }
   auto p = posterior_->FromFirstLayer(pre).split(latent_dim_, -1);
   return {p[0], p[1]};
 }

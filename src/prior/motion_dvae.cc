@@ -44,7 +44,7 @@ DvaeOutput MotionDvaeImpl::Forward(const torch::Tensor& window, bool sample,
   const auto x = window.slice(1, 1);
 
   const LstmState start = config_.posterior_from_decoder() ? decoder_->Initial(x0) : encoder_->Initial(x0);
-  const LatentPath q = InferLatents(encoder_->DataStates(x), start, sample, generator);
+  const LatentPath q = InferLatents(encoder_->DataStates(x), start, sample, generator, x0, x);
   DvaeOutput out;
   out.z = q.z;
   out.mu_q = q.mu;
@@ -58,17 +58,29 @@ DvaeOutput MotionDvaeImpl::Forward(const torch::Tensor& window, bool sample,
 }
 
 LatentPath MotionDvaeImpl::InferLatents(const torch::Tensor& h_data, LstmState latent, bool sample,
-                                        c10::optional<at::Generator> generator) {
+                                        c10::optional<at::Generator> generator, const torch::Tensor& x0,
+                                        const torch::Tensor& x) {
   // h^data's share of e_glob's first layer for every t in one product; the latent LSTM
   // depends on the z drawn, so the chain itself steps one frame at a time.
   const std::vector<torch::Tensor> data_terms = encoder_->PosteriorDataTerm(h_data).unbind(1);
   const size_t T = data_terms.size();
+  const bool residual = config_.posterior_reads_residual();
+  torch::Tensor mean, scale;  // mu_x(t-1) and the steps' scale, "residual" only
+  if (residual) {
+    if (!x0.defined() || !x.defined() || x.dim() != 3 || x.size(1) != static_cast<int64_t>(T)) {
+      throw Error("MotionDvae", "a \"residual\" posterior needs x0 [B,D] and x_{1:T} [B,T,D]");
+    }
+    mean = x0;
+    scale = decoder_->StepScale();
+  }
   std::vector<torch::Tensor> zs, mus, logvars;
   for (size_t t = 0; t < T; ++t) {
-    GaussianParams q = encoder_->PosteriorStep(latent.h, data_terms[t]);
+    const auto r_t = residual ? (x.select(1, static_cast<int64_t>(t)) - mean) / scale : torch::Tensor();
+    GaussianParams q = encoder_->PosteriorStep(latent.h, data_terms[t], r_t);
     auto z_t = sample ? ReparameterisedSample(q, generator) : q.mu;
     if (t + 1 < T) {  // h^lat_T is never used
       latent = config_.posterior_from_decoder() ? decoder_->Step(z_t, latent) : encoder_->Step(z_t, latent);
+      if (residual) mean = decoder_->NextMean(latent.h, mean, x0);
     }
     zs.push_back(z_t);
     mus.push_back(q.mu);

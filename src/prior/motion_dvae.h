@@ -55,9 +55,12 @@ class MotionDvaeImpl : public torch::nn::Module {
   // Eq. 2's posterior chain: from h^data [B,T,H] (encoder()->DataStates) and
   // h^lat_0 = e_ini(x0), z_t ~ q(z_t | h^lat_{t-1}, h^data_t), h^lat_t = e_lat(h^lat_{t-1}, z_t).
   // With config posterior_state "decoder", `latent` is the decoder's d_ini(x0) and the chain
-  // steps d_h instead of e_lat.
+  // steps d_h instead of e_lat; with "residual" it also decodes mu_x(t-1) along the chain and
+  // e_glob reads (x_t - mu_x(t-1)) / StepScale(), so x0 [B,D] and x = x_{1:T} [B,T,D] are
+  // required there (and unused otherwise).
   LatentPath InferLatents(const torch::Tensor& h_data, LstmState latent, bool sample,
-                          c10::optional<at::Generator> generator);
+                          c10::optional<at::Generator> generator, const torch::Tensor& x0 = {},
+                          const torch::Tensor& x = {});
 
   // The decoder + prior pass for given latents; differentiable w.r.t. z and x0
   // (the denoiser optimises z as a free variable). x0 [B,D], z [B,T,Z].

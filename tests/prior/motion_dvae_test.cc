@@ -146,6 +146,41 @@ TEST(MotionDvae, DecoderPosteriorStateStepsTheDecoderLstm) {
   EXPECT_THROW(c.Validate("cfg"), Error);
 }
 
+TEST(MotionDvae, ResidualPosteriorReadsTheDecodedMotionsError) {
+  // posterior_state "residual": q(z_t) = e_glob([h_{t-1}, (x_t - mu_x(t-1)) / scale, h^data_t])
+  // with the decoder's h_{t-1} and mean mu_x(t-1) of the z drawn (mu_x(0) = x0). Checked
+  // against an independent Decode of the posterior means, for both the step-summing and the
+  // per-frame decoder forms.
+  for (const char* form : {"velocity", "absolute"}) {
+    torch::manual_seed(17);
+    DvaeConfig c = TinyConfig();
+    c.decoder_output = form;
+    c.posterior_state = "residual";
+    MotionDvae model(c);
+    StateStatistics stats{torch::rand({c.state_dim}) - 0.5, torch::rand({c.state_dim}) + 0.5};
+    stats.step_mean = 0.1 * torch::randn({c.state_dim});
+    stats.step_std = torch::rand({c.state_dim}) + 0.2;
+    model->SetStateStatistics(stats);
+    const auto window = torch::randn({2, 5, c.state_dim});
+    const DvaeOutput out = model->Forward(window, /*sample=*/false);
+    const auto x0 = window.select(1, 0);
+    const DecoderOutput dec = model->Decode(x0, out.z);
+    const auto h_prev = torch::cat({model->decoder()->Initial(x0).h.unsqueeze(1), dec.h.slice(1, 0, -1)}, 1);
+    const auto mean_prev = torch::cat({x0.unsqueeze(1), dec.mu_x.slice(1, 0, -1)}, 1);
+    const auto scale = std::string(form) == "velocity" ? stats.step_std : stats.std;
+    const auto terms = model->encoder()->PosteriorDataTerm(model->encoder()->DataStates(window.slice(1, 1)));
+    for (int64_t t = 0; t < 4; ++t) {
+      const auto r = (window.select(1, t + 1) - mean_prev.select(1, t)) / scale;
+      const GaussianParams q = model->encoder()->PosteriorStep(h_prev.select(1, t), terms.select(1, t), r);
+      EXPECT_TRUE(torch::allclose(q.mu, out.mu_q.select(1, t), 1e-4, 1e-5)) << form << " " << t;
+    }
+    // The first layer's input grows by D, and the step refuses a missing residual.
+    EXPECT_EQ(model->encoder()->named_parameters()["posterior.hidden1.weight"].size(1),
+              2 * c.lstm_hidden + c.state_dim);
+    EXPECT_THROW(model->encoder()->PosteriorStep(h_prev.select(1, 0), terms.select(1, 0)), Error);
+  }
+}
+
 TEST(MotionDvae, SamplingIsReproducibleWithAGenerator) {
   torch::manual_seed(2);
   const DvaeConfig c = TinyConfig();
