@@ -4,6 +4,7 @@
 #include <set>
 
 #include "common/error.h"
+#include "common/printable_text.h"
 #include "smpl/joint_names.h"
 
 namespace mdvae {
@@ -140,11 +141,12 @@ const JointMap& SelectBuiltinJointMap(const std::vector<std::string>& bvh_names,
   for (const auto& map : BuiltinJointMaps()) {
     for (const auto& e : map.entries) known.insert(e.bvh_joint);
   }
-  std::string unmapped;
+  std::vector<std::string> unknown;
   for (const auto& n : bvh_names) {
-    if (known.count(n) == 0) unmapped += (unmapped.empty() ? "" : ", ") + n;
+    if (known.count(n) == 0) unknown.push_back(n);
   }
-  if (unmapped.empty()) unmapped = "(none; too few of any one map's joints)";
+  // A rig may have thousands of joints: name a few, count the rest.
+  std::string unmapped = unknown.empty() ? "(none; too few of any one map's joints)" : JoinBounded(unknown, 8);
   throw MakeError(take_where, "no built-in joint map fits this rig (pass --joint_map MAP.json); "
                               "unmapped BVH joints: ", unmapped);
 }

@@ -98,6 +98,16 @@ TEST(BuiltinJointMaps, UnknownRigListsUnmappedNamesOnOneLine) {
               "x.bvh: no built-in joint map fits this rig (pass --joint_map MAP.json); "
               "unmapped BVH joints: Thigh.L, Shin.L");
   }
+  // A rig of thousands of unknown joints names eight and counts the rest.
+  std::vector<std::string> many;
+  for (int i = 0; i < 5000; ++i) many.push_back("Bone" + std::to_string(i));
+  try {
+    SelectBuiltinJointMap(many, "big.bvh");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Bone0, Bone1, Bone2, Bone3, Bone4, Bone5, Bone6, Bone7, … and 4992 more"),
+              std::string::npos) << e.what();
+  }
 }
 
 TEST(JointMap, ParsesStringsAndObjectsAndRoundTrips) {
