@@ -15,6 +15,7 @@
 #include "prior/dvae_config.h"
 #include "prior/dvae_loss.h"
 #include "prior/motion_dvae.h"
+#include "prior/body_regulariser.h"
 #include "prior/trainer.h"
 #include "smpl/open_body.h"
 

@@ -14,6 +14,7 @@
 #include "prior/distributed.h"
 #include "prior/dvae_config.h"
 #include "prior/motion_dataset.h"
+#include "prior/body_regulariser.h"
 #include "prior/trainer.h"
 #include "smpl/body_model_data.h"
 

@@ -4,23 +4,12 @@
 #include <string>
 
 #include "common/error.h"
+#include "geometry/axis_rotation.h"
 
 namespace mdvae {
 namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-
-// Elementary rotation about axis 0/1/2 by `deg` degrees.
-Eigen::Matrix3d AxisRotation(int axis, double deg) {
-  const double a = deg * kDegToRad, c = std::cos(a), s = std::sin(a);
-  Eigen::Matrix3d r;
-  switch (axis) {
-    case 0: r << 1, 0, 0, 0, c, -s, 0, s, c; break;
-    case 1: r << c, 0, s, 0, 1, 0, -s, 0, c; break;
-    default: r << c, -s, 0, s, c, 0, 0, 0, 1; break;
-  }
-  return r;
-}
 
 void CheckClipShape(const BvhClip& clip) {
   if (clip.frames.cols() != clip.num_channels()) {
@@ -58,7 +47,7 @@ void ComputePose(const BvhClip& clip, const std::vector<int>& starts, const doub
         if (IsPositionChannel(c)) {
           t[BvhChannelAxis(c)] = value;
         } else {
-          r = r * AxisRotation(BvhChannelAxis(c), value);
+          r = r * AxisRotation(BvhChannelAxis(c), value * kDegToRad);
         }
       }
     }
@@ -80,7 +69,7 @@ void ComputePose(const BvhClip& clip, const std::vector<int>& starts, const doub
 Eigen::Matrix3d BvhChannelRotation(const std::vector<BvhChannel>& channels, const double* values) {
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
   for (size_t k = 0; k < channels.size(); ++k) {
-    if (!IsPositionChannel(channels[k])) r = r * AxisRotation(BvhChannelAxis(channels[k]), values[k]);
+    if (!IsPositionChannel(channels[k])) r = r * AxisRotation(BvhChannelAxis(channels[k]), values[k] * kDegToRad);
   }
   return r;
 }

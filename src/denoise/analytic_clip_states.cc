@@ -5,7 +5,8 @@
 
 #include "common/error.h"
 #include "denoise/analytic_joint_ik.h"
-#include "eval/gaussian_smoother.h"
+#include "motion/gap_fill.h"
+#include "motion/gaussian_kernel.h"
 #include "motion/motion_state.h"
 #include "motion/state_units.h"
 #include "smpl/body_joint_kernels.h"
@@ -55,7 +56,7 @@ double InBodyDtype(bool to_float, double x) { return to_float ? static_cast<doub
 // Gaussian smoothing of every column of values [n, C] (GaussianSmoothFrames' sums in its order).
 std::vector<double> SmoothColumns(const std::vector<double>& values, int64_t n, int64_t C, double sigma) {
   std::vector<double> out(values.size());
-  GaussianSmoothRows(values.data(), n, C, sigma, GaussianSmootherOptions{}.truncate, out.data());
+  GaussianSmoothRows(values.data(), n, C, sigma, kDefaultGaussianTruncate, out.data());
   return out;
 }
 

@@ -13,7 +13,7 @@
 #include "denoise/denoiser_checkpoint.h"
 #include "denoise/elbo_terms.h"
 #include "prior/adamax.h"
-#include "prior/progress_bar.h"
+#include "common/progress_bar.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {

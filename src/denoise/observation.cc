@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "io/npz.h"
+#include "motion/gap_fill.h"
 
 namespace mdvae {
 namespace {
@@ -99,22 +100,13 @@ Observation PrepareObservation(const Observation& obs, const std::string& where)
   }
   if (!any) throw MakeError(where, "no observed joint in ", n, " frames");
 
-  // Per joint, from one forward and one backward sweep: linear in time between the observed
-  // frames either side of a gap, held from the nearest one before the first or after the last.
+  // Gaps: motion/gap_fill.h's linear fill (held before the first and after the last observed
+  // frame); a joint never observed comes out NaN and is replaced below.
+  FillGapsLinear(j, m, n, kObservedJoints);
   const auto at = [&](int64_t t, int64_t k) { return j + 3 * (t * kObservedJoints + k); };
   std::vector<bool> seen(kObservedJoints, false);
-  std::vector<int64_t> prev(n), next(n);
-  for (int64_t k = 0; k < kObservedJoints; ++k) {
-    for (int64_t t = 0, last = -1; t < n; ++t) prev[t] = last = m[t * kObservedJoints + k] ? t : last;
-    for (int64_t t = n - 1, last = -1; t >= 0; --t) next[t] = last = m[t * kObservedJoints + k] ? t : last;
-    seen[k] = prev[n - 1] >= 0;
-    if (!seen[k]) continue;
-    for (int64_t t = 0; t < n; ++t) {
-      if (m[t * kObservedJoints + k]) continue;
-      const int64_t a = prev[t] >= 0 ? prev[t] : next[t], b = next[t] >= 0 ? next[t] : prev[t];
-      const double w = a == b ? 0.0 : static_cast<double>(t - a) / static_cast<double>(b - a);
-      for (int d = 0; d < 3; ++d) at(t, k)[d] = (1.0 - w) * at(a, k)[d] + w * at(b, k)[d];
-    }
+  for (int64_t i = 0; i < n * kObservedJoints; ++i) {
+    if (m[i]) seen[i % kObservedJoints] = true;
   }
   // Joints never observed: the mean of the frame's (filled) other joints.
   int64_t seen_count = 0;

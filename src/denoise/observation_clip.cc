@@ -7,36 +7,15 @@
 #include "denoise/analytic_clip_states.h"
 #include "denoise/denoiser_config.h"
 #include "denoise/shape_from_joints.h"
-#include "eval/gaussian_smoother.h"
 #include "geometry/rotations.h"
+#include "motion/gap_fill.h"
+#include "motion/gaussian_kernel.h"
 #include "motion/motion_state.h"
 #include "motion/resample.h"
 #include "motion/windows.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {
-
-torch::Tensor ResampleLinear(const torch::Tensor& values, double src_fps, double dst_fps,
-                             int64_t n_out) {
-  const int64_t n = values.size(0);
-  if (n_out < 0) n_out = static_cast<int64_t>(std::floor((n - 1) * dst_fps / src_fps + 1e-9)) + 1;
-  if (std::abs(src_fps - dst_fps) < 1e-9 && n_out == n) return values;
-  std::vector<int64_t> lo(n_out), hi(n_out);
-  std::vector<double> a(n_out);
-  for (int64_t k = 0; k < n_out; ++k) {
-    double s = std::min<double>(k * src_fps / dst_fps, static_cast<double>(n - 1));
-    if (std::abs(s - std::round(s)) < 1e-9) s = std::round(s);
-    lo[k] = static_cast<int64_t>(std::floor(s));
-    hi[k] = std::min<int64_t>(lo[k] + 1, n - 1);
-    a[k] = s - lo[k];
-  }
-  std::vector<int64_t> wshape(values.dim(), 1);
-  wshape[0] = n_out;
-  const auto w = torch::tensor(a, torch::kFloat64).to(values.scalar_type()).view(wshape);
-  const auto v0 = values.index_select(0, torch::tensor(lo));
-  const auto v1 = values.index_select(0, torch::tensor(hi));
-  return v0 + w * (v1 - v0);
-}
 
 namespace {
 
@@ -91,9 +70,9 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
   const MotionSequence seq = FitJointsIk(body, clip.joints, ik_weights, clip.betas, kDefaultTargetFps, ik);
   clip.states = StateFromSequence(seq, body, torch::kFloat32);
   if (canonical_sigma_frames > 0) {
-    GaussianSmootherOptions smooth;
-    smooth.sigma_frames = canonical_sigma_frames;
-    auto smoothed = GaussianSmoothJoints(clip.joints, ik_weights, smooth);
+    // The smoothing baseline's arithmetic (eval/gaussian_smoother.h): fill, then the kernel.
+    auto smoothed = GaussianSmoothFrames(InterpolateMissingJoints(clip.joints, ik_weights), canonical_sigma_frames,
+                                         kDefaultGaussianTruncate);
     smoothed = torch::where(torch::isfinite(smoothed), smoothed, clip.joints);  // never-observed joints
     // Only the root of each frame matters here, so no states (FK); the pelvis is trans +
     // J_0(beta) (SMPL rotates about it).

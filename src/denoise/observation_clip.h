@@ -32,12 +32,6 @@ struct ObservationClip {
   int64_t num_frames() const { return states.size(0); }
 };
 
-// Linear resampling along dimension 0 from src_fps to dst_fps onto n_out frames (frame k at
-// time k / dst_fps, clamped to the last input frame). n_out < 0: every frame whose time is
-// within the input's span.
-torch::Tensor ResampleLinear(const torch::Tensor& values, double src_fps, double dst_fps,
-                             int64_t n_out = -1);
-
 // Prepares (PrepareObservation), resamples to 30 Hz (a resampled entry is observed only if
 // every input frame it blends is), runs the joint IK and packs states. Betas: the
 // observation's `betas` when present (the mean observed shape), else fitted to the bone

@@ -5,7 +5,8 @@
 #include <vector>
 
 #include "common/error.h"
-#include "eval/gaussian_smoother.h"
+#include "motion/gap_fill.h"
+#include "motion/gaussian_kernel.h"
 
 namespace mdvae {
 namespace {

@@ -4,19 +4,12 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "geometry/shape_string.h"
 
 namespace mdvae {
 
 torch::Tensor FinitePoints(const torch::Tensor& points) {
   return torch::isfinite(points).all(-1);
-}
-
-static std::string ShapeString(const torch::Tensor& t) {
-  std::ostringstream out;
-  out << "[";
-  for (int64_t d = 0; d < t.dim(); ++d) out << (d ? "," : "") << t.size(d);
-  out << "]";
-  return out.str();
 }
 
 void CheckSamePointShape(const torch::Tensor& a, const torch::Tensor& b, const std::string& where) {

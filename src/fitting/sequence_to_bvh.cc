@@ -13,6 +13,7 @@
 #include "fitting/builtin_joint_maps.h"
 #include "fitting/bvh_retargeter.h"
 #include "fitting/joint_map.h"
+#include "geometry/axis_rotation.h"
 #include "motion/resample.h"
 #include "smpl/joint_names.h"
 
@@ -109,10 +110,6 @@ std::vector<int> PreOrder(const std::vector<int>& parents) {
 
 double Unwrap(double angle, double near) {
   return angle + 2.0 * M_PI * std::round((near - angle) / (2.0 * M_PI));
-}
-
-Eigen::Matrix3d AxisRotation(int axis, double radians) {
-  return Eigen::AngleAxisd(radians, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
 }
 
 Eigen::Matrix3d EulerRotation(const std::vector<int>& axes, const std::vector<double>& radians) {

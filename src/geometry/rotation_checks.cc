@@ -3,17 +3,9 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "geometry/shape_string.h"
 
 namespace mdvae {
-
-std::string ShapeString(const torch::Tensor& t) {
-  if (!t.defined()) return "undefined";
-  std::ostringstream out;
-  out << "[";
-  for (int64_t i = 0; i < t.dim(); ++i) out << (i ? ", " : "") << t.size(i);
-  out << "]";
-  return out.str();
-}
 
 void CheckLastDims(const torch::Tensor& t, std::initializer_list<int64_t> last,
                    const std::string& fn) {

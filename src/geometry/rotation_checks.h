@@ -14,7 +14,4 @@ namespace mdvae {
 void CheckLastDims(const torch::Tensor& t, std::initializer_list<int64_t> last,
                    const std::string& fn);
 
-// "[2, 4]", or "undefined" for an undefined tensor (for error messages).
-std::string ShapeString(const torch::Tensor& t);
-
 }  // namespace mdvae

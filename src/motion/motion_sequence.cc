@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "geometry/shape_string.h"
 #include "io/npz.h"
 
 namespace mdvae {
@@ -16,12 +17,6 @@ constexpr int64_t kSmplHandWidth = 6;       // SMPL joints 22, 23
 constexpr int64_t kSmplhHandWidth = 90;     // SMPL-H 2 x 15 hand joints
 constexpr int64_t kSmplPoseWidth = 72;
 constexpr int64_t kSmplhPoseWidth = 156;
-
-std::string ShapeString(const torch::Tensor& t) {
-  std::string s = "[";
-  for (int64_t d = 0; d < t.dim(); ++d) s += (d ? "," : "") + std::to_string(t.size(d));
-  return s + "]";
-}
 
 // Numeric array of `key` as float64; throws naming the file for text arrays.
 torch::Tensor NumericTensor(const Npz& npz, const std::string& key, const std::string& path) {

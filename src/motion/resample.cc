@@ -1,5 +1,6 @@
 #include "motion/resample.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -16,15 +17,17 @@ struct SampleGrid {
   torch::Tensor alpha;  // [M] float64, s - lo (exactly 0 on input frames)
 };
 
-SampleGrid MakeGrid(int64_t num_frames, double fps, double target_fps) {
+// The grid of resample.h's contract.
+SampleGrid MakeGrid(int64_t num_frames, double fps, double target_fps, int64_t n_out = -1) {
   constexpr double kSnap = 1e-9;  // input-frame units; removes k*fps/target rounding
   const double last = static_cast<double>(num_frames - 1);
   std::vector<int64_t> lo, hi;
   std::vector<double> alpha;
-  for (int64_t k = 0;; ++k) {
+  for (int64_t k = 0; n_out < 0 || k < n_out; ++k) {
     // k * fps is exact for integer rates, so s is the correctly rounded quotient.
     double s = static_cast<double>(k) * fps / target_fps;
-    if (s > last + kSnap) break;
+    if (n_out < 0 && s > last + kSnap) break;
+    s = std::min(s, last);
     const double nearest = std::round(s);
     if (std::abs(s - nearest) < kSnap) s = nearest;
     const int64_t i = std::min(static_cast<int64_t>(std::floor(s)), num_frames - 1);
@@ -34,8 +37,8 @@ SampleGrid MakeGrid(int64_t num_frames, double fps, double target_fps) {
   }
   const int64_t m = static_cast<int64_t>(lo.size());
   SampleGrid g;
-  g.lo = torch::tensor(lo, torch::kInt64);
-  g.hi = torch::tensor(hi, torch::kInt64);
+  g.lo = torch::tensor(lo, torch::kInt64).reshape({m});
+  g.hi = torch::tensor(hi, torch::kInt64).reshape({m});
   g.alpha = torch::tensor(alpha, torch::kFloat64).reshape({m});
   return g;
 }
@@ -55,13 +58,21 @@ torch::Tensor ResampleRotations(const torch::Tensor& aa, const SampleGrid& g) {
 }
 
 torch::Tensor ResampleLinear(const torch::Tensor& x, const SampleGrid& g) {
-  const torch::Tensor a = g.alpha.to(x.scalar_type()).reshape({-1, 1});
+  std::vector<int64_t> shape(static_cast<size_t>(x.dim()), 1);
+  shape[0] = g.lo.size(0);
+  const torch::Tensor a = g.alpha.to(x.scalar_type()).view(shape);
   const torch::Tensor x0 = x.index_select(0, g.lo);
   const torch::Tensor x1 = x.index_select(0, g.hi);
   return torch::where(a == 0, x0, x0 + a * (x1 - x0)).contiguous();
 }
 
 }  // namespace
+
+torch::Tensor ResampleLinear(const torch::Tensor& values, double src_fps, double dst_fps, int64_t n_out) {
+  const int64_t n = values.size(0);
+  if (std::abs(src_fps - dst_fps) < 1e-9 && (n_out < 0 || n_out == n)) return values;
+  return ResampleLinear(values, MakeGrid(n, src_fps, dst_fps, n_out));
+}
 
 MotionSequence ResampleSequence(const MotionSequence& seq, double target_fps) {
   if (!std::isfinite(target_fps) || target_fps <= 0.0) {

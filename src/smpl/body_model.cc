@@ -1,7 +1,7 @@
 #include "smpl/body_model.h"
 
 #include "common/error.h"
-#include "geometry/rotation_checks.h"
+#include "geometry/shape_string.h"
 #include "geometry/rotations.h"
 
 namespace mdvae {

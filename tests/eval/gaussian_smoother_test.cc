@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "motion/gap_fill.h"
 #include "test_support.h"
 
 namespace mdvae {

@@ -283,7 +283,7 @@ TEST(WriteAmassTest, RejectsClashingExtrasAndInvalidSequences) {
   bad = s;
   bad.trans = s.trans.narrow(0, 0, 2);
   EXPECT_EQ(ErrorOf([&] { WriteAmass(path, bad); }),
-            path + ": 'trans' has shape [2,3], expected [3,3]");
+            path + ": 'trans' has shape [2, 3], expected [3,3]");
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 

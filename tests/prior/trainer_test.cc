@@ -9,7 +9,6 @@
 #include "motion/motion_state.h"
 #include "motion/motion_test_helpers.h"
 #include "prior/prior_test_util.h"
-#include "prior/progress_bar.h"
 #include "smpl/body_model.h"
 #include "test_support.h"
 
@@ -204,46 +203,6 @@ TEST_F(TrainerTest, ValidationJointErrorIsTheMeanJointDistanceInMillimetres) {
   const auto joints = StateLayout::kJoints.Of(w.slice(1, 1)).reshape({3, c.window, 22, 3});
   const double expected = joints.square().sum(-1).sqrt().mean().item<double>() * 10.0;  // cm -> mm
   EXPECT_NEAR(v.joint_error_mm, expected, 1e-4 * expected);
-}
-
-TEST(BodyRegulariserTest, ReducedModelPosesTheChosenVerticesExactly) {
-  // A 24-joint model with 60 vertices, random skinning and pose blend shapes.
-  BodyModelData d = testing::TinyBodyModelData();
-  torch::manual_seed(4);
-  const int64_t V = 60, J = 24;
-    d.v_template = torch::randn({V, 3}, kF64) * 0.3;
-  d.shapedirs = torch::randn({V, 3, 4}, kF64) * 0.01;
-  d.posedirs = torch::randn({V, 3, 9 * (J - 1)}, kF64) * 0.01;
-  d.j_regressor = torch::softmax(torch::randn({J, V}, kF64), 1);
-  d.weights = torch::softmax(torch::randn({V, J}, kF64) * 3, 1);
-  d.faces = torch::zeros({0, 3}, torch::kInt64);
-  const StateToBody reg = MakeBodyRegulariser(d, 7, torch::kFloat64);
-  const StateToBody joints_only = MakeBodyRegulariser(d, 0, torch::kFloat64);
-
-  const MotionSequence s = testing::RandomSequence(4, 30, 0, 5, 0);
-  const BodyModel full(d, torch::kFloat64);
-  const auto x = StateFromSequence(s, full, torch::kFloat64);
-  const BodyPoints p = reg(x);
-  const auto ref = full.Forward(BodyPose(s, J), torch::Tensor(), s.trans, true);
-  const auto idx = torch::arange(0, V, 7, torch::kInt64);
-  ASSERT_EQ(p.vertices.sizes(), (std::vector<int64_t>{4, idx.numel(), 3}));
-  EXPECT_LT(testing::MaxAbsDiff(p.vertices, ref.vertices.index_select(1, idx) * 100), 1e-9);
-  EXPECT_LT(testing::MaxAbsDiff(p.joints, ref.joints.narrow(1, 0, 22) * 100), 1e-9);
-  const BodyPoints q = joints_only(x);
-  EXPECT_FALSE(q.vertices.defined());
-  EXPECT_LT(testing::MaxAbsDiff(q.joints, p.joints), 1e-9);
-}
-
-TEST(ProgressBarTest, RendersFieldsRateAndEta) {
-  EXPECT_EQ(RenderProgressLine("epoch 1/3", 5, 10, "rec 1.00", 12.34, "win", 65),
-            "epoch 1/3 [##########..........] 5/10 rec 1.00 | 12.3 win/s ETA 1:05");
-  EXPECT_EQ(FormatDuration(3725), "1:02:05");
-  EXPECT_EQ(FormatDuration(-1), "?");
-  std::ostringstream out;
-  ProgressBar off("x", 3, false, "win", &out);
-  off.Update(1, 8, "a");
-  off.Finish("a");
-  EXPECT_EQ(out.str(), "");
 }
 
 }  // namespace

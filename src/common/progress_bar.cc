@@ -1,4 +1,4 @@
-#include "prior/progress_bar.h"
+#include "common/progress_bar.h"
 
 #include <cmath>
 #include <cstdio>
