@@ -20,9 +20,9 @@ FitOptions RealTakeFitOptions() {
   return o;
 }
 
-JointFitTerms MakeJointFitTerms(const BodySkeleton& skeleton, const FitTargets& targets,
+JointFitSetup MakeJointFitSetup(const BodySkeleton& skeleton, const FitTargets& targets,
                                 const FitOptions& options) {
-  JointFitTerms t;
+  JointFitSetup t;
   t.skeleton = &skeleton;
   t.body_joint = targets.body_joint;
   for (double w : targets.weight) t.sqrt_weight.push_back(std::sqrt(w));

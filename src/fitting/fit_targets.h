@@ -49,8 +49,8 @@ struct FitOptions {
 // (15 shape / 5 frame iterations, which the shape solve always hit).
 FitOptions RealTakeFitOptions();
 
-// Terms for the cost functors; keeps a pointer to `skeleton`.
-JointFitTerms MakeJointFitTerms(const BodySkeleton& skeleton, const FitTargets& targets,
+// What the cost functors fit (targets, weights, robust loss, pose prior); keeps a pointer to `skeleton`.
+JointFitSetup MakeJointFitSetup(const BodySkeleton& skeleton, const FitTargets& targets,
                                 const FitOptions& options);
 
 // A starting frame: zero body pose, root orientation and translation from a

@@ -17,8 +17,10 @@
 
 namespace mdvae {
 
-// What is fitted, shared by every frame's functor.
-struct JointFitTerms {
+// What is fitted and how (the targets' joints and weights, the Huber width, the pose prior),
+// shared by every frame's functor. ("Terms" names cost values only: LatentFitTerms,
+// DenoiserLossTerms, DvaeLossTerms.)
+struct JointFitSetup {
   const BodySkeleton* skeleton = nullptr;
   std::vector<int> body_joint;      // [M] 0..21
   std::vector<double> sqrt_weight;  // [M]
@@ -35,14 +37,14 @@ double ScalarPart(const J& x) { return x.a; }
 
 // joints: [kFitJoints*3] world positions; target: [3*M]; frame: pose|trans.
 template <typename T>
-void WriteJointFitResiduals(const JointFitTerms& terms, const double* target, const T* joints,
+void WriteJointFitResiduals(const JointFitSetup& setup, const double* target, const T* joints,
                             const T* frame, T* residuals) {
   using std::sqrt;
-  const double d = terms.huber_delta;
-  const int m_count = terms.num_targets();
+  const double d = setup.huber_delta;
+  const int m_count = setup.num_targets();
   for (int m = 0; m < m_count; ++m) {
-    const int j = terms.body_joint[m];
-    const double w = terms.sqrt_weight[m];
+    const int j = setup.body_joint[m];
+    const double w = setup.sqrt_weight[m];
     T e[3];
     for (int k = 0; k < 3; ++k) e[k] = w * (joints[3 * j + k] - target[3 * m + k]);
     const T s = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
@@ -54,34 +56,34 @@ void WriteJointFitResiduals(const JointFitTerms& terms, const double* target, co
     for (int k = 0; k < 3; ++k) residuals[3 * m + k] = e[k];
   }
   T* prior = residuals + 3 * m_count;
-  for (int i = 3; i < kPoseParams; ++i) prior[i - 3] = terms.pose_prior_sqrt * frame[i];
+  for (int i = 3; i < kPoseParams; ++i) prior[i - 3] = setup.pose_prior_sqrt * frame[i];
 }
 
 // Betas fixed: rest joints precomputed (the per-frame stage).
 struct PoseFrameCost {
-  const JointFitTerms* terms;
+  const JointFitSetup* setup;
   const double* target;  // [3*M], may be rewritten between solves
   const double* rest;    // [kFitJoints*3]
 
   template <typename T>
   bool operator()(const T* frame, T* residuals) const {
     T joints[kFitJoints * 3];
-    PoseSkeletonJoints(terms->skeleton->parents, rest, frame, frame + kPoseParams, joints);
-    WriteJointFitResiduals(*terms, target, joints, frame, residuals);
+    PoseSkeletonJoints(setup->skeleton->parents, rest, frame, frame + kPoseParams, joints);
+    WriteJointFitResiduals(*setup, target, joints, frame, residuals);
     return true;
   }
 };
 
 // Betas free (the shape stage).
 struct ShapeFrameCost {
-  const JointFitTerms* terms;
+  const JointFitSetup* setup;
   const double* target;  // [3*M]
 
   template <typename T>
   bool operator()(const T* frame, const T* betas, T* residuals) const {
     T joints[kFitJoints * 3];
-    BodySkeletonForward(*terms->skeleton, betas, frame, frame + kPoseParams, joints);
-    WriteJointFitResiduals(*terms, target, joints, frame, residuals);
+    BodySkeletonForward(*setup->skeleton, betas, frame, frame + kPoseParams, joints);
+    WriteJointFitResiduals(*setup, target, joints, frame, residuals);
     return true;
   }
 };

@@ -24,7 +24,7 @@ struct ChunkStats {
 // shape-stage pose alone can sit in a wrong local minimum, which the warm
 // starts would then carry through the whole chunk; a second, rigid start
 // catches that.
-void FitChunk(const JointFitTerms& terms, const double* rest, const FitTargets& targets,
+void FitChunk(const JointFitSetup& setup, const double* rest, const FitTargets& targets,
               int begin, int end, const std::vector<FrameParams>& starts,
               const FitOptions& options, std::vector<FrameParams>* out, ChunkStats* stats) {
   FrameParams params = starts.front();
@@ -32,7 +32,7 @@ void FitChunk(const JointFitTerms& terms, const double* rest, const FitTargets& 
   ceres::Problem problem;
   problem.AddResidualBlock(
       new ceres::AutoDiffCostFunction<PoseFrameCost, ceres::DYNAMIC, kFrameParams>(
-          new PoseFrameCost{&terms, target.data(), rest}, terms.num_residuals()),
+          new PoseFrameCost{&setup, target.data(), rest}, setup.num_residuals()),
       nullptr, params.data());
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
@@ -82,7 +82,7 @@ PoseFitResult FitPoses(const BodySkeleton& skeleton, const double* betas,
   PoseFitResult result;
   result.params.resize(n);
   if (n == 0) return result;
-  const JointFitTerms terms = MakeJointFitTerms(skeleton, targets, options);
+  const JointFitSetup setup = MakeJointFitSetup(skeleton, targets, options);
   const std::vector<double> rest = SkeletonRestJoints(skeleton, betas);
 
   // Chunk starts: the shape frame nearest to c * n / threads (distinct, first = 0).
@@ -104,7 +104,7 @@ PoseFitResult FitPoses(const BodySkeleton& skeleton, const double* betas,
     const std::vector<FrameParams> chunk_starts = {shape.params[starts_slot[c]],
                                                    RigidAlignFrame(skeleton, betas, targets, begin)};
     auto run = [&, begin, end, c, chunk_starts] {
-      FitChunk(terms, rest.data(), targets, begin, end, chunk_starts, options, &result.params,
+      FitChunk(setup, rest.data(), targets, begin, end, chunk_starts, options, &result.params,
                &stats[c]);
     };
     if (c + 1 == starts_slot.size()) {

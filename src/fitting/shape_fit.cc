@@ -17,7 +17,7 @@ namespace {
 
 // Fits the pose|trans of shape frames [begin, end) alone, with the betas
 // fixed (rest joints `rest`), each from its current params.
-void FitFramePosesAlone(const JointFitTerms& terms, const double* rest,
+void FitFramePosesAlone(const JointFitSetup& setup, const double* rest,
                         const std::vector<std::vector<double>>& flat_targets, size_t begin,
                         size_t end, const FitOptions& options, std::vector<FrameParams>* params) {
   ceres::Solver::Options solver;
@@ -32,7 +32,7 @@ void FitFramePosesAlone(const JointFitTerms& terms, const double* rest,
     ceres::Problem problem;
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<PoseFrameCost, ceres::DYNAMIC, kFrameParams>(
-            new PoseFrameCost{&terms, flat_targets[i].data(), rest}, terms.num_residuals()),
+            new PoseFrameCost{&setup, flat_targets[i].data(), rest}, setup.num_residuals()),
         nullptr, (*params)[i].data());
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
@@ -43,7 +43,7 @@ void FitFramePosesAlone(const JointFitTerms& terms, const double* rest,
 // the current betas, on up to `threads` threads. A torso-only rigid start
 // leaves the limbs far from their targets; freed together with the betas they
 // can settle in wrong local minima and bias the shape.
-void WarmStartFramePoses(const BodySkeleton& skeleton, const JointFitTerms& terms,
+void WarmStartFramePoses(const BodySkeleton& skeleton, const JointFitSetup& setup,
                          const double* betas,
                          const std::vector<std::vector<double>>& flat_targets,
                          const FitOptions& options, std::vector<FrameParams>* params) {
@@ -54,7 +54,7 @@ void WarmStartFramePoses(const BodySkeleton& skeleton, const JointFitTerms& term
   for (size_t t = 0; t < threads; ++t) {
     const size_t begin = n * t / threads, end = n * (t + 1) / threads;
     auto run = [&, begin, end] {
-      FitFramePosesAlone(terms, rest.data(), flat_targets, begin, end, options, params);
+      FitFramePosesAlone(setup, rest.data(), flat_targets, begin, end, options, params);
     };
     if (t + 1 == threads) {
       run();
@@ -145,21 +145,21 @@ ShapeFitResult FitShape(const BodySkeleton& skeleton, const FitTargets& targets,
                         const FitOptions& options) {
   ShapeFitResult result;
   result.frames = EvenlySpacedFrames(targets.num_frames(), options.shape_frames);
-  const JointFitTerms terms = MakeJointFitTerms(skeleton, targets, options);
+  const JointFitSetup setup = MakeJointFitSetup(skeleton, targets, options);
   std::vector<std::vector<double>> flat_targets;
   for (int f : result.frames) {
     const Eigen::Matrix3Xd& t = targets.frames[f];
     flat_targets.emplace_back(t.data(), t.data() + t.size());
     result.params.push_back(RigidAlignFrame(skeleton, result.betas.data(), targets, f));
   }
-  WarmStartFramePoses(skeleton, terms, result.betas.data(), flat_targets, options, &result.params);
+  WarmStartFramePoses(skeleton, setup, result.betas.data(), flat_targets, options, &result.params);
   // Alternate: betas by linear least squares for the current poses, then the
   // poses again for those betas. Each round is cheap, and the joint solve below
   // then starts next to its optimum instead of from the mean shape.
   for (int round = 0; round < options.shape_alternations; ++round) {
     result.betas = LinearShapeFit(skeleton, targets, result.frames, result.params,
                                   result.betas.data(), options);
-    WarmStartFramePoses(skeleton, terms, result.betas.data(), flat_targets, options, &result.params);
+    WarmStartFramePoses(skeleton, setup, result.betas.data(), flat_targets, options, &result.params);
   }
 
   ceres::Problem problem;
@@ -167,7 +167,7 @@ ShapeFitResult FitShape(const BodySkeleton& skeleton, const FitTargets& targets,
   for (size_t i = 0; i < result.frames.size(); ++i) {
     auto* cost = new ceres::AutoDiffCostFunction<ShapeFrameCost, ceres::DYNAMIC, kFrameParams,
                                                  kFitBetas>(
-        new ShapeFrameCost{&terms, flat_targets[i].data()}, terms.num_residuals());
+        new ShapeFrameCost{&setup, flat_targets[i].data()}, setup.num_residuals());
     problem.AddResidualBlock(cost, nullptr, result.params[i].data(), result.betas.data());
     ordering->AddElementToGroup(result.params[i].data(), 0);
   }

@@ -1,4 +1,4 @@
-// The terms of the per-clip latent fit (`mdvae denoise --mode optimize`, docs/denoising.md
+// The densities of the per-clip latent fit (`mdvae denoise --mode optimize`, docs/denoising.md
 // "Optimisation mode"), as negative log densities with their constants dropped. All act
 // elementwise; the caller sums. Units: residuals in cm, the noise prior's scale in cm.
 #pragma once

@@ -1,4 +1,4 @@
-#include "denoise/latent_fit_terms.h"
+#include "denoise/latent_fit_densities.h"
 
 namespace mdvae {
 
