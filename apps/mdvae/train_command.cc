@@ -129,7 +129,7 @@ MDVAE_COMMAND(train, "train",
   const TrainResult r = trainer.Train(train.windows, val.windows);
   if (main_rank) {
     std::cout << "train: " << r.stop_reason << " at epoch " << r.progress.epoch << "/"
-              << trainer.config().epochs << " (step " << r.progress.step << "); best val loss "
+              << trainer.options().epochs << " (step " << r.progress.step << "); best val loss "
               << r.progress.best_val_loss << "; run folder " << FLAGS_out << "\n";
   }
   return 0;

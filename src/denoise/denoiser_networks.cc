@@ -7,12 +7,11 @@
 
 namespace mdvae {
 
-InitialStatePredictorImpl::InitialStatePredictorImpl(int64_t state_dim, int64_t lstm_hidden,
-                                                     int64_t mlp_hidden)
-    : state_dim_(state_dim) {
+InitialStatePredictorImpl::InitialStatePredictorImpl(const InitialStatePredictorOptions& o)
+    : state_dim_(o.state_dim()) {
   lstm_ = register_module(
-      "lstm", torch::nn::LSTM(torch::nn::LSTMOptions(state_dim, lstm_hidden).batch_first(true)));
-  head_ = register_module("head", Mlp(lstm_hidden, mlp_hidden, 2 * state_dim));
+      "lstm", torch::nn::LSTM(torch::nn::LSTMOptions(o.state_dim(), o.lstm_hidden()).batch_first(true)));
+  head_ = register_module("head", Mlp(MlpOptions(o.lstm_hidden(), 2 * o.state_dim()).hidden(o.mlp_hidden())));
 }
 
 GaussianParams InitialStatePredictorImpl::forward(const torch::Tensor& states,
@@ -28,11 +27,11 @@ GaussianParams InitialStatePredictorImpl::forward(const torch::Tensor& states,
   return p;
 }
 
-NoisePredictorImpl::NoisePredictorImpl(int64_t decoder_hidden, int64_t observation_dim,
-                                       int64_t mlp_hidden, double floor)
-    : observation_dim_(observation_dim), floor_(floor) {
-  head_ = register_module("head", Mlp(decoder_hidden + 2 * observation_dim, mlp_hidden,
-                                      2 * observation_dim));
+NoisePredictorImpl::NoisePredictorImpl(const NoisePredictorOptions& o)
+    : observation_dim_(o.observation_dim()), floor_(o.floor()) {
+  head_ = register_module("head", Mlp(MlpOptions(o.decoder_hidden() + 2 * o.observation_dim(),
+                                                 2 * o.observation_dim())
+                                          .hidden(o.mlp_hidden())));
 }
 
 void NoisePredictorImpl::StartAt(double a0, double b0) {

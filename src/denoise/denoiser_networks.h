@@ -21,9 +21,19 @@
 
 namespace mdvae {
 
+// q_omega's sizes: the state width and its LSTM's units in the constructor (in -> out, the
+// order of every options struct here), the head's hidden width as a named setter.
+struct InitialStatePredictorOptions {
+  InitialStatePredictorOptions(int64_t state_dim, int64_t lstm_hidden)
+      : state_dim_(state_dim), lstm_hidden_(lstm_hidden) {}
+  TORCH_ARG(int64_t, state_dim);
+  TORCH_ARG(int64_t, lstm_hidden);
+  TORCH_ARG(int64_t, mlp_hidden) = 1024;
+};
+
 class InitialStatePredictorImpl : public torch::nn::Module {
  public:
-  InitialStatePredictorImpl(int64_t state_dim, int64_t lstm_hidden, int64_t mlp_hidden);
+  explicit InitialStatePredictorImpl(const InitialStatePredictorOptions& options);
   // states [B,T+1,D] -> mu, logvar [B,D] of x0. The LSTM reads
   // normalized_states (the prior's StateNormalizer applied to states, so that
   // cm-scale values do not saturate its gates); the correction adds to s_0.
@@ -41,10 +51,20 @@ struct InverseGammaParams {
   torch::Tensor beta;   // scale, > 0
 };
 
+// q_gamma's sizes: the decoder's hidden width and the observation width it reads, the head's
+// hidden width and the floor of alpha and beta as named setters.
+struct NoisePredictorOptions {
+  NoisePredictorOptions(int64_t decoder_hidden, int64_t observation_dim)
+      : decoder_hidden_(decoder_hidden), observation_dim_(observation_dim) {}
+  TORCH_ARG(int64_t, decoder_hidden);
+  TORCH_ARG(int64_t, observation_dim);
+  TORCH_ARG(int64_t, mlp_hidden) = 1024;
+  TORCH_ARG(double, floor) = 0.0;  // alpha = 1 + floor + softplus(a), beta = floor + softplus(b)
+};
+
 class NoisePredictorImpl : public torch::nn::Module {
  public:
-  NoisePredictorImpl(int64_t decoder_hidden, int64_t observation_dim, int64_t mlp_hidden,
-                     double floor);
+  explicit NoisePredictorImpl(const NoisePredictorOptions& options);
   // h [B,L,H], y and mask [B,L,O] -> alpha, beta [B,L,O].
   InverseGammaParams forward(const torch::Tensor& h, const torch::Tensor& y,
                              const torch::Tensor& mask);

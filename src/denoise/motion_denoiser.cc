@@ -15,10 +15,11 @@ MotionDenoiserImpl::MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& co
   }
   const int64_t hidden = config_.predictor_hidden > 0 ? config_.predictor_hidden : c.lstm_hidden;
   dvae_ = register_module("dvae", dvae);
-  initial_state_ = register_module("initial_state",
-                                   InitialStatePredictor(c.state_dim, hidden, c.mlp_hidden));
-  noise_ = register_module("noise", NoisePredictor(c.lstm_hidden, config_.observation_dim,
-                                                   c.mlp_hidden, config_.alpha_floor));
+  initial_state_ = register_module(
+      "initial_state", InitialStatePredictor(InitialStatePredictorOptions(c.state_dim, hidden).mlp_hidden(c.mlp_hidden)));
+  noise_ = register_module("noise", NoisePredictor(NoisePredictorOptions(c.lstm_hidden, config_.observation_dim)
+                                                       .mlp_hidden(c.mlp_hidden)
+                                                       .floor(config_.alpha_floor)));
   // q_gamma starts at the noise prior (a checkpoint load overwrites this).
   const double a0 = 0.5 * config_.noise_prior_lambda;
   noise_->StartAt(a0, a0 * config_.noise_prior_scale_cm * config_.noise_prior_scale_cm);

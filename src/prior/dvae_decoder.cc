@@ -4,14 +4,15 @@
 
 namespace mdvae {
 
-DvaeDecoderImpl::DvaeDecoderImpl(const DvaeConfig& c)
-    : offset_output_(c.offset_output()), velocity_output_(c.velocity_output()) {
-  normalizer_ = register_module("normalizer", StateNormalizer(c.state_dim));
-  if (velocity_output_) step_normalizer_ = register_module("step_normalizer", StateNormalizer(c.state_dim));
+DvaeDecoderImpl::DvaeDecoderImpl(const DvaeDecoderOptions& o)
+    : offset_output_(o.decoder_output() == "offset"), velocity_output_(o.decoder_output() == "velocity") {
+  normalizer_ = register_module("normalizer", StateNormalizer(o.state_dim()));
+  if (velocity_output_) step_normalizer_ = register_module("step_normalizer", StateNormalizer(o.state_dim()));
   initial_state_ = register_module(
-      "initial_state", DecoderInitialState(c.state_dim, c.mlp_hidden, c.lstm_hidden));
-  lstm_ = register_module("lstm", torch::nn::LSTMCell(c.latent_dim, c.lstm_hidden));
-  output_ = register_module("output", Mlp(c.lstm_hidden, c.mlp_hidden, c.state_dim));
+      "initial_state",
+      DecoderInitialState(LstmInitialStateOptions(o.state_dim(), o.lstm_hidden()).mlp_hidden(o.mlp_hidden())));
+  lstm_ = register_module("lstm", torch::nn::LSTMCell(o.latent_dim(), o.lstm_hidden()));
+  output_ = register_module("output", Mlp(MlpOptions(o.lstm_hidden(), o.state_dim()).hidden(o.mlp_hidden())));
 }
 
 LstmState DvaeDecoderImpl::Initial(const torch::Tensor& x0) {
@@ -39,8 +40,8 @@ torch::Tensor DvaeDecoderImpl::Mean(const torch::Tensor& h, const torch::Tensor&
   return start + normalizer_->std() * output_(h);
 }
 
-LatentPriorImpl::LatentPriorImpl(const DvaeConfig& c) : latent_dim_(c.latent_dim) {
-  head_ = register_module("head", Mlp(c.lstm_hidden, c.mlp_hidden, 2 * c.latent_dim));
+LatentPriorImpl::LatentPriorImpl(const LatentPriorOptions& o) : latent_dim_(o.latent_dim()) {
+  head_ = register_module("head", Mlp(MlpOptions(o.lstm_hidden(), 2 * o.latent_dim()).hidden(o.mlp_hidden())));
 }
 
 GaussianParams LatentPriorImpl::forward(const torch::Tensor& h) {

@@ -10,7 +10,7 @@
 
 #include <torch/torch.h>
 
-#include "prior/dvae_config.h"
+#include "prior/dvae_module_options.h"
 #include "prior/mlp.h"
 #include "prior/state_normalizer.h"
 
@@ -18,7 +18,7 @@ namespace mdvae {
 
 class DvaeDecoderImpl : public torch::nn::Module {
  public:
-  explicit DvaeDecoderImpl(const DvaeConfig& config);
+  explicit DvaeDecoderImpl(const DvaeDecoderOptions& options);
 
   LstmState Initial(const torch::Tensor& x0);                         // [B,D] -> h0, c0 [B,H]
   LstmState Step(const torch::Tensor& z_t, const LstmState& state);   // z_t [B,Z]
@@ -61,7 +61,7 @@ struct GaussianParams {
 // d_z: the prior of the next latent from a decoder hidden state.
 class LatentPriorImpl : public torch::nn::Module {
  public:
-  explicit LatentPriorImpl(const DvaeConfig& config);
+  explicit LatentPriorImpl(const LatentPriorOptions& options);
   GaussianParams forward(const torch::Tensor& h);  // [...,H] -> mu, logvar [...,Z]
 
  private:

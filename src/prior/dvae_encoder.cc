@@ -4,15 +4,17 @@
 
 namespace mdvae {
 
-DvaeEncoderImpl::DvaeEncoderImpl(const DvaeConfig& c) : latent_dim_(c.latent_dim) {
-  normalizer_ = register_module("normalizer", StateNormalizer(c.state_dim));
+DvaeEncoderImpl::DvaeEncoderImpl(const DvaeEncoderOptions& o) : latent_dim_(o.latent_dim()) {
+  normalizer_ = register_module("normalizer", StateNormalizer(o.state_dim()));
   initial_state_ = register_module(
-      "initial_state", EncoderInitialState(c.state_dim, c.mlp_hidden, c.lstm_hidden));
-  latent_lstm_ = register_module("latent_lstm", torch::nn::LSTMCell(c.latent_dim, c.lstm_hidden));
+      "initial_state",
+      EncoderInitialState(LstmInitialStateOptions(o.state_dim(), o.lstm_hidden()).mlp_hidden(o.mlp_hidden())));
+  latent_lstm_ = register_module("latent_lstm", torch::nn::LSTMCell(o.latent_dim(), o.lstm_hidden()));
   data_lstm_ = register_module(
       "data_lstm",
-      torch::nn::LSTM(torch::nn::LSTMOptions(c.state_dim, c.lstm_hidden).batch_first(true)));
-  posterior_ = register_module("posterior", Mlp(2 * c.lstm_hidden, c.mlp_hidden, 2 * c.latent_dim));
+      torch::nn::LSTM(torch::nn::LSTMOptions(o.state_dim(), o.lstm_hidden()).batch_first(true)));
+  posterior_ = register_module(
+      "posterior", Mlp(MlpOptions(2 * o.lstm_hidden(), 2 * o.latent_dim()).hidden(o.mlp_hidden())));
 }
 
 LstmState DvaeEncoderImpl::Initial(const torch::Tensor& x0) {

@@ -7,7 +7,7 @@
 
 #include <torch/torch.h>
 
-#include "prior/dvae_config.h"
+#include "prior/dvae_module_options.h"
 #include "prior/dvae_decoder.h"
 #include "prior/mlp.h"
 #include "prior/state_normalizer.h"
@@ -16,7 +16,7 @@ namespace mdvae {
 
 class DvaeEncoderImpl : public torch::nn::Module {
  public:
-  explicit DvaeEncoderImpl(const DvaeConfig& config);
+  explicit DvaeEncoderImpl(const DvaeEncoderOptions& options);
 
   LstmState Initial(const torch::Tensor& x0);                        // e_ini
   // x_{1:T} [B,T,D] -> h^data [B,T,H]; row t summarises x_{t..T} only.

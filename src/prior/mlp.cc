@@ -5,7 +5,8 @@
 
 namespace mdvae {
 
-MlpImpl::MlpImpl(int64_t in, int64_t hidden, int64_t out) : in_(in), out_(out) {
+MlpImpl::MlpImpl(const MlpOptions& options) : in_(options.in()), out_(options.out()) {
+  const int64_t in = options.in(), hidden = options.hidden(), out = options.out();
   if (in <= 0 || hidden <= 0 || out <= 0) {
     throw MakeError("Mlp", "sizes must be positive (in ", in, ", hidden ", hidden, ", out ", out, ")");
   }
@@ -46,10 +47,10 @@ torch::Tensor MlpImpl::FromFirstLayer(const torch::Tensor& pre_activation) {
   return LinearRows(y, output_);
 }
 
-LstmInitialStateImpl::LstmInitialStateImpl(int64_t state_dim, int64_t mlp_hidden,
-                                           int64_t lstm_hidden)
-    : lstm_hidden_(lstm_hidden) {
-  mlp_ = register_module("mlp", Mlp(state_dim, mlp_hidden, 2 * lstm_hidden));
+LstmInitialStateImpl::LstmInitialStateImpl(const LstmInitialStateOptions& options)
+    : lstm_hidden_(options.lstm_hidden()) {
+  mlp_ = register_module(
+      "mlp", Mlp(MlpOptions(options.state_dim(), 2 * options.lstm_hidden()).hidden(options.mlp_hidden())));
 }
 
 LstmState LstmInitialStateImpl::forward(const torch::Tensor& x0) {

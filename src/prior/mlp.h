@@ -8,10 +8,20 @@ namespace mdvae {
 
 constexpr int64_t kMlpGroupNormGroups = 16;
 
+// Mlp's sizes, PyTorch style: the input and output widths (in that order, like Linear's) in
+// the constructor, the hidden width as a named setter, so that no call site passes three
+// bare widths in an order it has to remember.
+struct MlpOptions {
+  MlpOptions(int64_t in, int64_t out) : in_(in), out_(out) {}
+  TORCH_ARG(int64_t, in);
+  TORCH_ARG(int64_t, out);
+  TORCH_ARG(int64_t, hidden) = 1024;  // both hidden layers; a multiple of kMlpGroupNormGroups
+};
+
 class MlpImpl : public torch::nn::Module {
  public:
   // hidden must be divisible by kMlpGroupNormGroups (throws mdvae::Error otherwise).
-  MlpImpl(int64_t in, int64_t hidden, int64_t out);
+  explicit MlpImpl(const MlpOptions& options);
 
   // x: [..., in] (any leading dims, e.g. [B,C] or [B,T,C]) -> [..., out].
   // Leading dims are flattened: GroupNorm normalises each row on its own.
@@ -45,9 +55,18 @@ struct LstmState {
 // output of size 2H is split as [h0 | c0]. The decoder's d_ini and the
 // encoder's e_ini are two separate instances (DecoderInitialState,
 // EncoderInitialState); the denoiser's q_omega(x0|y) is a different thing.
+struct LstmInitialStateOptions {
+  // From states of state_dim to LSTM states of lstm_hidden units (in -> out, as MlpOptions).
+  LstmInitialStateOptions(int64_t state_dim, int64_t lstm_hidden)
+      : state_dim_(state_dim), lstm_hidden_(lstm_hidden) {}
+  TORCH_ARG(int64_t, state_dim);
+  TORCH_ARG(int64_t, lstm_hidden);
+  TORCH_ARG(int64_t, mlp_hidden) = 1024;
+};
+
 class LstmInitialStateImpl : public torch::nn::Module {
  public:
-  LstmInitialStateImpl(int64_t state_dim, int64_t mlp_hidden, int64_t lstm_hidden);
+  explicit LstmInitialStateImpl(const LstmInitialStateOptions& options);
   LstmState forward(const torch::Tensor& x0);
   int64_t lstm_hidden() const { return lstm_hidden_; }
 

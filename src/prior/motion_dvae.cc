@@ -12,9 +12,9 @@ torch::Tensor ReparameterisedSample(const GaussianParams& p,
 
 MotionDvaeImpl::MotionDvaeImpl(const DvaeConfig& config) : config_(config) {
   config_.Validate("config '" + config.name + "'");
-  decoder_ = register_module("decoder", DvaeDecoder(config_));
-  prior_ = register_module("prior", LatentPrior(config_));
-  encoder_ = register_module("encoder", DvaeEncoder(config_));
+  decoder_ = register_module("decoder", DvaeDecoder(DecoderOptionsOf(config_)));
+  prior_ = register_module("prior", LatentPrior(LatentPriorOptionsOf(config_)));
+  encoder_ = register_module("encoder", DvaeEncoder(EncoderOptionsOf(config_)));
 }
 
 void MotionDvaeImpl::SetStateStatistics(const StateStatistics& stats) {

@@ -101,12 +101,15 @@ Trainer::Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody b
                  DistributedContext* dist)
     : config_(config), options_(std::move(options)), body_(std::move(body)), dist_(dist),
       rng_(at::make_generator<at::CPUGeneratorImpl>(0)) {
-  if (options_.epochs > 0) config_.epochs = options_.epochs;
-  if (options_.batch_size > 0) config_.batch_size = options_.batch_size;
-  if (options_.learning_rate > 0) config_.learning_rate = options_.learning_rate;
+  // The run's settings are resolved once, here; from now on only options_ is read for them.
+  // config_ carries the same values into the config.json and checkpoints the run writes.
+  options_ = ResolveTrainerOptions(std::move(options_), config_);
+  config_.epochs = options_.epochs;
+  config_.batch_size = options_.batch_size;
+  config_.learning_rate = options_.learning_rate;
   config_.Validate("config '" + config_.name + "'");
-  if (config_.batch_size < world()) {
-    throw MakeError("--batch_size", config_.batch_size, " is smaller than WORLD_SIZE ", world());
+  if (options_.batch_size < world()) {
+    throw MakeError("--batch_size", options_.batch_size, " is smaller than WORLD_SIZE ", world());
   }
   // The recipe knobs are checked before any model is built.
   if (!(options_.adamax_beta2 > 0 && options_.adamax_beta2 < 1)) {
@@ -122,7 +125,7 @@ Trainer::Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody b
   if (dist_) dist_->Broadcast(model_->parameters());
   optimizer_ = std::make_unique<Adamax>(
       model_->parameters(),
-      AdamaxOptions(config_.learning_rate).betas(std::make_tuple(0.9, options_.adamax_beta2)));
+      AdamaxOptions(options_.learning_rate).betas(std::make_tuple(0.9, options_.adamax_beta2)));
   // Each rank draws its own noise (its shard differs anyway).
   rng_ = at::make_generator<at::CPUGeneratorImpl>(
       static_cast<uint64_t>(options_.seed) * 1000003ull + 17ull * static_cast<uint64_t>(rank()) + 1);
@@ -200,28 +203,28 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
   }
 
   MultiStepSchedule schedule;
-  schedule.base_lr = config_.learning_rate;
-  schedule.total_epochs = config_.epochs;
+  schedule.base_lr = options_.learning_rate;
+  schedule.total_epochs = options_.epochs;
   DvaeLossOptions loss_options;
   loss_options.reg_weight = options_.reg_weight;
   loss_options.body = body_;
   DvaeLossOptions val_options = loss_options;
   val_options.kl_weight = options_.kl_max;  // the run's own objective, annealing done
 
-  const int64_t B = config_.batch_size;
+  const int64_t B = options_.batch_size;
   const int64_t num_batches = (W + B - 1) / B;
   const auto start = std::chrono::steady_clock::now();
   const std::vector<torch::Tensor> params = model_->parameters();
   int64_t steps_here = 0;
   TrainResult result;
 
-  while (p.epoch < config_.epochs) {
+  while (p.epoch < options_.epochs) {
     const int e = static_cast<int>(p.epoch);
     const double lr = schedule.LearningRate(e);
     SetLearningRate(*optimizer_, lr);
     auto order_rng = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(p.seed + e));
     const auto order = torch::randperm(W, order_rng, torch::kInt64);
-    ProgressBar bar("epoch " + std::to_string(e + 1) + "/" + std::to_string(config_.epochs),
+    ProgressBar bar("epoch " + std::to_string(e + 1) + "/" + std::to_string(options_.epochs),
                     num_batches, options_.progress && is_main());
     const auto epoch_start = std::chrono::steady_clock::now();
     const double seconds_before = p.epoch_seconds;
@@ -231,7 +234,7 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
       const int64_t b0 = p.batch * B, n = std::min(W, b0 + B) - b0;
       const auto [s0, s1] = ShardOfBatch(n, rank(), world());
       kl_weight = options_.kl_max * KlAnnealingWeight(e + static_cast<double>(p.batch) / num_batches,
-                                                      config_.epochs, options_.kl_anneal_epochs_of_200);
+                                                      options_.epochs, options_.kl_anneal_epochs_of_200);
       loss_options.kl_weight = kl_weight;
       optimizer_->zero_grad();
       if (s1 > s0) {
@@ -309,12 +312,12 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
                      optimizer_.get(), &rng_, p);
     }
     if (is_main()) {
-      LOG(INFO) << "epoch " << e + 1 << "/" << config_.epochs << ": train " << m.train_total
+      LOG(INFO) << "epoch " << e + 1 << "/" << options_.epochs << ": train " << m.train_total
                 << ", val " << m.val_total << ", val joints " << m.val_joint_error_mm << " mm, "
                 << m.seconds << " s";
     }
     result.epochs.push_back(m);
-    if (!result.stop_reason.empty() && p.epoch < config_.epochs) {
+    if (!result.stop_reason.empty() && p.epoch < options_.epochs) {
       result.progress = p;
       return result;
     }

@@ -77,6 +77,7 @@ class Trainer {
 
   MotionDvae model() const { return model_; }
   const DvaeConfig& config() const { return config_; }  // with the effective epochs/batch/lr
+  const TrainerOptions& options() const { return options_; }  // resolved (ResolveTrainerOptions)
 
  private:
   bool is_main() const { return dist_ == nullptr || dist_->is_main(); }

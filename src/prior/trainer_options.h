@@ -1,9 +1,13 @@
 // Settings of one Motion-DVAE training run (prior/trainer.h). Zero means "take the
-// value from the DvaeConfig" for epochs, batch size and learning rate.
+// value from the DvaeConfig" for epochs, batch size and learning rate; the trainer resolves
+// them once (ResolveTrainerOptions) and reads them from here only, so no network module and
+// no other stage reads a training setting from the config.
 #pragma once
 
 #include <cstdint>
 #include <string>
+
+#include "prior/dvae_config.h"
 
 namespace mdvae {
 
@@ -31,5 +35,13 @@ struct TrainerOptions {
   // whether the sampling noise is what keeps the decoder from using z (docs/prior.md).
   bool sample_latents = true;
 };
+
+// options with every 0 of epochs, batch_size and learning_rate replaced by the config's value.
+inline TrainerOptions ResolveTrainerOptions(TrainerOptions options, const DvaeConfig& config) {
+  if (options.epochs <= 0) options.epochs = config.epochs;
+  if (options.batch_size <= 0) options.batch_size = config.batch_size;
+  if (options.learning_rate <= 0) options.learning_rate = config.learning_rate;
+  return options;
+}
 
 }  // namespace mdvae

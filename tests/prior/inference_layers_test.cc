@@ -51,7 +51,7 @@ TEST(InferenceLinear, ColumnSlicesOutputRangesAndAccumulationMatchTorch) {
 
 TEST(InferenceMlp, MatchesTheLibTorchMlp) {
   torch::manual_seed(2);
-  Mlp mlp(7, 32, 5);
+  Mlp mlp(MlpOptions(7, 5).hidden(32));
   NamedTensors t;
   for (const auto& p : mlp->named_parameters()) t.emplace("head." + p.key(), p.value());
   const InferenceMlp copy(t, "head.");

@@ -31,7 +31,7 @@ torch::Tensor GroupNormByHand(const torch::Tensor& x, const torch::Tensor& gamma
 
 TEST(Mlp, MatchesLinearGroupNormReluComputedByHand) {
   torch::manual_seed(1);
-  Mlp mlp(5, 64, 3);
+  Mlp mlp(MlpOptions(5, 3).hidden(64));
   mlp->to(torch::kDouble);
   auto params = mlp->named_parameters();
   // Non-trivial affine GroupNorm parameters.
@@ -54,7 +54,7 @@ TEST(Mlp, MatchesLinearGroupNormReluComputedByHand) {
 
 TEST(Mlp, LeadingDimensionsAreIndependentRows) {
   torch::manual_seed(2);
-  Mlp mlp(6, 32, 4);
+  Mlp mlp(MlpOptions(6, 4).hidden(32));
   const auto x = torch::randn({3, 2, 6});  // [T,B,C]
   const auto y = mlp(x);
   ASSERT_EQ(y.sizes(), (std::vector<int64_t>{3, 2, 4}));
@@ -65,7 +65,7 @@ TEST(Mlp, LeadingDimensionsAreIndependentRows) {
 
 TEST(Mlp, FirstLayerInTwoPartsEqualsForwardOnTheConcatenation) {
   torch::manual_seed(4);
-  Mlp mlp(10, 32, 5);
+  Mlp mlp(MlpOptions(10, 5).hidden(32));
   mlp->to(torch::kFloat64);
   for (int64_t rows : {1, 3}) {
     const auto a = torch::randn({rows, 4}, torch::kFloat64).requires_grad_(true);
@@ -86,7 +86,7 @@ TEST(Mlp, FirstLayerInTwoPartsEqualsForwardOnTheConcatenation) {
 }
 
 TEST(Mlp, ParameterNamesAreStable) {
-  Mlp mlp(2, 16, 2);
+  Mlp mlp(MlpOptions(2, 2).hidden(16));
   std::vector<std::string> names;
   for (const auto& p : mlp->named_parameters()) names.push_back(p.key());
   EXPECT_EQ(names, (std::vector<std::string>{"hidden1.weight", "hidden1.bias", "norm1.weight",
@@ -97,7 +97,7 @@ TEST(Mlp, ParameterNamesAreStable) {
 
 TEST(Mlp, HiddenWidthMustDivideIntoGroups) {
   try {
-    Mlp mlp(2, 40, 2);
+    Mlp mlp(MlpOptions(2, 2).hidden(40));
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "Mlp: hidden width 40 is not divisible by 16 GroupNorm groups");
@@ -106,7 +106,7 @@ TEST(Mlp, HiddenWidthMustDivideIntoGroups) {
 
 TEST(LstmInitialState, SplitsOutputIntoHiddenAndCell) {
   torch::manual_seed(3);
-  EncoderInitialState init(5, 32, 7);
+  EncoderInitialState init(LstmInitialStateOptions(5, 7).mlp_hidden(32));
   const auto x0 = torch::randn({2, 5});
   const LstmState s = init(x0);
   ASSERT_EQ(s.h.sizes(), (std::vector<int64_t>{2, 7}));
