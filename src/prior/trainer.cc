@@ -158,7 +158,38 @@ void Trainer::AppendMetrics(const EpochMetrics& m) {
   WriteFileAtomically(path, text);
 }
 
-TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val) {
+// The default progress: one ProgressBar per epoch.
+class ProgressBarReporter : public TrainingProgressReporter {
+ public:
+  explicit ProgressBarReporter(bool enabled) : enabled_(enabled) {}
+  void StartEpoch(int64_t epoch, int64_t epochs, int64_t num_batches) override {
+    bar_ = std::make_unique<ProgressBar>("epoch " + std::to_string(epoch + 1) + "/" + std::to_string(epochs),
+                                         num_batches, enabled_);
+  }
+  void Step(int64_t batches_done, int64_t windows, const std::string& fields) override {
+    bar_->Update(batches_done, windows, fields);
+  }
+  void FinishEpoch(const std::string& fields) override { bar_->Finish(fields); }
+
+ private:
+  bool enabled_;
+  std::unique_ptr<ProgressBar> bar_;
+};
+
+// The settings every step of one Train call reads.
+struct Trainer::RunState {
+  TrainingProgressReporter* progress = nullptr;
+  TrainingStopCheck stop;
+  MultiStepSchedule schedule;
+  DvaeLossOptions loss_options, val_options;
+  int64_t num_windows = 0, num_batches = 0;
+  std::vector<torch::Tensor> params;
+  std::chrono::steady_clock::time_point start;
+  int64_t steps_here = 0;  // steps taken in this Train call
+  bool has_val = false;
+};
+
+void Trainer::CheckData(const torch::Tensor& train, const torch::Tensor& val) const {
   const std::string where = options_.run_dir.empty() ? "--out" : options_.run_dir;
   if (options_.run_dir.empty()) throw Error("--out", "a run folder is required");
   if (!train.defined() || train.dim() != 3 || train.size(0) == 0 || train.size(1) < 2 ||
@@ -171,6 +202,9 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
     throw MakeError(where, "validation windows must be [V, T+1, ", config_.state_dim, "], got ",
                     val.sizes());
   }
+}
+
+TrainingProgress Trainer::ResumeOrStart(const torch::Tensor& train) {
   const auto latest = std::filesystem::path(options_.run_dir) / "checkpoint.npz";
   const int64_t W = train.size(0);
   TrainingProgress p;
@@ -201,122 +235,47 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
     std::filesystem::create_directories(options_.run_dir);
     SaveDvaeConfig((std::filesystem::path(options_.run_dir) / "config.json").string(), config_);
   }
+  return p;
+}
 
-  MultiStepSchedule schedule;
-  schedule.base_lr = options_.learning_rate;
-  schedule.total_epochs = options_.epochs;
-  DvaeLossOptions loss_options;
-  loss_options.reg_weight = options_.reg_weight;
-  loss_options.body = body_;
-  DvaeLossOptions val_options = loss_options;
-  val_options.kl_weight = options_.kl_max;  // the run's own objective, annealing done
+TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val) {
+  return Train(train, val, TrainingHooks{});
+}
 
-  const int64_t B = options_.batch_size;
-  const int64_t num_batches = (W + B - 1) / B;
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<torch::Tensor> params = model_->parameters();
-  int64_t steps_here = 0;
+TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val, const TrainingHooks& hooks) {
+  CheckData(train, val);
+  TrainingProgress p = ResumeOrStart(train);
+
+  RunState run;
+  ProgressBarReporter default_progress(options_.progress && is_main());
+  run.progress = hooks.progress ? hooks.progress : &default_progress;
+  run.stop = hooks.stop ? hooks.stop : [this](int64_t steps, double minutes) -> std::string {
+    if (g_stop_signals.load() > 0) return "signal";
+    if (options_.time_budget_minutes > 0 && minutes >= options_.time_budget_minutes) return "time budget";
+    if (options_.max_steps > 0 && steps >= options_.max_steps) return "max_steps";
+    return "";
+  };
+  run.schedule.base_lr = options_.learning_rate;
+  run.schedule.total_epochs = options_.epochs;
+  run.loss_options.reg_weight = options_.reg_weight;
+  run.loss_options.body = body_;
+  run.val_options = run.loss_options;
+  run.val_options.kl_weight = options_.kl_max;  // the run's own objective, annealing done
+  run.num_windows = train.size(0);
+  run.num_batches = (run.num_windows + options_.batch_size - 1) / options_.batch_size;
+  run.params = model_->parameters();
+  run.has_val = val.defined() && val.numel() > 0;
+  run.start = std::chrono::steady_clock::now();
+
   TrainResult result;
-
   while (p.epoch < options_.epochs) {
-    const int e = static_cast<int>(p.epoch);
-    const double lr = schedule.LearningRate(e);
-    SetLearningRate(*optimizer_, lr);
-    auto order_rng = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(p.seed + e));
-    const auto order = torch::randperm(W, order_rng, torch::kInt64);
-    ProgressBar bar("epoch " + std::to_string(e + 1) + "/" + std::to_string(options_.epochs),
-                    num_batches, options_.progress && is_main());
-    const auto epoch_start = std::chrono::steady_clock::now();
-    const double seconds_before = p.epoch_seconds;
-    double kl_weight = 0;
-    model_->train();
-    while (p.batch < num_batches) {
-      const int64_t b0 = p.batch * B, n = std::min(W, b0 + B) - b0;
-      const auto [s0, s1] = ShardOfBatch(n, rank(), world());
-      kl_weight = options_.kl_max * KlAnnealingWeight(e + static_cast<double>(p.batch) / num_batches,
-                                                      options_.epochs, options_.kl_anneal_epochs_of_200);
-      loss_options.kl_weight = kl_weight;
-      optimizer_->zero_grad();
-      if (s1 > s0) {
-        const auto window = train.index_select(0, order.slice(0, b0 + s0, b0 + s1));
-        const DvaeOutput out = model_->Forward(window, options_.sample_latents, rng_);
-        const DvaeLossTerms t = DvaeLoss(out, window, loss_options);
-        // Each rank's loss is a mean over its shard; weigh it so that the averaged
-        // gradient is the mean over the whole batch, whatever the shard sizes.
-        (t.total * (static_cast<double>((s1 - s0) * world()) / n)).backward();
-        const double m = static_cast<double>(s1 - s0);
-        p.epoch_sums[kRec] += t.reconstruction.item<double>() * m;
-        p.epoch_sums[kKl] += t.kl.item<double>() * m;
-        p.epoch_sums[kReg] += t.regulariser.item<double>() * m;
-        p.epoch_sums[kTotal] += t.total.item<double>() * m;
-        p.epoch_sums[kWindows] += m;
-      }
-      if (dist_) dist_->AverageGradients(params);
-      if (options_.grad_clip_norm > 0) torch::nn::utils::clip_grad_norm_(params, options_.grad_clip_norm);
-      optimizer_->step();
-      ++p.batch;
-      ++p.step;
-      ++steps_here;
-      bar.Update(p.batch, p.batch * B, Fields(p.epoch_sums));
-
-      std::string reason;
-      const double minutes =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
-      if (g_stop_signals.load() > 0) reason = "signal";
-      else if (options_.time_budget_minutes > 0 && minutes >= options_.time_budget_minutes) reason = "time budget";
-      else if (options_.max_steps > 0 && steps_here >= options_.max_steps) reason = "max_steps";
-      const bool stop = dist_ ? dist_->AnyRank(!reason.empty()) : !reason.empty();
-      if (stop && p.batch < num_batches) {
-        p.epoch_seconds = seconds_before +
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
-        SaveLatest(p);
-        bar.Finish(Fields(p.epoch_sums));
-        result.stop_reason = reason.empty() ? "signal" : reason;
-        result.progress = p;
-        return result;
-      }
-      if (stop) result.stop_reason = reason.empty() ? "signal" : reason;
+    const EpochRun epoch = RunEpoch(train, run, &p);
+    if (!epoch.stop_reason.empty()) result.stop_reason = epoch.stop_reason;
+    if (epoch.why == EpochStop::kStopped) {  // mid-epoch: RunEpoch saved the position
+      result.progress = p;
+      return result;
     }
-    bar.Finish(Fields(p.epoch_sums));
-
-    // End of epoch: reduce the sums, validate, write metrics and checkpoints.
-    const std::vector<double> sums = dist_ ? dist_->SumOverRanks(p.epoch_sums) : p.epoch_sums;
-    EpochMetrics m;
-    m.epoch = e;
-    m.lr = lr;
-    m.kl_weight = kl_weight;
-    const double nw = std::max(1.0, sums[kWindows]);
-    m.train_rec = sums[kRec] / nw;
-    m.train_kl = sums[kKl] / nw;
-    m.train_reg = sums[kReg] / nw;
-    m.train_total = sums[kTotal] / nw;
-    bool improved = false;
-    if (has_val && is_main()) {
-      model_->eval();
-      const ValidationResult v = Validate(model_, val, val_options, options_.eval_batch_size);
-      m.val_total = v.total;
-      m.val_joint_error_mm = v.joint_error_mm;
-      improved = v.total < p.best_val_loss;
-      if (improved) p.best_val_loss = v.total;
-    }
-    m.seconds = seconds_before +
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
-    ++p.epoch;
-    p.batch = 0;
-    p.epoch_sums.assign(kNumSums, 0.0);
-    p.epoch_seconds = 0;
-    AppendMetrics(m);
-    SaveLatest(p);
-    if (improved) {
-      SaveCheckpoint((std::filesystem::path(options_.run_dir) / "best.npz").string(), model_,
-                     optimizer_.get(), &rng_, p);
-    }
-    if (is_main()) {
-      LOG(INFO) << "epoch " << e + 1 << "/" << options_.epochs << ": train " << m.train_total
-                << ", val " << m.val_total << ", val joints " << m.val_joint_error_mm << " mm, "
-                << m.seconds << " s";
-    }
-    result.epochs.push_back(m);
+    result.epochs.push_back(FinishEpoch(val, run, epoch, &p));
     if (!result.stop_reason.empty() && p.epoch < options_.epochs) {
       result.progress = p;
       return result;
@@ -326,6 +285,109 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val)
   result.stop_reason = "finished";
   result.progress = p;
   return result;
+}
+
+Trainer::EpochRun Trainer::RunEpoch(const torch::Tensor& train, RunState& run, TrainingProgress* pp) {
+  TrainingProgress& p = *pp;
+  const int e = static_cast<int>(p.epoch);
+  const int64_t W = run.num_windows, B = options_.batch_size, num_batches = run.num_batches;
+  EpochRun epoch;
+  epoch.lr = run.schedule.LearningRate(e);
+  SetLearningRate(*optimizer_, epoch.lr);
+  auto order_rng = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(p.seed + e));
+  const auto order = torch::randperm(W, order_rng, torch::kInt64);
+  run.progress->StartEpoch(e, options_.epochs, num_batches);
+  epoch.start = std::chrono::steady_clock::now();
+  epoch.seconds_before = p.epoch_seconds;
+  DvaeLossOptions& loss_options = run.loss_options;
+  model_->train();
+  while (p.batch < num_batches) {
+    const int64_t b0 = p.batch * B, n = std::min(W, b0 + B) - b0;
+    const auto [s0, s1] = ShardOfBatch(n, rank(), world());
+    epoch.kl_weight = options_.kl_max * KlAnnealingWeight(e + static_cast<double>(p.batch) / num_batches,
+                                                          options_.epochs, options_.kl_anneal_epochs_of_200);
+    loss_options.kl_weight = epoch.kl_weight;
+    optimizer_->zero_grad();
+    if (s1 > s0) {
+      const auto window = train.index_select(0, order.slice(0, b0 + s0, b0 + s1));
+      const DvaeOutput out = model_->Forward(window, options_.sample_latents, rng_);
+      const DvaeLossTerms t = DvaeLoss(out, window, loss_options);
+      // Each rank's loss is a mean over its shard; weigh it so that the averaged
+      // gradient is the mean over the whole batch, whatever the shard sizes.
+      (t.total * (static_cast<double>((s1 - s0) * world()) / n)).backward();
+      const double m = static_cast<double>(s1 - s0);
+      p.epoch_sums[kRec] += t.reconstruction.item<double>() * m;
+      p.epoch_sums[kKl] += t.kl.item<double>() * m;
+      p.epoch_sums[kReg] += t.regulariser.item<double>() * m;
+      p.epoch_sums[kTotal] += t.total.item<double>() * m;
+      p.epoch_sums[kWindows] += m;
+    }
+    if (dist_) dist_->AverageGradients(run.params);
+    if (options_.grad_clip_norm > 0) torch::nn::utils::clip_grad_norm_(run.params, options_.grad_clip_norm);
+    optimizer_->step();
+    ++p.batch;
+    ++p.step;
+    ++run.steps_here;
+    run.progress->Step(p.batch, p.batch * B, Fields(p.epoch_sums));
+
+    const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - run.start).count() / 60.0;
+    const std::string reason = run.stop(run.steps_here, minutes);
+    const bool stop = dist_ ? dist_->AnyRank(!reason.empty()) : !reason.empty();
+    if (!stop) continue;
+    // Another rank's reason is not known here; a signal is the usual one.
+    epoch.stop_reason = reason.empty() ? "signal" : reason;
+    if (p.batch < num_batches) {
+      p.epoch_seconds = epoch.Seconds();
+      SaveLatest(p);
+      run.progress->FinishEpoch(Fields(p.epoch_sums));
+      epoch.why = EpochStop::kStopped;
+      return epoch;
+    }
+  }
+  run.progress->FinishEpoch(Fields(p.epoch_sums));
+  return epoch;
+}
+
+EpochMetrics Trainer::FinishEpoch(const torch::Tensor& val, const RunState& run, const EpochRun& epoch,
+                                  TrainingProgress* pp) {
+  TrainingProgress& p = *pp;
+  // Reduce the sums, validate, write metrics and checkpoints.
+  const std::vector<double> sums = dist_ ? dist_->SumOverRanks(p.epoch_sums) : p.epoch_sums;
+  EpochMetrics m;
+  m.epoch = p.epoch;
+  m.lr = epoch.lr;
+  m.kl_weight = epoch.kl_weight;
+  const double nw = std::max(1.0, sums[kWindows]);
+  m.train_rec = sums[kRec] / nw;
+  m.train_kl = sums[kKl] / nw;
+  m.train_reg = sums[kReg] / nw;
+  m.train_total = sums[kTotal] / nw;
+  bool improved = false;
+  if (run.has_val && is_main()) {
+    model_->eval();
+    const ValidationResult v = Validate(model_, val, run.val_options, options_.eval_batch_size);
+    m.val_total = v.total;
+    m.val_joint_error_mm = v.joint_error_mm;
+    improved = v.total < p.best_val_loss;
+    if (improved) p.best_val_loss = v.total;
+  }
+  m.seconds = epoch.Seconds();  // validation included
+  ++p.epoch;
+  p.batch = 0;
+  p.epoch_sums.assign(kNumSums, 0.0);
+  p.epoch_seconds = 0;
+  AppendMetrics(m);
+  SaveLatest(p);
+  if (improved) {
+    SaveCheckpoint((std::filesystem::path(options_.run_dir) / "best.npz").string(), model_,
+                   optimizer_.get(), &rng_, p);
+  }
+  if (is_main()) {
+    LOG(INFO) << "epoch " << m.epoch + 1 << "/" << options_.epochs << ": train " << m.train_total
+              << ", val " << m.val_total << ", val joints " << m.val_joint_error_mm << " mm, "
+              << m.seconds << " s";
+  }
+  return m;
 }
 
 }  // namespace mdvae

@@ -13,8 +13,10 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,6 +60,30 @@ struct TrainResult {
   std::vector<EpochMetrics> epochs;  // epochs completed in this invocation
 };
 
+// How a training run reports its progress: one epoch at a time, step by step (the default
+// is a ProgressBar on stderr, rank 0, when TrainerOptions::progress).
+class TrainingProgressReporter {
+ public:
+  virtual ~TrainingProgressReporter() = default;
+  // epoch is 0-based; num_batches steps make the epoch.
+  virtual void StartEpoch(int64_t epoch, int64_t epochs, int64_t num_batches) = 0;
+  // After each step: batches done in the epoch, windows processed, the running loss fields.
+  virtual void Step(int64_t batches_done, int64_t windows, const std::string& fields) = 0;
+  // The epoch's steps are over (finished or stopped).
+  virtual void FinishEpoch(const std::string& fields) = 0;
+};
+
+// Asked after every step with the steps taken in this Train call and the minutes since it
+// started; a non-empty reason ("signal", "time budget", "max_steps") stops the run with a
+// checkpoint. With data parallelism any rank's reason stops every rank.
+using TrainingStopCheck = std::function<std::string(int64_t steps_this_call, double minutes)>;
+
+// What Train is given besides the data; a null reporter or empty stop check: the defaults.
+struct TrainingHooks {
+  TrainingProgressReporter* progress = nullptr;
+  TrainingStopCheck stop;
+};
+
 // SIGINT / SIGTERM ask a running Train to stop after its current step (a second
 // signal terminates at once). RequestTrainingStop does the same from code.
 void InstallTrainingSignalHandlers();
@@ -73,7 +99,10 @@ class Trainer {
   // train [W,T+1,D] float32; val may be undefined or empty (no validation, no best.npz).
   // Throws mdvae::Error for mismatched data, an existing RUN_DIR/checkpoint.npz without
   // resume, or a checkpoint that does not fit (nothing in RUN_DIR is written then).
+  // The stages: ResumeOrStart, then per epoch RunEpoch (its steps, until the epoch ends or a
+  // stop check fires) and FinishEpoch (validation, metrics, checkpoints).
   TrainResult Train(const torch::Tensor& train, const torch::Tensor& val);
+  TrainResult Train(const torch::Tensor& train, const torch::Tensor& val, const TrainingHooks& hooks);
 
   MotionDvae model() const { return model_; }
   const DvaeConfig& config() const { return config_; }  // with the effective epochs/batch/lr
@@ -85,6 +114,29 @@ class Trainer {
   int world() const { return dist_ ? dist_->world_size() : 1; }
   void SaveLatest(const TrainingProgress& p);
   void AppendMetrics(const EpochMetrics& m);
+
+  // Why RunEpoch returned: the epoch's last step was taken, or a stop check fired before it.
+  enum class EpochStop { kEpochDone, kStopped };
+  struct EpochRun {             // what RunEpoch hands to FinishEpoch
+    EpochStop why = EpochStop::kEpochDone;
+    std::string stop_reason;    // non-empty when a stop check fired (also on the last step)
+    double lr = 0, kl_weight = 0;
+    // The epoch's wall time: seconds_before (its resumed parts) + the time since start.
+    double seconds_before = 0;
+    std::chrono::steady_clock::time_point start;
+    double Seconds() const {
+      return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+  };
+  struct RunState;              // the loop's fixed settings (trainer.cc)
+
+  void CheckData(const torch::Tensor& train, const torch::Tensor& val) const;
+  // A fresh run (state statistics from the training windows) or the exact resume of
+  // RUN_DIR/checkpoint.npz; writes RUN_DIR/config.json.
+  TrainingProgress ResumeOrStart(const torch::Tensor& train);
+  EpochRun RunEpoch(const torch::Tensor& train, RunState& run, TrainingProgress* p);
+  EpochMetrics FinishEpoch(const torch::Tensor& val, const RunState& run, const EpochRun& epoch,
+                           TrainingProgress* p);
 
   DvaeConfig config_;
   TrainerOptions options_;

@@ -188,6 +188,41 @@ TEST_F(TrainerTest, StopRequestSavesAndReturns) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/best.npz"));  // no validation data
 }
 
+// RunEpoch's progress and stop check come from the caller: a reporter sees every epoch and
+// step, and a stop check's reason ends the run mid-epoch with a checkpoint.
+class CountingReporter : public TrainingProgressReporter {
+ public:
+  void StartEpoch(int64_t, int64_t epochs, int64_t num_batches) override {
+    ++epochs_started;
+    last_epochs = epochs;
+    last_num_batches = num_batches;
+  }
+  void Step(int64_t, int64_t, const std::string&) override { ++steps; }
+  void FinishEpoch(const std::string&) override { ++epochs_finished; }
+  int epochs_started = 0, epochs_finished = 0, steps = 0;
+  int64_t last_epochs = 0, last_num_batches = 0;
+};
+
+TEST_F(TrainerTest, HooksReportEveryStepAndStopWhereTheyAsk) {
+  const std::string dir = testing::TempDir();
+  CountingReporter reporter;
+  TrainingHooks hooks;
+  hooks.progress = &reporter;
+  hooks.stop = [](int64_t steps, double) { return steps >= 4 ? std::string("test stop") : std::string(); };
+  const TrainResult r = Trainer(Config(), Options(dir)).Train(Windows(20, 1), torch::Tensor(), hooks);
+  EXPECT_EQ(r.stop_reason, "test stop");
+  EXPECT_FALSE(r.finished);
+  EXPECT_EQ(r.progress.step, 4);  // epoch 0's 3 batches, then one of epoch 1
+  EXPECT_EQ(r.progress.epoch, 1);
+  EXPECT_EQ(r.epochs.size(), 1u);
+  EXPECT_EQ(reporter.steps, 4);
+  EXPECT_EQ(reporter.epochs_started, 2);
+  EXPECT_EQ(reporter.epochs_finished, 2);
+  EXPECT_EQ(reporter.last_epochs, 3);
+  EXPECT_EQ(reporter.last_num_batches, 3);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/checkpoint.npz"));
+}
+
 TEST_F(TrainerTest, ValidationJointErrorIsTheMeanJointDistanceInMillimetres) {
   // A model whose every output is zero: the error is the mean norm of the target joints.
   DvaeConfig c = prior_test::TinyConfig(StateLayout::kDim);
