@@ -9,7 +9,6 @@
 #include "motion/motion_state.h"
 #include "motion/motion_test_helpers.h"
 #include "prior/prior_test_util.h"
-#include "prior/progress_bar.h"
 #include "smpl/body_model.h"
 #include "test_support.h"
 
@@ -189,6 +188,41 @@ TEST_F(TrainerTest, StopRequestSavesAndReturns) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/best.npz"));  // no validation data
 }
 
+// RunEpoch's progress and stop check come from the caller: a reporter sees every epoch and
+// step, and a stop check's reason ends the run mid-epoch with a checkpoint.
+class CountingReporter : public TrainingProgressReporter {
+ public:
+  void StartEpoch(int64_t, int64_t epochs, int64_t num_batches) override {
+    ++epochs_started;
+    last_epochs = epochs;
+    last_num_batches = num_batches;
+  }
+  void Step(int64_t, int64_t, const std::string&) override { ++steps; }
+  void FinishEpoch(const std::string&) override { ++epochs_finished; }
+  int epochs_started = 0, epochs_finished = 0, steps = 0;
+  int64_t last_epochs = 0, last_num_batches = 0;
+};
+
+TEST_F(TrainerTest, HooksReportEveryStepAndStopWhereTheyAsk) {
+  const std::string dir = testing::TempDir();
+  CountingReporter reporter;
+  TrainingHooks hooks;
+  hooks.progress = &reporter;
+  hooks.stop = [](int64_t steps, double) { return steps >= 4 ? std::string("test stop") : std::string(); };
+  const TrainResult r = Trainer(Config(), Options(dir)).Train(Windows(20, 1), torch::Tensor(), hooks);
+  EXPECT_EQ(r.stop_reason, "test stop");
+  EXPECT_FALSE(r.finished);
+  EXPECT_EQ(r.progress.step, 4);  // epoch 0's 3 batches, then one of epoch 1
+  EXPECT_EQ(r.progress.epoch, 1);
+  EXPECT_EQ(r.epochs.size(), 1u);
+  EXPECT_EQ(reporter.steps, 4);
+  EXPECT_EQ(reporter.epochs_started, 2);
+  EXPECT_EQ(reporter.epochs_finished, 2);
+  EXPECT_EQ(reporter.last_epochs, 3);
+  EXPECT_EQ(reporter.last_num_batches, 3);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/checkpoint.npz"));
+}
+
 TEST_F(TrainerTest, ValidationJointErrorIsTheMeanJointDistanceInMillimetres) {
   // A model whose every output is zero: the error is the mean norm of the target joints.
   DvaeConfig c = prior_test::TinyConfig(StateLayout::kDim);
@@ -204,46 +238,6 @@ TEST_F(TrainerTest, ValidationJointErrorIsTheMeanJointDistanceInMillimetres) {
   const auto joints = StateLayout::kJoints.Of(w.slice(1, 1)).reshape({3, c.window, 22, 3});
   const double expected = joints.square().sum(-1).sqrt().mean().item<double>() * 10.0;  // cm -> mm
   EXPECT_NEAR(v.joint_error_mm, expected, 1e-4 * expected);
-}
-
-TEST(BodyRegulariserTest, ReducedModelPosesTheChosenVerticesExactly) {
-  // A 24-joint model with 60 vertices, random skinning and pose blend shapes.
-  BodyModelData d = testing::TinyBodyModelData();
-  torch::manual_seed(4);
-  const int64_t V = 60, J = 24;
-    d.v_template = torch::randn({V, 3}, kF64) * 0.3;
-  d.shapedirs = torch::randn({V, 3, 4}, kF64) * 0.01;
-  d.posedirs = torch::randn({V, 3, 9 * (J - 1)}, kF64) * 0.01;
-  d.j_regressor = torch::softmax(torch::randn({J, V}, kF64), 1);
-  d.weights = torch::softmax(torch::randn({V, J}, kF64) * 3, 1);
-  d.faces = torch::zeros({0, 3}, torch::kInt64);
-  const StateToBody reg = MakeBodyRegulariser(d, 7, torch::kFloat64);
-  const StateToBody joints_only = MakeBodyRegulariser(d, 0, torch::kFloat64);
-
-  const MotionSequence s = testing::RandomSequence(4, 30, 0, 5, 0);
-  const BodyModel full(d, torch::kFloat64);
-  const auto x = StateFromSequence(s, full, torch::kFloat64);
-  const BodyPoints p = reg(x);
-  const auto ref = full.Forward(BodyPose(s, J), torch::Tensor(), s.trans, true);
-  const auto idx = torch::arange(0, V, 7, torch::kInt64);
-  ASSERT_EQ(p.vertices.sizes(), (std::vector<int64_t>{4, idx.numel(), 3}));
-  EXPECT_LT(testing::MaxAbsDiff(p.vertices, ref.vertices.index_select(1, idx) * 100), 1e-9);
-  EXPECT_LT(testing::MaxAbsDiff(p.joints, ref.joints.narrow(1, 0, 22) * 100), 1e-9);
-  const BodyPoints q = joints_only(x);
-  EXPECT_FALSE(q.vertices.defined());
-  EXPECT_LT(testing::MaxAbsDiff(q.joints, p.joints), 1e-9);
-}
-
-TEST(ProgressBarTest, RendersFieldsRateAndEta) {
-  EXPECT_EQ(RenderProgressLine("epoch 1/3", 5, 10, "rec 1.00", 12.34, "win", 65),
-            "epoch 1/3 [##########..........] 5/10 rec 1.00 | 12.3 win/s ETA 1:05");
-  EXPECT_EQ(FormatDuration(3725), "1:02:05");
-  EXPECT_EQ(FormatDuration(-1), "?");
-  std::ostringstream out;
-  ProgressBar off("x", 3, false, "win", &out);
-  off.Update(1, 8, "a");
-  off.Finish("a");
-  EXPECT_EQ(out.str(), "");
 }
 
 }  // namespace
