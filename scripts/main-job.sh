@@ -6,7 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh -DMDVAE_BUILD_BENCH=OFF
+# Only the program it runs: the test suite and benchmarks are not compiled for the main job.
+MDVAE_BUILD_TARGET=mdvae bash scripts/build.sh -DMDVAE_BUILD_BENCH=OFF
 sample=${1:-data/samples/dataset-1_bye_active_001_joints-gaussian.npz}
 [[ -f data/body/neutral.npz ]] || ./build/mdvae make-body -o data/body
 ./build/mdvae denoise --model data/models/default "$sample" -o build/sample_denoised.npz \

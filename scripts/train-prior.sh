@@ -4,23 +4,28 @@
 #   scripts/train-prior.sh [MINUTES] [RUN_DIR] [CORPUS]
 #
 # MINUTES (default 120) of training, then a clean stop with a checkpoint (also on Ctrl-C or
-# SIGTERM). RUN_DIR (default ../runs/prior-cpu-velocity) holds checkpoint.npz, best.npz (best
+# SIGTERM). RUN_DIR (default ../runs/prior-cpu-residual) holds checkpoint.npz, best.npz (best
 # validation loss), metrics.csv and train.log; CORPUS (default ../datasets/corpus) is rebuilt
-# by scripts/build-corpus.sh when absent. A new machine needs only this repository and
-# ../shared: the corpus is rebuilt, and the run restarts from data/models/prior-run/ (the
-# committed copy of the run's checkpoint, metrics.csv and config.json) when RUN_DIR is absent.
+# by scripts/build-corpus.sh when absent. The recipe is $MDVAE_TRAIN_CONFIG (default
+# configs/cpu-residual.json). A new machine needs only this repository and ../shared: the
+# corpus is rebuilt, and the run restarts from data/models/prior-run/ (the committed copy of
+# the run's checkpoint, metrics.csv and config.json) when RUN_DIR is absent and that copy was
+# trained with the same config name.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 minutes=${1:-120}
-run=${2:-../runs/prior-cpu-velocity}
+run=${2:-../runs/prior-cpu-residual}
 corpus=${3:-../datasets/corpus}
 mdvae=${MDVAE_BINARY:-./build/mdvae}
+config=${MDVAE_TRAIN_CONFIG:-configs/cpu-residual.json}
+config_name() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["name"])' "$1"; }
 [[ -f "$corpus/manifest.csv" ]] || bash scripts/build-corpus.sh "$(dirname "$corpus")" "$mdvae"
-if [[ ! -f "$run/checkpoint.npz" && -f data/models/prior-run/checkpoint.npz ]]; then
+if [[ ! -f "$run/checkpoint.npz" && -f data/models/prior-run/checkpoint.npz &&
+      "$(config_name data/models/prior-run/config.json)" == "$(config_name "$config")" ]]; then
   mkdir -p "$run"
   cp data/models/prior-run/{checkpoint.npz,metrics.csv,config.json} "$run/"
 fi
 mkdir -p "$run"
-"$mdvae" train --config configs/cpu-velocity.json --data "$corpus" --out "$run" --resume \
+"$mdvae" train --config "$config" --data "$corpus" --out "$run" --resume \
   --time_budget_minutes "$minutes" --threads "${MDVAE_TRAIN_THREADS:-$(nproc)}" --progress=false \
   2>&1 | tee -a "$run/train.log"
