@@ -16,6 +16,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common_flags.h"
+#include "eval/rollout_health.h"
 #include "io/npz.h"
 #include "motion/canonical_frame.h"
 #include "motion/motion_sequence.h"
@@ -76,6 +77,8 @@ MDVAE_COMMAND(sample, "sample", "--model RUN_DIR --x0 SEQ.npz -o OUT.npz [--fram
   }
   WriteAmass(out_path, out, &extra);
   std::cout << "sample: " << FLAGS_frames << " frames from " << checkpoint << " -> " << out_path << "\n";
+  // Does the drawn motion stay alive and on the ground? One row per second.
+  std::cout << RolloutHealthTable(RolloutHealthPerSecond(u.joints, kDefaultTargetFps));
   if (!FLAGS_bvh.empty()) {
     WriteBvh(FLAGS_bvh, take);
     std::cout << "sample: BVH on " << BvhTargetName() << " -> " << FLAGS_bvh << "\n";

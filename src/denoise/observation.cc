@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "motion/plausible_values.h"
 #include "io/npz.h"
 #include "motion/gap_fill.h"
 
@@ -36,6 +37,7 @@ Observation ReadObservation(const std::string& path) {
   }
   if (joints.size(0) == 0) throw MakeError(path, "empty clip (0 frames)");
   obs.joints = joints.to(torch::kFloat64);
+  CheckCoordinatesWithinReach(obs.joints, "joints", path);
   const int64_t n = joints.size(0);
   if (npz.Has("mask")) {
     const torch::Tensor mask = npz.Tensor("mask");
@@ -49,6 +51,7 @@ Observation ReadObservation(const std::string& path) {
   obs.fps = ReadFps(npz, path);
   obs.betas = Optional(npz, "betas");
   if (obs.betas.defined()) obs.betas = obs.betas.reshape({-1});
+  CheckBetasPlausible(obs.betas, "betas", path);
   obs.gt_joints = Optional(npz, "gt_joints");
   obs.gt_poses = Optional(npz, "gt_poses");
   obs.gt_trans = Optional(npz, "gt_trans");

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "motion/plausible_values.h"
 #include "geometry/shape_string.h"
 #include "io/npz.h"
 
@@ -157,8 +158,10 @@ MotionSequence ReadAmass(const std::string& path) {
   CheckFinite(seq.pose_body, npz.Has("poses") ? "poses" : "pose_body", path);
   CheckFinite(seq.pose_hand, npz.Has("poses") ? "poses" : "pose_hand", path);
   CheckFinite(seq.trans, "trans", path);
+  CheckCoordinatesWithinReach(seq.trans, "trans", path);
 
   seq.betas = ReadBetas(npz, path, n);
+  CheckBetasPlausible(seq.betas, "betas", path);
   seq.fps = ReadFrameRate(npz, path);
   if (npz.Has("gender")) seq.gender = CleanText(npz.Get("gender").text);
   return seq;
