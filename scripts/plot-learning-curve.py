@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Learning curve of a prior's training run as a standalone SVG (no third-party modules).
 
-    scripts/plot-learning-curve.py RUN_DIR/metrics.csv OUT.svg [LABEL=METRICS.csv ...]
+    scripts/plot-learning-curve.py [LABEL=]RUN_DIR/metrics.csv OUT.svg [LABEL=METRICS.csv ...]
 
 Plots the validation joint error (mm, posterior mean, clean windows) against cumulative
 training hours (the csv's per-epoch seconds, summed), one line per run; the first run is
@@ -31,7 +31,8 @@ def read_curve(path):
 def main(argv):
     if len(argv) < 3:
         sys.exit(__doc__.strip().splitlines()[2].strip())
-    runs = [("this run", argv[1])] + [tuple(a.split("=", 1)) for a in argv[3:]]
+    first = tuple(argv[1].split("=", 1)) if "=" in argv[1] else ("this run", argv[1])
+    runs = [first] + [tuple(a.split("=", 1)) for a in argv[3:]]
     curves = [(label, *read_curve(path)) for label, path in runs]
     out = argv[2]
     w, h, left, right, top, bottom = 640, 360, 60, 20, 20, 50

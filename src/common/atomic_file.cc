@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -28,13 +30,23 @@ AtomicFileWriter::~AtomicFileWriter() {
 }
 
 void AtomicFileWriter::Commit() {
-  out_.flush();
-  const bool ok = static_cast<bool>(out_);
+  // The last buffered bytes reach the disk in flush() or close(): either can fail (a full
+  // disk, a file-size limit), and errno says why right after the call that failed.
+  int why = 0;
+  if (!out_) {
+    why = errno;  // an earlier write failed; errno still says why unless something reset it
+  } else {
+    errno = 0;
+    out_.flush();
+    if (!out_) why = errno;
+  }
   out_.close();
-  if (!ok) {
+  if (why == 0 && !out_) why = errno;
+  if (!out_) {
     std::remove(tmp_path_.c_str());
     committed_ = true;
-    throw Error(path_, "write failed (disk full?)");
+    throw Error(path_, std::string("write failed (") + (why != 0 ? std::strerror(why) : "disk full?") +
+                           "); any previous file is unchanged");
   }
   if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
     std::remove(tmp_path_.c_str());

@@ -39,17 +39,30 @@ std::vector<std::string> CliResult::ErrorLines() const {
   return lines;
 }
 
-CliResult RunMdvae(const std::vector<std::string>& args) {
+namespace {
+
+// Runs `command` (a shell line) with stdout and stderr captured and stdin empty.
+CliResult Capture(const std::string& command) {
   const std::string dir = TempDir();
-  std::string cmd = "cd " + Quote(SourceDir()) + " && " + Quote(MDVAE_BINARY) + " ";
-  for (const auto& a : args) cmd += Quote(a) + " ";
-  cmd += "--progress=false > " + Quote(dir + "/out") + " 2> " + Quote(dir + "/err") + " < /dev/null";
+  const std::string cmd = command + " > " + Quote(dir + "/out") + " 2> " + Quote(dir + "/err") + " < /dev/null";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
   r.out = Slurp(dir + "/out");
   r.err = Slurp(dir + "/err");
   return r;
+}
+
+}  // namespace
+
+CliResult RunMdvae(const std::vector<std::string>& args) {
+  std::string cmd = "cd " + Quote(SourceDir()) + " && " + Quote(MDVAE_BINARY) + " ";
+  for (const auto& a : args) cmd += Quote(a) + " ";
+  return Capture(cmd + "--progress=false");
+}
+
+CliResult RunShell(const std::string& script) {
+  return Capture("cd " + Quote(SourceDir()) + " && MDVAE=" + Quote(MDVAE_BINARY) + " bash -c " + Quote(script));
 }
 
 void ExpectOneErrorLine(const CliResult& r, const std::vector<std::string>& parts) {

@@ -17,6 +17,10 @@ struct CliResult {
 // args are shell-quoted here; cwd is the repository root.
 CliResult RunMdvae(const std::vector<std::string>& args);
 
+// Runs a bash script (cwd the repository root) in which $MDVAE is the built program: for
+// faults that need the shell (resource limits, concurrent or killed processes).
+CliResult RunShell(const std::string& script);
+
 // Expects a non-zero exit and exactly one error line containing every one of `parts`
 // (typically the file and the problem).
 void ExpectOneErrorLine(const CliResult& r, const std::vector<std::string>& parts);

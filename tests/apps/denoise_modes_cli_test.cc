@@ -39,11 +39,7 @@ TEST(DenoiseModesCli, BadFlagsGiveOneLine) {
 }
 
 // A denoiser folder (best.npz as `mdvae finetune` writes it) at dir/model, a tiny model.
-void WriteTinyModelFolder(const std::string& dir) {
-  fs::create_directories(dir + "/model");
-  MotionDenoiser model = denoise_test::TinyDenoiser();
-  SaveDenoiser(dir + "/model/best.npz", model, 1);
-}
+void WriteTinyModelFolder(const std::string& dir) { denoise_test::WriteTinyDenoiserFolder(dir + "/model"); }
 
 BodyModel ShippedBody() { return BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz"); }
 

@@ -5,7 +5,10 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
 
+#include "denoise/denoiser_checkpoint.h"
 #include "denoise/motion_denoiser.h"
 #include "denoise/observation.h"
 #include "motion/motion_sequence.h"
@@ -37,6 +40,13 @@ inline DenoiserConfig TinyDenoiserConfig() {
 inline MotionDenoiser TinyDenoiser(int seed = 1) {
   torch::manual_seed(seed);
   return MotionDenoiser(MotionDvae(TinyDvaeConfig()), TinyDenoiserConfig());
+}
+
+// A denoiser folder as `mdvae finetune` writes it (dir/best.npz) holding TinyDenoiser().
+inline void WriteTinyDenoiserFolder(const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  MotionDenoiser model = TinyDenoiser();
+  SaveDenoiser(dir + "/best.npz", model, 1);
 }
 
 // The project's open body (a real 24-joint skeleton); the joints-only FK path the

@@ -1,0 +1,92 @@
+// Faults a user's machine throws at `mdvae denoise`: a full disk, an output path that cannot be
+// a file, a model folder missing its weights, two processes writing one output, a process
+// killed mid-run. Each must end in one error line (or a complete result), never a partial
+// output, and never touch a previous output or an input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "apps/cli_runner.h"
+#include "common/atomic_file.h"
+#include "denoise/denoise_test_util.h"
+#include "denoise/observation.h"
+#include "io/npz.h"
+#include "test_support.h"
+
+namespace mdvae::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+// dir/model (tiny denoiser) and dir/in.npz (25 noisy frames).
+std::string FolderWithModelAndClip() {
+  const std::string dir = TempDir();
+  denoise_test::WriteTinyDenoiserFolder(dir + "/model");
+  const BodyModel body = BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz");
+  WriteObservation(dir + "/in.npz",
+                   denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(25), body, 0.01));
+  return dir;
+}
+
+int TemporaryFilesIn(const std::string& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().find(".tmp.") != std::string::npos;
+  return n;
+}
+
+std::string DenoiseLine(const std::string& dir, const std::string& out, const std::string& extra = "") {
+  return "\"$MDVAE\" denoise --model '" + dir + "/model' '" + dir + "/in.npz' -o '" + out + "' --progress=false --denoise_stride 3 " + extra;
+}
+
+TEST(CliFaults, AFullDiskKeepsThePreviousOutputAndLeavesNoTemporary) {
+  const std::string dir = FolderWithModelAndClip();
+  const std::string out = dir + "/out.npz";
+  WriteText(out, "previous result");
+  // A file-size limit of 8 KiB makes the kernel refuse the write (EFBIG) as a full disk
+  // refuses it (ENOSPC): the same failed write() for the program. SIGXFSZ ignored, as a
+  // full disk sends no signal.
+  const CliResult r = RunShell("ulimit -f 8; trap '' XFSZ; " + DenoiseLine(dir, out));
+  ExpectOneErrorLine(r, {out, "write failed (", "any previous file is unchanged"});
+  EXPECT_EQ(ReadFileToString(out), "previous result");
+  EXPECT_EQ(TemporaryFilesIn(dir), 0);
+}
+
+TEST(CliFaults, AnOutputUnderAFileOrAMissingFolderIsOneLineAndNothingWritten) {
+  const std::string dir = FolderWithModelAndClip();
+  ExpectOneErrorLine(RunShell(DenoiseLine(dir, dir + "/in.npz/out.npz")), {dir + "/in.npz/out.npz"});
+  ExpectOneErrorLine(RunShell(DenoiseLine(dir, dir + "/absent/out.npz")), {"does not exist"});
+  EXPECT_TRUE(fs::is_regular_file(dir + "/in.npz"));
+  EXPECT_EQ(TemporaryFilesIn(dir), 0);
+}
+
+TEST(CliFaults, AModelFolderWithoutItsWeightsNamesTheFolder) {
+  const std::string dir = FolderWithModelAndClip();
+  fs::remove(dir + "/model/best.npz");
+  ExpectOneErrorLine(RunShell(DenoiseLine(dir, dir + "/out.npz")), {dir + "/model"});
+  EXPECT_FALSE(fs::exists(dir + "/out.npz"));
+}
+
+TEST(CliFaults, TwoProcessesWritingOneOutputLeaveOneCompleteResult) {
+  const std::string dir = FolderWithModelAndClip();
+  const std::string out = dir + "/out.npz", reference = dir + "/reference.npz";
+  ASSERT_EQ(RunShell(DenoiseLine(dir, reference)).exit_code, 0);
+  const CliResult r = RunShell(DenoiseLine(dir, out) + " & " + DenoiseLine(dir, out) + " & wait");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Each writes its own temporary and renames it into place: the survivor is whole.
+  EXPECT_TRUE(torch::equal(ReadNpz(out).Tensor("joints"), ReadNpz(reference).Tensor("joints")));
+  EXPECT_EQ(TemporaryFilesIn(dir), 0);
+}
+
+TEST(CliFaults, AKilledDenoiseLeavesNoOutput) {
+  const std::string dir = FolderWithModelAndClip();
+  const std::string out = dir + "/out.npz";
+  // Per-clip fine-tuning with far more iterations than 2 s allow, killed without warning.
+  const CliResult r = RunShell(DenoiseLine(dir, out, "--mode finetune-clip --finetune_clip_iterations 1000000") +
+                               " & pid=$!; sleep 2; kill -9 $pid; wait $pid; echo \"status $?\"");
+  EXPECT_NE(r.out.find("status 137"), std::string::npos) << r.out << r.err;  // it was still running
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(TemporaryFilesIn(dir), 0);
+}
+
+}  // namespace
+}  // namespace mdvae::testing
