@@ -1,6 +1,5 @@
 #include "denoise/motion_denoiser.h"
 
-#include "common/error.h"
 #include "denoise/regression_network.h"
 
 namespace mdvae {
@@ -9,10 +8,6 @@ MotionDenoiserImpl::MotionDenoiserImpl(MotionDvae dvae, const DenoiserConfig& co
     : config_(config), regression_cache_(std::make_shared<RegressionNetworkCache>()) {
   config_.Validate("denoiser config");
   const DvaeConfig& c = dvae->config();
-  if (c.posterior_from_decoder()) {
-    throw Error("denoiser", "prior config '" + c.name + "' has posterior_state \"" + c.posterior_state +
-                            "\", which the denoiser does not implement yet (train the prior with \"encoder\")");
-  }
   const int64_t hidden = config_.predictor_hidden > 0 ? config_.predictor_hidden : c.lstm_hidden;
   dvae_ = register_module("dvae", dvae);
   initial_state_ = register_module(
@@ -50,10 +45,16 @@ DenoiserOutput MotionDenoiserImpl::Forward(const DenoiserBatch& batch, bool samp
   out.x0 = initial_state_->forward(s, dvae_->decoder()->normalizer()->Normalize(s));
   out.x0_sample = sample ? ReparameterisedSample(out.x0, generator) : out.x0.mu;
 
-  // q_phi(z_t | z_{<t}, s_{t:T}, x0): the prior's encoder, with x0 from q_omega.
+  // q_phi(z_t | z_{<t}, s_{t:T}, x0): the prior's posterior chain, with x0 from q_omega. Its
+  // state starts from e_ini(x0), or from the frozen decoder's d_ini(x0) where the prior's chain
+  // steps the decoder (posterior_state "decoder", "residual"); a "residual" chain reads the
+  // observation states s_t against the means decoded so far, as the prior read x_t in training.
   auto encoder = dvae_->encoder();
-  const LatentPath q = dvae_->InferLatents(encoder->DataStates(s.slice(1, 1)), encoder->Initial(out.x0_sample),
-                                           sample, generator);
+  const auto s_1T = s.slice(1, 1);
+  const LstmState start =
+      c.posterior_from_decoder() ? dvae_->decoder()->Initial(out.x0_sample) : encoder->Initial(out.x0_sample);
+  const LatentPath q =
+      dvae_->InferLatents(encoder->DataStates(s_1T), start, sample, generator, out.x0_sample, s_1T);
   out.z = q.z;
   out.mu_q = q.mu;
   out.logvar_q = q.logvar;

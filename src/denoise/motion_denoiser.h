@@ -1,8 +1,10 @@
 // MotionDenoiser: Motion-DVAE turned into the unsupervised denoiser of the seed (Sec. 2,
 // Eq. 6): q(x0, z, v | y) = q_omega(x0|y_{0:T}) prod_t q_phi(z_t|z_{<t}, y_{t:T}, x0) q_gamma(v_t|...).
 // The decoder d_ini/d_h/d_x and the latent prior d_z are FROZEN (requires_grad false, eval):
-// they are the motion prior. The encoder q_phi is the prior's own encoder, fine-tuned; the
-// initial-state and noise predictors are new (denoise/denoiser_networks.h).
+// they are the motion prior. The encoder q_phi is the prior's own encoder, fine-tuned, with the
+// prior's posterior chain (config posterior_state: e_lat from e_ini(x0), or the frozen d_h from
+// d_ini(x0), "residual" also reading s_t - mu_x(t-1)); the initial-state and noise predictors
+// are new (denoise/denoiser_networks.h).
 // Parameter names (checkpoint keys): dvae.* (as MotionDvae), initial_state.*, noise.*
 #pragma once
 

@@ -56,6 +56,8 @@ RegressionNetwork::RegressionNetwork(const MotionDenoiserImpl& model) {
   observation_dim_ = model.config().observation_dim;
   offset_output_ = c.offset_output();
   velocity_output_ = c.velocity_output();
+  chain_on_decoder_ = c.posterior_from_decoder();
+  reads_residual_ = c.posterior_reads_residual();
   alpha_floor_ = static_cast<float>(model.config().alpha_floor);
   const NamedTensors t = NamedTensorsOf(model);
   decoder_mean_ = FloatVector(TensorNamed(t, "dvae.decoder.normalizer.mean"));
@@ -72,8 +74,11 @@ RegressionNetwork::RegressionNetwork(const MotionDenoiserImpl& model) {
   data_lstm_ = LstmNamed(t, "dvae.encoder.data_lstm.", "_l0");
   latent_lstm_ = LstmNamed(t, "dvae.encoder.latent_lstm.", "");
   posterior_ = InferenceMlp(t, "dvae.encoder.posterior.");
+  // e_glob's input is [h_{t-1} (H), r_t (D, "residual" only), h^data_t (H)].
+  const int64_t residual_width = reads_residual_ ? state_dim_ : 0;
   posterior_latent_part_ = posterior_.FirstLayerPart(0, hidden_, false);
-  posterior_data_part_ = posterior_.FirstLayerPart(hidden_, hidden_, true);
+  if (reads_residual_) posterior_residual_part_ = posterior_.FirstLayerPart(hidden_, residual_width, false);
+  posterior_data_part_ = posterior_.FirstLayerPart(hidden_ + residual_width, hidden_, true);
   decoder_initial_ = InferenceMlp(t, "dvae.decoder.initial_state.mlp.");
   decoder_lstm_ = LstmNamed(t, "dvae.decoder.lstm.", "");
   decoder_output_ = InferenceMlp(t, "dvae.decoder.output.");
@@ -89,6 +94,7 @@ struct RegressionNetwork::Buffers {
   Buffer x0_head, x0, x0_logvar, x0_encoder, x0_decoder, lstm_init;
   Buffer h_data, data_terms, pre, posterior;     // posterior: [T * B, 2Z] = [mu | logvar]
   Buffer h_all, mu_x, noise_in, noise_out, alpha, beta;
+  Buffer chain_mean, residual, step_out;         // [B, D] each: mu_x(t-1), r_t, d_x(h_t)
 };
 
 DenoiserOutput RegressionNetwork::Forward(const DenoiserBatch& batch, int threads) const {
@@ -128,6 +134,11 @@ DenoiserOutput RegressionNetwork::Forward(const DenoiserBatch& batch, int thread
   w.posterior = rows(T * B * 2 * Z);
   w.h_all = rows(L * B * H);
   w.mu_x = rows(T * B * D);
+  if (reads_residual_) {
+    w.chain_mean = rows(B * D);
+    w.residual = rows(B * D);
+    w.step_out = rows(B * D);
+  }
   w.noise_in = rows(L * B * (H + 2 * O));
   w.noise_out = rows(L * B * 2 * O);
   w.alpha = rows(L * B * O);
@@ -157,7 +168,7 @@ DenoiserOutput RegressionNetwork::Forward(const DenoiserBatch& batch, int thread
 
 void RegressionNetwork::RunPhases(Buffers& w, const WorkShare& share) const {
   const int64_t B = w.B, L = w.L, T = w.T;
-  const int64_t D = state_dim_, Z = latent_dim_, H = hidden_, O = observation_dim_, G = 4 * H;
+  const int64_t D = state_dim_, H = hidden_, O = observation_dim_, G = 4 * H;
   const bool lead = share.rank == 0;  // does the small serial copies
   // (h, h_next) ping-pong: with several members, one may still read h_prev while another writes.
   float* h = w.h.data();
@@ -192,11 +203,72 @@ void RegressionNetwork::RunPhases(Buffers& w, const WorkShare& share) const {
     data_lstm_.Step(prev, w.c.data(), &w.gates[t * B * G], B, &w.h_data[t * B * H], w.c.data(), share);
   }
 
-  // The latent chain: h^data's share of e_glob's first layer for all t at once, then per t
-  // e_glob on [h^lat_{t-1}, h^data_t] and e_lat on z_t = mu.
+  // h^data's share of e_glob's first layer for all t at once (each member its own columns);
+  // the chain adds the rest per t.
   const int64_t M = posterior_.hidden();
   const auto [m0, m1] = posterior_.HiddenRange(share);
   posterior_data_part_.ApplyOutputs(w.h_data.data(), T * B, H, w.data_terms.data(), M, false, m0, m1);
+  // The chain (fills posterior and h_all = h_0 .. h_T), then d_x -> mu_x (rows t of h_all are h_t).
+  if (chain_on_decoder_) {
+    RunDecoderChain(w, share);
+  } else {
+    RunEncoderChain(w, share);
+  }
+  decoder_output_.Forward(&w.h_all[B * H], T * B, w.mu_x.data(), w.first.data(), w.second.data(), share);
+  if (velocity_output_) {
+    // A running sum over time: split over clips, not rows, so one thread owns each sum.
+    const auto [b0, b1] = share.Range(B);
+    for (int64_t b = b0; b < b1; ++b) {
+      const float* previous = &w.x0[b * D];
+      for (int64_t t = 0; t < T; ++t) {
+        float* row = &w.mu_x[(t * B + b) * D];
+        MeanRow(row, previous, &w.x0[b * D]);
+        previous = row;
+      }
+    }
+  } else {
+    const auto [r0, r1] = share.Range(T * B);
+    for (int64_t r = r0; r < r1; ++r) MeanRow(&w.mu_x[r * D], nullptr, &w.x0[(r % B) * D]);
+  }
+
+  // q_gamma: e_b([h_t, y_t, m_t]) for t = 0..T.
+  const int64_t E = H + 2 * O;
+  const auto [n0, n1] = share.Range(L * B);
+  for (int64_t r = n0; r < n1; ++r) {
+    std::copy_n(&w.h_all[r * H], H, &w.noise_in[r * E]);
+    std::copy_n(&w.y[r * O], O, &w.noise_in[r * E + H]);
+    std::copy_n(&w.mask[r * O], O, &w.noise_in[r * E + H + O]);
+  }
+  share.Sync();
+  noise_head_.Forward(w.noise_in.data(), L * B, w.noise_out.data(), w.first.data(), w.second.data(), share);
+  for (int64_t r = n0; r < n1; ++r) {
+    for (int64_t o = 0; o < O; ++o) {
+      w.alpha[r * O + o] = 1.0f + alpha_floor_ + Softplus(w.noise_out[r * 2 * O + o]);
+      w.beta[r * O + o] = alpha_floor_ + Softplus(w.noise_out[r * 2 * O + O + o]);
+    }
+  }
+}
+
+void RegressionNetwork::MeanRow(float* row, const float* previous, const float* x0) const {
+  const int64_t D = state_dim_;
+  if (velocity_output_) {
+    for (int64_t d = 0; d < D; ++d) row[d] = previous[d] + step_mean_[d] + step_std_[d] * row[d];
+  } else {
+    for (int64_t d = 0; d < D; ++d) row[d] = (offset_output_ ? x0[d] : decoder_mean_[d]) + decoder_std_[d] * row[d];
+  }
+}
+
+// MotionDvae::InferLatents with posterior_state "encoder": h^lat_0 = e_ini(x0), e_lat steps;
+// then the decoder's own pass over the z found. Called with data_terms complete in this
+// member's columns of e_glob's first layer.
+void RegressionNetwork::RunEncoderChain(Buffers& w, const WorkShare& share) const {
+  const int64_t B = w.B, T = w.T;
+  const int64_t Z = latent_dim_, H = hidden_, G = 4 * H, M = posterior_.hidden();
+  const bool lead = share.rank == 0;
+  const auto [m0, m1] = posterior_.HiddenRange(share);
+  // (h, h_next) ping-pong: with several members, one may still read h_prev while another writes.
+  float* h = w.h.data();
+  float* h_next = w.h_next.data();
   encoder_initial_.Forward(w.x0_encoder.data(), B, w.lstm_init.data(), w.first.data(), w.second.data(), share);
   if (lead) {
     for (int64_t b = 0; b < B; ++b) {
@@ -233,43 +305,60 @@ void RegressionNetwork::RunPhases(Buffers& w, const WorkShare& share) const {
     decoder_lstm_.Step(&w.h_all[(t - 1) * B * H], w.c.data(), &w.gates[(t - 1) * B * G], B, &w.h_all[t * B * H],
                        w.c.data(), share);
   }
-  decoder_output_.Forward(&w.h_all[B * H], T * B, w.mu_x.data(), w.first.data(), w.second.data(), share);
-  if (velocity_output_) {
-    // A running sum over time: split over clips, not rows, so one thread owns each sum.
-    const auto [b0, b1] = share.Range(B);
-    for (int64_t b = b0; b < b1; ++b) {
-      const float* previous = &w.x0[b * D];
-      for (int64_t t = 0; t < T; ++t) {
-        float* row = &w.mu_x[(t * B + b) * D];
-        for (int64_t d = 0; d < D; ++d) row[d] = previous[d] + step_mean_[d] + step_std_[d] * row[d];
-        previous = row;
-      }
-    }
-  } else {
-    const auto [r0, r1] = share.Range(T * B);
-    for (int64_t r = r0; r < r1; ++r) {
-      const int64_t b = r % B;
-      float* row = &w.mu_x[r * D];
-      for (int64_t d = 0; d < D; ++d) {
-        row[d] = (offset_output_ ? w.x0[b * D + d] : decoder_mean_[d]) + decoder_std_[d] * row[d];
-      }
-    }
-  }
+}
 
-  // q_gamma: e_b([h_t, y_t, m_t]) for t = 0..T.
-  const int64_t E = H + 2 * O;
-  const auto [n0, n1] = share.Range(L * B);
-  for (int64_t r = n0; r < n1; ++r) {
-    std::copy_n(&w.h_all[r * H], H, &w.noise_in[r * E]);
-    std::copy_n(&w.y[r * O], O, &w.noise_in[r * E + H]);
-    std::copy_n(&w.mask[r * O], O, &w.noise_in[r * E + H + O]);
+// MotionDvae::InferLatents with posterior_state "decoder" or "residual": the chain's state is
+// the frozen decoder's own h_t, so its steps are the decoder phase's too (stepped on to h_T).
+// Called with data_terms complete in this member's columns of e_glob's first layer.
+void RegressionNetwork::RunDecoderChain(Buffers& w, const WorkShare& share) const {
+  const int64_t B = w.B, T = w.T;
+  const int64_t D = state_dim_, Z = latent_dim_, H = hidden_, M = posterior_.hidden();
+  const bool lead = share.rank == 0;
+  const auto [m0, m1] = posterior_.HiddenRange(share);
+  const auto [b0, b1] = share.Range(B);  // this member's clips of mu_x(t-1) and r_t
+  const Buffer& scale = velocity_output_ ? step_std_ : decoder_std_;  // DvaeDecoder::StepScale
+  // r_t = (s_t - mu_x(t-1)) / scale for clip b, s_t being time-major row t of the states.
+  const auto residual_of_clip = [&](int64_t t, int64_t b) {
+    for (int64_t d = 0; d < D; ++d) {
+      w.residual[b * D + d] = (w.states[(t * B + b) * D + d] - w.chain_mean[b * D + d]) / scale[d];
+    }
+  };
+
+  // h_0, c_0 = d_ini(x0) (row 0 of h_all); mu_x(0) = x0.
+  decoder_initial_.Forward(w.x0_decoder.data(), B, w.lstm_init.data(), w.first.data(), w.second.data(), share);
+  if (lead) {
+    for (int64_t b = 0; b < B; ++b) {
+      std::copy_n(&w.lstm_init[b * 2 * H], H, &w.h_all[b * H]);
+      std::copy_n(&w.lstm_init[b * 2 * H + H], H, &w.c[b * H]);
+    }
   }
-  share.Sync();
-  noise_head_.Forward(w.noise_in.data(), L * B, w.noise_out.data(), w.first.data(), w.second.data(), share);
-  for (int64_t r = n0; r < n1; ++r) {
-    for (int64_t o = 0; o < O; ++o) {
-      w.alpha[r * O + o] = 1.0f + alpha_floor_ + Softplus(w.noise_out[r * 2 * O + o]);
-      w.beta[r * O + o] = alpha_floor_ + Softplus(w.noise_out[r * 2 * O + O + o]);
+  if (reads_residual_) {
+    for (int64_t b = b0; b < b1; ++b) {
+      std::copy_n(&w.x0[b * D], D, &w.chain_mean[b * D]);
+      residual_of_clip(1, b);
+    }
+  }
+  share.Sync();  // every member reads all of h_0, c's units and r_1
+  for (int64_t t = 0; t < T; ++t) {
+    const float* h_prev = &w.h_all[t * B * H];
+    for (int64_t b = 0; b < B; ++b) {
+      std::copy(&w.data_terms[(t * B + b) * M + m0], &w.data_terms[(t * B + b) * M + m1], &w.pre[b * M + m0]);
+    }
+    posterior_latent_part_.ApplyOutputs(h_prev, B, H, w.pre.data(), M, true, m0, m1);
+    if (reads_residual_) posterior_residual_part_.ApplyOutputs(w.residual.data(), B, D, w.pre.data(), M, true, m0, m1);
+    float* q = &w.posterior[t * B * 2 * Z];
+    posterior_.FromFirstLayer(w.pre.data(), B, q, w.second.data(), share);
+    decoder_lstm_.Step(h_prev, w.c.data(), w.gates.data(), B, &w.h_all[(t + 1) * B * H], w.c.data(), share, q, 2 * Z);
+    if (reads_residual_ && t + 1 < T) {
+      // mu_x(t+1) from h_{t+1} as DvaeDecoder::NextMean, then r for the next step.
+      decoder_output_.Forward(&w.h_all[(t + 1) * B * H], B, w.step_out.data(), w.first.data(), w.second.data(),
+                              share);
+      for (int64_t b = b0; b < b1; ++b) {
+        MeanRow(&w.step_out[b * D], &w.chain_mean[b * D], &w.x0[b * D]);
+        std::copy_n(&w.step_out[b * D], D, &w.chain_mean[b * D]);
+        residual_of_clip(t + 2, b);
+      }
+      share.Sync();  // the next step's first layer reads every clip's r
     }
   }
 }

@@ -5,7 +5,9 @@
 //   q_omega  r_h over the decoder-normalised states reversed, e_ini head -> x0 = s_0 + d_mu
 //   q_phi    e_data over the encoder-normalised s_{1:T} reversed; e_ini(x0) -> h^lat_0;
 //            for t: [mu, logvar] = e_glob([h^lat_{t-1}, h^data_t]), z_t = mu, h^lat_t = e_lat
-//   decoder  d_ini(x0) -> h_0, d_h over z, d_x -> mu_x (absolute or offset form)
+//            (posterior_state "decoder": the chain is the decoder's d_ini(x0) -> h_0, d_h;
+//             "residual": e_glob also reads r_t = (s_t - mu_x(t-1)) / scale, mu_x along the chain)
+//   decoder  d_ini(x0) -> h_0, d_h over z (or the chain's h_t), d_x -> mu_x (every form)
 //   q_gamma  e_b([h_t, y_t, m_t]) -> alpha, beta
 // The latent prior d_z is not evaluated (regression does not use it): mu_p and logvar_p stay
 // undefined. Why: a 1-s clip's forward is ~600 dependent small layer calls, and LibTorch's
@@ -40,10 +42,18 @@ class RegressionNetwork {
  private:
   struct Buffers;
   void RunPhases(Buffers& buffers, const WorkShare& share) const;
+  // The posterior chain and the decoder's LSTM: fill posterior and h_all (h_0 .. h_T), on
+  // e_lat ("encoder") or on the decoder's own recurrence ("decoder", "residual").
+  void RunEncoderChain(Buffers& buffers, const WorkShare& share) const;
+  void RunDecoderChain(Buffers& buffers, const WorkShare& share) const;
+  // One clip's d_x output row [D] -> its mu_x(t) in place, by the decoder form: `previous` is
+  // mu_x(t-1) (x0 for t = 1, read by "velocity" only), x0 is read by "offset" only.
+  void MeanRow(float* row, const float* previous, const float* x0) const;
 
   int64_t state_dim_, latent_dim_, hidden_, observation_dim_;
   bool offset_output_;
   bool velocity_output_;
+  bool chain_on_decoder_, reads_residual_;  // posterior_state "decoder" / "residual"
   float alpha_floor_;
   std::vector<float> decoder_mean_, decoder_std_, encoder_mean_, encoder_std_;
   std::vector<float> step_mean_, step_std_;  // "velocity" decoders only
@@ -55,6 +65,7 @@ class RegressionNetwork {
   InferenceLstm data_lstm_, latent_lstm_;
   InferenceMlp posterior_;
   InferenceLinear posterior_latent_part_, posterior_data_part_;
+  InferenceLinear posterior_residual_part_;  // "residual" only: e_glob's columns [H, H + D)
   // decoder
   InferenceMlp decoder_initial_;
   InferenceLstm decoder_lstm_;

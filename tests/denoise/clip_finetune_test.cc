@@ -2,6 +2,8 @@
 // through Denoise, on a prepared observation at another frame rate.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "denoise/denoise_test_util.h"
 #include "denoise/clip_finetune.h"
 #include "denoise/denoise.h"
@@ -64,6 +66,25 @@ TEST(ClipFinetuneTest, TunesACopyAndLowersItsLoss) {
   EXPECT_TRUE(torch::isfinite(r.joints).all().item<bool>());
   EXPECT_NE(summary.ToJson().find("\"mode\": \"finetune-clip\""), std::string::npos);
   EXPECT_EQ(summary.OneLine(), s.OneLine());
+}
+
+TEST(ClipFinetuneTest, TunesADenoiserWithAResidualPrior) {
+  // The chain that steps the frozen decoder (posterior_state "residual") through the clip's
+  // fine-tuning and the regression pass that follows it.
+  MotionDenoiser model = TinyDenoiser(6, "residual");
+  const auto before = Snapshot(model);
+  const Observation obs = NoisyJointObservation(SyntheticMotion(24), TinyBody(), 0.02);
+  DenoiseOptions options;
+  options.mode = DenoiseMode::kFinetuneClip;
+  options.finetune_clip.iterations = 5;
+  options.stride = 3;
+  DenoiseSummary summary;
+  const DenoiseResult r = Denoise(model, TinyBody(), obs, "clip", options, &summary);
+  EXPECT_TRUE(Same(before, Snapshot(model)));
+  EXPECT_EQ(summary.finetune_clip.iterations, 5);
+  EXPECT_TRUE(std::isfinite(summary.finetune_clip.final_loss));
+  EXPECT_EQ(r.joints.sizes(), (std::vector<int64_t>{24, 22, 3}));
+  EXPECT_TRUE(torch::isfinite(r.joints).all().item<bool>());
 }
 
 TEST(OptimizeDenoiseTest, ResultAtTheInputRateWithItsMask) {

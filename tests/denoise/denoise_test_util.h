@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <string>
 
 #include "denoise/motion_denoiser.h"
 #include "denoise/observation.h"
@@ -34,9 +35,12 @@ inline DenoiserConfig TinyDenoiserConfig() {
   return c;
 }
 
-inline MotionDenoiser TinyDenoiser(int seed = 1) {
+// posterior_state: the prior's posterior chain ("encoder", "decoder" or "residual").
+inline MotionDenoiser TinyDenoiser(int seed = 1, const std::string& posterior_state = "encoder") {
   torch::manual_seed(seed);
-  return MotionDenoiser(MotionDvae(TinyDvaeConfig()), TinyDenoiserConfig());
+  DvaeConfig c = TinyDvaeConfig();
+  c.posterior_state = posterior_state;
+  return MotionDenoiser(MotionDvae(c), TinyDenoiserConfig());
 }
 
 // The project's open body (a real 24-joint skeleton); the joints-only FK path the

@@ -5,6 +5,7 @@
 #include "common/error.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "common/atomic_file.h"
@@ -66,6 +67,30 @@ TEST(Finetune, ReducesTheLossAndLeavesThePriorFrozen) {
   const auto a = model->named_parameters(), b = last->named_parameters();
   for (const auto& item : a) EXPECT_TRUE(torch::equal(item.value(), b[item.key()])) << item.key();
   EXPECT_EQ(loaded->config().window, 6);
+}
+
+TEST(Finetune, TrainsTheEncoderOfAResidualPrior) {
+  // The posterior chain steps the frozen decoder and reads s_t - mu_x(t-1): fine-tuning moves
+  // e_glob, leaves the decoder as it was, and the saved model keeps its posterior_state.
+  const BodyModel body = TinyBody();
+  MotionDenoiser model = TinyDenoiser(12, "residual");
+  const auto params = model->named_parameters();
+  const auto e_glob = params["dvae.encoder.posterior.hidden1.weight"].clone();
+  const auto d_h = params["dvae.decoder.lstm.weight_ih"].clone();
+  const std::string dir = testing::TempDir() + "/residual-model";
+  FinetuneOptions options;
+  options.max_epochs = 3;
+  options.patience = 100;
+  options.batch_size = 4;
+  options.learning_rate = 3e-3;
+  options.stride = 2;
+  options.out_dir = dir;
+  const FinetuneResult r = FinetuneDenoiser(model, body, NoisyClips(body, 2), options);
+  ASSERT_EQ(r.epochs.size(), 3u);
+  for (const auto& e : r.epochs) EXPECT_TRUE(std::isfinite(e.train_loss) && std::isfinite(e.val_loss));
+  EXPECT_FALSE(torch::equal(params["dvae.encoder.posterior.hidden1.weight"], e_glob));
+  EXPECT_TRUE(torch::equal(params["dvae.decoder.lstm.weight_ih"], d_h));
+  EXPECT_EQ(LoadDenoiser(FindDenoiserCheckpoint(dir))->dvae()->config().posterior_state, "residual");
 }
 
 TEST(Finetune, EarlyStoppingAndErrors) {

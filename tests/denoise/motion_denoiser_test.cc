@@ -83,6 +83,48 @@ TEST(MotionDenoiser, ShapesAndFrozenPrior) {
   EXPECT_THROW(model->Forward({torch::randn({B, L, 200}), b.y, b.mask, {}}, false), Error);
 }
 
+TEST(MotionDenoiser, DecoderAndResidualChainsReadTheDecodedMotion) {
+  // posterior_state "decoder": q(z_t) = e_glob([h_{t-1}, h^data_t]) with the frozen decoder's
+  // h_{t-1} of the z drawn (h_0 = d_ini(x0), x0 from q_omega); "residual" also reads
+  // (s_t - mu_x(t-1)) / scale with mu_x(0) = x0. Checked against an independent Decode.
+  for (const char* state : {"decoder", "residual"}) {
+    SCOPED_TRACE(state);
+    MotionDenoiser model = TinyDenoiser(8, state);
+    model->dvae()->SetStateStatistics({torch::randn({201}), torch::rand({201}) + 0.5, {}, {}});
+    const int64_t B = 2, L = 6;
+    torch::manual_seed(9);
+    DenoiserBatch b{torch::randn({B, L, 201}), torch::randn({B, L, 66}), torch::ones({B, L, 66}), torch::Tensor()};
+    const bool residual = std::string(state) == "residual";
+    {
+      torch::NoGradGuard g;
+      const DenoiserOutput out = model->Forward(b, false);
+      auto dvae = model->dvae();
+      const auto x0 = out.x0.mu;
+      const DecoderOutput dec = dvae->Decode(x0, out.z);
+      const auto h_prev = torch::cat({dvae->decoder()->Initial(x0).h.unsqueeze(1), dec.h.slice(1, 0, -1)}, 1);
+      const auto mean_prev = torch::cat({x0.unsqueeze(1), dec.mu_x.slice(1, 0, -1)}, 1);
+      const auto s = b.states.slice(1, 1);
+      const auto terms = dvae->encoder()->PosteriorDataTerm(dvae->encoder()->DataStates(s));
+      for (int64_t t = 0; t < L - 1; ++t) {
+        const auto r = residual ? (s.select(1, t) - mean_prev.select(1, t)) / dvae->decoder()->StepScale()
+                                : torch::Tensor();
+        const GaussianParams q = dvae->encoder()->PosteriorStep(h_prev.select(1, t), terms.select(1, t), r);
+        EXPECT_TRUE(torch::allclose(q.mu, out.mu_q.select(1, t), 1e-4, 1e-5)) << t;
+      }
+      EXPECT_TRUE(torch::allclose(out.h.slice(1, 0, 1), h_prev.slice(1, 0, 1)));
+    }
+    // Fine-tuning's gradient reaches e_glob and q_omega; the decoder it steps stays frozen.
+    const DenoiserOutput out = model->Forward(b, true);
+    DenoiserLoss(out, b, TinyBody(), model->config()).total.backward();
+    const auto params = model->named_parameters();
+    for (const char* name : {"dvae.encoder.posterior.hidden1.weight", "initial_state.head.output.weight"}) {
+      const auto grad = params[name].grad();
+      EXPECT_TRUE(grad.defined() && grad.abs().sum().item<double>() > 0) << name;
+    }
+    for (const auto& p : model->dvae()->decoder()->parameters()) EXPECT_FALSE(p.grad().defined());
+  }
+}
+
 TEST(MotionDenoiser, MaskedEntriesHaveNoInfluence) {
   // A masked joint in the raw observation is filled before any network sees it, so
   // perturbing it changes neither the loss nor the outputs.

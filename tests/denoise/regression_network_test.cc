@@ -13,9 +13,10 @@ using namespace denoise_test;
 using testing::ErrorOf;
 
 // A tiny denoiser whose normalisers are not the identity (so that both are exercised).
-MotionDenoiser TinyModel(const std::string& decoder_output, int seed) {
+MotionDenoiser TinyModel(const std::string& decoder_output, int seed, const std::string& posterior_state = "encoder") {
   DvaeConfig c = TinyDvaeConfig();
   c.decoder_output = decoder_output;
+  c.posterior_state = posterior_state;
   torch::manual_seed(seed);
   MotionDvae dvae(c);
   // The step statistics are read by the "velocity" form only.
@@ -62,6 +63,23 @@ TEST(RegressionNetwork, MatchesTheLibTorchForwardForManyWindowsAndForOne) {
     ExpectSameAsLibTorch(model, RandomBatch(3, 7, 4));  // sgemm path
     ExpectSameAsLibTorch(model, RandomBatch(1, 7, 5));  // sgemv path
     ExpectSameAsLibTorch(model, RandomBatch(2, 2, 6));  // T = 1: no latent LSTM step
+  }
+}
+
+// The posterior chain on the decoder's recurrence, and reading s_t - mu_x(t-1) as well: every
+// decoder form (the residual's mean and scale depend on it), on one thread and split over two.
+TEST(RegressionNetwork, MatchesTheLibTorchForwardWithTheDecoderAndResidualChains) {
+  for (const char* state : {"decoder", "residual"}) {
+    for (const char* form : {"absolute", "offset", "velocity"}) {
+      SCOPED_TRACE(std::string(state) + " " + form);
+      MotionDenoiser model = TinyModel(form, 21, state);
+      for (int threads : {1, 2}) {
+        SCOPED_TRACE(threads);
+        ExpectSameAsLibTorch(model, RandomBatch(3, 7, 22), threads);  // sgemm path
+        ExpectSameAsLibTorch(model, RandomBatch(1, 7, 23), threads);  // sgemv path
+        ExpectSameAsLibTorch(model, RandomBatch(2, 2, 24), threads);  // T = 1: one chain step
+      }
+    }
   }
 }
 
