@@ -37,9 +37,12 @@ inline DenoiserConfig TinyDenoiserConfig() {
   return c;
 }
 
-inline MotionDenoiser TinyDenoiser(int seed = 1) {
+// posterior_state: the prior's posterior chain ("encoder", "decoder" or "residual").
+inline MotionDenoiser TinyDenoiser(int seed = 1, const std::string& posterior_state = "encoder") {
   torch::manual_seed(seed);
-  return MotionDenoiser(MotionDvae(TinyDvaeConfig()), TinyDenoiserConfig());
+  DvaeConfig c = TinyDvaeConfig();
+  c.posterior_state = posterior_state;
+  return MotionDenoiser(MotionDvae(c), TinyDenoiserConfig());
 }
 
 // A denoiser folder as `mdvae finetune` writes it (dir/best.npz) holding TinyDenoiser().
