@@ -42,7 +42,7 @@ struct DvaeConfig {
   //             (z_{1:t-1}, x0), so q(z_t | z_{1:t-1}, x_{t:T}, x0) keeps the seed's
   //             conditioning; the posterior reads the error it has to encode instead of
   //             inferring it from two recurrences (docs/prior.md, "Ablations").
-  // Training and `reconstruct` only: the denoiser refuses all but "encoder" (not implemented there).
+  // The denoiser (MotionDenoiser and its lean RegressionNetwork) runs all three chains.
   std::string posterior_state = "encoder";
   bool posterior_from_decoder() const { return posterior_state == "decoder" || posterior_state == "residual"; }
   bool posterior_reads_residual() const { return posterior_state == "residual"; }
