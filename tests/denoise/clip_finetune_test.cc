@@ -46,16 +46,21 @@ TEST(ClipFinetuneTest, CloneIsAnIndependentExactCopy) {
   for (const auto& p : copy->dvae()->decoder()->parameters()) EXPECT_FALSE(p.requires_grad());
 }
 
-TEST(ClipFinetuneTest, TunesACopyAndLowersItsLoss) {
-  MotionDenoiser model = TinyDenoiser(4);
-  const auto before = Snapshot(model);
+// finetune-clip through Denoise on a 24-frame noisy clip, stride 3.
+DenoiseResult FinetuneClip(MotionDenoiser& model, int iterations, DenoiseSummary* summary) {
   const Observation obs = NoisyJointObservation(SyntheticMotion(24), TinyBody(), 0.02);
   DenoiseOptions options;
   options.mode = DenoiseMode::kFinetuneClip;
-  options.finetune_clip.iterations = 30;
+  options.finetune_clip.iterations = iterations;
   options.stride = 3;
+  return Denoise(model, TinyBody(), obs, "clip", options, summary);
+}
+
+TEST(ClipFinetuneTest, TunesACopyAndLowersItsLoss) {
+  MotionDenoiser model = TinyDenoiser(4);
+  const auto before = Snapshot(model);
   DenoiseSummary summary;
-  const DenoiseResult r = Denoise(model, TinyBody(), obs, "clip", options, &summary);
+  const DenoiseResult r = FinetuneClip(model, 30, &summary);
   EXPECT_EQ(summary.mode, DenoiseMode::kFinetuneClip);
   const ClipFinetuneSummary& s = summary.finetune_clip;
   EXPECT_TRUE(Same(before, Snapshot(model)));  // the loaded model is untouched
@@ -73,13 +78,8 @@ TEST(ClipFinetuneTest, TunesADenoiserWithAResidualPrior) {
   // fine-tuning and the regression pass that follows it.
   MotionDenoiser model = TinyDenoiser(6, "residual");
   const auto before = Snapshot(model);
-  const Observation obs = NoisyJointObservation(SyntheticMotion(24), TinyBody(), 0.02);
-  DenoiseOptions options;
-  options.mode = DenoiseMode::kFinetuneClip;
-  options.finetune_clip.iterations = 5;
-  options.stride = 3;
   DenoiseSummary summary;
-  const DenoiseResult r = Denoise(model, TinyBody(), obs, "clip", options, &summary);
+  const DenoiseResult r = FinetuneClip(model, 5, &summary);
   EXPECT_TRUE(Same(before, Snapshot(model)));
   EXPECT_EQ(summary.finetune_clip.iterations, 5);
   EXPECT_TRUE(std::isfinite(summary.finetune_clip.final_loss));

@@ -29,6 +29,18 @@ std::vector<ObservationClip> NoisyClips(const BodyModel& body, int count) {
   return clips;
 }
 
+// Small batches, a fast learning rate, no early stop: `epochs` epochs into `dir`.
+FinetuneOptions SmallFinetuneOptions(const std::string& dir, int epochs) {
+  FinetuneOptions options;
+  options.max_epochs = epochs;
+  options.patience = 100;
+  options.batch_size = 4;
+  options.learning_rate = 3e-3;
+  options.stride = 2;
+  options.out_dir = dir;
+  return options;
+}
+
 TEST(Finetune, ReducesTheLossAndLeavesThePriorFrozen) {
   const BodyModel body = TinyBody();
   MotionDenoiser model = TinyDenoiser(5);
@@ -38,14 +50,8 @@ TEST(Finetune, ReducesTheLossAndLeavesThePriorFrozen) {
     if (item.key().rfind("encoder.", 0) != 0) frozen[item.key()] = item.value().clone();
   }
   const std::string dir = testing::TempDir() + "/model";
-  FinetuneOptions options;
-  options.max_epochs = 25;
-  options.patience = 100;
-  options.batch_size = 4;
-  options.learning_rate = 3e-3;
+  FinetuneOptions options = SmallFinetuneOptions(dir, 25);
   options.anneal_epochs = 0;
-  options.stride = 2;
-  options.out_dir = dir;
   const FinetuneResult r = FinetuneDenoiser(model, body, clips, options);
   ASSERT_EQ(r.epochs.size(), 25u);
   EXPECT_GT(r.train_windows, 0);
@@ -78,13 +84,7 @@ TEST(Finetune, TrainsTheEncoderOfAResidualPrior) {
   const auto e_glob = params["dvae.encoder.posterior.hidden1.weight"].clone();
   const auto d_h = params["dvae.decoder.lstm.weight_ih"].clone();
   const std::string dir = testing::TempDir() + "/residual-model";
-  FinetuneOptions options;
-  options.max_epochs = 3;
-  options.patience = 100;
-  options.batch_size = 4;
-  options.learning_rate = 3e-3;
-  options.stride = 2;
-  options.out_dir = dir;
+  const FinetuneOptions options = SmallFinetuneOptions(dir, 3);
   const FinetuneResult r = FinetuneDenoiser(model, body, NoisyClips(body, 2), options);
   ASSERT_EQ(r.epochs.size(), 3u);
   for (const auto& e : r.epochs) EXPECT_TRUE(std::isfinite(e.train_loss) && std::isfinite(e.val_loss));
