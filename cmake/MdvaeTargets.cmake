@@ -56,7 +56,8 @@ endfunction()
 # mdvae_module(name [NO_PCH] DEPS ...): src/<name>/*.cc as the static library mdvae_<name>.
 function(mdvae_module name)
   cmake_parse_arguments(M "NO_PCH" "" "DEPS" ${ARGN})
-  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cc)
+  # A module is its public headers in src/<name>/ and its machinery in src/<name>/internal/.
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cc ${PROJECT_SOURCE_DIR}/src/${name}/internal/*.cc)
   if(srcs)
     add_library(mdvae_${name} STATIC ${srcs})
     target_link_libraries(mdvae_${name} PUBLIC mdvae_build_flags ${M_DEPS})
@@ -86,4 +87,11 @@ function(mdvae_test_program)
   set_target_properties(mdvae_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   gtest_discover_tests(mdvae_tests DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  # No module includes another's internal/ headers (docs/ARCHITECTURE.md, "Modules").
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME module_boundaries
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_module_boundaries.py
+                   ${PROJECT_SOURCE_DIR})
+  add_test(NAME module_boundaries_rules
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/tools/check_module_boundaries_test.py)
 endfunction()

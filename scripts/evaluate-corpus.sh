@@ -27,6 +27,11 @@ modes=${5:-regression}
 sigmas=${SMOOTH_SIGMAS:-"1 1.5 2 3 4 6"}
 limit=${TEST_LIMIT:-0}
 variances=${DECODER_VARIANCES:-}
+fast=${FAST_FRACTION:-0.1}
+fast_flag=""
+if [[ "$fast" != 0 ]]; then fast_flag="--eval_fast_fraction $fast"; fi
+fast_label=$(awk -v f="$fast" 'BEGIN { printf "fastest %g%% windows", f * 100 }')
+sources=${SOURCES:-"bandai=^dataset- cmu=^[0-9]"}
 mkdir -p "$out"
 
 # mean_of CSV COLUMN: the column of the "fused joints" mean row (the smoother's output and
@@ -50,7 +55,49 @@ add_observed_row() {
   if [[ -n "$r" ]]; then echo "| $2 | $3, observed entries only | $r |" >> "$summary.tmp"; fi
 }
 
+# fast_row CSV LABEL: "GT Accel | Accel | ratio | MPJPE" of LABEL's mean row over the fastest windows.
+fast_row() {
+  awk -F, -v label="$2 ($fast_label)" -v gt="ground truth ($fast_label)" '
+    NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "accel_m_s2") a = i; if ($i == "mpjpe_mm") m = i }; next }
+    $1 == "mean" && $2 == gt { g = $a } $1 == "mean" && $2 == label { p = $a; e = $m }
+    END { if (g != "" && p != "") printf "%.2f | %.2f | %.2f | %.1f", g, p, p / g, e }' "$1.csv"
+}
+# source_row CSV LABEL REGEX: mean MPJPE and accel err of LABEL over the files matching REGEX
+# (whole-file rows only: not the means, not the windows "file@start").
+source_row() {
+  awk -F, -v label="$2" -v re="$3" '
+    NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "mpjpe_mm") m = i; if ($i == "accel_err_m_s2") a = i }; next }
+    $1 != "mean" && $1 !~ /@/ && $2 == label && $1 ~ re && $m != "" { n++; sm += $m; sa += $a }
+    END { if (n) printf "%.1f | %.2f | %d", sm / n, sa / n, n }' "$1.csv"
+}
+# add_breakdowns CSV PROTOCOL METHOD LABEL: the fastest-window and per-source rows of LABEL.
+add_breakdowns() {
+  local r
+  r=$(fast_row "$1" "$4")
+  if [[ -n "$r" ]]; then echo "| $2 | $3 | $r |" >> "$fast_summary.tmp"; fi
+  for src in $sources; do
+    r=$(source_row "$1" "$4" "${src#*=}")
+    if [[ -n "$r" ]]; then echo "| $2 | ${src%%=*} | $3 | $r |" >> "$source_summary.tmp"; fi
+  done
+}
+
 summary="$out/summary.md"
+fast_summary="$out/fast.md"
+source_summary="$out/sources.md"
+{
+  echo ""
+  echo "On the $fast_label (by ground-truth joint speed) of the test split: HuMoR's Accel (mean acceleration magnitude, m/s^2)"
+  echo ""
+  echo "| protocol | method | ground truth Accel | method Accel | ratio | MPJPE (mm) |"
+  echo "|---|---|---|---|---|---|"
+} > "$fast_summary.tmp"
+{
+  echo ""
+  echo "By source (means over the test files of each)"
+  echo ""
+  echo "| protocol | source | method | MPJPE (mm) | accel err (m/s^2) | files |"
+  echo "|---|---|---|---|---|---|"
+} > "$source_summary.tmp"
 {
   echo "| protocol | method | MPJPE (mm) | V2V (mm) | accel err (m/s^2) | skate (m/s) |"
   echo "|---|---|---|---|---|---|"
@@ -75,8 +122,11 @@ for p in ${PROTOCOLS:-joints-gaussian estimator}; do
   done
   rm -rf "$dir/smoother"
   "$mdvae" smooth "$test_in" -o "$dir/smoother" --smooth_sigma_frames "$best_sigma" > /dev/null
-  "$mdvae" evaluate --gt "$test_in" --pred "$dir/smoother" -o "$dir/smoother" > /dev/null
+  # shellcheck disable=SC2086
+  "$mdvae" evaluate --gt "$test_in" --pred "$dir/smoother" -o "$dir/smoother" $fast_flag > /dev/null
   echo "| $p | noisy input | $(row_of "$dir/smoother" "noisy input") |" >> "$summary.tmp"
+  add_breakdowns "$dir/smoother" "$p" "noisy input" "noisy input"
+  add_breakdowns "$dir/smoother" "$p" "Gaussian smoother (sigma $best_sigma)" "fused joints"
   echo "| $p | Gaussian smoother (sigma $best_sigma frames, tuned on val) | $(row_of "$dir/smoother" "fused joints") |" >> "$summary.tmp"
   add_observed_row "$dir/smoother" "$p" "Gaussian smoother" "fused joints"
   variance_flag="" variance_note=""
@@ -122,14 +172,20 @@ for p in ${PROTOCOLS:-joints-gaussian estimator}; do
     "$mdvae" denoise --model "$model" --mode "$mode" "$test_in" -o "$dir/$name" ${DENOISE_FLAGS:-} $variance_flag \
       $budget_flag > "$dir/$name.log"
     secs=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
-    "$mdvae" evaluate --gt "$test_in" --pred "$dir/$name" -o "$dir/$name" > /dev/null
+    # shellcheck disable=SC2086
+    "$mdvae" evaluate --gt "$test_in" --pred "$dir/$name" -o "$dir/$name" $fast_flag > /dev/null
     echo "| $p | $entry, exported motion (${secs} s wall$variance_note) | $(row_of "$dir/$name" "exported motion") |" >> "$summary.tmp"
     echo "| $p | $entry, fused joints | $(row_of "$dir/$name" "fused joints") |" >> "$summary.tmp"
     echo "| $p | $entry, decoded params | $(row_of "$dir/$name" "decoded params") |" >> "$summary.tmp"
     add_observed_row "$dir/$name" "$p" "$entry, exported motion" "exported motion"
     add_observed_row "$dir/$name" "$p" "$entry, fused joints" "fused joints"
     add_observed_row "$dir/$name" "$p" "$entry, decoded params" "decoded params"
+    for label in "exported motion" "fused joints" "decoded params"; do
+      add_breakdowns "$dir/$name" "$p" "$entry, $label" "$label"
+    done
   done
 done
+cat "$fast_summary.tmp" "$source_summary.tmp" >> "$summary.tmp"
+rm -f "$fast_summary.tmp" "$source_summary.tmp"
 mv "$summary.tmp" "$summary"
 cat "$summary"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The export fit measured on the committed samples (docs/results/export_fit_samples_2026-12-17.md):
+# The export fit measured on the committed samples (docs/results/2026-12-17_export_fit_samples.md):
 #
 #   scripts/export-fit-samples.sh OUT_DIR [MDVAE_BINARY]
 #

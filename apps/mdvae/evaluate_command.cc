@@ -17,12 +17,17 @@
 #include "common/blas_threads.h"
 #include "eval/eval_case.h"
 #include "eval/eval_report.h"
+#include "eval/fast_windows.h"
 #include "smpl/body_model.h"
 
 DEFINE_string(gt, "", "evaluate: ground truth .npz (observation, AMASS sequence or joints) or folder");
 DEFINE_string(pred, "", "evaluate: prediction .npz (denoise output or AMASS sequence) or folder");
 DEFINE_double(eval_contact_height, 0.05, "evaluate: foot contact: metres above the joint's lowest height");
 DEFINE_double(eval_contact_vspeed, 0.10, "evaluate: foot contact: largest vertical speed (m/s)");
+DEFINE_double(eval_fast_fraction, 0.0,
+              "evaluate: also score the fastest fraction of all windows by ground-truth joint speed, rows "
+              "'<label> (fastest N% windows)' (0: off; e.g. 0.1)");
+DEFINE_int32(eval_fast_frames, 30, "evaluate: window length in frames for --eval_fast_fraction");
 // --noisy is defined by finetune_command.cc (same name, a file or folder of observations).
 
 namespace mdvae::app {
@@ -42,6 +47,11 @@ MDVAE_COMMAND(evaluate, "evaluate", "--gt GT.npz|DIR --pred PRED.npz|DIR [--nois
   if (!(contact.height_margin > 0) || !(contact.max_vertical_speed > 0)) {
     throw Error("--eval_contact_height", "contact thresholds must be positive");
   }
+  const bool fast = FLAGS_eval_fast_fraction != 0.0;
+  FastWindowOptions fast_options;
+  fast_options.fraction = FLAGS_eval_fast_fraction;
+  fast_options.frames = FLAGS_eval_fast_frames;
+  if (fast) fast_options.Validate("--eval_fast_fraction");
   // Loaded on first use (joint-only files need no body), once, from any worker thread.
   std::unique_ptr<BodyModel> body;
   std::once_flag body_once;
@@ -74,16 +84,40 @@ MDVAE_COMMAND(evaluate, "evaluate", "--gt GT.npz|DIR --pred PRED.npz|DIR [--nois
   torch::NoGradGuard no_grad;
   const int64_t count = static_cast<int64_t>(files.size());
   std::vector<std::vector<ReportRow>> per_file(files.size());
+  std::vector<std::vector<EvalWindow>> windows(files.size());
   if (count > 1) SetBlasThreads(1);
   at::parallel_for(0, count, 1, [&](int64_t begin, int64_t end) {
     torch::NoGradGuard worker_no_grad;  // thread-local
     for (int64_t k = begin; k < end; ++k) {
       const EvalFiles& f = files[k];
-      per_file[k] = ScoreEvalCase(LoadEvalCase(f.gt, f.pred, f.noisy, provider), provider, contact);
+      const EvalCase c = LoadEvalCase(f.gt, f.pred, f.noisy, provider);
+      per_file[k] = ScoreEvalCase(c, provider, contact);
+      if (fast) windows[k] = CaseWindows(c, static_cast<size_t>(k), fast_options.frames);
     }
   });
   std::vector<ReportRow> rows;
   for (const auto& r : per_file) rows.insert(rows.end(), r.begin(), r.end());
+  if (fast) {
+    // The fastest windows are known only once every file's speeds are: the files holding
+    // them are read again rather than all kept in memory.
+    std::vector<EvalWindow> all;
+    for (const auto& w : windows) all.insert(all.end(), w.begin(), w.end());
+    std::vector<std::vector<EvalWindow>> chosen(files.size());
+    for (const EvalWindow& w : FastestWindows(std::move(all), fast_options.fraction)) {
+      chosen[w.case_index].push_back(w);
+    }
+    std::vector<std::vector<ReportRow>> fast_rows(files.size());
+    at::parallel_for(0, count, 1, [&](int64_t begin, int64_t end) {
+      torch::NoGradGuard worker_no_grad;
+      for (int64_t k = begin; k < end; ++k) {
+        if (chosen[k].empty()) continue;
+        const EvalFiles& f = files[k];
+        fast_rows[k] = ScoreFastWindows(LoadEvalCase(f.gt, f.pred, f.noisy, provider), chosen[k], fast_options,
+                                        provider, contact);
+      }
+    });
+    for (const auto& r : fast_rows) rows.insert(rows.end(), r.begin(), r.end());
+  }
   if (folders) {
     const std::vector<ReportRow> mean = MeanRows(rows);
     rows.insert(rows.end(), mean.begin(), mean.end());

@@ -80,7 +80,7 @@ struct ExportFitOptions {
   // the denoising has freed of most of the noise; false: the result's, estimated from the noisy
   // observation. On the 4-cm sample the observation's estimate makes the bones 5-25 mm short
   // (hips 86 mm against 99, feet 95 against 118) and the written motion 26.9 mm off against the
-  // fused joints' 22.4; re-estimated, 19.8 (docs/results/export_fit_samples_2026-12-17.md).
+  // fused joints' 22.4; re-estimated, 19.8 (docs/results/2026-12-17_export_fit_samples.md).
   bool betas_from_fused_joints = true;
   BodyJointFitOptions fit;
 

@@ -5,16 +5,21 @@
 // Jacobian (and the preconditioner of its conjugate-gradient solve) keeps the problem's
 // sparsity instead of 69 x 207 dense cells per frame triple.
 //
-//  - BodyJointFrameCost (one per frame, betas fixed, autodiff through PoseSkeletonJoints;
-//    ceres::DynamicAutoDiffCostFunction over the frame's 23 blocks, MakeBodyJointFrameCost):
+//  - BodyJointFrameCost (one per frame, betas fixed; MakeBodyJointFrameCost gives its analytic
+//    Jacobian, BodyJointFrameAnalyticCost; the templated functor is the reference the tests
+//    differentiate with ceres::DynamicAutoDiffCostFunction):
 //      66 residuals sqrt(w_fj) (p_j(theta_f, t_f) - y_fj) / joint_sigma      (data)
 //      63 residuals (theta_fj - theta0_fj) / pose_sigma, j = 1..21           (plausibility)
 //  - BlockSecondDifferenceCost (one per block and interior frame, analytic: it is linear):
 //       3 residuals (x_{f-1} - 2 x_f + x_{f+1}) / sigma                       (smoothness)
 #pragma once
 
+#include <ceres/cost_function.h>
 #include <ceres/dynamic_autodiff_cost_function.h>
 #include <ceres/sized_cost_function.h>
+
+#include <array>
+#include <cstdint>
 
 #include "fitting/body_skeleton.h"
 #include "fitting/body_skeleton_fk.h"
@@ -52,15 +57,29 @@ struct BodyJointFrameCost {
   }
 };
 
-// One pass of 69-wide jets: every parameter of the frame in one evaluation of the chain.
+// BodyJointFrameCost differentiated by 69-wide jets (one pass of the chain): the reference for
+// the analytic Jacobian below.
 using BodyJointFrameCostFunction = ceres::DynamicAutoDiffCostFunction<BodyJointFrameCost, kFrameParams>;
+BodyJointFrameCostFunction* MakeAutoDiffBodyJointFrameCost(const BodyJointFrameCost& cost);
 
-inline BodyJointFrameCostFunction* MakeBodyJointFrameCost(const BodyJointFrameCost& cost) {
-  auto* f = new BodyJointFrameCostFunction(new BodyJointFrameCost(cost));
-  for (int b = 0; b < kFrameBlocks; ++b) f->AddParameterBlock(3);
-  f->SetNumResiduals(kBodyJointFrameResiduals);
-  return f;
-}
+// The same residuals with their Jacobian written out. Turning joint k's axis-angle by delta turns
+// everything below k about k: R_k(theta + delta) = R_k exp([J_r(theta) delta]x) (J_r the right
+// Jacobian of SO(3)), so a descendant j moves by omega x (p_j - p_k), omega = G_k J_r delta:
+//   d p_j / d theta_k = -[p_j - p_k]x G_k J_r(theta_k),   d p_j / d t = I.
+// One evaluation is one chain plus 3x3 products per (ancestor, joint) pair; the jets cost 69
+// derivative lanes through the whole chain, as much as a regression pass per clip.
+class BodyJointFrameAnalyticCost : public ceres::CostFunction {
+ public:
+  explicit BodyJointFrameAnalyticCost(const BodyJointFrameCost& cost);
+  bool Evaluate(double const* const* blocks, double* residuals, double** jacobians) const override;
+
+ private:
+  BodyJointFrameCost cost_;
+  std::array<uint32_t, kFitJoints> descendants_;  // bit j of [k]: j lies strictly below k
+};
+
+// What the fit uses: the analytic cost (owned by the caller, or by the ceres::Problem).
+BodyJointFrameAnalyticCost* MakeBodyJointFrameCost(const BodyJointFrameCost& cost);
 
 // Its Jacobians are constant (diagonal +-1/sigma), so it is written out rather than
 // differentiated.

@@ -3,6 +3,7 @@
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -67,6 +68,49 @@ TEST(BodyJointFit, FrameCostJacobianMatchesNumericDifferentiation) {
   std::vector<const double*> blocks;
   for (int b = 0; b < kFrameBlocks; ++b) blocks.push_back(frame.data() + 3 * b);
   EXPECT_LT(ProbeMaxRelativeError(*cost, blocks), 1e-6);
+}
+
+// The written-out Jacobian against the jets' (the reference functor), at random poses and at
+// joints without rotation (the right Jacobian's series branch); residuals to 1e-12.
+TEST(BodyJointFit, AnalyticFrameJacobianEqualsTheAutoDiffOne) {
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {-0.2, 0.6};
+  const std::vector<double> rest = SkeletonRestJoints(s, betas);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 0.7);
+  for (int trial = 0; trial < 4; ++trial) {
+    FrameParams frame{}, prior{};
+    for (double& v : frame) v = g(rng);
+    for (double& v : prior) v = g(rng);
+    if (trial == 3) {
+      for (int i = 0; i < kPoseParams; i += 2) frame[i] = frame[i + 1] = 0.0;  // some joints at 0
+      frame[9] = 3e-7;
+    }
+    std::vector<double> target(kFitJoints * 3), sqrt_w(kFitJoints);
+    for (double& v : target) v = g(rng);
+    for (double& v : sqrt_w) v = 10.0 + std::abs(g(rng));
+    const BodyJointFrameCost c{&s.parents, rest.data(), target.data(), sqrt_w.data(), prior.data(), 1.5};
+    const std::unique_ptr<ceres::CostFunction> analytic(MakeBodyJointFrameCost(c));
+    const std::unique_ptr<ceres::CostFunction> jets(MakeAutoDiffBodyJointFrameCost(c));
+    std::vector<const double*> blocks;
+    for (int b = 0; b < kFrameBlocks; ++b) blocks.push_back(frame.data() + 3 * b);
+    std::vector<double> r_a(kBodyJointFrameResiduals), r_j(kBodyJointFrameResiduals);
+    std::vector<std::vector<double>> j_a(kFrameBlocks, std::vector<double>(kBodyJointFrameResiduals * 3)),
+        j_j = j_a;
+    std::vector<double*> pa, pj;
+    for (int b = 0; b < kFrameBlocks; ++b) {
+      pa.push_back(j_a[b].data());
+      pj.push_back(j_j[b].data());
+    }
+    ASSERT_TRUE(analytic->Evaluate(blocks.data(), r_a.data(), pa.data()));
+    ASSERT_TRUE(jets->Evaluate(blocks.data(), r_j.data(), pj.data()));
+    for (int i = 0; i < kBodyJointFrameResiduals; ++i) EXPECT_NEAR(r_a[i], r_j[i], 1e-12) << i;
+    double worst = 0.0;
+    for (int b = 0; b < kFrameBlocks; ++b) {
+      for (int i = 0; i < kBodyJointFrameResiduals * 3; ++i) worst = std::max(worst, std::abs(j_a[b][i] - j_j[b][i]));
+    }
+    EXPECT_LT(worst, 1e-9) << "trial " << trial;
+  }
 }
 
 TEST(BodyJointFit, SecondDifferenceJacobianMatchesNumericDifferentiation) {
