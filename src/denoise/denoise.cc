@@ -109,6 +109,7 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
     throw MakeError("denoise", observations.size(), " observations but ", where.size(), " names");
   }
   options.Validate("denoise options");
+  for (size_t k = 0; k < observations.size(); ++k) ValidateObservation(observations[k], where[k]);
   for (const auto& w : where) CheckModelMatchesBody(model, body, w);
   const InferenceOptions inference = InferenceOf(model, options);
   std::vector<DenoiseResult> results;

@@ -43,7 +43,7 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
 
 // Joint observations (the .npz schema of denoise/observation.h) at any frame rate; the result
 // at the input's rate and frame count, with its mask. `where` names the input in errors:
-// "<where>: ..." for unusable input.
+// "<where>: ..." for unusable input (ValidateObservation's checks first, as for a file).
 DenoiseResult Denoise(const MotionDenoiser& model, const BodyModel& body, const Observation& observation,
                       const std::string& where, const DenoiseOptions& options, DenoiseSummary* summary = nullptr);
 // Many observations (where[k] names observations[k]); in regression mode batched as the clips

@@ -31,33 +31,40 @@ torch::Tensor Optional(const Npz& npz, const std::string& key) {
 Observation ReadObservation(const std::string& path) {
   const Npz npz = ReadNpz(path);
   Observation obs;
-  const torch::Tensor joints = npz.Tensor("joints");
-  if (joints.dim() != 3 || joints.size(1) != kObservedJoints || joints.size(2) != 3) {
-    throw MakeError(path, "joints must be [N,", kObservedJoints, ",3], got ", joints.sizes());
-  }
-  if (joints.size(0) == 0) throw MakeError(path, "empty clip (0 frames)");
-  obs.joints = joints.to(torch::kFloat64);
-  CheckCoordinatesWithinReach(obs.joints, "joints", path);
-  const int64_t n = joints.size(0);
-  if (npz.Has("mask")) {
-    const torch::Tensor mask = npz.Tensor("mask");
-    if (mask.dim() != 2 || mask.size(0) != n || mask.size(1) != kObservedJoints) {
-      throw MakeError(path, "mask must be [", n, ",", kObservedJoints, "], got ", mask.sizes());
-    }
-    obs.mask = mask.to(torch::kFloat64).ne(0);
-  } else {
-    obs.mask = torch::ones({n, kObservedJoints}, torch::kBool);
-  }
-  obs.fps = ReadFps(npz, path);
+  obs.joints = npz.Tensor("joints").to(torch::kFloat64);  // integer files too
+  const int64_t frames = obs.joints.dim() > 0 ? obs.joints.size(0) : 0;  // a 0-d one is refused below
+  obs.mask = npz.Has("mask") ? npz.Tensor("mask") : torch::ones({frames, kObservedJoints}, torch::kBool);
   obs.betas = Optional(npz, "betas");
   if (obs.betas.defined()) obs.betas = obs.betas.reshape({-1});
-  CheckBetasPlausible(obs.betas, "betas", path);
+  ValidateObservation(obs, path);
+  obs.mask = obs.mask.to(torch::kFloat64).ne(0);
+  obs.fps = ReadFps(npz, path);
   obs.gt_joints = Optional(npz, "gt_joints");
   obs.gt_poses = Optional(npz, "gt_poses");
   obs.gt_trans = Optional(npz, "gt_trans");
   obs.gt_betas = Optional(npz, "gt_betas");
   if (npz.Has("protocol")) obs.protocol = npz.Get("protocol").text;
   return obs;
+}
+
+void ValidateObservation(const Observation& obs, const std::string& where) {
+  const torch::Tensor& joints = obs.joints;
+  if (!joints.defined()) throw MakeError(where, "joints must be [N,", kObservedJoints, ",3], got none");
+  if (joints.dim() != 3 || joints.size(1) != kObservedJoints || joints.size(2) != 3) {
+    throw MakeError(where, "joints must be [N,", kObservedJoints, ",3], got ", joints.sizes());
+  }
+  if (joints.scalar_type() != torch::kFloat64 && joints.scalar_type() != torch::kFloat32) {
+    throw MakeError(where, "joints must be float32 or float64, got ", joints.scalar_type());
+  }
+  const int64_t n = joints.size(0);
+  if (n == 0) throw MakeError(where, "empty clip (0 frames)");
+  CheckCoordinatesWithinReach(joints, "joints", where);
+  if (!obs.mask.defined()) throw MakeError(where, "mask must be [", n, ",", kObservedJoints, "], got none");
+  if (obs.mask.dim() != 2 || obs.mask.size(0) != n || obs.mask.size(1) != kObservedJoints) {
+    throw MakeError(where, "mask must be [", n, ",", kObservedJoints, "], got ", obs.mask.sizes());
+  }
+  if (!(obs.fps > 0.0) || !std::isfinite(obs.fps)) throw MakeError(where, "frame rate must be > 0, got ", obs.fps);
+  CheckBetasPlausible(obs.betas, "betas", where);
 }
 
 void WriteObservation(const std::string& path, const Observation& obs) {

@@ -21,8 +21,10 @@ namespace mdvae {
 constexpr int64_t kObservedJoints = 22;
 
 struct Observation {
-  torch::Tensor joints;  // [N,22,3] float64 metres world (may hold NaN before PrepareObservation)
-  torch::Tensor mask;    // [N,22] bool
+  // [N,22,3] metres world (may hold NaN before PrepareObservation); float64 as read, float32
+  // accepted (PrepareObservation copies it to float64 before anything reads it)
+  torch::Tensor joints;
+  torch::Tensor mask;    // [N,22] bool (any dtype accepted: nonzero = observed)
   double fps = 30.0;
   torch::Tensor betas;      // [B] float64 observed shape, or undefined
   torch::Tensor gt_joints;  // optional, passed through
@@ -34,6 +36,13 @@ struct Observation {
 // Throws mdvae::Error("<path>: ...") for a missing key, joints not [N,22,3], N = 0, a mask of
 // another shape, or a non-positive frame rate.
 Observation ReadObservation(const std::string& path);
+// The checks ReadObservation makes of a file, for an Observation made in memory (Denoise runs
+// them on every observation it is given, so a caller that builds one, e.g. the Python module,
+// gets the messages a file gets): throws mdvae::Error("<where>: ...") for joints not
+// [N,22,3] or not float32/float64, N = 0, a coordinate beyond reach
+// (motion/plausible_values.h), a mask not [N,22], a frame rate not finite and > 0, or
+// implausible betas.
+void ValidateObservation(const Observation& obs, const std::string& where);
 // Atomic; writes every defined field (mask as uint8).
 void WriteObservation(const std::string& path, const Observation& obs);
 
