@@ -1,9 +1,7 @@
 #include "common_flags.h"
 
-#include <cstdlib>
-#include <filesystem>
-
 #include "common/error.h"
+#include "smpl/default_body.h"
 
 DEFINE_string(o, "", "Output file (or folder, where the command says so)");
 DEFINE_string(body, "", "SMPL-family body model .npz (default: data/body/neutral.npz or $MDVAE_BODY)");
@@ -37,18 +35,7 @@ DEFINE_double(fusion_decoder_sigma_frames, -1.0,
 
 namespace mdvae::app {
 
-std::string DefaultBodyPath() {
-  if (const char* env = std::getenv("MDVAE_BODY")) return env;
-  return std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz";
-}
-
-std::string BodyPathFromFlags() {
-  const std::string path = FLAGS_body.empty() ? DefaultBodyPath() : FLAGS_body;
-  if (!std::filesystem::exists(path)) {
-    throw Error(path, "body model not found (run `mdvae make-body` or pass --body)");
-  }
-  return path;
-}
+std::string BodyPathFromFlags() { return ResolveBodyPath(FLAGS_body); }
 
 std::string RequireOutputFlag(const std::string& command) {
   if (FLAGS_o.empty()) throw Error(command, "-o OUTPUT is required");

@@ -19,10 +19,7 @@ DECLARE_double(fusion_decoder_sigma_frames);
 DECLARE_double(canonical_sigma_frames);  // canonical-frame smoothing (finetune stores, denoise overrides)
 
 namespace mdvae::app {
-// Default body model: data/body/neutral.npz beside the executable's source
-// tree, or $MDVAE_BODY.
-std::string DefaultBodyPath();
-// Resolves FLAGS_body (or the default) and checks it exists.
+// FLAGS_body, or smpl/default_body.h's DefaultBodyPath(); checks it exists.
 std::string BodyPathFromFlags();
 // Requires FLAGS_o to be set; names the command in the error.
 std::string RequireOutputFlag(const std::string& command);

@@ -11,6 +11,7 @@
 #include "common_flags.h"
 #include "io/npz.h"
 #include "smpl/body_model.h"
+#include "smpl/default_body.h"
 #include "smpl/open_body.h"
 
 DEFINE_string(demo_take, "", "BVH take for `mdvae demo` (default: the first take in data/mocap/)");
