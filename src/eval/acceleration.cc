@@ -2,7 +2,6 @@
 
 #include "common/error.h"
 #include "eval/finite_points.h"
-#include "smpl/joint_names.h"
 
 namespace mdvae {
 
@@ -20,8 +19,8 @@ static void CheckFps(double fps, const char* where) {
 AccelerationError AccelerationErrorVsGt(const torch::Tensor& pred_joints,
                                         const torch::Tensor& gt_joints, double fps) {
   CheckFps(fps, "acceleration error");
-  const torch::Tensor pred = pred_joints.narrow(1, 0, kNumBodyJoints);
-  const torch::Tensor gt = gt_joints.narrow(1, 0, kNumBodyJoints);
+  const torch::Tensor pred = BodyJoints(pred_joints, "acceleration error");
+  const torch::Tensor gt = BodyJoints(gt_joints, "acceleration error");
   CheckSamePointShape(pred, gt, "acceleration error");
   const torch::Tensor ap = SecondDifference(pred), ag = SecondDifference(gt);
   const torch::Tensor valid = FinitePoints(ap) & FinitePoints(ag);
@@ -31,7 +30,7 @@ AccelerationError AccelerationErrorVsGt(const torch::Tensor& pred_joints,
 
 double MeanAccelerationMagnitude(const torch::Tensor& joints, double fps) {
   CheckFps(fps, "acceleration");
-  const torch::Tensor a = SecondDifference(joints.narrow(1, 0, kNumBodyJoints));
+  const torch::Tensor a = SecondDifference(BodyJoints(joints, "acceleration"));
   return MaskedMean(a.norm(2, -1), FinitePoints(a)) * fps * fps;
 }
 

@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "geometry/shape_string.h"
+#include "smpl/joint_names.h"
 
 namespace mdvae {
 
@@ -24,6 +25,13 @@ void CheckSamePointShape(const torch::Tensor& a, const torch::Tensor& b, const s
   if (a.size(1) != b.size(1)) {
     throw MakeError(where, "point counts differ: ", a.size(1), " vs ", b.size(1));
   }
+}
+
+torch::Tensor BodyJoints(const torch::Tensor& joints, const std::string& where) {
+  if (!joints.defined() || joints.dim() != 3 || joints.size(1) < kNumBodyJoints || joints.size(2) != 3) {
+    throw MakeError(where, "expected joints [N,J>=", kNumBodyJoints, ",3], got ", ShapeString(joints));
+  }
+  return joints.narrow(1, 0, kNumBodyJoints);
 }
 
 double MaskedMean(const torch::Tensor& values, const torch::Tensor& valid) {

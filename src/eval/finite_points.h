@@ -15,6 +15,10 @@ torch::Tensor FinitePoints(const torch::Tensor& points);
 // same N and P (the messages name both shapes).
 void CheckSamePointShape(const torch::Tensor& a, const torch::Tensor& b, const std::string& where);
 
+// Joints 0..21 (the body joints every metric scores) of [N,J>=22,3] as a view; throws
+// mdvae::Error("<where>: expected joints [N,J>=22,3], got <shape>") for any other shape.
+torch::Tensor BodyJoints(const torch::Tensor& joints, const std::string& where);
+
 // The mean of `values` over the entries where `valid` is true; NaN when there are none.
 double MaskedMean(const torch::Tensor& values, const torch::Tensor& valid);
 

@@ -8,9 +8,7 @@
 namespace mdvae {
 
 static torch::Tensor FootPoints(const torch::Tensor& joints) {
-  if (joints.dim() != 3 || joints.size(1) < 12 || joints.size(2) != 3) {
-    throw Error("foot skating", "expected joints [N,J>=22,3]");
-  }
+  BodyJoints(joints, "foot skating");  // the shape check
   const torch::Tensor idx = torch::tensor({kFootJoints[0], kFootJoints[1], kFootJoints[2], kFootJoints[3]},
                                           torch::kLong);
   return joints.to(torch::kFloat64).index_select(1, idx);  // [N,4,3]

@@ -1,7 +1,6 @@
 #include "eval/position_error.h"
 
 #include "eval/finite_points.h"
-#include "smpl/joint_names.h"
 
 namespace mdvae {
 
@@ -14,8 +13,7 @@ double MeanPointError(const torch::Tensor& pred, const torch::Tensor& gt) {
 }
 
 double MpjpeMm(const torch::Tensor& pred_joints, const torch::Tensor& gt_joints) {
-  return 1000.0 * MeanPointError(pred_joints.narrow(1, 0, kNumBodyJoints),
-                                 gt_joints.narrow(1, 0, kNumBodyJoints));
+  return 1000.0 * MeanPointError(BodyJoints(pred_joints, "MPJPE"), BodyJoints(gt_joints, "MPJPE"));
 }
 
 double V2vMm(const torch::Tensor& pred_vertices, const torch::Tensor& gt_vertices) {

@@ -1,7 +1,6 @@
 #include "eval/procrustes.h"
 
 #include "eval/finite_points.h"
-#include "smpl/joint_names.h"
 
 namespace mdvae {
 
@@ -48,8 +47,8 @@ torch::Tensor ApplySimilarity(const SimilarityTransform& s, const torch::Tensor&
 }
 
 double PaMpjpeMm(const torch::Tensor& pred_joints, const torch::Tensor& gt_joints) {
-  const torch::Tensor pred = pred_joints.narrow(1, 0, kNumBodyJoints).to(torch::kFloat64);
-  const torch::Tensor gt = gt_joints.narrow(1, 0, kNumBodyJoints).to(torch::kFloat64);
+  const torch::Tensor pred = BodyJoints(pred_joints, "PA-MPJPE").to(torch::kFloat64);
+  const torch::Tensor gt = BodyJoints(gt_joints, "PA-MPJPE").to(torch::kFloat64);
   CheckSamePointShape(pred, gt, "PA-MPJPE");
   const torch::Tensor valid = FinitePoints(pred) & FinitePoints(gt);
   const SimilarityTransform s = UmeyamaAlign(pred, gt, valid);
