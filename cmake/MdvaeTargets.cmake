@@ -2,7 +2,13 @@
 # precompiled header (LibTorch + Eigen + glog) serves them all.
 
 add_library(mdvae_build_flags INTERFACE)
-target_compile_options(mdvae_build_flags INTERFACE -Wall -Wextra -Wno-unused-parameter)
+# -fPIC on every target, always: the Python module (python/) is a shared object that links the
+# same static libraries as the programs, so they run the same code whether or not it is built;
+# programs too, because a precompiled header is refused by a translation unit built with other
+# -fpic/-fpie flags than its own. -fno-semantic-interposition: under -fPIC GCC otherwise
+# assumes any exported function may be replaced at load time and stops inlining calls to it.
+target_compile_options(mdvae_build_flags INTERFACE -Wall -Wextra -Wno-unused-parameter -fPIC
+                       $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
 target_link_libraries(mdvae_build_flags INTERFACE
   ${TORCH_LIBRARIES} Eigen3::Eigen gflags glog::glog Threads::Threads nlohmann_json::nlohmann_json)
 target_include_directories(mdvae_build_flags INTERFACE ${PROJECT_SOURCE_DIR}/src)
