@@ -12,6 +12,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(MDVAE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MDVAE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The Python module `mdvae` (python/, pybind11): on by default, as scripts/install-deps.sh
+# installs pybind11-dev and python3-pytest; -DMDVAE_BUILD_PYTHON=OFF builds without them.
+option(MDVAE_BUILD_PYTHON "Build the Python module mdvae (python/, needs pybind11 and numpy)" ON)
 option(MDVAE_USE_PCH "Precompile the LibTorch/Eigen headers" ON)
 # Loading the ~600 MB LibTorch PCH costs ~15 s of CPU per translation unit, more than
 # most of our files take to compile, so sources are merged into batches per target.
@@ -64,6 +67,10 @@ if(MDVAE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   mdvae_test_program()
+endif()
+
+if(MDVAE_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(MDVAE_BUILD_BENCH)

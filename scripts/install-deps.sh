@@ -8,14 +8,16 @@
 #   libgloo-dev          c10d ProcessGroupGloo for multi-process training
 #   zlib1g-dev           deflate for .npz (zip) entries
 #   nlohmann-json3-dev   JSON for configs, joint maps and provenance files
-#   python3-numpy        regenerates the numpy-written test fixtures (optional at test time)
+#   python3-numpy        the Python module's arrays; regenerates the numpy-written test fixtures
+#   pybind11-dev python3-dev   build the Python module `mdvae` (python/; pybind11 pulls no headers)
+#   python3-pytest       runs the Python module's tests (python/tests, from ctest)
 #   cmake ninja-build g++
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 PACKAGES=(cmake ninja-build g++ libtorch-dev libceres-dev libeigen3-dev libgflags-dev
   libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev libopenblas0-pthread
-  libgloo-dev zlib1g-dev nlohmann-json3-dev python3-numpy)
+  libgloo-dev zlib1g-dev nlohmann-json3-dev python3-numpy pybind11-dev python3-dev python3-pytest)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
