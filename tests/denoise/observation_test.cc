@@ -141,5 +141,34 @@ TEST(Observation, Errors) {
   EXPECT_EQ(ErrorOf([&] { ReadObservation(dir + "/nofps.npz"); }), dir + "/nofps.npz: missing key 'fps'");
 }
 
+// The checks of a file, for an observation made in memory (what the Python module builds).
+TEST(Observation, ValidateGivesAFilesMessages) {
+  EXPECT_NO_THROW(ValidateObservation(Simple(3), "x"));
+  Observation single = Simple(3);
+  single.joints = single.joints.to(torch::kFloat32);  // read as it is; PrepareObservation copies it
+  EXPECT_NO_THROW(ValidateObservation(single, "x"));
+  EXPECT_TRUE(PrepareObservation(single, "x").joints.allclose(PrepareObservation(Simple(3), "x").joints));
+  Observation o = Simple(3);
+  o.joints = torch::zeros({3, 24, 3}, kF64);
+  EXPECT_EQ(ErrorOf([&] { ValidateObservation(o, "in"); }), "in: joints must be [N,22,3], got [3, 24, 3]");
+  o.joints = torch::zeros({3, 22, 3}, torch::kInt64);
+  EXPECT_EQ(ErrorOf([&] { ValidateObservation(o, "in"); }), "in: joints must be float32 or float64, got Long");
+  o = Simple(3);
+  o.mask = torch::ones({3, 21}, torch::kBool);
+  EXPECT_EQ(ErrorOf([&] { ValidateObservation(o, "in"); }), "in: mask must be [3,22], got [3, 21]");
+  o.mask = torch::Tensor();
+  EXPECT_EQ(ErrorOf([&] { ValidateObservation(o, "in"); }), "in: mask must be [3,22], got none");
+  o = Simple(3);
+  o.fps = std::nan("");
+  EXPECT_EQ(ErrorOf([&] { ValidateObservation(o, "in"); }), "in: frame rate must be > 0, got nan");
+  o = Simple(3);
+  o.joints[1][2][0] = 2000.0;
+  EXPECT_NE(ErrorOf([&] { ValidateObservation(o, "in"); }).find("in: 'joints' has a coordinate of 2000 m at frame 1"),
+            std::string::npos);
+  o = Simple(3);
+  o.betas = torch::full({4}, 11.0, kF64);
+  EXPECT_NE(ErrorOf([&] { ValidateObservation(o, "in"); }).find("in: 'betas'"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace mdvae

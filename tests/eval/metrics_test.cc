@@ -94,6 +94,19 @@ TEST(PointShapes, MismatchIsOneClearError) {
             "point error: frame counts differ: 3 vs 4");
 }
 
+TEST(PointShapes, FewerThanTwentyTwoJointsIsOneClearError) {
+  const torch::Tensor j21 = torch::zeros({3, 21, 3}, kF64), j24 = torch::zeros({3, 24, 3}, kF64);
+  EXPECT_EQ(testing::ErrorOf([&] { MpjpeMm(j21, j21); }), "MPJPE: expected joints [N,J>=22,3], got [3, 21, 3]");
+  EXPECT_EQ(testing::ErrorOf([&] { PaMpjpeMm(j24, j21); }), "PA-MPJPE: expected joints [N,J>=22,3], got [3, 21, 3]");
+  EXPECT_EQ(testing::ErrorOf([&] { AccelerationErrorVsGt(j21, j24, 30.0); }),
+            "acceleration error: expected joints [N,J>=22,3], got [3, 21, 3]");
+  EXPECT_EQ(testing::ErrorOf([&] { MeanAccelerationMagnitude(torch::zeros({3, 22}, kF64), 30.0); }),
+            "acceleration: expected joints [N,J>=22,3], got [3, 22]");
+  EXPECT_EQ(testing::ErrorOf([&] { FootContacts(j21, 30.0, FootContactOptions()); }),
+            "foot skating: expected joints [N,J>=22,3], got [3, 21, 3]");
+  EXPECT_EQ(MpjpeMm(j24, j24), 0.0);
+}
+
 // p(t) = p0 + v t + a t^2 / 2, t = k / fps.
 torch::Tensor ConstantAcceleration(int64_t n, double fps, const torch::Tensor& a) {
   const torch::Tensor t = (torch::arange(n, kF64) / fps).view({n, 1, 1});
