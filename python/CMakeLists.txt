@@ -6,9 +6,13 @@
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
-find_package(Python3 COMPONENTS Interpreter Development.Module NumPy REQUIRED)
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
 set(PYBIND11_FINDPYTHON ON)  # pybind11 takes the interpreter found above
-find_package(pybind11 2.6 CONFIG REQUIRED)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(FATAL_ERROR "mdvae: the Python module needs python3-dev, python3-numpy and pybind11-dev "
+                      "(bash scripts/install-deps.sh installs them), or configure with -DMDVAE_BUILD_PYTHON=OFF")
+endif()
 
 file(GLOB MDVAE_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 # NO_EXTRAS: no LTO (the static libraries it links are not LTO objects; LTO of the bindings

@@ -64,6 +64,7 @@ void BindBodyModel(py::module_& m) {
            "[N,72] for SMPL: take a denoised [N,156] `poses`[:, :72]); betas [K] or [N,K], K <=\n"
            "num_betas (missing components 0; None: the mean shape); trans [N,3] metres or None.\n"
            "Returns {'joints': [N,J,3]} and, with vertices=True, 'vertices' [N,V,3] (metres).")
+      .def("__repr__", [](const Body& b) { return "mdvae.BodyModel('" + b.path() + "')"; })
       .def_property_readonly("path", &Body::path)
       .def_property_readonly("num_joints", [](const Body& b) { return b.model().num_joints(); })
       .def_property_readonly("num_betas", [](const Body& b) { return b.model().num_betas(); })

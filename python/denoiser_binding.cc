@@ -168,6 +168,8 @@ void BindDenoiser(py::module_& m) {
           "decoded_joints [N,22,3]; poses [N,156], trans [N,3], betas [B] (the exported motion);\n"
           "decoded_poses/decoded_trans/decoded_betas; noise_variance [N,22] (m^2); mask [N,22];\n"
           "fps (float) and summary (str, the mode's summary line).")
+      .def("__repr__",
+           [](const Denoiser& d) { return "mdvae.Denoiser('" + d.model_dir() + "', body='" + d.body_path() + "')"; })
       .def_property_readonly("model_dir", &Denoiser::model_dir)
       .def_property_readonly("body_path", &Denoiser::body_path)
       .def_property_readonly("inference", &Denoiser::Inference,

@@ -40,8 +40,10 @@ PYBIND11_MODULE(mdvae, m) {
         mdvae::SetBlasThreads(threads);
       },
       py::arg("threads"),
-      "Threads of LibTorch's pool and OpenBLAS's (as the CLI's --threads). Results depend on it\n"
-      "at float rounding only (sums in another order).");
+      "Threads of LibTorch's pool and OpenBLAS's (as the CLI's --threads; both start at one per\n"
+      "core). `mdvae denoise` runs one file's regression at 1: set_threads(1) before denoising clip\n"
+      "by clip (on a busy 2-core machine the 185-frame sample took 350 ms against 435 at the\n"
+      "start's). Results depend on it at float rounding only (sums in another order).");
   mdvae::python::BindDenoiser(m);
   mdvae::python::BindBodyModel(m);
   mdvae::python::BindMetrics(m);

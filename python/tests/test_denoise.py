@@ -129,6 +129,7 @@ def test_the_gil_is_released_while_it_works(denoiser, sample):
 
 
 def test_model_properties(denoiser):
+    assert repr(denoiser) == f"mdvae.Denoiser('{denoiser.model_dir}', body='{denoiser.body_path}')"
     assert denoiser.model_dir.endswith("data/models/default")
     assert denoiser.body_path.endswith("neutral.npz")
     assert denoiser.inference["decoder_variance_cm2"] > 0
