@@ -28,32 +28,41 @@ find_package(glog REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
-# prior/inference_layers.cc calls sgemm_/sgemv_ itself (the lean regression path); programs
+# nn/inference_layers.cc calls sgemm_/sgemv_ itself (the lean regression path); programs
 # still bind them to OpenBLAS first (cmake/MdvaeTargets.cmake).
 find_package(BLAS REQUIRED)
 
 include(cmake/MdvaeTargets.cmake)
 
-# Modules, leaves first. Each is src/<name>/*.cc as one static library.
-mdvae_module(common NO_PCH DEPS)
-mdvae_module(io DEPS mdvae_common ZLIB::ZLIB)
-mdvae_module(geometry DEPS mdvae_common)
-mdvae_module(smpl DEPS mdvae_io mdvae_geometry)
+# Modules, leaves first. Each is src/<name>/*.cc as one static library. LEAN modules include
+# and link no LibTorch (docs/ARCHITECTURE.md "LibTorch-free modules"): the runtime
+# (mdvae-denoise) is built from them alone.
+mdvae_module(common LEAN DEPS)
+mdvae_module(io LEAN DEPS mdvae_common ZLIB::ZLIB)
+mdvae_module(kernels LEAN DEPS mdvae_common)
+mdvae_module(config LEAN DEPS mdvae_common)
+# nn/ calls sgemm_/sgemv_ itself (the lean regression network).
+mdvae_module(nn LEAN DEPS mdvae_common mdvae_config BLAS::BLAS)
+# The LibTorch side: io_torch converts npy arrays to tensors for every module below.
+mdvae_module(io_torch DEPS mdvae_io)
+mdvae_module(geometry DEPS mdvae_common mdvae_kernels)
+mdvae_module(smpl DEPS mdvae_io_torch mdvae_geometry mdvae_kernels)
 mdvae_module(bvh NO_PCH DEPS mdvae_common mdvae_geometry)
-mdvae_module(motion DEPS mdvae_io mdvae_geometry mdvae_smpl)
+mdvae_module(motion DEPS mdvae_io_torch mdvae_geometry mdvae_smpl mdvae_kernels)
 # fitting/ fits a body to targets (mocap retargeting, the parameter fit of an export).
 mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion Ceres::ceres)
-mdvae_module(prior DEPS mdvae_motion mdvae_smpl BLAS::BLAS)
+mdvae_module(prior DEPS mdvae_motion mdvae_smpl mdvae_nn mdvae_config)
 mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
 # denoise/ holds every denoising mode (the optimisation mode solves with Ceres) and fits the
 # exported parameters with fitting/.
-mdvae_module(denoise DEPS mdvae_fitting mdvae_eval mdvae_prior mdvae_motion mdvae_smpl Ceres::ceres)
+mdvae_module(denoise DEPS mdvae_fitting mdvae_eval mdvae_prior mdvae_motion mdvae_smpl mdvae_nn mdvae_config
+             mdvae_kernels Ceres::ceres)
 
 # One library target for users of the project.
 add_library(mdvae_lib INTERFACE)
 target_link_libraries(mdvae_lib INTERFACE
-  mdvae_common mdvae_io mdvae_geometry mdvae_smpl mdvae_bvh mdvae_motion
-  mdvae_fitting mdvae_prior mdvae_eval mdvae_denoise)
+  mdvae_common mdvae_io mdvae_kernels mdvae_config mdvae_nn mdvae_io_torch mdvae_geometry mdvae_smpl
+  mdvae_bvh mdvae_motion mdvae_fitting mdvae_prior mdvae_eval mdvae_denoise)
 
 file(GLOB MDVAE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/mdvae/*.cc)
 mdvae_executable(mdvae ${MDVAE_APP_SOURCES} LIBS mdvae_lib)

@@ -8,11 +8,11 @@
 #include <string>
 
 #include "bench_walk.h"
-#include "denoise/denoiser_config.h"
+#include "config/denoiser_config.h"
 #include "denoise/motion_denoiser.h"
 #include "denoise/observation.h"
 #include "motion/motion_state.h"
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 #include "smpl/body_model.h"
 #include "smpl/open_body.h"
 

@@ -24,7 +24,7 @@
 #include "denoise/denoise.h"
 #include "motion/motion_state.h"
 #include "motion/windows.h"
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 #include "bench_denoise_fixtures.h"
 #include "smpl/body_model.h"
 #include "smpl/open_body.h"

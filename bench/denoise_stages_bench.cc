@@ -18,11 +18,11 @@
 
 #include "bench_denoise_fixtures.h"
 #include "denoise/denoise_result_assembly.h"
-#include "denoise/inference_options.h"
+#include "config/inference_options.h"
 #include "denoise/state_joints.h"
 #include "denoise/variance_fusion.h"
 #include "motion/motion_state.h"
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 #include "smpl/body_model.h"
 #include "smpl/open_body.h"
 

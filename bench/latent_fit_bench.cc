@@ -27,7 +27,7 @@
 #include "denoise/denoise.h"
 #include "denoise/latent_fit.h"
 #include "motion/motion_state.h"
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 #include "prior/state_normalizer.h"
 #include "bench_walk.h"
 #include "smpl/body_model.h"

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <string>
 
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 
 namespace {
 

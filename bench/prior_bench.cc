@@ -7,7 +7,7 @@
 
 #include <torch/torch.h>
 
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 #include "prior/dvae_loss.h"
 #include "prior/motion_dvae.h"
 

@@ -12,7 +12,7 @@
 #include <torch/torch.h>
 
 #include "prior/adamax.h"
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 #include "prior/dvae_loss.h"
 #include "prior/motion_dvae.h"
 #include "prior/body_regulariser.h"

@@ -1,13 +1,19 @@
 # Helpers that give every mdvae target the same flags, so that one
 # precompiled header (LibTorch + Eigen + glog) serves them all.
 
-add_library(mdvae_build_flags INTERFACE)
-target_compile_options(mdvae_build_flags INTERFACE -Wall -Wextra -Wno-unused-parameter)
-target_link_libraries(mdvae_build_flags INTERFACE
-  ${TORCH_LIBRARIES} Eigen3::Eigen gflags glog::glog Threads::Threads nlohmann_json::nlohmann_json)
-target_include_directories(mdvae_build_flags INTERFACE ${PROJECT_SOURCE_DIR}/src)
-target_compile_definitions(mdvae_build_flags INTERFACE
+# mdvae_lean_flags: what every target gets, LibTorch not among it. The LibTorch-free modules
+# (mdvae_module(... LEAN ...)) and the runtime program link only this, so that a process that
+# only denoises in regression mode never loads LibTorch (docs/ARCHITECTURE.md, "LibTorch-free
+# modules"). mdvae_build_flags adds LibTorch, gflags and glog for everything else.
+add_library(mdvae_lean_flags INTERFACE)
+target_compile_options(mdvae_lean_flags INTERFACE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(mdvae_lean_flags INTERFACE Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json)
+target_include_directories(mdvae_lean_flags INTERFACE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(mdvae_lean_flags INTERFACE
   MDVAE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_library(mdvae_build_flags INTERFACE)
+target_link_libraries(mdvae_build_flags INTERFACE mdvae_lean_flags ${TORCH_LIBRARIES} gflags glog::glog)
 
 if(MDVAE_USE_PCH)
   add_library(mdvae_pch OBJECT ${PROJECT_SOURCE_DIR}/cmake/pch.cc)
@@ -31,19 +37,30 @@ else()
   set(MDVAE_BLAS_FIRST "")
 endif()
 
-# mdvae_executable(target sources... LIBS libs...): a program linked with OpenBLAS first.
+# mdvae_executable(target [LEAN] sources... LIBS libs...): a program linked with OpenBLAS
+# first. LEAN: built and linked without LibTorch (its LIBS must be LEAN modules).
 function(mdvae_executable target)
-  cmake_parse_arguments(E "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(E "LEAN" "" "LIBS" ${ARGN})
   add_executable(${target} ${E_UNPARSED_ARGUMENTS})
   target_link_libraries(${target} PRIVATE ${MDVAE_BLAS_FIRST} ${E_LIBS})
-  mdvae_apply_defaults(${target})
+  if(E_LEAN)
+    mdvae_apply_defaults(${target} NO_PCH LEAN)
+  else()
+    mdvae_apply_defaults(${target})
+  endif()
 endfunction()
 
 # NO_PCH: the target's sources include no LibTorch header, so loading the
-# ~570 MB PCH (~7 s per translation unit) would only cost time.
+# ~570 MB PCH (~7 s per translation unit) would only cost time. LEAN (implies NO_PCH): the
+# target links mdvae_lean_flags only, so LibTorch is neither on its include path nor linked.
 function(mdvae_apply_defaults target)
-  cmake_parse_arguments(A "NO_PCH" "" "" ${ARGN})
-  target_link_libraries(${target} PRIVATE mdvae_build_flags)
+  cmake_parse_arguments(A "NO_PCH;LEAN" "" "" ${ARGN})
+  if(A_LEAN)
+    set(A_NO_PCH ON)
+    target_link_libraries(${target} PRIVATE mdvae_lean_flags)
+  else()
+    target_link_libraries(${target} PRIVATE mdvae_build_flags)
+  endif()
   if(MDVAE_UNITY_BUILD)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON
                           UNITY_BUILD_BATCH_SIZE ${MDVAE_UNITY_BATCH_SIZE})
@@ -53,21 +70,30 @@ function(mdvae_apply_defaults target)
   endif()
 endfunction()
 
-# mdvae_module(name [NO_PCH] DEPS ...): src/<name>/*.cc as the static library mdvae_<name>.
+# mdvae_module(name [NO_PCH] [LEAN] DEPS ...): src/<name>/*.cc as the static library
+# mdvae_<name>. LEAN: a LibTorch-free module (its DEPS must be LEAN modules or non-torch
+# packages); tests/lean_modules_test.cmake checks that its files include no LibTorch header.
 function(mdvae_module name)
-  cmake_parse_arguments(M "NO_PCH" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(M "NO_PCH;LEAN" "" "DEPS" ${ARGN})
+  set(flags mdvae_build_flags)
+  if(M_LEAN)
+    set(flags mdvae_lean_flags)
+    set_property(GLOBAL APPEND PROPERTY MDVAE_LEAN_MODULES ${name})
+  endif()
   file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cc)
   if(srcs)
     add_library(mdvae_${name} STATIC ${srcs})
-    target_link_libraries(mdvae_${name} PUBLIC mdvae_build_flags ${M_DEPS})
-    if(M_NO_PCH)
+    target_link_libraries(mdvae_${name} PUBLIC ${flags} ${M_DEPS})
+    if(M_LEAN)
+      mdvae_apply_defaults(mdvae_${name} LEAN)
+    elseif(M_NO_PCH)
       mdvae_apply_defaults(mdvae_${name} NO_PCH)
     else()
       mdvae_apply_defaults(mdvae_${name})
     endif()
   else()
     add_library(mdvae_${name} INTERFACE)
-    target_link_libraries(mdvae_${name} INTERFACE mdvae_build_flags ${M_DEPS})
+    target_link_libraries(mdvae_${name} INTERFACE ${flags} ${M_DEPS})
   endif()
 endfunction()
 

@@ -18,7 +18,7 @@
 #include "common_flags.h"
 #include "fitting/bvh_retargeter.h"
 #include "fitting/take_split.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/resample.h"
 #include "retarget_flags.h"
 

@@ -13,7 +13,7 @@
 #include "common_flags.h"
 #include "eval/noise_protocols.h"
 #include "eval/position_error.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
 #include "motion/resample.h"
 #include "npz_inputs.h"

@@ -9,7 +9,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common_flags.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "smpl/body_model.h"
 #include "smpl/open_body.h"
 

@@ -17,7 +17,7 @@
 #include "common/error.h"
 #include "common_flags.h"
 #include "eval/rollout_health.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/canonical_frame.h"
 #include "motion/motion_sequence.h"
 #include "motion/motion_state.h"

@@ -12,7 +12,7 @@
 #include "common_flags.h"
 #include "denoise/observation.h"
 #include "eval/gaussian_smoother.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "npz_inputs.h"
 
 DEFINE_double(smooth_sigma_frames, 2.0, "smooth: Gaussian kernel sigma in frames");

@@ -12,7 +12,7 @@
 #include "common/error.h"
 #include "common_flags.h"
 #include "prior/distributed.h"
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 #include "prior/motion_dataset.h"
 #include "prior/body_regulariser.h"
 #include "prior/trainer.h"

@@ -8,7 +8,7 @@
 #include "motion/gap_fill.h"
 #include "motion/gaussian_kernel.h"
 #include "motion/motion_state.h"
-#include "motion/state_units.h"
+#include "kernels/state_units.h"
 #include "smpl/body_joint_kernels.h"
 #include "smpl/body_model.h"
 
@@ -85,7 +85,7 @@ torch::Tensor AnalyticIkStates(const BodyModel& body, const torch::Tensor& joint
   std::vector<double> rot(static_cast<size_t>(n * kIkJoints * 9)), trans(static_cast<size_t>(n * 3)),
       pos(static_cast<size_t>(n * kIkJoints * 3));
   AnalyticJointIkFrames(basis.parents, rest.data(), y.data(), w.data(), n, false, rot.data(), trans.data(),
-                        pos.data());
+                        pos.data(), IntraOpFrameRunner());
   torch::Tensor states = torch::empty({n, StateLayout::kDim}, torch::kFloat32);
   float* x = states.data_ptr<float>();
   for (int64_t f = 0; f < n; ++f, x += StateLayout::kDim) {
@@ -141,7 +141,8 @@ std::vector<CanonicalTransform> SmoothedRootCanonicalTransforms(const BodyModel&
   const RestJointBasis basis = MakeRestJointBasis(body, kIkJoints);
   const std::vector<double> rest = RestJointsAt(basis, betas);
   std::vector<double> rot(static_cast<size_t>(n * kIkJoints * 9)), trans(static_cast<size_t>(n * 3));
-  AnalyticJointIkFrames(basis.parents, rest.data(), smoothed.data(), w.data(), n, true, rot.data(), trans.data());
+  AnalyticJointIkFrames(basis.parents, rest.data(), smoothed.data(), w.data(), n, true, rot.data(), trans.data(),
+                        nullptr, IntraOpFrameRunner());
   torch::Tensor root = torch::empty({n, 3, 3}, torch::kFloat64), pelvis = torch::empty({n, 3}, torch::kFloat64);
   double* pr = root.data_ptr<double>();
   double* pp = pelvis.data_ptr<double>();

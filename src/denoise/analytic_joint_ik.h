@@ -1,4 +1,5 @@
-// Closed-form inverse kinematics from 3D body joints: the start of the joint IK
+// The tensor form of kernels/analytic_joint_ik.h (the solve itself, on buffers). Closed-form
+// inverse kinematics from 3D body joints: the start of the joint IK
 // (denoise/joint_ik.h) and, with zero refinement iterations, the whole IK of regression
 // mode. Per frame, walking the kinematic tree from the root:
 //  - root rotation: weighted Kabsch of the rest pelvis, hips and spine1 onto the observed
@@ -22,6 +23,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "kernels/analytic_joint_ik.h"
+
 namespace mdvae {
 
 struct AnalyticIkResult {
@@ -37,13 +40,7 @@ struct AnalyticIkResult {
 AnalyticIkResult AnalyticJointIk(const std::vector<int64_t>& parents, const torch::Tensor& rest_joints,
                                  const torch::Tensor& joints, const torch::Tensor& weights, bool root_only = false);
 
-// The same solve on contiguous float64 buffers, for callers that already hold plain arrays:
-// rest [J*3], joints [N*J*3], weights [N*J] -> rotations [N*J*9] (row-major 3x3), trans [N*3]
-// and, when `positions` is not null, the joints' posed positions [N*J*3] (the FK of the
-// rotations and trans, which the walk computes anyway; with root_only only joint 0's is
-// set). `parents` must be in parent-first order (not checked here).
-void AnalyticJointIkFrames(const std::vector<int64_t>& parents, const double* rest, const double* joints,
-                           const double* weights, int64_t n, bool root_only, double* rotations, double* trans,
-                           double* positions = nullptr);
+// The raw runner for the tensor form: at::parallel_for over frames, 64 per task.
+FrameRangeRunner IntraOpFrameRunner();
 
 }  // namespace mdvae

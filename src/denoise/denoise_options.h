@@ -11,7 +11,7 @@
 #include <optional>
 #include <string>
 
-#include "denoise/inference_options.h"
+#include "config/inference_options.h"
 #include "denoise/joint_ik.h"
 #include "fitting/body_joint_fit.h"
 

@@ -1,7 +1,7 @@
 #include "denoise/denoise_result.h"
 
 #include "eval/smpl_params.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 
 namespace mdvae {
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "common/error.h"
-#include "geometry/rotation_kernels.h"
+#include "kernels/rotation_kernels.h"
 #include "motion/canonical_frame.h"
 #include "motion/motion_state.h"
 #include "motion/resample.h"

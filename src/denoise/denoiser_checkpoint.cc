@@ -7,9 +7,9 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
-#include "denoise/inference_options.h"
-#include "io/npz.h"
-#include "prior/dvae_config.h"
+#include "config/inference_options.h"
+#include "io_torch/npy_tensor.h"
+#include "config/dvae_config.h"
 
 namespace mdvae {
 

@@ -5,7 +5,7 @@
 
 #include <torch/torch.h>
 
-#include "denoise/denoiser_config.h"
+#include "config/denoiser_config.h"
 #include "denoise/motion_denoiser.h"
 
 namespace mdvae {

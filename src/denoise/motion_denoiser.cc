@@ -69,7 +69,7 @@ DenoiserOutput MotionDenoiserImpl::Forward(const DenoiserBatch& batch, bool samp
 }
 
 DenoiserOutput MotionDenoiserImpl::ForwardRegression(const DenoiserBatch& batch, int threads) const {
-  return regression_network()->Forward(batch, threads);
+  return RunRegressionNetwork(*regression_network(), batch, threads);
 }
 
 std::shared_ptr<const RegressionNetwork> MotionDenoiserImpl::regression_network() const {

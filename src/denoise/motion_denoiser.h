@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "denoise/denoiser_batch.h"
-#include "denoise/denoiser_config.h"
+#include "config/denoiser_config.h"
 #include "denoise/denoiser_networks.h"
 #include "prior/motion_dvae.h"
 

@@ -5,7 +5,7 @@
 
 #include "common/error.h"
 #include "motion/plausible_values.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/gap_fill.h"
 
 namespace mdvae {

@@ -5,7 +5,7 @@
 
 #include "common/error.h"
 #include "denoise/analytic_clip_states.h"
-#include "denoise/denoiser_config.h"
+#include "config/denoiser_config.h"
 #include "denoise/shape_from_joints.h"
 #include "geometry/rotations.h"
 #include "motion/gap_fill.h"

@@ -11,7 +11,7 @@
 
 #include "denoise/denoise_options.h"
 #include "denoise/denoise_result.h"
-#include "denoise/inference_options.h"
+#include "config/inference_options.h"
 #include "denoise/motion_denoiser.h"
 #include "denoise/observation.h"
 #include "denoise/observation_clip.h"

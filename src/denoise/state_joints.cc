@@ -6,11 +6,11 @@
 #include <vector>
 
 #include "common/error.h"
-#include "geometry/rotation_kernels.h"
+#include "kernels/rotation_kernels.h"
 #include "geometry/rotations.h"
 #include "motion/motion_state.h"
 #include "smpl/body_joint_kernels.h"
-#include "smpl/joint_chain_fk.h"
+#include "kernels/joint_chain_fk.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {

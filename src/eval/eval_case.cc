@@ -7,7 +7,7 @@
 
 #include "common/error.h"
 #include "eval/finite_points.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
 #include "motion/resample.h"
 #include "smpl/body_model.h"

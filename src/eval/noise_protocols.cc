@@ -6,7 +6,7 @@
 
 #include "common/error.h"
 #include "eval/position_error.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
 #include "smpl/body_model.h"
 #include "smpl/joint_names.h"

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "common/error.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
 #include "smpl/body_model.h"
 #include "smpl/joint_names.h"

@@ -11,7 +11,7 @@
 //                    + |t_{f-1} - 2 t_f + t_{f+1}|^2 / translation_sigma^2            (smoothness)
 //
 // theta axis-angle (joint 0 the world root orientation), t metres, p_j the joints of
-// PoseSkeletonJoints (smpl/joint_chain_fk.h), theta0 the start: the warm start turned by
+// PoseSkeletonJoints (kernels/joint_chain_fk.h), theta0 the start: the warm start turned by
 // SwingBonesOntoJoints (fitting/bone_swing_start.h) unless swing_start is off. The smoothness sigmas are
 // per frame^2: the options give them per s^2 and the clip's rate converts them.
 #pragma once

@@ -8,7 +8,7 @@
 #include <ceres/rotation.h>
 
 #include "fitting/body_skeleton.h"
-#include "smpl/joint_chain_fk.h"
+#include "kernels/joint_chain_fk.h"
 
 namespace mdvae {
 

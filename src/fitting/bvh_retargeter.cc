@@ -16,7 +16,7 @@
 #include "fitting/joint_map.h"
 #include "fitting/pose_fit.h"
 #include "fitting/shape_fit.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/resample.h"
 #include "smpl/body_model_data.h"
 #include "smpl/joint_names.h"

@@ -170,19 +170,6 @@ std::vector<uint8_t> FortranToC(const uint8_t* src, const std::vector<int64_t>& 
   return out;
 }
 
-torch::Dtype TorchDType(DType d) {
-  switch (d) {
-    case DType::kFloat32: return torch::kFloat;
-    case DType::kFloat64: return torch::kDouble;
-    case DType::kInt32: return torch::kInt;
-    case DType::kInt64: return torch::kLong;
-    case DType::kUInt8: return torch::kByte;
-    case DType::kBool: return torch::kBool;
-    default: break;
-  }
-  throw Error("NpyArray::ToTensor", "cannot make a tensor of a string array");
-}
-
 }  // namespace
 
 size_t DTypeItemSize(DType dtype) {
@@ -309,35 +296,62 @@ NpyArray ReadNpy(const std::string& path) { return ParseNpy(ReadFileToString(pat
 
 void WriteNpy(const std::string& path, const NpyArray& a) { WriteFileAtomically(path, SerializeNpy(a)); }
 
-torch::Tensor NpyArray::ToTensor() const {
-  const torch::Dtype dt = TorchDType(dtype);
-  if (data.size() != static_cast<size_t>(numel()) * DTypeItemSize(dtype)) {
-    throw MakeError("NpyArray::ToTensor", "array data has ", data.size(), " bytes, shape ", ShapeRepr(shape),
-                    " needs ", numel() * static_cast<int64_t>(DTypeItemSize(dtype)));
+namespace {
+
+template <typename T>
+std::vector<T> NumbersOf(const NpyArray& a, const std::string& where) {
+  if (a.dtype == DType::kUnicode || a.dtype == DType::kBytes) {
+    throw Error(where, "expected a number, found the string '" + a.text + "'");
   }
-  torch::Tensor t = torch::empty(shape, torch::TensorOptions().dtype(dt));
-  if (!data.empty()) std::memcpy(t.data_ptr(), data.data(), data.size());
-  return t;
+  const int64_t n = a.numel();
+  if (a.data.size() != static_cast<size_t>(n) * DTypeItemSize(a.dtype)) {
+    throw MakeError(where, "array data has ", a.data.size(), " bytes, shape ", ShapeRepr(a.shape), " needs ",
+                    n * static_cast<int64_t>(DTypeItemSize(a.dtype)));
+  }
+  std::vector<T> out(static_cast<size_t>(n));
+  const uint8_t* p = a.data.data();
+  const auto copy = [&](auto sample) {
+    using S = decltype(sample);
+    for (int64_t i = 0; i < n; ++i) {
+      S v;
+      std::memcpy(&v, p + i * sizeof(S), sizeof(S));
+      out[i] = static_cast<T>(v);
+    }
+  };
+  switch (a.dtype) {
+    case DType::kFloat32: copy(float{}); break;
+    case DType::kFloat64: copy(double{}); break;
+    case DType::kInt32: copy(int32_t{}); break;
+    case DType::kInt64: copy(int64_t{}); break;
+    case DType::kUInt8: case DType::kBool: copy(uint8_t{}); break;
+    default: break;
+  }
+  return out;
 }
 
-NpyArray NpyArray::FromTensor(const torch::Tensor& tensor) {
-  if (!tensor.defined()) throw Error("NpyArray::FromTensor", "undefined tensor");
+}  // namespace
+
+std::vector<double> NpyArray::ToDoubles(const std::string& where) const { return NumbersOf<double>(*this, where); }
+std::vector<float> NpyArray::ToFloats(const std::string& where) const { return NumbersOf<float>(*this, where); }
+
+NpyArray NpyArray::FromBytes(DType dtype, std::vector<int64_t> shape, const void* data) {
   NpyArray a;
-  switch (tensor.scalar_type()) {
-    case torch::kFloat: a.dtype = DType::kFloat32; break;
-    case torch::kDouble: a.dtype = DType::kFloat64; break;
-    case torch::kInt: a.dtype = DType::kInt32; break;
-    case torch::kLong: a.dtype = DType::kInt64; break;
-    case torch::kByte: a.dtype = DType::kUInt8; break;
-    case torch::kBool: a.dtype = DType::kBool; break;
-    default:
-      throw Error("NpyArray::FromTensor", std::string("unsupported tensor dtype ") +
-                                              c10::toString(tensor.scalar_type()));
-  }
-  const torch::Tensor t = tensor.detach().to(torch::kCPU).contiguous();
-  a.shape.assign(t.sizes().begin(), t.sizes().end());
-  a.data.resize(static_cast<size_t>(t.numel()) * DTypeItemSize(a.dtype));
-  if (!a.data.empty()) std::memcpy(a.data.data(), t.data_ptr(), a.data.size());
+  a.dtype = dtype;
+  a.shape = std::move(shape);
+  a.data.resize(static_cast<size_t>(a.numel()) * DTypeItemSize(dtype));
+  if (!a.data.empty()) std::memcpy(a.data.data(), data, a.data.size());
+  return a;
+}
+
+NpyArray NpyArray::FromDoubles(std::vector<int64_t> shape, const std::vector<double>& values) {
+  NpyArray a = FromBytes(DType::kFloat64, std::move(shape), values.data());
+  if (static_cast<size_t>(a.numel()) != values.size()) throw Error("NpyArray::FromDoubles", "shape and values differ");
+  return a;
+}
+
+NpyArray NpyArray::FromFloats(std::vector<int64_t> shape, const std::vector<float>& values) {
+  NpyArray a = FromBytes(DType::kFloat32, std::move(shape), values.data());
+  if (static_cast<size_t>(a.numel()) != values.size()) throw Error("NpyArray::FromFloats", "shape and values differ");
   return a;
 }
 

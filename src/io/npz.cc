@@ -16,12 +16,12 @@ const NpyArray& Npz::Get(const std::string& key) const {
   return it->second.array;
 }
 
-torch::Tensor Npz::Tensor(const std::string& key) const {
+const NpyArray& Npz::Numeric(const std::string& key) const {
   const NpyArray& a = Get(key);
   if (a.dtype == DType::kUnicode || a.dtype == DType::kBytes) {
     throw Error(Where(), "key '" + key + "' holds the string '" + a.text + "', not a numeric array");
   }
-  return a.ToTensor();
+  return a;
 }
 
 void Npz::Put(const std::string& key, Entry entry) {
@@ -30,8 +30,6 @@ void Npz::Put(const std::string& key, Entry entry) {
 }
 
 void Npz::Set(const std::string& key, NpyArray a) { Put(key, Entry{std::move(a), {}, {}}); }
-
-void Npz::Set(const std::string& key, const torch::Tensor& t) { Set(key, NpyArray::FromTensor(t)); }
 
 std::vector<std::string> Npz::Keys() const { return keys_; }
 

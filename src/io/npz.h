@@ -1,8 +1,8 @@
 // numpy .npz archives: an ordered map KEY -> NpyArray, stored as a zip of
 // KEY.npy entries (np.savez stores, np.savez_compressed deflates).
+// LibTorch-free (io/npy.h): Tensor and the tensor Set are templates defined through
+// io_torch/npy_tensor.h.
 #pragma once
-
-#include <torch/torch.h>
 
 #include <map>
 #include <string>
@@ -26,9 +26,18 @@ class Npz {
   // represent (e.g. dtype '<i2') is still listed by Has/Keys, is written back
   // unchanged by WriteNpz, and throws its "unsupported ..." error here.
   const NpyArray& Get(const std::string& key) const;
-  torch::Tensor Tensor(const std::string& key) const;  // Get(key).ToTensor()
+  // Get(key), refused with "<file>: key 'KEY' holds the string '...', not a numeric array"
+  // when it holds text.
+  const NpyArray& Numeric(const std::string& key) const;
+  template <typename T = at::Tensor>
+  T Tensor(const std::string& key) const {  // Numeric(key).ToTensor(); io_torch/npy_tensor.h
+    return Numeric(key).template ToTensor<T>();
+  }
   void Set(const std::string& key, NpyArray a);
-  void Set(const std::string& key, const torch::Tensor& t);
+  template <typename Tensor>
+  void Set(const std::string& key, const Tensor& t) {  // NpyArray::FromTensor; io_torch/npy_tensor.h
+    Set(key, NpyArray::FromTensor(t));
+  }
   std::vector<std::string> Keys() const;  // in file / insertion order
   const std::string& path() const { return path_; }
 

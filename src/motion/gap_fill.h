@@ -3,17 +3,16 @@
 // and after the last. The smoothing baseline, the denoiser's observation preparation, its
 // canonical-frame smoothing and the temporal fusion's residual bridge all fill with it, so a
 // gap means the same thing in each.
+// The tensor form; the fill itself is kernels/gap_fill.h (LibTorch-free).
 #pragma once
 
 #include <torch/torch.h>
 
 #include <cstdint>
 
-namespace mdvae {
+#include "kernels/gap_fill.h"
 
-// values [frames, points, 3] row-major, observed [frames, points]: every unobserved entry of
-// a point observed somewhere is filled in place; a point observed in no frame becomes NaN.
-void FillGapsLinear(double* values, const bool* observed, int64_t frames, int64_t points);
+namespace mdvae {
 
 // joints [N,J,3], observed [N,J] bool (undefined: every finite entry; a non-finite entry is
 // never observed). Returns the filled [N,J,3] float64 copy (FillGapsLinear). Throws

@@ -1,29 +1,17 @@
-// The Gaussian kernel in time: the denoiser's canonical-frame smoothing and temporal fusion,
-// and eval/'s smoothing baseline, all convolve with it. Along dimension 0 (frames), truncated
-// at truncate * sigma and renormalised at the clip's ends, so there is no padding bias
-// towards zero at either end.
+// The Gaussian kernel in time on tensors (motion/'s form of kernels/gaussian_kernel.h, where
+// the taps and the buffer form live, LibTorch-free): along dimension 0 (frames), truncated at
+// truncate * sigma and renormalised at the clip's ends.
 #pragma once
 
 #include <torch/torch.h>
 
-#include <cstdint>
-#include <vector>
+#include "kernels/gaussian_kernel.h"
 
 namespace mdvae {
-
-// The kernel half-width in sigmas that every caller uses unless it says otherwise.
-constexpr double kDefaultGaussianTruncate = 3.0;
-
-// The unnormalised taps exp(-k^2 / 2 sigma^2), k = -ceil(truncate sigma)..ceil(truncate sigma);
-// {1} for sigma 0.
-std::vector<double> GaussianTaps(double sigma_frames, double truncate);
 
 // Gaussian smoothing along dimension 0 of an [N, ...] tensor (every entry finite). Returns
 // float64, same shape.
 torch::Tensor GaussianSmoothFrames(const torch::Tensor& values, double sigma_frames,
                                    double truncate = kDefaultGaussianTruncate);
-// The same on a raw row-major buffer in [n, columns] -> out [n, columns] (out must not alias in).
-void GaussianSmoothRows(const double* in, int64_t n, int64_t columns, double sigma_frames, double truncate,
-                        double* out);
 
 }  // namespace mdvae

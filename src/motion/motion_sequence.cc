@@ -7,7 +7,7 @@
 #include "common/error.h"
 #include "motion/plausible_values.h"
 #include "geometry/shape_string.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 
 namespace mdvae {
 namespace {

@@ -1,8 +1,5 @@
-// The DVAE state x_t: one frame of motion as a flat vector of D = 201 numbers,
-//   trans (3, cm) | root_orient 6D (6, x kRotationScale) |
-//   pose_body 21 joints x 6D (126, x kRotationScale) | FK joints 0..21 (66, cm),
-// see motion/state_units.h for why these units. Other modules use StateLayout,
-// never literal offsets.
+// The DVAE state x_t as tensors: packing, unpacking and the states of a sequence. The layout
+// (StateLayout, D = 201) is kernels/state_layout.h.
 #pragma once
 
 #include <torch/torch.h>
@@ -10,31 +7,11 @@
 #include <cstdint>
 
 #include "motion/motion_sequence.h"
-#include "motion/state_units.h"
+#include "kernels/state_layout.h"
 
 namespace mdvae {
 
 class BodyModel;
-
-// One contiguous block of the last dimension of a state tensor.
-struct StateBlock {
-  int64_t offset;
-  int64_t size;
-  constexpr int64_t end() const { return offset + size; }
-  // x[..., offset : offset + size] (a view).
-  torch::Tensor Of(const torch::Tensor& x) const { return x.narrow(-1, offset, size); }
-};
-
-struct StateLayout {
-  static constexpr int64_t kNumPoseJoints = 21;   // pose_body: joints 1..21
-  static constexpr int64_t kNumJoints = 22;       // FK joint slots: joints 0..21
-  static constexpr StateBlock kTrans{0, 3};
-  static constexpr StateBlock kRootOrient{kTrans.end(), 6};
-  static constexpr StateBlock kPoseBody{kRootOrient.end(), 6 * kNumPoseJoints};
-  static constexpr StateBlock kJoints{kPoseBody.end(), 3 * kNumJoints};
-  static constexpr int64_t kDim = kJoints.end();  // 201
-};
-static_assert(StateLayout::kDim == 201, "state layout changed");
 
 // The state split back into its parts (leading shape [...] of the input).
 struct UnpackedState {

@@ -5,7 +5,7 @@
 
 #include "geometry/rotations.h"
 #include "motion/motion_state.h"
-#include "motion/state_units.h"
+#include "kernels/state_units.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {

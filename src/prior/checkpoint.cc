@@ -4,7 +4,7 @@
 #include <map>
 
 #include "common/error.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 
 namespace mdvae {
 namespace {

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "prior/adamax.h"
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 #include "prior/motion_dvae.h"
 
 namespace mdvae {

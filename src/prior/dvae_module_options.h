@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string>
 
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 
 namespace mdvae {
 

@@ -9,7 +9,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
 #include "motion/motion_state.h"
 #include "motion/resample.h"

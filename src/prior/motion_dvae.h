@@ -9,7 +9,7 @@
 
 #include <torch/torch.h>
 
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 #include "prior/dvae_decoder.h"
 #include "prior/dvae_encoder.h"
 

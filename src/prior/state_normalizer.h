@@ -1,5 +1,5 @@
 // Per-dimension standardisation of the DVAE state at the networks' inputs and
-// outputs. The state is in centimetre-like units (motion/state_units.h) so that
+// outputs. The state is in centimetre-like units (kernels/state_units.h) so that
 // sigma_x = 1 and the noise prior mean centimetres; raw values reach hundreds
 // of units, which saturates LSTM gates and makes the output layer crawl towards
 // them at Adamax's step size. So every network reads (x - mean) / std and the

@@ -15,7 +15,7 @@
 #include "common/error.h"
 #include "geometry/rotations.h"
 #include "motion/motion_state.h"
-#include "motion/state_units.h"
+#include "kernels/state_units.h"
 #include "common/progress_bar.h"
 #include "prior/training_schedule.h"
 #include "smpl/body_model.h"

@@ -25,7 +25,7 @@
 #include "prior/body_regulariser.h"
 #include "prior/checkpoint.h"
 #include "prior/distributed.h"
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 #include "prior/dvae_loss.h"
 #include "prior/motion_dvae.h"
 #include "prior/trainer_options.h"

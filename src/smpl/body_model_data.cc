@@ -2,7 +2,7 @@
 
 #include "common/error.h"
 #include "geometry/shape_string.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 
 namespace mdvae {
 namespace {

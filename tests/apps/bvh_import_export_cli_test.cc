@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "apps/cli_runner.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "test_support.h"
 
 namespace mdvae::testing {

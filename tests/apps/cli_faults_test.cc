@@ -10,7 +10,7 @@
 #include "common/atomic_file.h"
 #include "denoise/denoise_test_util.h"
 #include "denoise/observation.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "test_support.h"
 
 namespace mdvae::testing {

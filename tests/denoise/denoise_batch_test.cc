@@ -6,7 +6,7 @@
 #include "common/error.h"
 #include "denoise/denoise_test_util.h"
 #include "denoise/denoise.h"
-#include "denoise/inference_options.h"
+#include "config/inference_options.h"
 #include "denoise/state_joints.h"
 #include "denoise/temporal_fusion.h"
 #include "denoise/denoise_result_assembly.h"

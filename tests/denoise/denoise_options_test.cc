@@ -8,7 +8,7 @@
 #include "common/error.h"
 #include "denoise/denoise.h"
 #include "denoise/denoise_test_util.h"
-#include "denoise/inference_options.h"
+#include "config/inference_options.h"
 #include "test_support.h"
 
 namespace mdvae {

@@ -19,7 +19,7 @@
 #include "common/blas_threads.h"
 #include "denoise/denoise.h"
 #include "denoise/denoiser_checkpoint.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {

@@ -6,7 +6,7 @@
 #include "denoise/denoise.h"
 #include "denoise/denoiser_checkpoint.h"
 #include "eval/smpl_params.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "../eval/eval_test_helpers.h"
 
 namespace mdvae {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "denoise/denoiser_config.h"
+#include "config/denoiser_config.h"
 #include "denoise_test_util.h"
 #include "test_support.h"
 

@@ -4,7 +4,7 @@
 
 #include "common/error.h"
 #include "denoise/denoise_test_util.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/windows.h"
 #include "test_support.h"
 

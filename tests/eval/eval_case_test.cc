@@ -10,7 +10,7 @@
 #include "eval/eval_report.h"
 #include "eval/noise_protocols.h"
 #include "eval_test_helpers.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "test_support.h"
 
 namespace mdvae {

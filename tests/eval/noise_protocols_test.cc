@@ -7,7 +7,7 @@
 #include "eval/noise_protocols.h"
 #include "eval/position_error.h"
 #include "eval_test_helpers.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "test_support.h"
 
 namespace mdvae {

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "test_support.h"
 
 // [README: denoise a clip]

@@ -9,7 +9,7 @@
 #include "bvh/bvh_clip.h"
 #include "bvh/bvh_skeleton_guess.h"
 #include "common/error.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
 #include "smpl/joint_names.h"
 #include "smpl/open_body.h"

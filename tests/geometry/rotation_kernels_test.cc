@@ -1,4 +1,4 @@
-#include "geometry/rotation_kernels.h"
+#include "kernels/rotation_kernels.h"
 
 #include <gtest/gtest.h>
 

@@ -3,8 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "io/npy.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "io/zip_archive.h"
 #include "io_test_helpers.h"
 

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "io/zip_archive.h"
 #include "io_test_helpers.h"
 

@@ -3,9 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "io/npy.h"
+#include "io_torch/npy_tensor.h"
 #include "io/npy_header.h"
-#include "io/npz.h"
 #include "io/zip_archive.h"
 #include "io_test_helpers.h"
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion_test_helpers.h"
 #include "test_support.h"
 

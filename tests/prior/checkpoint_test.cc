@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "common/atomic_file.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "prior/dvae_loss.h"
 #include "motion/motion_test_helpers.h"
 #include "prior/prior_test_util.h"

@@ -1,11 +1,11 @@
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
-#include "prior/flat_json.h"
+#include "config/flat_json.h"
 #include "test_support.h"
 
 namespace mdvae {

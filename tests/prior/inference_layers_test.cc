@@ -1,8 +1,9 @@
-#include "prior/inference_layers.h"
+#include "nn/inference_layers.h"
 
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "prior/inference_weights.h"
 #include "prior/mlp.h"
 
 namespace mdvae {
@@ -40,7 +41,7 @@ TEST(InferenceLinear, ColumnSlicesOutputRangesAndAccumulationMatchTorch) {
   for (int64_t rows : {1, 5}) {
     const auto x = torch::randn({rows, 4});
     // Columns 3..6 of the weight: the share of an input concatenated at offset 3.
-    const InferenceLinear part(w, b, 3, 4);
+    const InferenceLinear part(WeightArrayOf(w), WeightArrayOf(b), 3, 4);
     std::vector<float> y = ToBuffer(torch::full({rows, 12}, 2.0f));
     part.ApplyOutputs(ToBuffer(x).data(), rows, 4, y.data(), 12, true, 5, 9);  // outputs 5..8 only
     auto want = torch::full({rows, 12}, 2.0f);
@@ -52,8 +53,8 @@ TEST(InferenceLinear, ColumnSlicesOutputRangesAndAccumulationMatchTorch) {
 TEST(InferenceMlp, MatchesTheLibTorchMlp) {
   torch::manual_seed(2);
   Mlp mlp(MlpOptions(7, 5).hidden(32));
-  NamedTensors t;
-  for (const auto& p : mlp->named_parameters()) t.emplace("head." + p.key(), p.value());
+  NamedWeights t;
+  for (const auto& p : mlp->named_parameters()) t.emplace("head." + p.key(), WeightArrayOf(p.value()));
   const InferenceMlp copy(t, "head.");
   for (int64_t rows : {1, 6}) {
     const auto x = torch::randn({rows, 7}) * 3;
@@ -67,7 +68,8 @@ TEST(InferenceMlp, MatchesTheLibTorchMlp) {
 TEST(InferenceLstm, StepMatchesLstmCellWithAndWithoutTheInputProduct) {
   torch::manual_seed(3);
   torch::nn::LSTMCell cell(6, 8);
-  const InferenceLstm copy(cell->weight_ih, cell->weight_hh, cell->bias_ih, cell->bias_hh);
+  const InferenceLstm copy(WeightArrayOf(cell->weight_ih), WeightArrayOf(cell->weight_hh), WeightArrayOf(cell->bias_ih),
+                          WeightArrayOf(cell->bias_hh));
   const int64_t B = 3;
   const auto x = torch::randn({B, 6}), h = torch::randn({B, 8}), c = torch::randn({B, 8});
   torch::NoGradGuard no_grad;
@@ -84,8 +86,8 @@ TEST(InferenceLstm, StepMatchesLstmCellWithAndWithoutTheInputProduct) {
 }
 
 TEST(InferenceLinear, RefusesColumnsOutsideTheWeight) {
-  EXPECT_THROW(InferenceLinear(torch::zeros({4, 6}), torch::Tensor(), 4, 3), Error);
-  EXPECT_THROW(InferenceLinear(torch::zeros({4, 6}), torch::zeros({5})), Error);
+  EXPECT_THROW(InferenceLinear(WeightArrayOf(torch::zeros({4, 6})), WeightArray(), 4, 3), Error);
+  EXPECT_THROW(InferenceLinear(WeightArrayOf(torch::zeros({4, 6})), WeightArrayOf(torch::zeros({5}))), Error);
 }
 
 }  // namespace

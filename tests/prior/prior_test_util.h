@@ -5,7 +5,7 @@
 
 #include <torch/torch.h>
 
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 
 namespace mdvae::prior_test {
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "prior/checkpoint.h"
 #include "prior/motion_dvae.h"
 #include "prior/prior_test_util.h"

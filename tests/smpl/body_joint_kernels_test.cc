@@ -1,5 +1,5 @@
 #include "smpl/body_joint_kernels.h"
-#include "smpl/joint_chain_fk.h"
+#include "kernels/joint_chain_fk.h"
 
 #include <gtest/gtest.h>
 

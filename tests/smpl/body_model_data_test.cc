@@ -5,7 +5,7 @@
 #include <functional>
 
 #include "common/error.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "smpl/body_model.h"
 #include "smpl/joint_names.h"
 #include "test_support.h"

@@ -1,4 +1,4 @@
-#include "prior/dvae_config.h"
+#include "config/dvae_config.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -8,7 +8,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
-#include "prior/flat_json.h"
+#include "config/flat_json.h"
 
 #ifndef MDVAE_SOURCE_DIR
 #define MDVAE_SOURCE_DIR "."

@@ -5,25 +5,22 @@
 // spends more time dispatching and allocating for each than the arithmetic takes (the bare
 // cpu-size forward took 7 ms of a 11 ms clip). These classes hold no state between calls, so
 // one copy may serve many threads at once. Row-major buffers throughout: row r of a
-// [rows, n] buffer starts at r * stride.
+// [rows, n] buffer starts at r * stride. LibTorch-free: built from WeightArrays
+// (nn/weight_array.h), which prior/inference_weights.h makes from LibTorch modules and the
+// runtime reads from a checkpoint.
 #pragma once
 
-#include <torch/torch.h>
-
 #include <string>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "common/thread_team.h"
+#include "nn/weight_array.h"
 
 namespace mdvae {
 
-// Parameters and buffers by their full names (Module::named_parameters / named_buffers).
-using NamedTensors = std::unordered_map<std::string, torch::Tensor>;
-NamedTensors NamedTensorsOf(const torch::nn::Module& module);
-// The tensor called `name`; throws mdvae::Error naming it when absent.
-const torch::Tensor& TensorNamed(const NamedTensors& tensors, const std::string& name);
+// prior/mlp.h's GroupNorm group count (the seed's MLP).
+constexpr int64_t kInferenceMlpGroups = 16;
 
 // One member's share of a layer when a ThreadTeam splits it: contiguous blocks of the outputs
 // (whole GroupNorm groups, whole LSTM units), then a barrier. The default is the whole layer
@@ -43,7 +40,7 @@ class InferenceLinear {
   InferenceLinear() = default;
   // weight [out, in] and bias [out] (or undefined); only the columns [first_column,
   // first_column + columns) of weight when columns >= 0 (a part of a concatenated input).
-  InferenceLinear(const torch::Tensor& weight, const torch::Tensor& bias, int64_t first_column = 0,
+  InferenceLinear(const WeightArray& weight, const WeightArray& bias, int64_t first_column = 0,
                   int64_t columns = -1);
 
   // y = x W^T + b (accumulate: y += x W^T + b) for `rows` rows; x rows are ldx apart, y rows ldy.
@@ -70,7 +67,7 @@ class InferenceLinear {
 class InferenceGroupNormRelu {
  public:
   InferenceGroupNormRelu() = default;
-  InferenceGroupNormRelu(const torch::Tensor& weight, const torch::Tensor& bias, int64_t groups, double eps);
+  InferenceGroupNormRelu(const WeightArray& weight, const WeightArray& bias, int64_t groups, double eps);
   // Channels [begin, end) only (whole groups).
   void Apply(float* x, int64_t rows, int64_t begin, int64_t end) const;
   int64_t group_width() const { return channels_ / groups_; }
@@ -81,11 +78,11 @@ class InferenceGroupNormRelu {
   std::vector<float> weight_, bias_;
 };
 
-// prior/mlp.h's Mlp, read from the tensors named prefix + "hidden1.weight" etc.
+// prior/mlp.h's Mlp, read from the weights named prefix + "hidden1.weight" etc.
 class InferenceMlp {
  public:
   InferenceMlp() = default;
-  InferenceMlp(const NamedTensors& tensors, const std::string& prefix);
+  InferenceMlp(const NamedWeights& weights, const std::string& prefix);
 
   // x [rows, in] -> y [rows, out]; first and second are [rows, hidden] work buffers (shared
   // by the team when split). Returns after the share's last barrier: y is complete.
@@ -106,7 +103,7 @@ class InferenceMlp {
   int64_t out() const { return output_.out(); }
 
  private:
-  torch::Tensor first_weight_, first_bias_;  // kept for FirstLayerPart
+  WeightArray first_weight_, first_bias_;  // kept for FirstLayerPart
   InferenceLinear hidden1_, hidden2_, output_;
   InferenceGroupNormRelu norm1_, norm2_;
 };
@@ -116,8 +113,9 @@ class InferenceMlp {
 class InferenceLstm {
  public:
   InferenceLstm() = default;
-  InferenceLstm(const torch::Tensor& weight_ih, const torch::Tensor& weight_hh, const torch::Tensor& bias_ih,
-                const torch::Tensor& bias_hh);
+  // Either bias may be empty (absent).
+  InferenceLstm(const WeightArray& weight_ih, const WeightArray& weight_hh, const WeightArray& bias_ih,
+                const WeightArray& bias_hh);
 
   // gates [rows, 4H] = x W_ih^T + b_ih + b_hh: every step's input product at once (x rows
   // ldx apart). Returns after the share's barrier.

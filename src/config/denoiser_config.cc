@@ -1,11 +1,11 @@
-#include "denoise/denoiser_config.h"
+#include "config/denoiser_config.h"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 
 #include "common/error.h"
-#include "denoise/inference_options.h"
+#include "config/inference_options.h"
 
 namespace mdvae {
 

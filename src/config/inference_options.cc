@@ -1,9 +1,9 @@
-#include "denoise/inference_options.h"
+#include "config/inference_options.h"
 
 #include <cmath>
 
 #include "common/error.h"
-#include "motion/state_units.h"
+#include "kernels/state_units.h"
 
 namespace mdvae {
 

@@ -1,4 +1,4 @@
-#include "prior/flat_json.h"
+#include "config/flat_json.h"
 
 #include <cmath>
 #include <cstdio>

@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "denoise/denoiser_config.h"
-#include "denoise/temporal_fusion.h"
+#include "config/denoiser_config.h"
+#include "kernels/temporal_fusion.h"
 
 namespace mdvae {
 

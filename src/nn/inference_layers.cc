@@ -1,4 +1,4 @@
-#include "prior/inference_layers.h"
+#include "nn/inference_layers.h"
 
 #include <Eigen/Core>
 
@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "common/error.h"
-#include "prior/mlp.h"
 
 // The Fortran BLAS interface (every BLAS has it; LibTorch calls the same symbols, which the
 // programs bind to OpenBLAS first: cmake/MdvaeTargets.cmake).
@@ -23,11 +22,6 @@ namespace {
 
 using ArrayMap = Eigen::Map<Eigen::ArrayXf>;
 
-std::vector<float> FloatCopy(const torch::Tensor& t) {
-  const torch::Tensor c = t.detach().to(torch::kCPU, torch::kFloat32).contiguous();
-  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
-}
-
 }  // namespace
 
 std::pair<int64_t, int64_t> WorkShare::Range(int64_t n, int64_t align) const {
@@ -36,33 +30,24 @@ std::pair<int64_t, int64_t> WorkShare::Range(int64_t n, int64_t align) const {
   return {edge(rank), edge(rank + 1)};
 }
 
-NamedTensors NamedTensorsOf(const torch::nn::Module& module) {
-  NamedTensors out;
-  for (const auto& p : module.named_parameters()) out.emplace(p.key(), p.value());
-  for (const auto& b : module.named_buffers()) out.emplace(b.key(), b.value());
-  return out;
-}
-
-const torch::Tensor& TensorNamed(const NamedTensors& tensors, const std::string& name) {
-  const auto it = tensors.find(name);
-  if (it == tensors.end()) throw MakeError("inference network", "no tensor named '", name, "'");
-  return it->second;
-}
-
-InferenceLinear::InferenceLinear(const torch::Tensor& weight, const torch::Tensor& bias, int64_t first_column,
+InferenceLinear::InferenceLinear(const WeightArray& weight, const WeightArray& bias, int64_t first_column,
                                  int64_t columns) {
-  if (weight.dim() != 2) throw MakeError("InferenceLinear", "weight must be 2-d, got ", weight.sizes());
-  const int64_t width = columns < 0 ? weight.size(1) - first_column : columns;
-  if (first_column < 0 || width <= 0 || first_column + width > weight.size(1)) {
-    throw MakeError("InferenceLinear", "columns [", first_column, ", ", first_column + width, ") outside [0, ",
-                    weight.size(1), ")");
+  if (weight.dim() != 2) throw MakeError("InferenceLinear", "weight must be 2-d, got ", weight.ShapeText());
+  const int64_t cols = weight.size(1);
+  const int64_t width = columns < 0 ? cols - first_column : columns;
+  if (first_column < 0 || width <= 0 || first_column + width > cols) {
+    throw MakeError("InferenceLinear", "columns [", first_column, ", ", first_column + width, ") outside [0, ", cols,
+                    ")");
   }
   out_ = weight.size(0);
   in_ = width;
-  weight_ = FloatCopy(weight.narrow(1, first_column, width));
-  if (bias.defined()) {
+  weight_.resize(static_cast<size_t>(out_ * in_));
+  for (int64_t r = 0; r < out_; ++r) {
+    std::copy_n(weight.values.data() + r * cols + first_column, in_, weight_.data() + r * in_);
+  }
+  if (!bias.empty()) {
     if (bias.numel() != out_) throw MakeError("InferenceLinear", "bias has ", bias.numel(), " entries, not ", out_);
-    bias_ = FloatCopy(bias);
+    bias_ = bias.values;
   }
 }
 
@@ -89,10 +74,10 @@ void InferenceLinear::ApplyOutputs(const float* x, int64_t rows, int64_t ldx, fl
   sgemm_("T", "N", &out, &n, &in, &one, w, &in, x, &lx, &one, y, &ly);
 }
 
-InferenceGroupNormRelu::InferenceGroupNormRelu(const torch::Tensor& weight, const torch::Tensor& bias,
+InferenceGroupNormRelu::InferenceGroupNormRelu(const WeightArray& weight, const WeightArray& bias,
                                                int64_t groups, double eps)
-    : groups_(groups), channels_(weight.numel()), eps_(static_cast<float>(eps)), weight_(FloatCopy(weight)),
-      bias_(FloatCopy(bias)) {
+    : groups_(groups), channels_(weight.numel()), eps_(static_cast<float>(eps)), weight_(weight.values),
+      bias_(bias.values) {
   if (groups <= 0 || channels_ % groups != 0 || bias.numel() != channels_) {
     throw MakeError("InferenceGroupNormRelu", channels_, " channels in ", groups, " groups with ", bias.numel(),
                     " biases");
@@ -113,20 +98,20 @@ void InferenceGroupNormRelu::Apply(float* x, int64_t rows, int64_t begin, int64_
   }
 }
 
-InferenceMlp::InferenceMlp(const NamedTensors& t, const std::string& prefix) {
-  const auto get = [&](const std::string& name) -> const torch::Tensor& { return TensorNamed(t, prefix + name); };
-  first_weight_ = get("hidden1.weight").detach();
-  first_bias_ = get("hidden1.bias").detach();
+InferenceMlp::InferenceMlp(const NamedWeights& t, const std::string& prefix) {
+  const auto get = [&](const std::string& name) -> const WeightArray& { return WeightNamed(t, prefix + name); };
+  first_weight_ = get("hidden1.weight");
+  first_bias_ = get("hidden1.bias");
   hidden1_ = InferenceLinear(first_weight_, first_bias_);
   hidden2_ = InferenceLinear(get("hidden2.weight"), get("hidden2.bias"));
   output_ = InferenceLinear(get("output.weight"), get("output.bias"));
   // torch::nn::GroupNorm's default eps; the group count is the MLP's (prior/mlp.h).
-  norm1_ = InferenceGroupNormRelu(get("norm1.weight"), get("norm1.bias"), kMlpGroupNormGroups, 1e-5);
-  norm2_ = InferenceGroupNormRelu(get("norm2.weight"), get("norm2.bias"), kMlpGroupNormGroups, 1e-5);
+  norm1_ = InferenceGroupNormRelu(get("norm1.weight"), get("norm1.bias"), kInferenceMlpGroups, 1e-5);
+  norm2_ = InferenceGroupNormRelu(get("norm2.weight"), get("norm2.bias"), kInferenceMlpGroups, 1e-5);
 }
 
 InferenceLinear InferenceMlp::FirstLayerPart(int64_t first, int64_t width, bool with_bias) const {
-  return InferenceLinear(first_weight_, with_bias ? first_bias_ : torch::Tensor(), first, width);
+  return InferenceLinear(first_weight_, with_bias ? first_bias_ : WeightArray(), first, width);
 }
 
 void InferenceMlp::Forward(const float* x, int64_t rows, float* y, float* first, float* second,
@@ -151,17 +136,18 @@ void InferenceMlp::FromFirstLayer(float* pre, int64_t rows, float* y, float* sec
   share.Sync();
 }
 
-InferenceLstm::InferenceLstm(const torch::Tensor& weight_ih, const torch::Tensor& weight_hh,
-                             const torch::Tensor& bias_ih, const torch::Tensor& bias_hh)
-    : hidden_(weight_hh.size(1)),
-      input_(weight_ih, bias_ih.defined() && bias_hh.defined() ? (bias_ih + bias_hh).detach()
-                        : bias_ih.defined()                    ? bias_ih
-                                                               : bias_hh),
-      recurrent_(weight_hh, torch::Tensor()) {
-  if (weight_ih.size(0) != 4 * hidden_ || weight_hh.size(0) != 4 * hidden_) {
-    throw MakeError("InferenceLstm", "weights ", weight_ih.sizes(), " and ", weight_hh.sizes(),
+InferenceLstm::InferenceLstm(const WeightArray& weight_ih, const WeightArray& weight_hh,
+                             const WeightArray& bias_ih, const WeightArray& bias_hh) {
+  if (weight_ih.dim() != 2 || weight_hh.dim() != 2 || weight_ih.size(0) != 4 * weight_hh.size(1) ||
+      weight_hh.size(0) != 4 * weight_hh.size(1)) {
+    throw MakeError("InferenceLstm", "weights ", weight_ih.ShapeText(), " and ", weight_hh.ShapeText(),
                     " are not [4H, in] and [4H, H]");
   }
+  hidden_ = weight_hh.size(1);
+  input_ = InferenceLinear(weight_ih, !bias_ih.empty() && !bias_hh.empty() ? SumOf(bias_ih, bias_hh)
+                                      : !bias_ih.empty()                    ? bias_ih
+                                                                            : bias_hh);
+  recurrent_ = InferenceLinear(weight_hh, WeightArray());
 }
 
 void InferenceLstm::InputGates(const float* x, int64_t rows, int64_t ldx, float* gates, const WorkShare& share) const {

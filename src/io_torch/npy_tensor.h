@@ -1,0 +1,21 @@
+// NpyArray <-> LibTorch tensors: the definition io/npy.h's conversions need for at::Tensor
+// (= torch::Tensor). io/ itself stays LibTorch-free (the runtime reads npz files without
+// LibTorch); every file that calls NpyArray::ToTensor / FromTensor, Npz::Tensor or
+// Npz::Set with a tensor includes this header.
+#pragma once
+
+#include <torch/torch.h>
+
+#include "io_torch/npy_tensor.h"
+
+namespace mdvae {
+
+template <>
+struct NpyTensorConversion<at::Tensor> {
+  // Numeric dtypes; copies. Throws mdvae::Error("NpyArray::ToTensor: ...") for a string array.
+  static at::Tensor ToTensor(const NpyArray& a);
+  // float32/64, int32/64, uint8, bool; copies. Throws for an undefined tensor or another dtype.
+  static NpyArray FromTensor(const at::Tensor& t);
+};
+
+}  // namespace mdvae
