@@ -43,6 +43,11 @@ mdvae_module(kernels LEAN DEPS mdvae_common)
 mdvae_module(config LEAN DEPS mdvae_common)
 # nn/ calls sgemm_/sgemv_ itself (the lean regression network).
 mdvae_module(nn LEAN DEPS mdvae_common mdvae_config BLAS::BLAS)
+# bodyfit/ fits body parameters to joint targets with Ceres (the export fit, retargeting's costs).
+mdvae_module(bodyfit LEAN DEPS mdvae_common mdvae_kernels Ceres::ceres)
+# runtime/ is regression-mode denoising end to end without LibTorch (mdvae-denoise runs it;
+# denoise/ calls its shared stages).
+mdvae_module(runtime LEAN DEPS mdvae_common mdvae_io mdvae_kernels mdvae_config mdvae_nn mdvae_bodyfit)
 # The LibTorch side: io_torch converts npy arrays to tensors for every module below.
 mdvae_module(io_torch DEPS mdvae_io)
 mdvae_module(geometry DEPS mdvae_common mdvae_kernels)
@@ -50,23 +55,28 @@ mdvae_module(smpl DEPS mdvae_io_torch mdvae_geometry mdvae_kernels)
 mdvae_module(bvh NO_PCH DEPS mdvae_common mdvae_geometry)
 mdvae_module(motion DEPS mdvae_io_torch mdvae_geometry mdvae_smpl mdvae_kernels)
 # fitting/ fits a body to targets (mocap retargeting, the parameter fit of an export).
-mdvae_module(fitting DEPS mdvae_smpl mdvae_bvh mdvae_motion Ceres::ceres)
+mdvae_module(fitting DEPS mdvae_bodyfit mdvae_smpl mdvae_bvh mdvae_motion Ceres::ceres)
 mdvae_module(prior DEPS mdvae_motion mdvae_smpl mdvae_nn mdvae_config)
 mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
 # denoise/ holds every denoising mode (the optimisation mode solves with Ceres) and fits the
 # exported parameters with fitting/.
 mdvae_module(denoise DEPS mdvae_fitting mdvae_eval mdvae_prior mdvae_motion mdvae_smpl mdvae_nn mdvae_config
-             mdvae_kernels Ceres::ceres)
+             mdvae_kernels mdvae_runtime Ceres::ceres)
 
 # One library target for users of the project.
 add_library(mdvae_lib INTERFACE)
 target_link_libraries(mdvae_lib INTERFACE
-  mdvae_common mdvae_io mdvae_kernels mdvae_config mdvae_nn mdvae_io_torch mdvae_geometry mdvae_smpl
+  mdvae_common mdvae_io mdvae_kernels mdvae_config mdvae_nn mdvae_bodyfit mdvae_runtime mdvae_io_torch mdvae_geometry mdvae_smpl
   mdvae_bvh mdvae_motion mdvae_fitting mdvae_prior mdvae_eval mdvae_denoise)
 
 file(GLOB MDVAE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/mdvae/*.cc)
 mdvae_executable(mdvae ${MDVAE_APP_SOURCES} LIBS mdvae_lib)
 set_target_properties(mdvae PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# mdvae-denoise: `mdvae denoise --mode regression` in a process that never loads LibTorch
+# (docs/denoising.md "Runtime"); LEAN, so it cannot link a LibTorch module by mistake.
+file(GLOB MDVAE_RUNTIME_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/mdvae-denoise/*.cc)
+mdvae_executable(mdvae-denoise LEAN ${MDVAE_RUNTIME_APP_SOURCES} LIBS mdvae_runtime gflags)
+set_target_properties(mdvae-denoise PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(MDVAE_BUILD_TESTS)
   enable_testing()

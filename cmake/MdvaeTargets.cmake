@@ -104,12 +104,19 @@ function(mdvae_test_program)
   file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*/*.cc)
   mdvae_executable(mdvae_tests ${srcs} ${PROJECT_SOURCE_DIR}/tests/test_support.cc
                    LIBS mdvae_lib GTest::gtest GTest::gtest_main GTest::gmock)
-  target_compile_definitions(mdvae_tests PRIVATE MDVAE_BINARY="$<TARGET_FILE:mdvae>")
-  add_dependencies(mdvae_tests mdvae)
+  target_compile_definitions(mdvae_tests PRIVATE MDVAE_BINARY="$<TARGET_FILE:mdvae>"
+                             MDVAE_DENOISE_BINARY="$<TARGET_FILE:mdvae-denoise>")
+  add_dependencies(mdvae_tests mdvae mdvae-denoise)
   target_include_directories(mdvae_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   # The library PCH serves the tests too (GoogleTest's -DGTEST_HAS_PTHREAD does not touch
   # the precompiled headers): a second ~600 MB PCH costs more than parsing gtest per batch.
   set_target_properties(mdvae_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   gtest_discover_tests(mdvae_tests DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  # The LEAN modules' promise, checked on every ctest run: no file of theirs includes a
+  # LibTorch header (directly; what they include is LEAN too, which this checks as well).
+  get_property(lean GLOBAL PROPERTY MDVAE_LEAN_MODULES)
+  add_test(NAME LeanModules.IncludeNoLibTorchHeader
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DMODULES=${lean}"
+                   -DAPPS=apps/mdvae-denoise -P ${PROJECT_SOURCE_DIR}/cmake/check_lean_modules.cmake)
 endfunction()

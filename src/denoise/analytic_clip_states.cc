@@ -5,10 +5,8 @@
 
 #include "common/error.h"
 #include "denoise/analytic_joint_ik.h"
-#include "motion/gap_fill.h"
-#include "motion/gaussian_kernel.h"
-#include "motion/motion_state.h"
-#include "kernels/state_units.h"
+#include "kernels/clip_states.h"
+#include "kernels/state_layout.h"
 #include "smpl/body_joint_kernels.h"
 #include "smpl/body_model.h"
 
@@ -50,14 +48,10 @@ std::vector<double> Float64Values(const torch::Tensor& t) {
   return std::vector<double>(d.data_ptr<double>(), d.data_ptr<double>() + d.numel());
 }
 
-// x as the body's dtype holds it.
-double InBodyDtype(bool to_float, double x) { return to_float ? static_cast<double>(static_cast<float>(x)) : x; }
-
-// Gaussian smoothing of every column of values [n, C] (GaussianSmoothFrames' sums in its order).
-std::vector<double> SmoothColumns(const std::vector<double>& values, int64_t n, int64_t C, double sigma) {
-  std::vector<double> out(values.size());
-  GaussianSmoothRows(values.data(), n, C, sigma, kDefaultGaussianTruncate, out.data());
-  return out;
+// [K] float64 values of a betas tensor ([K], [1,K] or undefined / empty: none).
+std::vector<double> BetaValues(const torch::Tensor& betas) {
+  if (!betas.defined() || betas.numel() == 0) return {};
+  return Float64Values(betas.reshape({-1}));
 }
 
 }  // namespace
@@ -66,43 +60,11 @@ torch::Tensor AnalyticIkStates(const BodyModel& body, const torch::Tensor& joint
                                const torch::Tensor& betas) {
   CheckClipIkInput(body, joints, weights);
   const int64_t n = joints.size(0);
-  const bool to_float = body.dtype() == torch::kFloat32;
-  const RestJointBasis basis = MakeRestJointBasis(body, kIkJoints);
-  const std::vector<double> rest = RestJointsAt(basis, betas);
-  // FitJointsIk hands the IK (joints in the body's dtype * 100) / 100.
-  std::vector<double> y = Float64Values(joints);
-  for (double& v : y) {
-    if (to_float) {
-      float f = static_cast<float>(v);
-      f = f * 100.0f;
-      f = f / 100.0f;
-      v = f;
-    } else {
-      v = v * 100.0 / 100.0;
-    }
-  }
-  const std::vector<double> w = IkWeights(body, weights);
-  std::vector<double> rot(static_cast<size_t>(n * kIkJoints * 9)), trans(static_cast<size_t>(n * 3)),
-      pos(static_cast<size_t>(n * kIkJoints * 3));
-  AnalyticJointIkFrames(basis.parents, rest.data(), y.data(), w.data(), n, false, rot.data(), trans.data(),
-                        pos.data(), IntraOpFrameRunner());
+  const std::vector<double> y = Float64Values(joints), w = IkWeights(body, weights), b = BetaValues(betas);
+  const std::vector<float> x = AnalyticIkStateFrames(MakeRestJointBasis(body, kIkJoints), y.data(), w.data(), n,
+                                                     b.data(), static_cast<int64_t>(b.size()), IntraOpFrameRunner());
   torch::Tensor states = torch::empty({n, StateLayout::kDim}, torch::kFloat32);
-  float* x = states.data_ptr<float>();
-  for (int64_t f = 0; f < n; ++f, x += StateLayout::kDim) {
-    for (int d = 0; d < 3; ++d) x[StateLayout::kTrans.offset + d] = static_cast<float>(trans[3 * f + d] * kStateUnitsPerMetre);
-    for (int64_t j = 0; j < kIkJoints; ++j) {
-      const double* R = rot.data() + 9 * (f * kIkJoints + j);
-      float* r6 = x + (j == 0 ? StateLayout::kRootOrient.offset : StateLayout::kPoseBody.offset + 6 * (j - 1));
-      for (int i = 0; i < 3; ++i) {
-        r6[i] = static_cast<float>(R[3 * i] * kRotationScale);
-        r6[3 + i] = static_cast<float>(R[3 * i + 1] * kRotationScale);
-      }
-      for (int d = 0; d < 3; ++d) {
-        x[StateLayout::kJoints.offset + 3 * j + d] =
-            static_cast<float>(pos[3 * (f * kIkJoints + j) + d] * kStateUnitsPerMetre);
-      }
-    }
-  }
+  std::copy(x.begin(), x.end(), states.data_ptr<float>());
   return states;
 }
 
@@ -110,47 +72,10 @@ std::vector<CanonicalTransform> SmoothedRootCanonicalTransforms(const BodyModel&
                                                                 const torch::Tensor& weights,
                                                                 const torch::Tensor& betas, double sigma_frames) {
   CheckClipIkInput(body, joints, weights);
-  if (!(sigma_frames > 0)) throw MakeError("GaussianSmoothJoints", "sigma_frames must be > 0, got ", sigma_frames);
-  const int64_t n = joints.size(0), C = kIkJoints * 3;
-  const std::vector<double> y = Float64Values(joints);
-  const std::vector<double> w = IkWeights(body, weights);
-  // GaussianSmoothJoints' fill: nothing to do when every joint is observed (finite, weight
-  // > 0) in all frames or in none (the usual case: the clip's weights are per joint); a joint
-  // observed in none is NaN there.
-  std::vector<char> observed(static_cast<size_t>(n * kIkJoints));
-  std::vector<int64_t> count(kIkJoints, 0);
-  for (int64_t i = 0; i < n * kIkJoints; ++i) {
-    observed[i] = w[i] != 0 && std::isfinite(y[3 * i]) && std::isfinite(y[3 * i + 1]) && std::isfinite(y[3 * i + 2]);
-    count[i % kIkJoints] += observed[i];
-  }
-  std::vector<double> filled;
-  if (std::all_of(count.begin(), count.end(), [&](int64_t c) { return c == 0 || c == n; })) {
-    filled = y;
-    for (int64_t i = 0; i < n * kIkJoints; ++i) {
-      if (!observed[i]) std::fill_n(filled.begin() + 3 * i, 3, NAN);
-    }
-  } else {
-    filled = Float64Values(InterpolateMissingJoints(joints, weights));
-  }
-  std::vector<double> smoothed = SmoothColumns(filled, n, C, sigma_frames);
-  // Never-observed joints keep their values; then the IK's input in the body's dtype.
-  const bool to_float = body.dtype() == torch::kFloat32;
-  for (size_t i = 0; i < smoothed.size(); ++i) {
-    smoothed[i] = InBodyDtype(to_float, std::isfinite(smoothed[i]) ? smoothed[i] : y[i]);
-  }
-  const RestJointBasis basis = MakeRestJointBasis(body, kIkJoints);
-  const std::vector<double> rest = RestJointsAt(basis, betas);
-  std::vector<double> rot(static_cast<size_t>(n * kIkJoints * 9)), trans(static_cast<size_t>(n * 3));
-  AnalyticJointIkFrames(basis.parents, rest.data(), smoothed.data(), w.data(), n, true, rot.data(), trans.data(),
-                        nullptr, IntraOpFrameRunner());
-  torch::Tensor root = torch::empty({n, 3, 3}, torch::kFloat64), pelvis = torch::empty({n, 3}, torch::kFloat64);
-  double* pr = root.data_ptr<double>();
-  double* pp = pelvis.data_ptr<double>();
-  for (int64_t f = 0; f < n; ++f) {
-    std::copy_n(rot.data() + 9 * f * kIkJoints, 9, pr + 9 * f);
-    for (int d = 0; d < 3; ++d) pp[3 * f + d] = trans[3 * f + d] + rest[d];  // the pelvis: trans + J_0(beta)
-  }
-  return CanonicalTransformsOfRoots(root, pelvis);
+  const std::vector<double> y = Float64Values(joints), w = IkWeights(body, weights), b = BetaValues(betas);
+  return SmoothedRootCanonicalTransformFrames(MakeRestJointBasis(body, kIkJoints), y.data(), w.data(), joints.size(0),
+                                              b.data(), static_cast<int64_t>(b.size()), sigma_frames,
+                                              IntraOpFrameRunner());
 }
 
 }  // namespace mdvae

@@ -80,6 +80,5 @@ void DenoiseOptions::Validate(const std::string& where) const {
   if (export_fit.enabled) export_fit.Validate(where);
 }
 
-void ExportFitOptions::Validate(const std::string& where) const { fit.Validate(where); }
 
 }  // namespace mdvae

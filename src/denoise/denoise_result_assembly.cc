@@ -5,11 +5,11 @@
 #include <vector>
 
 #include "common/error.h"
-#include "kernels/rotation_kernels.h"
 #include "motion/canonical_frame.h"
 #include "motion/motion_state.h"
 #include "motion/resample.h"
 #include "motion/windows.h"
+#include "runtime/result_assembly.h"
 
 namespace mdvae {
 
@@ -20,46 +20,10 @@ torch::Tensor Rows64(const torch::Tensor& t, int64_t first, int64_t count) {
   return t.narrow(0, first, count).to(torch::kFloat64).contiguous();
 }
 
-// StitchWindows' checks (and messages) and its cross-fade weights [W*L] with each frame's total.
-struct Stitch {
-  std::vector<double> weight;  // [W*L]
-  std::vector<double> total;   // [N]
-};
-Stitch MakeStitch(const std::vector<int64_t>& starts, int64_t length, int64_t n) {
-  if (!std::is_sorted(starts.begin(), starts.end())) throw MakeError("stitch", "window starts must be sorted");
-  const torch::Tensor w = CrossFadeWeights(starts, length);
-  Stitch s;
-  s.weight.assign(w.data_ptr<double>(), w.data_ptr<double>() + w.numel());
-  s.total.assign(static_cast<size_t>(n), 0.0);
-  for (size_t k = 0; k < starts.size(); ++k) {
-    if (starts[k] < 0 || starts[k] + length > n) {
-      throw MakeError("stitch", "window ", k, " (frames ", starts[k], "..", starts[k] + length - 1, ") runs past the ", n,
-                      " frames");
-    }
-    for (int64_t i = 0; i < length; ++i) s.total[starts[k] + i] += s.weight[k * length + i];
-  }
-  for (int64_t f = 0; f < n; ++f) {
-    if (s.total[f] == 0) throw MakeError("stitch", "frame ", f, " is covered by no window");
-  }
-  return s;
-}
-
-// Rz(yaw) of a transform as (cos, sin), the entries RotationsOf builds.
-struct Yaw {
-  double c, s;
-  explicit Yaw(const CanonicalTransform& t) : c(std::cos(t.yaw)), s(std::sin(t.yaw)) {}
-  void Rotate(const double* v, double* out) const {
-    out[0] = c * v[0] - s * v[1];
-    out[1] = s * v[0] + c * v[1];
-    out[2] = v[2];
-  }
-};
-
 }  // namespace
 
-// Plain loops over the windows' frames: the same steps as StitchWindows of the inverse
-// TransformPointSets / TransformStates, then UnpackState, on contiguous buffers (for a 1-s
-// clip hundreds of torch ops on [1,31,...] tensors were the whole cost).
+// The assembly itself is the runtime's (runtime/result_assembly.h), run on float64 rows of
+// the tensors; its arrays become the result's tensors.
 DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindows& w, const WindowEstimates& e,
                                     const TemporalFusionOptions& fusion, int64_t first) {
   torch::NoGradGuard no_grad;
@@ -67,10 +31,6 @@ DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindo
   constexpr int64_t J = 22, C = 3 * J;
   const bool per_frame = fusion.PerFrame();
   if (per_frame && !e.fused.defined()) throw MakeError(clip.name, "per-frame fusion without the windows' estimate");
-  if (static_cast<int64_t>(w.transforms.size()) != count) {
-    throw MakeError("stitch", "states must be [W, L, ", StateLayout::kDim, "] with one transform per window");
-  }
-  const Stitch stitch = MakeStitch(w.starts, L, n);
   const torch::Tensor decoded = Rows64(e.decoded, first, count);
   const torch::Tensor fused = per_frame ? Rows64(e.fused, first, count) : torch::Tensor();
   const torch::Tensor variance = Rows64(e.variance, first, count);
@@ -79,86 +39,35 @@ DenoiseResult AssembleDenoiseResult(const ObservationClip& clip, const ClipWindo
       states.numel() != count * L * StateLayout::kDim || (per_frame && fused.numel() != count * L * C)) {
     throw MakeError("stitch", "values must be [W, L, ...] with W = ", count, " windows");
   }
-
-  // Joints (cm, canonical) -> metres, world; variance as it is; both blended by the weights.
-  torch::Tensor decoded_world = torch::zeros({n, J, 3}, torch::kFloat64);
-  torch::Tensor fused_world = per_frame ? torch::zeros({n, J, 3}, torch::kFloat64) : torch::Tensor();
-  torch::Tensor noise = torch::zeros({n, J}, torch::kFloat64);
-  // Stitched world states: trans (3) | root 6D (6) | pose_body 6D (126); the joint slots are not needed.
-  constexpr int64_t kKept = StateLayout::kPoseBody.end();
-  std::vector<double> x(static_cast<size_t>(n * kKept), 0.0);
-  double* pd = decoded_world.data_ptr<double>();
-  double* pf = per_frame ? fused_world.data_ptr<double>() : nullptr;
-  double* pn = noise.data_ptr<double>();
-  const double* sd = decoded.data_ptr<double>();
-  const double* sf = per_frame ? fused.data_ptr<double>() : nullptr;
-  const double* sv = variance.data_ptr<double>();
-  const double* ss = states.data_ptr<double>();
-  for (int64_t k = 0; k < count; ++k) {
-    const CanonicalTransform inv = w.transforms[k].Inverse();
-    const Yaw rz(inv);
-    const double o[3] = {inv.origin[0], inv.origin[1], inv.origin[2]};
-    const double o_cm[3] = {o[0] * kStateUnitsPerMetre, o[1] * kStateUnitsPerMetre, o[2] * kStateUnitsPerMetre};
-    for (int64_t i = 0; i < L; ++i) {
-      const int64_t f = w.starts[k] + i, row = k * L + i;
-      const double weight = stitch.weight[row];
-      double v[3], r[3];
-      const auto add_points = [&](const double* src, double* dst) {
-        for (int64_t j = 0; j < J; ++j) {
-          for (int d = 0; d < 3; ++d) v[d] = src[3 * j + d] / kStateUnitsPerMetre - o[d];
-          rz.Rotate(v, r);
-          for (int d = 0; d < 3; ++d) dst[3 * j + d] += r[d] * weight;
-        }
-      };
-      add_points(sd + row * C, pd + f * C);
-      if (per_frame) add_points(sf + row * C, pf + f * C);
-      for (int64_t j = 0; j < J; ++j) pn[f * J + j] += sv[row * J + j] * weight;
-      // TransformStates: the pelvis (joint slot 0) moves rigidly, trans keeps its offset from it.
-      const double* s = ss + row * StateLayout::kDim;
-      double* dst = x.data() + f * kKept;
-      const double* pelvis = s + StateLayout::kJoints.offset;
-      for (int d = 0; d < 3; ++d) v[d] = pelvis[d] - o_cm[d];
-      rz.Rotate(v, r);
-      for (int d = 0; d < 3; ++d) dst[d] += (r[d] - (pelvis[d] - s[d])) * weight;
-      for (int c = 0; c < 2; ++c) {
-        rz.Rotate(s + StateLayout::kRootOrient.offset + 3 * c, r);
-        for (int d = 0; d < 3; ++d) dst[StateLayout::kRootOrient.offset + 3 * c + d] += r[d] * weight;
-      }
-      for (int64_t q = StateLayout::kPoseBody.offset; q < kKept; ++q) dst[q] += s[q] * weight;
-    }
-  }
-  for (int64_t f = 0; f < n; ++f) {
-    const double t = stitch.total[f];
-    for (int64_t q = 0; q < C; ++q) pd[f * C + q] /= t;
-    if (per_frame) for (int64_t q = 0; q < C; ++q) pf[f * C + q] /= t;
-    for (int64_t j = 0; j < J; ++j) pn[f * J + j] = pn[f * J + j] / t / (kStateUnitsPerMetre * kStateUnitsPerMetre);
-    for (int64_t q = 0; q < kKept; ++q) x[f * kKept + q] /= t;
-  }
-
+  const torch::Tensor joints = clip.joints.to(torch::kFloat64).contiguous();
+  const torch::Tensor mask = clip.mask.to(torch::kFloat64).contiguous();
+  WindowFrames in;
+  in.frames = n;
+  in.joints = joints.data_ptr<double>();
+  in.mask = mask.data_ptr<double>();
+  in.starts = &w.starts;
+  in.transforms = &w.transforms;
+  in.length = L;
+  in.states = states.data_ptr<double>();
+  in.decoded = decoded.data_ptr<double>();
+  in.fused = per_frame ? fused.data_ptr<double>() : nullptr;
+  in.variance = variance.data_ptr<double>();
+  ResultArrays a;
+  AssembleWindowFrames(in, fusion, clip.name, &a);
+  const auto tensor = [](const std::vector<double>& v, std::vector<int64_t> shape) {
+    torch::Tensor t = torch::empty(shape, torch::kFloat64);
+    std::copy(v.begin(), v.end(), t.data_ptr<double>());
+    return t;
+  };
   DenoiseResult r;
   r.fps = kDefaultTargetFps;
   r.mask = clip.mask;
-  r.decoded_joints = decoded_world;
-  r.noise_variance = noise;
-  r.joints = per_frame ? fused_world : TemporalFusion(r.decoded_joints, clip.joints, clip.mask, r.noise_variance, fusion);
-  // UnpackState of the stitched states (blended 6D re-projected by Gram-Schmidt).
-  r.motion.root_orient = torch::empty({n, 3}, torch::kFloat64);
-  r.motion.pose_body = torch::empty({n, 3 * StateLayout::kNumPoseJoints}, torch::kFloat64);
-  r.motion.trans = torch::empty({n, 3}, torch::kFloat64);
-  double* ro = r.motion.root_orient.data_ptr<double>();
-  double* pb = r.motion.pose_body.data_ptr<double>();
-  double* tr = r.motion.trans.data_ptr<double>();
-  for (int64_t f = 0; f < n; ++f) {
-    const double* s = x.data() + f * kKept;
-    for (int d = 0; d < 3; ++d) tr[3 * f + d] = s[d] / kStateUnitsPerMetre;
-    double r6[6], R[9];
-    for (int64_t j = 0; j <= StateLayout::kNumPoseJoints; ++j) {
-      const double* src = s + (j == 0 ? StateLayout::kRootOrient.offset : StateLayout::kPoseBody.offset + 6 * (j - 1));
-      for (int i = 0; i < 6; ++i) r6[i] = src[i] / kRotationScale;
-      kernels::Rot6dToMatrix(r6, R);
-      kernels::MatrixToAxisAngle(R, j == 0 ? ro + 3 * f : pb + 3 * (f * StateLayout::kNumPoseJoints + j - 1));
-    }
-  }
+  r.decoded_joints = tensor(a.decoded_joints, {n, J, 3});
+  r.noise_variance = tensor(a.noise_variance, {n, J});
+  r.joints = tensor(a.joints, {n, J, 3});
+  r.motion.root_orient = tensor(a.motion.root_orient, {n, 3});
+  r.motion.pose_body = tensor(a.motion.pose_body, {n, 3 * StateLayout::kNumPoseJoints});
+  r.motion.trans = tensor(a.motion.trans, {n, 3});
   r.motion.betas = clip.betas;
   r.motion.fps = kDefaultTargetFps;
   return r;

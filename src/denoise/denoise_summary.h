@@ -10,7 +10,7 @@
 
 #include "denoise/denoise_options.h"
 #include "denoise/latent_fit_problem.h"
-#include "fitting/body_joint_fit.h"
+#include "bodyfit/body_joint_fit.h"
 
 namespace mdvae {
 

@@ -8,6 +8,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "config/inference_options.h"
+#include "config/model_folder.h"
 #include "io_torch/npy_tensor.h"
 #include "config/dvae_config.h"
 
@@ -62,32 +63,8 @@ MotionDenoiser LoadDenoiser(const std::string& path) { return LoadDenoiserAdjust
 
 MotionDenoiser LoadDenoiserFolder(const std::string& model_dir) {
   const std::string checkpoint = FindDenoiserCheckpoint(model_dir);
-  const std::filesystem::path json_path = std::filesystem::path(model_dir) / "denoiser.json";
-  if (!std::filesystem::exists(json_path)) return LoadDenoiser(checkpoint);
-  const std::string where = json_path.string();
-  const DenoiserConfig json = DenoiserConfigFromJson(ReadFileToString(where), where);
-  return LoadDenoiserAdjusted(checkpoint, [&](DenoiserConfig* config) {
-    // Compare everything else through the serialised form, with the inference settings taken over.
-    DenoiserConfig expected = *config;
-    SetInferenceOptions(InferenceOptionsOf(json), &expected);
-    const auto a = nlohmann::json::parse(DenoiserConfigToJson(expected));
-    const auto b = nlohmann::json::parse(DenoiserConfigToJson(json));
-    for (const auto& [key, value] : a.items()) {
-      if (b[key] != value) {
-        throw MakeError(where, "'", key, "' is ", b[key].dump(), " but the checkpoint was fine-tuned with ",
-                        value.dump(), " (a denoiser.json of another model?)");
-      }
-    }
-    *config = expected;
-  });
-}
-
-std::string FindDenoiserCheckpoint(const std::string& model_dir) {
-  for (const char* name : {"best.npz", "checkpoint.npz"}) {
-    const auto p = std::filesystem::path(model_dir) / name;
-    if (std::filesystem::exists(p)) return p.string();
-  }
-  throw MakeError(model_dir, "no best.npz or checkpoint.npz (not a denoiser model folder?)");
+  return LoadDenoiserAdjusted(checkpoint,
+                              [&](DenoiserConfig* config) { *config = FolderDenoiserConfig(model_dir, *config); });
 }
 
 }  // namespace mdvae

@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include "config/model_folder.h"  // FindDenoiserCheckpoint, FolderDenoiserConfig
 #include "denoise/motion_denoiser.h"
 
 namespace mdvae {
@@ -18,8 +19,6 @@ void SaveDenoiser(const std::string& path, MotionDenoiser& model, int64_t epoch)
 // A model built from the file's own configs, in eval mode. Throws "<path>: ..." for a
 // missing or mis-shaped parameter.
 MotionDenoiser LoadDenoiser(const std::string& path);
-// MODEL_DIR/best.npz if present, else MODEL_DIR/checkpoint.npz; throws if neither exists.
-std::string FindDenoiserCheckpoint(const std::string& model_dir);
 // The model of a folder: FindDenoiserCheckpoint's weights, built with the inference settings
 // (denoise/inference_options.h) of MODEL_DIR/denoiser.json when present, so that a value tuned
 // after fine-tuning is set by editing that file; they are what Denoise uses unless its options

@@ -1,81 +1,57 @@
 #include "denoise/export_fit.h"
 
-#include "denoise/shape_from_joints.h"
+#include <algorithm>
+
 #include "fitting/body_skeleton.h"
+#include "runtime/result_export.h"
+#include "smpl/body_joint_kernels.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {
 namespace {
 
-constexpr double kVarianceFloorM2 = 1e-4;  // (1 cm)^2: no joint gets more than ~ m / 1e-4
-
-std::vector<FrameParams> FramesOf(const MotionSequence& seq) {
-  const int64_t n = seq.num_frames();
-  const torch::Tensor pose = torch::cat({seq.root_orient, seq.pose_body}, 1).to(torch::kFloat64).contiguous();
-  const torch::Tensor trans = seq.trans.to(torch::kFloat64).contiguous();
-  std::vector<FrameParams> frames(n);
-  for (int64_t f = 0; f < n; ++f) {
-    std::copy(pose.data_ptr<double>() + f * kPoseParams, pose.data_ptr<double>() + (f + 1) * kPoseParams,
-              frames[f].begin());
-    std::copy(trans.data_ptr<double>() + 3 * f, trans.data_ptr<double>() + 3 * (f + 1),
-              frames[f].begin() + kPoseParams);
-  }
-  return frames;
+std::vector<double> Values(const torch::Tensor& t) {
+  if (!t.defined()) return {};
+  const torch::Tensor c = t.to(torch::kFloat64).contiguous();
+  return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
 }
 
-std::array<double, kFitBetas> BetasOf(const MotionSequence& seq) {
-  std::array<double, kFitBetas> betas{};
-  if (!seq.betas.defined()) return betas;
-  const torch::Tensor b = seq.betas.to(torch::kFloat64).reshape({-1}).contiguous();
-  for (int64_t i = 0; i < std::min<int64_t>(kFitBetas, b.numel()); ++i) betas[i] = b.data_ptr<double>()[i];
-  return betas;
-}
-
-std::vector<double> VarianceWeights(const torch::Tensor& variance) {
-  const torch::Tensor v = variance.to(torch::kFloat64).contiguous() + kVarianceFloorM2;
-  const torch::Tensor w = v.mean() / v;
-  return std::vector<double>(w.data_ptr<double>(), w.data_ptr<double>() + w.numel());
+torch::Tensor TensorOf(const std::vector<double>& v, std::vector<int64_t> shape) {
+  torch::Tensor t = torch::empty(shape, torch::kFloat64);
+  std::copy(v.begin(), v.end(), t.data_ptr<double>());
+  return t;
 }
 
 }  // namespace
 
+// The export itself is the runtime's (runtime/result_export.h), on the result's arrays; hands,
+// gender and rate pass through from the decoded sequence.
 void ExportDenoiseResult(const BodyModel& body, const ExportFitOptions& options, DenoiseResult* r,
                          BodyJointFitSummary* summary) {
   if (!r->decoded_motion.root_orient.defined()) r->decoded_motion = r->motion;
   const MotionSequence& decoded = r->decoded_motion;
-  const BodySkeleton skeleton = MakeBodySkeleton(body.joint_template(), body.joint_shapedirs(), body.parents());
+  ResultArrays a;
+  a.frames = r->joints.defined() ? r->joints.size(0) : 0;
+  a.fps = r->fps;
+  a.joints = Values(r->joints);
+  a.noise_variance = Values(r->noise_variance);
+  a.decoded_motion.root_orient = Values(decoded.root_orient);
+  a.decoded_motion.pose_body = Values(decoded.pose_body);
+  a.decoded_motion.trans = Values(decoded.trans);
+  a.decoded_motion.betas = Values(decoded.betas.defined() ? decoded.betas.reshape({-1}) : decoded.betas);
+  ExportResultArrays(MakeRestJointBasis(body, 22),
+                     MakeBodySkeleton(body.joint_template(), body.joint_shapedirs(), body.parents()), options, &a,
+                     summary);
+  const int64_t n = decoded.num_frames();
   MotionSequence written = decoded;
-  if (options.enabled && options.betas_from_fused_joints && r->joints.size(0) > 0) {
-    const torch::Tensor all = torch::ones({r->joints.size(0), r->joints.size(1)}, torch::kBool);
-    written.betas = FitBetasToBoneLengths(body, r->joints.to(torch::kFloat64), all);
+  if (options.enabled && options.betas_from_fused_joints && a.frames > 0) {
+    written.betas = TensorOf(a.motion.betas, {static_cast<int64_t>(a.motion.betas.size())});
   }
-  const std::array<double, kFitBetas> betas = BetasOf(written);
-  std::vector<FrameParams> frames = FramesOf(decoded);
-  const int64_t n = static_cast<int64_t>(frames.size());
-  BodyJointFitSummary s;
-  if (options.enabled && n > 0) {
-    const torch::Tensor joints = r->joints.to(torch::kFloat64).contiguous();
-    const std::vector<double> targets(joints.data_ptr<double>(), joints.data_ptr<double>() + joints.numel());
-    const std::vector<double> weights =
-        options.noise_variance_weights && r->noise_variance.defined() ? VarianceWeights(r->noise_variance)
-                                                                      : std::vector<double>{};
-    frames = FitBodyToJoints(skeleton, betas.data(), targets, weights, frames, r->fps, options.fit, &s);
-  }
-  torch::Tensor pose = torch::empty({n, kPoseParams}, torch::kFloat64);
-  torch::Tensor trans = torch::empty({n, 3}, torch::kFloat64);
-  torch::Tensor fk = torch::empty({n, kFitJoints, 3}, torch::kFloat64);
-  for (int64_t f = 0; f < n; ++f) {
-    std::copy(frames[f].begin(), frames[f].begin() + kPoseParams, pose.data_ptr<double>() + f * kPoseParams);
-    std::copy(frames[f].begin() + kPoseParams, frames[f].end(), trans.data_ptr<double>() + 3 * f);
-    const auto j = FrameJoints(skeleton, betas.data(), frames[f]);
-    std::copy(j.begin(), j.end(), fk.data_ptr<double>() + f * kFitJoints * 3);
-  }
-  written.root_orient = pose.narrow(1, 0, 3).contiguous();
-  written.pose_body = pose.narrow(1, 3, kPoseParams - 3).contiguous();
-  written.trans = trans;
+  written.root_orient = TensorOf(a.motion.root_orient, {n, 3});
+  written.pose_body = TensorOf(a.motion.pose_body, {n, kPoseParams - 3});
+  written.trans = TensorOf(a.motion.trans, {n, 3});
   r->motion = std::move(written);
-  r->motion_joints = fk;
-  if (summary) *summary = s;
+  r->motion_joints = TensorOf(a.motion_joints, {n, kFitJoints, 3});
 }
 
 }  // namespace mdvae

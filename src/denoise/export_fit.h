@@ -2,7 +2,7 @@
 // motion: the fused joints (`joints`) come from fusing the decoded motion with the
 // observation, and the decoder's rotations also miss its own joint slots. So the parameters
 // every export writes (the .npz's poses/trans, `--bvh`, `--rig`, `export-bvh` of the result)
-// are fitted to the fused joints (fitting/body_joint_fit.h), warm-started from the decoded
+// are fitted to the fused joints (bodyfit/body_joint_fit.h), warm-started from the decoded
 // parameters with every bone turned onto the fused joints (their twists kept, and the fit
 // regularised toward them), on betas re-estimated from the fused joints' bone lengths
 // (ExportFitOptions::betas_from_fused_joints).
@@ -10,7 +10,7 @@
 
 #include "denoise/denoise_options.h"
 #include "denoise/denoise_result.h"
-#include "fitting/body_joint_fit.h"
+#include "bodyfit/body_joint_fit.h"
 
 namespace mdvae {
 

@@ -1,12 +1,11 @@
 #include "denoise/observation.h"
 
 #include <cmath>
-#include <vector>
 
 #include "common/error.h"
 #include "motion/plausible_values.h"
 #include "io_torch/npy_tensor.h"
-#include "motion/gap_fill.h"
+#include "runtime/observation_arrays.h"
 
 namespace mdvae {
 namespace {
@@ -88,43 +87,13 @@ Observation PrepareObservation(const Observation& obs, const std::string& where)
       !obs.mask.defined() || obs.mask.sizes() != obs.joints.sizes().slice(0, 2)) {
     throw MakeError(where, "joints must be [N,", kObservedJoints, ",3] with an [N,", kObservedJoints, "] mask");
   }
-  // Plain loops on the buffers: a 1-s clip is 660 entries, cheaper than one torch op each.
+  // Plain loops on the buffers (a 1-s clip is 660 entries, cheaper than one torch op each),
+  // the runtime's own preparation.
   Observation out = obs;
   torch::Tensor joints = obs.joints.to(torch::kFloat64, /*non_blocking=*/false, /*copy=*/true).contiguous();
   const torch::Tensor in_mask = obs.mask.to(torch::kBool).contiguous();
   out.mask = torch::empty({n, kObservedJoints}, torch::kBool);
-  double* j = joints.data_ptr<double>();
-  bool* m = out.mask.data_ptr<bool>();
-  const bool* mi = in_mask.data_ptr<bool>();
-  bool any = false;
-  for (int64_t i = 0; i < n * kObservedJoints; ++i) {
-    m[i] = mi[i] && std::isfinite(j[3 * i]) && std::isfinite(j[3 * i + 1]) && std::isfinite(j[3 * i + 2]);
-    any = any || m[i];
-  }
-  if (!any) throw MakeError(where, "no observed joint in ", n, " frames");
-
-  // Gaps: motion/gap_fill.h's linear fill (held before the first and after the last observed
-  // frame); a joint never observed comes out NaN and is replaced below.
-  FillGapsLinear(j, m, n, kObservedJoints);
-  const auto at = [&](int64_t t, int64_t k) { return j + 3 * (t * kObservedJoints + k); };
-  std::vector<bool> seen(kObservedJoints, false);
-  for (int64_t i = 0; i < n * kObservedJoints; ++i) {
-    if (m[i]) seen[i % kObservedJoints] = true;
-  }
-  // Joints never observed: the mean of the frame's (filled) other joints.
-  int64_t seen_count = 0;
-  for (int64_t k = 0; k < kObservedJoints; ++k) seen_count += seen[k];
-  if (seen_count < kObservedJoints) {
-    for (int64_t t = 0; t < n; ++t) {
-      double mean[3] = {0, 0, 0};
-      for (int64_t k = 0; k < kObservedJoints; ++k) {
-        if (seen[k]) for (int d = 0; d < 3; ++d) mean[d] += at(t, k)[d];
-      }
-      for (int64_t k = 0; k < kObservedJoints; ++k) {
-        if (!seen[k]) for (int d = 0; d < 3; ++d) at(t, k)[d] = mean[d] / static_cast<double>(seen_count);
-      }
-    }
-  }
+  PrepareObservationFrames(joints.data_ptr<double>(), in_mask.data_ptr<bool>(), n, where, out.mask.data_ptr<bool>());
   out.joints = joints;
   return out;
 }

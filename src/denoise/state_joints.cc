@@ -6,11 +6,10 @@
 #include <vector>
 
 #include "common/error.h"
-#include "kernels/rotation_kernels.h"
 #include "geometry/rotations.h"
 #include "motion/motion_state.h"
 #include "smpl/body_joint_kernels.h"
-#include "kernels/joint_chain_fk.h"
+#include "kernels/state_joints.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {
@@ -63,33 +62,13 @@ torch::Tensor StateJointsLoops(const BodyModel& body, const torch::Tensor& x, co
     k = b.size(-1);
     if (rows == 0 || n % rows != 0) return {};  // the graph path reports the mismatch
   }
-  if (k > body.num_betas()) k = body.num_betas();
-  const RestJointBasis basis = MakeRestJointBasis(body, kStateJoints);
-  std::vector<double> rest(static_cast<size_t>(rows * kStateJoints * 3));
-  for (int64_t r = 0; r < rows; ++r) {
-    const double* br = has_betas ? b.data_ptr<double>() + r * b.size(-1) : nullptr;
-    RestJointsAt(basis, br, k, rest.data() + r * kStateJoints * 3);
-  }
-  const int64_t per_row = n / rows;
   torch::Tensor out = torch::empty({n, 3 * kStateJoints}, torch::kFloat64);
-  const double* px = flat.data_ptr<double>();
-  double* po = out.data_ptr<double>();
-  at::parallel_for(0, n, 256, [&](int64_t begin, int64_t end) {
-    double rot[kStateJoints * 9], global[kStateJoints * 9], r6[6], trans[3];
-    for (int64_t f = begin; f < end; ++f) {
-      const double* s = px + f * StateLayout::kDim;
-      for (int64_t j = 0; j < kStateJoints; ++j) {
-        const double* src = s + (j == 0 ? StateLayout::kRootOrient.offset : StateLayout::kPoseBody.offset + 6 * (j - 1));
-        for (int i = 0; i < 6; ++i) r6[i] = src[i] / kRotationScale;
-        kernels::Rot6dToMatrix(r6, rot + 9 * j);
-      }
-      for (int d = 0; d < 3; ++d) trans[d] = s[StateLayout::kTrans.offset + d] / kStateUnitsPerMetre;
-      double* o = po + f * 3 * kStateJoints;
-      ChainJointPositions(basis.parents, kStateJoints, rest.data() + (f / per_row) * kStateJoints * 3, rot, trans, o,
-                          global);
-      for (int64_t i = 0; i < 3 * kStateJoints; ++i) o[i] *= kStateUnitsPerMetre;
-    }
-  });
+  // Frames in chunks of 256 on the intra-op threads.
+  const FrameRangeRunner run = [](int64_t count, const std::function<void(int64_t, int64_t)>& frames) {
+    at::parallel_for(0, count, 256, frames);
+  };
+  StateJointFrames(MakeRestJointBasis(body, kStateJoints), flat.data_ptr<double>(), n,
+                   has_betas ? b.data_ptr<double>() : nullptr, rows, k, out.data_ptr<double>(), run);
   auto out_shape = x.sizes().slice(0, x.dim() - 1).vec();
   out_shape.push_back(3 * kStateJoints);
   return out.view(out_shape).to(x.scalar_type());

@@ -14,7 +14,7 @@
 
 #include "bvh/bvh_clip.h"
 #include "fitting/body_skeleton.h"
-#include "fitting/fit_targets.h"
+#include "bodyfit/fit_targets.h"
 #include "fitting/joint_map.h"
 #include "motion/motion_sequence.h"
 

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <thread>
 
-#include "fitting/joint_fit_cost.h"
+#include "bodyfit/joint_fit_cost.h"
 
 namespace mdvae {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "fitting/fit_targets.h"
+#include "bodyfit/fit_targets.h"
 #include "fitting/shape_fit.h"
 
 namespace mdvae {

@@ -10,7 +10,7 @@
 #include <memory>
 #include <thread>
 
-#include "fitting/joint_fit_cost.h"
+#include "bodyfit/joint_fit_cost.h"
 
 namespace mdvae {
 namespace {

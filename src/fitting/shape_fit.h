@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "fitting/fit_targets.h"
+#include "bodyfit/fit_targets.h"
 
 namespace mdvae {
 

@@ -6,7 +6,8 @@
 
 #include <torch/torch.h>
 
-#include "io_torch/npy_tensor.h"
+#include "io/npy.h"
+#include "io/npz.h"
 
 namespace mdvae {
 

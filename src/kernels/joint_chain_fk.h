@@ -1,5 +1,5 @@
 // Forward kinematics of a joint chain for any scalar type (double, or ceres::Jet in
-// fitting/body_skeleton_fk.h), the SMPL convention of BodyModel: joint 0 sits at rest_0 + trans
+// bodyfit/body_skeleton_fk.h), the SMPL convention of BodyModel: joint 0 sits at rest_0 + trans
 // and rotates about itself; G_j = G_parent(j) R_j and x_j = x_parent(j) + G_parent(j) (rest_j -
 // rest_parent(j)). The one chain behind the denoiser's per-frame loops
 // (denoise/state_joints.cc) and the Ceres fits' costs.

@@ -11,8 +11,6 @@
 namespace mdvae {
 namespace {
 
-constexpr double kHalfPi = 1.57079632679489661923;
-
 void CheckLast3(const torch::Tensor& v, const char* name) {
   if (!v.defined() || v.dim() < 1 || v.size(-1) != 3) {
     throw MakeError("canonical frame", "'", name, "' must end in 3");
@@ -50,31 +48,9 @@ torch::Tensor MinusOrigins(const torch::Tensor& v, const torch::Tensor& origins)
   return v - origins.view(shape);
 }
 
-// The heading rule of CanonicalTransformFromFrame from the root's forward (third column)
-// and right (first column) axes and the pelvis position.
-CanonicalTransform TransformFromAxes(double fx, double fy, double rx, double ry, double px, double py) {
-  CanonicalTransform t;
-  if (std::hypot(fx, fy) > 1e-6) {
-    t.yaw = kHalfPi - std::atan2(fy, fx);  // forward -> +y
-  } else {
-    t.yaw = -std::atan2(-ry, -rx);  // right -> +x
-  }
-  t.origin = {px, py, 0.0};
-  return t;
-}
-
 }  // namespace
 
-CanonicalTransform CanonicalTransform::Inverse() const {
-  // p = Rz(-yaw) (p' + Rz(yaw) o) = Rz(-yaw) (p' - o') with o' = -Rz(yaw) o.
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  CanonicalTransform inv;
-  inv.yaw = -yaw;
-  inv.origin = {-(c * origin[0] - s * origin[1]), -(s * origin[0] + c * origin[1]), -origin[2]};
-  return inv;
-}
-
-torch::Tensor CanonicalTransform::Rotation(torch::Dtype dtype) const { return RotationsOf({*this}, dtype)[0]; }
+torch::Tensor RotationOf(const CanonicalTransform& t, torch::Dtype dtype) { return RotationsOf({t}, dtype)[0]; }
 
 CanonicalTransform CanonicalTransformFromFrame(const torch::Tensor& root_rotation,
                                                const torch::Tensor& pelvis) {
@@ -108,7 +84,7 @@ std::vector<CanonicalTransform> CanonicalTransformsOfRoots(const torch::Tensor& 
   std::vector<CanonicalTransform> out;
   out.reserve(R.size(0));
   for (int64_t k = 0; k < R.size(0); ++k) {
-    out.push_back(TransformFromAxes(r[k][0][2], r[k][1][2], r[k][0][0], r[k][1][0], p[k][0], p[k][1]));
+    out.push_back(CanonicalTransformFromAxes(r[k][0][2], r[k][1][2], r[k][0][0], r[k][1][0], p[k][0], p[k][1]));
   }
   return out;
 }
@@ -126,7 +102,7 @@ torch::Tensor TransformPoints(const CanonicalTransform& t, const torch::Tensor& 
 }
 
 torch::Tensor TransformRotations(const CanonicalTransform& t, const torch::Tensor& rotations) {
-  return torch::matmul(t.Rotation(rotations.scalar_type()), rotations);
+  return torch::matmul(RotationOf(t, rotations.scalar_type()), rotations);
 }
 
 torch::Tensor TransformRootOrient(const CanonicalTransform& t, const torch::Tensor& root_orient) {

@@ -19,20 +19,15 @@
 #include <array>
 #include <vector>
 
+#include "kernels/canonical_transform.h"
 #include "motion/motion_sequence.h"
 
 namespace mdvae {
 
 class BodyModel;
 
-struct CanonicalTransform {
-  double yaw = 0.0;                           // radians, about world +z
-  std::array<double, 3> origin{0.0, 0.0, 0.0};  // metres, subtracted before the rotation
-
-  CanonicalTransform Inverse() const;
-  // Rz(yaw) [3,3] in `dtype`.
-  torch::Tensor Rotation(torch::Dtype dtype = torch::kFloat64) const;
-};
+// Rz(yaw) [3,3] of a transform in `dtype`.
+torch::Tensor RotationOf(const CanonicalTransform& t, torch::Dtype dtype = torch::kFloat64);
 
 // The transform that canonicalises a frame with root rotation `root_rotation` [3,3] and
 // pelvis joint position `pelvis` [3] (metres).

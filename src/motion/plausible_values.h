@@ -1,27 +1,19 @@
-// Values no human body can have, refused where motion enters the program (AMASS and
-// observation readers) with a line that names the file, the array, the frame and the value,
-// instead of being denoised into something that looks like an answer. Why these bounds: a
-// capture volume is tens of metres, so a coordinate beyond 1 km is a unit or export error
-// (millimetres read as metres, say); SMPL shape coefficients are standard deviations of the
-// shape space, and |beta| > 10 is far outside any body it was fitted to.
+// The tensor forms of kernels/plausible_values.h (the bounds and why).
 #pragma once
 
 #include <torch/torch.h>
 
 #include <string>
 
+#include "kernels/plausible_values.h"
+
 namespace mdvae {
 
-inline constexpr double kMaxCoordinateMetres = 1000.0;
-inline constexpr double kMaxAbsBeta = 10.0;
-
-// positions [N,...] in metres: throws mdvae::Error("<where>: '<name>' has a coordinate of
-// <v> m at frame <f>, beyond 1 km: ...") for the first finite |value| > kMaxCoordinateMetres.
-// Non-finite values are left to the callers' own checks (observations treat them as missing).
+// positions [N,...] in metres: CheckCoordinatesWithinReach on its frames.
 void CheckCoordinatesWithinReach(const torch::Tensor& positions, const std::string& name,
                                  const std::string& where);
 
-// betas (any shape): throws for the first |beta| > kMaxAbsBeta or non-finite beta.
+// betas (any shape): CheckBetasPlausible on its entries.
 void CheckBetasPlausible(const torch::Tensor& betas, const std::string& name, const std::string& where);
 
 }  // namespace mdvae

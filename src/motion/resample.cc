@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "geometry/rotations.h"
+#include "kernels/resample_grid.h"
 
 namespace mdvae {
 namespace {
@@ -19,27 +20,12 @@ struct SampleGrid {
 
 // The grid of resample.h's contract.
 SampleGrid MakeGrid(int64_t num_frames, double fps, double target_fps, int64_t n_out = -1) {
-  constexpr double kSnap = 1e-9;  // input-frame units; removes k*fps/target rounding
-  const double last = static_cast<double>(num_frames - 1);
-  std::vector<int64_t> lo, hi;
-  std::vector<double> alpha;
-  for (int64_t k = 0; n_out < 0 || k < n_out; ++k) {
-    // k * fps is exact for integer rates, so s is the correctly rounded quotient.
-    double s = static_cast<double>(k) * fps / target_fps;
-    if (n_out < 0 && s > last + kSnap) break;
-    s = std::min(s, last);
-    const double nearest = std::round(s);
-    if (std::abs(s - nearest) < kSnap) s = nearest;
-    const int64_t i = std::min(static_cast<int64_t>(std::floor(s)), num_frames - 1);
-    lo.push_back(i);
-    hi.push_back(std::min(i + 1, num_frames - 1));
-    alpha.push_back(s - static_cast<double>(i));
-  }
-  const int64_t m = static_cast<int64_t>(lo.size());
+  const ResampleGrid r = MakeResampleGrid(num_frames, fps, target_fps, n_out);
+  const int64_t m = r.size();
   SampleGrid g;
-  g.lo = torch::tensor(lo, torch::kInt64).reshape({m});
-  g.hi = torch::tensor(hi, torch::kInt64).reshape({m});
-  g.alpha = torch::tensor(alpha, torch::kFloat64).reshape({m});
+  g.lo = torch::tensor(r.lo, torch::kInt64).reshape({m});
+  g.hi = torch::tensor(r.hi, torch::kInt64).reshape({m});
+  g.alpha = torch::tensor(r.alpha, torch::kFloat64).reshape({m});
   return g;
 }
 

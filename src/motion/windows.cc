@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "common/error.h"
+#include "kernels/cross_fade.h"
 #include "motion/motion_state.h"
 
 namespace mdvae {
@@ -61,21 +62,9 @@ std::vector<SequenceWindow> MakeSequenceWindows(const MotionSequence& seq,
 
 torch::Tensor CrossFadeWeights(const std::vector<int64_t>& starts, int64_t window_length) {
   const int64_t w = static_cast<int64_t>(starts.size());
-  torch::Tensor weights = torch::ones({w, window_length}, torch::kFloat64);
-  auto acc = weights.accessor<double, 2>();
-  for (int64_t k = 0; k < w; ++k) {
-    const int64_t prev = k > 0 ? std::max<int64_t>(0, starts[k - 1] + window_length - starts[k]) : 0;
-    const int64_t next =
-        k + 1 < w ? std::max<int64_t>(0, starts[k] + window_length - starts[k + 1]) : 0;
-    for (int64_t i = 0; i < window_length; ++i) {
-      double v = 1.0;
-      if (prev > 0) v = std::min(v, static_cast<double>(i + 1) / static_cast<double>(prev + 1));
-      if (next > 0) {
-        v = std::min(v, static_cast<double>(window_length - i) / static_cast<double>(next + 1));
-      }
-      acc[k][i] = v;
-    }
-  }
+  const std::vector<double> rows = CrossFadeWeightRows(starts, window_length);
+  torch::Tensor weights = torch::empty({w, window_length}, torch::kFloat64);
+  std::copy(rows.begin(), rows.end(), weights.data_ptr<double>());
   return weights;
 }
 

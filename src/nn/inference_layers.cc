@@ -108,6 +108,11 @@ InferenceMlp::InferenceMlp(const NamedWeights& t, const std::string& prefix) {
   // torch::nn::GroupNorm's default eps; the group count is the MLP's (prior/mlp.h).
   norm1_ = InferenceGroupNormRelu(get("norm1.weight"), get("norm1.bias"), kInferenceMlpGroups, 1e-5);
   norm2_ = InferenceGroupNormRelu(get("norm2.weight"), get("norm2.bias"), kInferenceMlpGroups, 1e-5);
+  const int64_t M = hidden1_.out();
+  if (hidden2_.in() != M || hidden2_.out() != M || output_.in() != M || norm1_.channels() != M ||
+      norm2_.channels() != M) {
+    throw MakeError("InferenceMlp", "'", prefix, "': layers of ", M, " hidden units do not chain");
+  }
 }
 
 InferenceLinear InferenceMlp::FirstLayerPart(int64_t first, int64_t width, bool with_bias) const {

@@ -71,6 +71,7 @@ class InferenceGroupNormRelu {
   // Channels [begin, end) only (whole groups).
   void Apply(float* x, int64_t rows, int64_t begin, int64_t end) const;
   int64_t group_width() const { return channels_ / groups_; }
+  int64_t channels() const { return channels_; }
 
  private:
   int64_t groups_ = 0, channels_ = 0;

@@ -101,6 +101,31 @@ RegressionNetwork::RegressionNetwork(const NamedWeights& t, const RegressionNetw
   decoder_lstm_ = LstmNamed(t, "dvae.decoder.lstm.", "");
   decoder_output_ = InferenceMlp(t, "dvae.decoder.output.");
   noise_head_ = InferenceMlp(t, "noise.head.");
+  // The buffers of Forward are sized from the config: weights of other sizes (a checkpoint
+  // of another network) are refused here rather than read out of bounds there.
+  const int64_t D = state_dim_, Z = latent_dim_, H = hidden_, O = observation_dim_;
+  const auto check = [](const char* name, int64_t in, int64_t out, int64_t want_in, int64_t want_out) {
+    if (in != want_in || out != want_out) {
+      throw MakeError("inference network", "'", name, "' maps ", in, " -> ", out, " values, the config says ", want_in,
+                      " -> ", want_out);
+    }
+  };
+  check("initial_state.lstm", initial_lstm_.in(), initial_lstm_.hidden(), D, H);
+  check("initial_state.head", initial_head_.in(), initial_head_.out(), H, 2 * D);
+  check("dvae.encoder.initial_state.mlp", encoder_initial_.in(), encoder_initial_.out(), D, 2 * H);
+  check("dvae.encoder.data_lstm", data_lstm_.in(), data_lstm_.hidden(), D, H);
+  check("dvae.encoder.latent_lstm", latent_lstm_.in(), latent_lstm_.hidden(), Z, H);
+  check("dvae.encoder.posterior", posterior_.in(), posterior_.out(), 2 * H + residual_width, 2 * Z);
+  check("dvae.decoder.initial_state.mlp", decoder_initial_.in(), decoder_initial_.out(), D, 2 * H);
+  check("dvae.decoder.lstm", decoder_lstm_.in(), decoder_lstm_.hidden(), Z, H);
+  check("dvae.decoder.output", decoder_output_.in(), decoder_output_.out(), H, D);
+  check("noise.head", noise_head_.in(), noise_head_.out(), H + 2 * O, 2 * O);
+  for (const Buffer* v : {&decoder_mean_, &decoder_std_, &encoder_mean_, &encoder_std_}) {
+    if (static_cast<int64_t>(v->size()) != D) throw MakeError("inference network", "a normalizer has ", v->size(), " entries, not ", D);
+  }
+  if (velocity_output_ && (static_cast<int64_t>(step_mean_.size()) != D || static_cast<int64_t>(step_std_.size()) != D)) {
+    throw MakeError("inference network", "the step normalizer must have ", D, " entries");
+  }
 }
 
 // Every buffer of one Forward, time-major (row t * B + b), allocated before the team starts.

@@ -1,4 +1,4 @@
-#include "fitting/body_joint_fit.h"
+#include "bodyfit/body_joint_fit.h"
 
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 #include <random>
 
 #include "common/error.h"
-#include "fitting/body_joint_fit_costs.h"
-#include "fitting/bone_swing_start.h"
+#include "bodyfit/body_joint_fit_costs.h"
+#include "bodyfit/bone_swing_start.h"
 #include "synthetic_body.h"
 
 namespace mdvae {

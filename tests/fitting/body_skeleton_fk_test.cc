@@ -1,4 +1,4 @@
-#include "fitting/body_skeleton_fk.h"
+#include "bodyfit/body_skeleton_fk.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>

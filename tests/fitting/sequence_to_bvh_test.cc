@@ -13,7 +13,7 @@
 #include "bvh/bvh_writer.h"
 #include "common/error.h"
 #include "fitting/bvh_retargeter.h"
-#include "fitting/fit_targets.h"
+#include "bodyfit/fit_targets.h"
 #include "smpl/joint_names.h"
 #include "smpl/open_body.h"
 #include "test_support.h"

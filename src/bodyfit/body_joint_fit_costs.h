@@ -1,4 +1,4 @@
-// The residuals of FitBodyToJoints (fitting/body_joint_fit.h), one functor per term, so that
+// The residuals of FitBodyToJoints (bodyfit/body_joint_fit.h), one functor per term, so that
 // tests can hand each to ceres::GradientChecker. Every frame's parameters are 23 parameter
 // blocks of 3 (the 22 joints' axis-angles, then the translation), not one of 69: the
 // smoothness term then couples only one joint's 3 parameters across frames, so Ceres's
@@ -16,8 +16,8 @@
 #include <ceres/dynamic_autodiff_cost_function.h>
 #include <ceres/sized_cost_function.h>
 
-#include "fitting/body_skeleton.h"
-#include "fitting/body_skeleton_fk.h"
+#include "bodyfit/body_skeleton.h"
+#include "bodyfit/body_skeleton_fk.h"
 
 namespace mdvae {
 

@@ -7,7 +7,7 @@
 
 #include <ceres/rotation.h>
 
-#include "fitting/body_skeleton.h"
+#include "bodyfit/body_skeleton.h"
 #include "kernels/joint_chain_fk.h"
 
 namespace mdvae {

@@ -1,4 +1,4 @@
-#include "fitting/body_joint_fit.h"
+#include "bodyfit/body_joint_fit.h"
 
 #include <ceres/ceres.h>
 
@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "fitting/bone_swing_start.h"
-#include "fitting/body_joint_fit_costs.h"
+#include "bodyfit/bone_swing_start.h"
+#include "bodyfit/body_joint_fit_costs.h"
 
 namespace mdvae {
 namespace {

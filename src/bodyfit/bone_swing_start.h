@@ -16,8 +16,8 @@
 
 #include <vector>
 
-#include "fitting/body_skeleton.h"
-#include "fitting/fit_targets.h"
+#include "bodyfit/body_skeleton.h"
+#include "bodyfit/fit_targets.h"
 
 namespace mdvae {
 

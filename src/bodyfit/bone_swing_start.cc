@@ -1,4 +1,4 @@
-#include "fitting/bone_swing_start.h"
+#include "bodyfit/bone_swing_start.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>

@@ -1,11 +1,11 @@
-#include "fitting/fit_targets.h"
+#include "bodyfit/fit_targets.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include <cmath>
 
-#include "fitting/body_skeleton_fk.h"
+#include "bodyfit/body_skeleton_fk.h"
 
 namespace mdvae {
 

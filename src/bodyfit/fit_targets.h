@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "fitting/body_skeleton.h"
-#include "fitting/joint_fit_cost.h"
+#include "bodyfit/body_skeleton.h"
+#include "bodyfit/joint_fit_cost.h"
 
 namespace mdvae {
 

@@ -12,8 +12,8 @@
 #include <cmath>
 #include <vector>
 
-#include "fitting/body_skeleton.h"
-#include "fitting/body_skeleton_fk.h"
+#include "bodyfit/body_skeleton.h"
+#include "bodyfit/body_skeleton_fk.h"
 
 namespace mdvae {
 

@@ -1,0 +1,220 @@
+// mdvae-denoise: `mdvae denoise --mode regression` for joint observations in a process that
+// never loads LibTorch (src/runtime/, LibTorch-free modules only; docs/denoising.md
+// "Runtime"). Same flags, same output files and the same messages as the mdvae command; the
+// outputs equal it to 1e-5 (tests/runtime/runtime_equivalence_test.cc). Why a program of its
+// own rather than lazy loading inside mdvae: the mdvae program links LibTorch, and the dynamic
+// linker maps its 296 libraries before main runs (about a second here), so no choice made in
+// main can avoid that; a second program linked without LibTorch starts in milliseconds.
+// What needs LibTorch is refused with a line that says which command does it: the optimize
+// and finetune-clip modes, models of SMPL-parameter observations, and BVH export
+// (`mdvae export-bvh OUT.npz -o OUT.bvh` converts the result afterwards).
+//
+// usage: mdvae-denoise --model MODEL_DIR IN.npz... -o OUT [--flags of mdvae denoise]
+#include <gflags/gflags.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "common/atomic_file.h"
+#include "common/blas_threads.h"
+#include "common/error.h"
+#include "runtime/runtime_denoise.h"
+
+// The flags of `mdvae denoise` (apps/mdvae/denoise_command.cc, common_flags.cc), so that a
+// command line for one runs the other. Those of other modes are accepted and checked against
+// the mode, as mdvae does.
+DEFINE_string(o, "", "Output file (or folder, where the command says so)");
+DEFINE_string(body, "", "SMPL-family body model .npz (default: data/body/neutral.npz or $MDVAE_BODY)");
+DEFINE_string(model, "", "Trained model folder");
+DEFINE_int32(seed, 0, "Random seed (unused by regression)");
+DEFINE_int32(threads, 0, "OpenBLAS threads (0: OpenBLAS's default)");
+DEFINE_bool(progress, true, "Unused (regression shows no progress bar)");
+DEFINE_double(decoder_variance_cm2, 0.0, "denoise: override the model's sigma_x^2 of Eq. 11 in cm^2 (0: the model's)");
+DEFINE_double(canonical_sigma_frames, -1.0, "denoise: override the model's canonical-frame smoothing (-1: the model's)");
+DEFINE_double(fusion_observation_sigma_frames, -1.0, "denoise: override the temporal fusion's observation width (-1: the model's)");
+DEFINE_double(fusion_decoder_sigma_frames, -1.0, "denoise: override the temporal fusion's decoder width (-1: the model's)");
+DEFINE_string(mode, "regression", "denoise: only 'regression' runs here (the other modes need mdvae denoise)");
+DEFINE_int32(denoise_stride, 15, "denoise: frames between window starts (overlaps are cross-faded)");
+DEFINE_int32(regression_workers, 0, "denoise: accepted for mdvae's command lines; the runtime runs one pipeline");
+DEFINE_int32(network_threads, 1, "denoise of ONE file: threads each forward pass is split over");
+DEFINE_bool(export_fit, true, "denoise: write body parameters fitted to the fused joints (false: the decoder's)");
+DEFINE_bool(export_fit_variance_weights, false, "denoise --export_fit: weight each joint by its inverse noise variance");
+DEFINE_bool(export_fit_betas_from_joints, true, "denoise --export_fit: re-estimate the betas from the fused joints");
+DEFINE_int32(export_fit_iterations, 2, "denoise --export_fit: maximum Levenberg-Marquardt iterations per clip");
+DEFINE_double(export_fit_pose_sigma, 0.5, "denoise --export_fit: radians; the pull toward the decoded rotations");
+DEFINE_double(export_fit_rotation_accel_sigma, 45.0, "denoise --export_fit: rad/s^2; rotation smoothness");
+DEFINE_double(export_fit_translation_accel_sigma, 4.5, "denoise --export_fit: m/s^2; translation smoothness");
+DEFINE_string(bvh, "", "refused here: BVH export needs mdvae (mdvae export-bvh OUT.npz -o OUT.bvh)");
+DEFINE_string(rig, "", "refused here: BVH export needs mdvae");
+
+namespace mdvae {
+namespace {
+
+constexpr size_t kFilesPerBatch = 64;  // as mdvae denoise: windows of 64 files share passes
+
+std::string BodyPath() {
+  std::string path = FLAGS_body;
+  if (path.empty()) {
+    const char* env = std::getenv("MDVAE_BODY");
+    path = env != nullptr && *env ? env : std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz";
+  }
+  if (!std::filesystem::exists(path)) throw Error(path, "body model not found (run `mdvae make-body` or pass --body)");
+  return path;
+}
+
+// Files, or folders of .npz files (apps/mdvae/npz_inputs.h's rules and messages).
+std::vector<std::string> Inputs(const std::vector<std::string>& args, bool* to_folder) {
+  if (args.empty()) throw Error("denoise", "no input file given");
+  std::vector<std::string> files;
+  bool folder = false;
+  for (const std::string& a : args) {
+    if (std::filesystem::is_directory(a)) {
+      folder = true;
+      std::vector<std::string> in_dir;
+      for (const auto& e : std::filesystem::directory_iterator(a)) {
+        if (e.is_regular_file() && e.path().extension() == ".npz") in_dir.push_back(e.path().string());
+      }
+      std::sort(in_dir.begin(), in_dir.end());
+      if (in_dir.empty()) throw Error(a, "folder holds no .npz file");
+      files.insert(files.end(), in_dir.begin(), in_dir.end());
+    } else {
+      if (!std::filesystem::exists(a)) throw Error(a, "no such file");
+      files.push_back(a);
+    }
+  }
+  *to_folder = folder || files.size() > 1;
+  return files;
+}
+
+std::string OutputFor(const std::string& input, const std::string& out, bool to_folder,
+                      const std::vector<std::string>& inputs) {
+  const std::string path =
+      to_folder ? (std::filesystem::path(out) / std::filesystem::path(input).filename()).string() : out;
+  for (const std::string& f : inputs) CheckNotAnInput(path, {f});
+  return path;
+}
+
+RuntimeDenoiseOptions OptionsFromFlags() {
+  if (FLAGS_mode != "regression") {
+    if (FLAGS_mode == "optimize" || FLAGS_mode == "finetune-clip") {
+      throw MakeError("--mode", "'", FLAGS_mode, "' needs LibTorch; run it with mdvae denoise --mode ", FLAGS_mode);
+    }
+    throw MakeError("--mode", "unknown mode '", FLAGS_mode, "' (regression, optimize, finetune-clip)");
+  }
+  if (!FLAGS_bvh.empty() || !FLAGS_rig.empty()) {
+    throw Error(FLAGS_bvh.empty() ? "--rig" : "--bvh",
+                "BVH export needs LibTorch; run mdvae export-bvh on the output, or mdvae denoise --bvh");
+  }
+  if (FLAGS_denoise_stride < 1) throw MakeError("--denoise_stride", "must be >= 1, got ", FLAGS_denoise_stride);
+  if (FLAGS_network_threads < 1) throw MakeError("--network_threads", "must be >= 1, got ", FLAGS_network_threads);
+  if (FLAGS_regression_workers < 0) throw Error("--regression_workers", "must be >= 0");
+  if (FLAGS_export_fit_iterations < 0) {
+    throw MakeError("--export_fit_iterations", "must be >= 0, got ", FLAGS_export_fit_iterations);
+  }
+  RuntimeDenoiseOptions o;
+  o.stride = FLAGS_denoise_stride;
+  o.network_threads = FLAGS_network_threads;
+  o.export_fit.enabled = FLAGS_export_fit;
+  o.export_fit.noise_variance_weights = FLAGS_export_fit_variance_weights;
+  o.export_fit.betas_from_fused_joints = FLAGS_export_fit_betas_from_joints;
+  o.export_fit.fit.solver.max_num_iterations = FLAGS_export_fit_iterations;
+  o.export_fit.fit.pose_sigma_rad = FLAGS_export_fit_pose_sigma;
+  o.export_fit.fit.rotation_acceleration_sigma = FLAGS_export_fit_rotation_accel_sigma;
+  o.export_fit.fit.translation_acceleration_sigma = FLAGS_export_fit_translation_accel_sigma;
+  if (o.export_fit.enabled) o.export_fit.Validate("--export_fit");
+  return o;
+}
+
+InferenceOptions InferenceFromFlags(const RuntimeModel& model) {
+  InferenceOptions o = InferenceOptionsOf(model.config);
+  auto set = [&o](double InferenceOptions::*field, double value, const char* flag) {
+    o.*field = value;
+    o.Validate(flag);
+  };
+  if (FLAGS_decoder_variance_cm2 != 0.0) {
+    set(&InferenceOptions::decoder_variance_cm2, FLAGS_decoder_variance_cm2, "--decoder_variance_cm2");
+  }
+  if (FLAGS_canonical_sigma_frames != -1.0) {
+    set(&InferenceOptions::canonical_sigma_frames, FLAGS_canonical_sigma_frames, "--canonical_sigma_frames");
+  }
+  if (FLAGS_fusion_observation_sigma_frames != -1.0) {
+    set(&InferenceOptions::fusion_observation_sigma_frames, FLAGS_fusion_observation_sigma_frames,
+        "--fusion_observation_sigma_frames");
+  }
+  if (FLAGS_fusion_decoder_sigma_frames != -1.0) {
+    set(&InferenceOptions::fusion_decoder_sigma_frames, FLAGS_fusion_decoder_sigma_frames,
+        "--fusion_decoder_sigma_frames");
+  }
+  return o;
+}
+
+int Run(const std::vector<std::string>& args) {
+  if (FLAGS_model.empty()) throw Error("--model", "a fine-tuned denoiser folder is required");
+  if (args.empty()) throw Error("denoise", "no input file given");
+  if (FLAGS_o.empty()) throw Error("denoise", "-o OUTPUT is required");
+  const std::string out = FLAGS_o;
+  RuntimeDenoiseOptions options = OptionsFromFlags();
+  bool to_folder = false;
+  const std::vector<std::string> inputs = Inputs(args, &to_folder);
+  const RuntimeModel model = LoadRuntimeModel(FLAGS_model);
+  const BodyArrays body = ReadBodyArrays(BodyPath());
+  CheckRuntimeModelMatchesBody(model, body, FLAGS_model);
+  options.inference = InferenceFromFlags(model);
+  // One file: its small products gain nothing from OpenBLAS's own threads (as mdvae sets it).
+  SetBlasThreads(inputs.size() == 1 ? 1 : (FLAGS_threads > 0 ? FLAGS_threads : 1));
+  if (inputs.size() > 1) options.network_threads = 1;
+  // Every input is denoised before anything is written, so a bad input leaves no output.
+  std::vector<std::string> outputs;
+  std::vector<ResultArrays> results;
+  std::vector<BodyJointFitSummary> fits;
+  for (size_t first = 0; first < inputs.size(); first += kFilesPerBatch) {
+    const size_t count = std::min(kFilesPerBatch, inputs.size() - first);
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<std::string> names(inputs.begin() + first, inputs.begin() + first + count);
+    std::vector<ObservationArrays> observations;
+    for (const std::string& in : names) observations.push_back(ReadObservationArrays(in));
+    std::vector<BodyJointFitSummary> batch_fits;
+    std::vector<ResultArrays> denoised = RuntimeDenoise(model, body, observations, names, options, &batch_fits);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double frames = 0;
+    for (const auto& o : observations) frames += static_cast<double>(o.frames);
+    for (size_t k = 0; k < count; ++k) {
+      // Each file's runtime_s is its share (by frames) of the batch's wall time.
+      denoised[k].runtime_s = seconds * static_cast<double>(observations[k].frames) / std::max(1.0, frames);
+      outputs.push_back(OutputFor(names[k], out, to_folder, inputs));
+      results.push_back(std::move(denoised[k]));
+      fits.push_back(batch_fits[k]);
+    }
+  }
+  if (to_folder) std::filesystem::create_directories(out);
+  for (size_t k = 0; k < results.size(); ++k) {
+    WriteResultArrays(outputs[k], results[k]);
+    if (options.export_fit.enabled) std::cout << fits[k].OneLine() << "\n";
+    std::cout << "denoise: " << inputs[k] << " (" << results[k].frames << " frames, " << results[k].fps << " Hz) -> "
+              << outputs[k] << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace mdvae
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage("mdvae-denoise --model MODEL_DIR IN.npz... -o OUT (regression mode, no LibTorch)");
+  gflags::ParseCommandLineFlags(&argc, &argv, /*remove_flags=*/true);
+  if (FLAGS_threads > 0) mdvae::SetBlasThreads(FLAGS_threads);
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    return mdvae::Run(args);
+  } catch (const mdvae::Error& e) {
+    std::cerr << "mdvae denoise: " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "mdvae denoise: " << e.what() << "\n";
+  }
+  return 1;
+}

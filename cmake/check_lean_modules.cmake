@@ -1,0 +1,33 @@
+# ctest: the LEAN modules (mdvae_module(... LEAN ...)) and the runtime program include no
+# LibTorch header and no header of a LibTorch module. Run as
+#   cmake -DSOURCE_DIR=... -DMODULES="common;io;..." -DAPPS=apps/mdvae-denoise -P check_lean_modules.cmake
+# A quoted include "<dir>/x.h" must name a LEAN module's folder; an angle include must not be
+# LibTorch's (torch/, ATen/, c10/, caffe2/).
+set(bad "")
+foreach(dir ${MODULES} ${APPS})
+  if(dir MATCHES "/")
+    set(path ${SOURCE_DIR}/${dir})
+  else()
+    set(path ${SOURCE_DIR}/src/${dir})
+  endif()
+  file(GLOB files ${path}/*.h ${path}/*.cc)
+  foreach(f ${files})
+    file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include")
+    foreach(line ${lines})
+      if(line MATCHES "<(torch|ATen|c10|caffe2)/")
+        list(APPEND bad "${f}: ${line}")
+      elseif(line MATCHES "\"([a-z_]+)/[^\"]+\"")
+        list(FIND MODULES ${CMAKE_MATCH_1} found)
+        if(found EQUAL -1)
+          list(APPEND bad "${f}: ${line} (not a LEAN module)")
+        endif()
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+if(bad)
+  string(REPLACE ";" "\n" text "${bad}")
+  message(FATAL_ERROR "LibTorch reached a LEAN module:\n${text}")
+endif()
+list(LENGTH MODULES count)
+message(STATUS "${count} LEAN modules include no LibTorch header")

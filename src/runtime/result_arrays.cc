@@ -1,0 +1,56 @@
+#include "runtime/result_arrays.h"
+
+#include <algorithm>
+
+#include "common/error.h"
+#include "io/npz.h"
+
+namespace mdvae {
+namespace {
+
+constexpr int64_t kHandWidth = 90;  // SMPL-H hands, zero: poses are N x 156 as WriteAmass writes
+
+NpyArray Scalar(double v) { return NpyArray::FromDoubles({}, {v}); }
+
+NpyArray Poses(const MotionArrays& m, int64_t n) {
+  std::vector<double> poses(static_cast<size_t>(n * (66 + kHandWidth)), 0.0);
+  for (int64_t f = 0; f < n; ++f) {
+    double* p = poses.data() + f * (66 + kHandWidth);
+    std::copy_n(m.root_orient.data() + 3 * f, 3, p);
+    std::copy_n(m.pose_body.data() + 63 * f, 63, p + 3);
+  }
+  return NpyArray::FromDoubles({n, 66 + kHandWidth}, poses);
+}
+
+}  // namespace
+
+void WriteResultArrays(const std::string& path, const ResultArrays& r) {
+  const int64_t n = r.frames;
+  if (static_cast<int64_t>(r.motion.root_orient.size()) != 3 * n || static_cast<int64_t>(r.joints.size()) != 66 * n) {
+    throw MakeError(path, "result of ", n, " frames has ", r.motion.root_orient.size() / 3, " poses and ",
+                    r.joints.size() / 66, " joint frames");
+  }
+  Npz npz;
+  npz.Set("poses", Poses(r.motion, n));
+  npz.Set("trans", NpyArray::FromDoubles({n, 3}, r.motion.trans));
+  npz.Set("betas", NpyArray::FromDoubles({static_cast<int64_t>(r.motion.betas.size())}, r.motion.betas));
+  npz.Set("gender", NpyArray::FromString(""));
+  npz.Set("mocap_framerate", Scalar(r.fps));
+  npz.Set("joints", NpyArray::FromDoubles({n, 22, 3}, r.joints));
+  if (!r.motion_joints.empty()) npz.Set("motion_joints", NpyArray::FromDoubles({n, 22, 3}, r.motion_joints));
+  npz.Set("decoded_joints", NpyArray::FromDoubles({n, 22, 3}, r.decoded_joints));
+  if (!r.decoded_motion.empty()) {
+    npz.Set("decoded_poses", Poses(r.decoded_motion, n));
+    npz.Set("decoded_trans", NpyArray::FromDoubles({n, 3}, r.decoded_motion.trans));
+    npz.Set("decoded_betas",
+            NpyArray::FromDoubles({static_cast<int64_t>(r.decoded_motion.betas.size())}, r.decoded_motion.betas));
+  }
+  npz.Set("noise_variance", NpyArray::FromDoubles({n, 22}, r.noise_variance));
+  std::vector<uint8_t> mask(r.mask.begin(), r.mask.end());
+  npz.Set("mask", NpyArray::FromBytes(DType::kUInt8, {n, 22}, mask.data()));
+  npz.Set("fps", Scalar(r.fps));
+  if (std::isfinite(r.runtime_s)) npz.Set("runtime_s", Scalar(r.runtime_s));
+  WriteNpz(path, npz);
+}
+
+}  // namespace mdvae

@@ -1,0 +1,40 @@
+// A denoised clip as plain arrays: what DenoiseResult (denoise/denoise_result.h) holds,
+// without LibTorch, and the .npz it is written as.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mdvae {
+
+// SMPL parameters of N frames (root and 21 body joints, axis-angle; no hands).
+struct MotionArrays {
+  std::vector<double> root_orient;  // [N*3]
+  std::vector<double> pose_body;    // [N*63]
+  std::vector<double> trans;        // [N*3] metres
+  std::vector<double> betas;        // [K]
+  bool empty() const { return root_orient.empty(); }
+};
+
+struct ResultArrays {
+  int64_t frames = 0;
+  double fps = 30.0;                   // the input's rate
+  std::vector<double> joints;          // [N*22*3] fused estimate, metres world
+  std::vector<double> decoded_joints;  // [N*22*3] M_beta(decoded states)
+  std::vector<double> noise_variance;  // [N*22] m^2
+  std::vector<char> mask;              // [N*22] the prepared observation's
+  MotionArrays motion;                 // written: fitted to `joints` (or the decoded ones)
+  MotionArrays decoded_motion;         // the decoder's parameters (set by the export)
+  std::vector<double> motion_joints;   // [N*22*3] FK of `motion` (set by the export)
+  double runtime_s = NAN;              // wall seconds (key 'runtime_s' when set)
+};
+
+// WriteDenoiseResult's .npz (docs/denoising.md): poses (N x 156, hands zero) / trans / betas /
+// gender / mocap_framerate of `motion`, then joints, motion_joints, decoded_joints,
+// decoded_poses / decoded_trans / decoded_betas, noise_variance, mask, fps, runtime_s; keys of
+// fields not set are left out. Atomic (io/npz.h).
+void WriteResultArrays(const std::string& path, const ResultArrays& result);
+
+}  // namespace mdvae

@@ -1,0 +1,44 @@
+#include "runtime/runtime_model.h"
+
+#include "common/error.h"
+#include "config/model_folder.h"
+#include "io/npz.h"
+
+namespace mdvae {
+namespace {
+
+constexpr const char* kModelPrefix = "model/";
+
+}  // namespace
+
+RuntimeModel LoadRuntimeModel(const std::string& model_dir) {
+  RuntimeModel m;
+  m.dir = model_dir;
+  m.checkpoint = FindDenoiserCheckpoint(model_dir);
+  const std::string& path = m.checkpoint;
+  const Npz npz = ReadNpz(path);
+  m.prior = DvaeConfigFromJson(npz.Get("prior_config").text, path + ": 'prior_config'");
+  m.config = FolderDenoiserConfig(model_dir, DenoiserConfigFromJson(npz.Get("config").text, path + ": 'config'"));
+  if (m.config.observation != "joints3d") {
+    throw MakeError(model_dir, "observation '", m.config.observation,
+                    "': the runtime denoises joint observations; use mdvae denoise for this model");
+  }
+  NamedWeights weights;
+  const std::string prefix = kModelPrefix;
+  for (const std::string& key : npz.Keys()) {
+    if (key.compare(0, prefix.size(), prefix) != 0) continue;
+    const NpyArray& a = npz.Numeric(key);
+    WeightArray w;
+    w.shape = a.shape;
+    w.values = a.ToFloats(path + ": key '" + key + "'");
+    weights.emplace(key.substr(prefix.size()), std::move(w));
+  }
+  try {
+    m.network = std::make_shared<const RegressionNetwork>(weights, RegressionNetworkConfigOf(m.prior, m.config));
+  } catch (const Error& e) {
+    throw MakeError(path, "not a regression denoiser checkpoint (", e.what(), ")");
+  }
+  return m;
+}
+
+}  // namespace mdvae

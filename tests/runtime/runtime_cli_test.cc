@@ -1,0 +1,73 @@
+// mdvae-denoise, the LibTorch-free program, as a user runs it: the shipped sample denoised
+// by it and by `mdvae denoise --mode regression` (two processes, the same files to 1e-5);
+// no LibTorch library among its dependencies; and bad input, a missing model, an output that
+// cannot be written or a request that needs LibTorch ending in one line that names the file
+// or flag, with nothing written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "apps/cli_runner.h"
+#include "io_torch/npy_tensor.h"
+#include "test_support.h"
+
+namespace mdvae::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSample = "data/samples/dataset-1_bye_active_001_joints-gaussian.npz";
+
+std::string Runtime() { return std::string("\"") + MDVAE_DENOISE_BINARY + "\" --model data/models/default "; }
+
+TEST(RuntimeCli, DenoisesTheShippedSampleAsMdvaeDoes) {
+  const std::string dir = TempDir();
+  const CliResult lean = RunShell(Runtime() + kSample + " -o '" + dir + "/lean.npz'");
+  ASSERT_EQ(lean.exit_code, 0) << lean.err;
+  EXPECT_NE(lean.out.find("denoise: " + kSample + " (185 frames, 30 Hz) -> " + dir + "/lean.npz"), std::string::npos)
+      << lean.out;
+  EXPECT_NE(lean.out.find("export fit: 185 frames"), std::string::npos) << lean.out;
+  const CliResult full = RunShell("\"$MDVAE\" denoise --model data/models/default --mode regression " + kSample +
+                                  " -o '" + dir + "/full.npz'");
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const Npz a = ReadNpz(dir + "/full.npz"), b = ReadNpz(dir + "/lean.npz");
+  ASSERT_EQ(a.Keys(), b.Keys());
+  for (const std::string& key : a.Keys()) {
+    if (key == "runtime_s" || a.Get(key).dtype == DType::kUnicode) continue;
+    EXPECT_LT(MaxAbsDiff(a.Tensor(key), b.Tensor(key)), 1e-5) << key;
+  }
+}
+
+TEST(RuntimeCli, LinksNoLibTorch) {
+  const CliResult r = RunShell(std::string("ldd \"") + MDVAE_DENOISE_BINARY + "\"");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("libopenblas"), std::string::npos) << r.out;  // ldd did list the libraries
+  for (const char* lib : {"libtorch", "libc10", "libcaffe2", "libopencv"}) {
+    EXPECT_EQ(r.out.find(lib), std::string::npos) << lib << " in\n" << r.out;
+  }
+}
+
+TEST(RuntimeCli, BadInputAndRequestsThatNeedLibTorchAreOneLineAndWriteNothing) {
+  const std::string dir = TempDir();
+  const std::string out = dir + "/out.npz";
+  WriteText(dir + "/truncated.npz", "PK\x03\x04 truncated");
+  ExpectOneErrorLine(RunShell(Runtime() + "'" + dir + "/truncated.npz' -o '" + out + "'"), {dir + "/truncated.npz"});
+  ExpectOneErrorLine(RunShell(Runtime() + "'" + dir + "/absent.npz' -o '" + out + "'"),
+                     {dir + "/absent.npz", "no such file"});
+  ExpectOneErrorLine(RunShell(Runtime() + kSample + " -o '" + out + "' --mode optimize"),
+                     {"--mode", "mdvae denoise --mode optimize"});
+  ExpectOneErrorLine(RunShell(Runtime() + kSample + " -o '" + out + "' --bvh '" + dir + "/out.bvh'"),
+                     {"--bvh", "mdvae export-bvh"});
+  ExpectOneErrorLine(RunShell(Runtime() + kSample + " -o '" + out + "' --denoise_stride 0"), {"--denoise_stride"});
+  ExpectOneErrorLine(RunShell(Runtime() + kSample + " -o '" + dir + "/truncated.npz/out.npz'"),
+                     {dir + "/truncated.npz/out.npz"});
+  ExpectOneErrorLine(RunShell(std::string("\"") + MDVAE_DENOISE_BINARY + "\" --model '" + dir + "' " + kSample +
+                              " -o '" + out + "'"),
+                     {dir, "no best.npz or checkpoint.npz"});
+  ExpectOneErrorLine(RunShell(Runtime() + kSample + " -o " + kSample), {kSample});  // never overwrites an input
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(dir + "/out.bvh"));
+}
+
+}  // namespace
+}  // namespace mdvae::testing
