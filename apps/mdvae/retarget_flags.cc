@@ -10,7 +10,7 @@ DEFINE_bool(trim_jumps, true,
             "Keep only the longest run of frames without a jump (e.g. an inserted T-pose the "
             "motion leaves in one frame)");
 // Solver budget (0: RealTakeFitOptions(), bodyfit/fit_targets.h).
-// The "(0: ...)" defaults quote RealTakeFitOptions() (fitting/fit_targets.cc): keep them in step.
+// The "(0: ...)" defaults quote RealTakeFitOptions() (bodyfit/fit_targets.cc): keep them in step.
 DEFINE_int32(fit_shape_frames, 0, "Frames (evenly spaced) the shape stage fits (0: 10)");
 DEFINE_int32(fit_shape_iterations, 0, "Iteration limit of the shape stage (0: 50)");
 DEFINE_int32(fit_frame_iterations, 0,

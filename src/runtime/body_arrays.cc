@@ -8,7 +8,7 @@
 namespace mdvae {
 namespace {
 
-std::string ShapeText(const std::vector<int64_t>& shape) {
+std::string BodyShapeText(const std::vector<int64_t>& shape) {
   std::string s = "[";
   for (size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
   return s + "]";
@@ -31,7 +31,7 @@ void CheckFloating(const std::string& path, const std::string& key, const NpyArr
 
 void CheckShape(const std::string& path, const std::string& key, const NpyArray& a, bool ok,
                 const std::string& expected) {
-  if (!ok) throw MakeError(path, "key '", key, "' has shape ", ShapeText(a.shape), ", expected ", expected);
+  if (!ok) throw MakeError(path, "key '", key, "' has shape ", BodyShapeText(a.shape), ", expected ", expected);
 }
 
 double AsFloat(double v) { return static_cast<double>(static_cast<float>(v)); }

@@ -13,8 +13,8 @@
 namespace mdvae {
 namespace {
 
-constexpr int64_t kJoints = 22;
-constexpr double kTargetFps = 30.0;  // motion/resample.h kDefaultTargetFps
+constexpr int64_t kClipJoints = 22;
+constexpr double kClipFps = 30.0;  // motion/resample.h kDefaultTargetFps
 
 // WindowStarts (motion/windows.h) with cover_end.
 std::vector<int64_t> Starts(int64_t n, int64_t frames, int64_t stride) {
@@ -32,23 +32,23 @@ ClipArrays ClipFromObservationArrays(const ObservationArrays& obs, const BodyArr
   const ObservationArrays prepared = PrepareObservationArrays(obs, where);
   ClipArrays clip;
   clip.name = where;
-  if (std::abs(prepared.fps - kTargetFps) < 1e-9) {
+  if (std::abs(prepared.fps - kClipFps) < 1e-9) {
     clip.frames = prepared.frames;
     clip.joints = prepared.joints;
     clip.mask = prepared.mask;
   } else {
     // Linear in time; a resampled entry is observed only if every input frame it blends is.
-    const ResampleGrid grid = MakeResampleGrid(prepared.frames, prepared.fps, kTargetFps);
+    const ResampleGrid grid = MakeResampleGrid(prepared.frames, prepared.fps, kClipFps);
     clip.frames = grid.size();
-    clip.joints = ResampleRows(prepared.joints.data(), kJoints * 3, grid);
+    clip.joints = ResampleRows(prepared.joints.data(), kClipJoints * 3, grid);
     std::vector<double> m(prepared.mask.begin(), prepared.mask.end());
-    const std::vector<double> blended = ResampleRows(m.data(), kJoints, grid);
+    const std::vector<double> blended = ResampleRows(m.data(), kClipJoints, grid);
     clip.mask.resize(blended.size());
     for (size_t i = 0; i < blended.size(); ++i) clip.mask[i] = blended[i] >= 1.0 - 1e-9;
   }
   const int64_t n = clip.frames;
   if (n < 2) throw MakeError(where, "clip too short: ", n, " frame(s) at 30 Hz, need >= 2");
-  const RestJointBasis basis = body.Basis(kJoints);
+  const RestJointBasis basis = body.Basis(kClipJoints);
   if (!prepared.betas.empty()) {
     clip.betas = prepared.betas;
   } else {
@@ -57,10 +57,10 @@ ClipArrays ClipFromObservationArrays(const ObservationArrays& obs, const BodyArr
     clip.betas = FitBetasToBoneLengthsFrames(basis, clip.joints.data(), reinterpret_cast<const bool*>(m.data()), n);
   }
   // The IK reads the filled joints of every joint observed somewhere in the clip.
-  std::vector<char> any(kJoints, 0);
-  for (int64_t i = 0; i < n * kJoints; ++i) any[i % kJoints] |= clip.mask[i];
-  std::vector<double> weights(static_cast<size_t>(n * kJoints));
-  for (int64_t i = 0; i < n * kJoints; ++i) weights[i] = any[i % kJoints] ? 1.0 : 0.0;
+  std::vector<char> any(kClipJoints, 0);
+  for (int64_t i = 0; i < n * kClipJoints; ++i) any[i % kClipJoints] |= clip.mask[i];
+  std::vector<double> weights(static_cast<size_t>(n * kClipJoints));
+  for (int64_t i = 0; i < n * kClipJoints; ++i) weights[i] = any[i % kClipJoints] ? 1.0 : 0.0;
   const auto k = static_cast<int64_t>(clip.betas.size());
   clip.states = AnalyticIkStateFrames(basis, clip.joints.data(), weights.data(), n, clip.betas.data(), k);
   if (canonical_sigma_frames > 0) {
@@ -80,7 +80,7 @@ WindowArrays MakeClipWindowArrays(const ClipArrays& clip, int64_t T, int64_t str
   }
   if (stride < 1) throw MakeError("windows", "stride must be >= 1, got ", stride);
   const int64_t frames = std::min<int64_t>(T, n - 1);
-  constexpr int64_t D = StateLayout::kDim, C = kJoints * 3;
+  constexpr int64_t D = StateLayout::kDim, C = kClipJoints * 3;
   WindowArrays w;
   w.length = frames + 1;
   w.starts = Starts(n, frames, stride);
@@ -127,19 +127,19 @@ WindowArrays MakeClipWindowArrays(const ClipArrays& clip, int64_t T, int64_t str
       rotate(v, r);
       for (int d = 0; d < 3; ++d) out[StateLayout::kTrans.offset + d] = r[d] - (pelvis[d] - x[StateLayout::kTrans.offset + d]);
       for (int b = 0; b < 2; ++b) rotate(x + StateLayout::kRootOrient.offset + 3 * b, out + StateLayout::kRootOrient.offset + 3 * b);
-      for (int64_t j = 0; j < kJoints; ++j) {
+      for (int64_t j = 0; j < kClipJoints; ++j) {
         const float* p = x + StateLayout::kJoints.offset + 3 * j;
         for (int d = 0; d < 3; ++d) v[d] = p[d] - o[d];
         rotate(v, out + StateLayout::kJoints.offset + 3 * j);
       }
       // TransformPointSets of the world joints in float64, then cm, then float32.
-      for (int64_t j = 0; j < kJoints; ++j) {
-        const double* p = clip.joints.data() + (f * kJoints + j) * 3;
+      for (int64_t j = 0; j < kClipJoints; ++j) {
+        const double* p = clip.joints.data() + (f * kClipJoints + j) * 3;
         const double q[3] = {p[0] - t.origin[0], p[1] - t.origin[1], p[2] - t.origin[2]};
         const double rr[3] = {q[0] * c + q[1] * -s, q[0] * s + q[1] * c, q[2]};
         for (int d = 0; d < 3; ++d) {
           w.y[row * C + 3 * j + d] = static_cast<float>(rr[d] * kStateUnitsPerMetre);
-          w.mask[row * C + 3 * j + d] = clip.mask[f * kJoints + j] ? 1.0f : 0.0f;
+          w.mask[row * C + 3 * j + d] = clip.mask[f * kClipJoints + j] ? 1.0f : 0.0f;
         }
       }
     }

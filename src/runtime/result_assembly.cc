@@ -11,7 +11,7 @@
 namespace mdvae {
 namespace {
 
-constexpr double kTargetFps = 30.0;
+constexpr double kAssemblyFps = 30.0;
 
 // StitchWindows' checks (and messages) and its cross-fade weights [W*L] with each frame's total.
 struct Stitch {
@@ -111,7 +111,7 @@ void AssembleWindowFrames(const WindowFrames& in, const TemporalFusionOptions& f
     for (int64_t q = 0; q < kKept; ++q) x[f * kKept + q] /= t;
   }
   r->frames = n;
-  r->fps = kTargetFps;
+  r->fps = kAssemblyFps;
   r->decoded_joints = std::move(decoded);
   r->noise_variance = std::move(noise);
   if (per_frame) {

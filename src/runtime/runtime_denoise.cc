@@ -16,8 +16,8 @@
 namespace mdvae {
 namespace {
 
-constexpr double kTargetFps = 30.0;
-constexpr int64_t kJoints = 22;
+constexpr double kRuntimeFps = 30.0;
+constexpr int64_t kRuntimeJoints = 22;
 
 // The rows [first, first + count) of every window array, in passes the caller concatenated.
 WindowArrays ConcatWindows(const std::vector<const WindowArrays*>& parts) {
@@ -64,11 +64,11 @@ WindowEstimateArrays Slice(const WindowEstimateArrays& e, int64_t first, int64_t
 // ToInputRate (denoise/denoise_result_assembly.h): 30 Hz -> fps with n frames, the states
 // blended linearly and the rotations re-projected by Gram-Schmidt. The identity at 30 Hz.
 void ToInputRateArrays(double fps, int64_t n, ResultArrays* r) {
-  if (std::abs(fps - kTargetFps) < 1e-9 && r->frames == n) return;
-  const ResampleGrid grid = MakeResampleGrid(r->frames, kTargetFps, fps, n);
-  r->joints = ResampleRows(r->joints.data(), kJoints * 3, grid);
-  r->decoded_joints = ResampleRows(r->decoded_joints.data(), kJoints * 3, grid);
-  r->noise_variance = ResampleRows(r->noise_variance.data(), kJoints, grid);
+  if (std::abs(fps - kRuntimeFps) < 1e-9 && r->frames == n) return;
+  const ResampleGrid grid = MakeResampleGrid(r->frames, kRuntimeFps, fps, n);
+  r->joints = ResampleRows(r->joints.data(), kRuntimeJoints * 3, grid);
+  r->decoded_joints = ResampleRows(r->decoded_joints.data(), kRuntimeJoints * 3, grid);
+  r->noise_variance = ResampleRows(r->noise_variance.data(), kRuntimeJoints, grid);
   // PackState's rotation blocks (6D x kRotationScale) and trans (cm); the joint slots unused.
   constexpr int64_t kKept = StateLayout::kPoseBody.end();
   std::vector<double> x(static_cast<size_t>(r->frames * kKept));
@@ -120,7 +120,7 @@ void CheckRuntimeModelMatchesBody(const RuntimeModel& model, const BodyArrays& b
   if (d != StateLayout::kDim) {
     throw MakeError(where, "model state_dim ", d, " does not match the body state size ", StateLayout::kDim);
   }
-  if (body.num_joints < kJoints) {
+  if (body.num_joints < kRuntimeJoints) {
     throw MakeError(where, "body model has ", body.num_joints, " joints, the denoiser needs >= 22");
   }
 }
@@ -147,7 +147,7 @@ std::vector<ResultArrays> RuntimeDenoise(const RuntimeModel& model, const BodyAr
   // window of its own length).
   std::map<int64_t, std::vector<size_t>> by_length;
   for (size_t k = 0; k < count; ++k) by_length[windows[k].length].push_back(k);
-  const RestJointBasis basis = body.Basis(kJoints);
+  const RestJointBasis basis = body.Basis(kRuntimeJoints);
   std::vector<ResultArrays> results(count);
   for (const auto& [length, members] : by_length) {
     std::vector<const WindowArrays*> parts;
@@ -167,7 +167,7 @@ std::vector<ResultArrays> RuntimeDenoise(const RuntimeModel& model, const BodyAr
     const ObservationArrays& obs = observations[k];
     ToInputRateArrays(obs.fps, obs.frames, &results[k]);
     // At 30 Hz the clip's mask is the prepared observation's (resampling is the identity).
-    if (!(std::abs(obs.fps - kTargetFps) < 1e-9 && obs.frames == clips[k].frames)) {
+    if (!(std::abs(obs.fps - kRuntimeFps) < 1e-9 && obs.frames == clips[k].frames)) {
       results[k].mask = PrepareObservationArrays(obs, where[k]).mask;
     }
     ExportResultArrays(basis, skeleton, options.export_fit, &results[k], fits ? &(*fits)[k] : nullptr);

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Wall time of a fresh process denoising the shipped sample in regression mode, the way a
+# pipeline that calls the denoiser per file pays it: mdvae-denoise (no LibTorch) against
+# `mdvae denoise --mode regression`, RUNS runs each (default 10) after one warm-up run that is
+# not counted (the page cache holds the binaries and files, as it does for a farm), printed as
+# min / median / max in milliseconds. Also counts the shared libraries each loads (ldd).
+#
+#   bash bench/runtime_startup.sh [RUNS] [SAMPLE.npz]      (after scripts/build.sh)
+#
+# OPENBLAS_NUM_THREADS=1 and one job on the machine give the steadiest figures; the script
+# leaves the environment as it is and prints what it ran with.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+runs=${1:-10}
+sample=${2:-data/samples/dataset-1_bye_active_001_joints-gaussian.npz}
+build=${MDVAE_BUILD_DIR:-build}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+
+# Milliseconds of `"$@"`, one line per run (the warm-up run first, discarded).
+time_runs() {
+  "$@" > /dev/null
+  for ((i = 0; i < runs; ++i)); do
+    local t0 t1
+    t0=$(date +%s%N)
+    "$@" > /dev/null
+    t1=$(date +%s%N)
+    echo $(((t1 - t0) / 1000000))
+  done
+}
+
+summary() {  # min median max of the numbers on stdin
+  sort -n | awk '{ v[NR] = $1 } END { m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2;
+                                        printf "%d / %g / %d", v[1], m, v[NR] }'
+}
+
+echo "sample: $sample, $runs runs each after one warm-up; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-unset} OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-unset}"
+printf '| program | shared libraries | wall ms min / median / max |\n|---|---|---|\n'
+for prog in lean full; do
+  if [[ $prog == lean ]]; then
+    cmd=("$build/mdvae-denoise" --model data/models/default "$sample" -o "$out/lean.npz")
+    bin="$build/mdvae-denoise"
+    name='`mdvae-denoise`'
+  else
+    cmd=("$build/mdvae" denoise --model data/models/default --mode regression "$sample" -o "$out/full.npz")
+    bin="$build/mdvae"
+    name='`mdvae denoise --mode regression`'
+  fi
+  [[ -x $bin ]] || { echo "$bin: not built (bash scripts/build.sh)" >&2; exit 1; }
+  libs=$(ldd "$bin" | wc -l)
+  printf '| %s | %s | %s |\n' "$name" "$libs" "$(time_runs "${cmd[@]}" | summary)"
+done
+echo "libtorch/libc10 in mdvae-denoise's ldd: $(ldd "$build/mdvae-denoise" | grep -c -E 'libtorch|libc10' || true)"
