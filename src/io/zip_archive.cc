@@ -3,6 +3,8 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <exception>
+#include <thread>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
@@ -145,7 +147,8 @@ void Put(std::string& out, uint64_t v, int n) {
 
 }  // namespace
 
-std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string& where) {
+std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string& where,
+                                     const ZipReadOptions& options) {
   ByteReader r(bytes, where);
   if (bytes.compare(0, 6, "\x93NUMPY") == 0) throw Error(where, "not a zip archive (this is a .npy file)");
   // The end-of-central-directory record sits in the last 22 + 65535 bytes.
@@ -187,7 +190,13 @@ std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string
   if (count > cd_size / 46) throw MakeError(where, "corrupt zip archive (", count, " entries cannot fit in a ",
                                             cd_size, "-byte central directory)");
 
-  std::vector<ZipEntry> entries;
+  // The directory first (every record checked), then the entries' data: those `options.wanted`
+  // selects, on up to options.threads threads (entries are independent).
+  struct Located {
+    CentralRecord rec;
+    uint64_t data_at = 0;
+  };
+  std::vector<Located> records;
   uint64_t p = cd_offset;
   for (uint64_t i = 0; i < count; ++i) {
     if (r.Get(p, 4, "central directory") != kCentralSig) throw Error(where, "corrupt zip central directory");
@@ -221,28 +230,59 @@ std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string
       throw MakeError(where, entry, " is truncated (needs ", rec.compressed, " bytes at offset ", data_at,
                       ", file has ", bytes.size(), ")");
     }
-    ZipEntry out;
-    out.name = rec.name;
-    if (rec.method == 0) {
-      if (rec.compressed != rec.uncompressed) {
-        throw MakeError(where, entry, " is stored but declares ", rec.compressed, " compressed and ",
-                        rec.uncompressed, " uncompressed bytes");
-      }
-      out.data = bytes.substr(data_at, rec.compressed);
-    } else {
-      if (rec.uncompressed > rec.compressed * kMaxDeflateRatio + 64) {
-        throw MakeError(where, entry, " declares ", rec.uncompressed, " bytes, impossible from ", rec.compressed,
-                        " deflated bytes");
-      }
-      out.data = Inflate(bytes.substr(data_at, rec.compressed), rec.uncompressed, where, rec.name);
+    if (rec.method == 0 && rec.compressed != rec.uncompressed) {
+      throw MakeError(where, entry, " is stored but declares ", rec.compressed, " compressed and ", rec.uncompressed,
+                      " uncompressed bytes");
     }
+    if (rec.method == 8 && rec.uncompressed > rec.compressed * kMaxDeflateRatio + 64) {
+      throw MakeError(where, entry, " declares ", rec.uncompressed, " bytes, impossible from ", rec.compressed,
+                      " deflated bytes");
+    }
+    records.push_back({std::move(rec), data_at});
+  }
+
+  std::vector<ZipEntry> entries(records.size());
+  std::vector<std::exception_ptr> errors(records.size());
+  const auto extract = [&](size_t k) {
+    const CentralRecord& rec = records[k].rec;
+    ZipEntry& out = entries[k];
+    out.name = rec.name;
+    if (options.wanted && !options.wanted(rec.name)) {
+      out.skipped = true;
+      return;
+    }
+    const uint64_t data_at = records[k].data_at;
+    out.data = rec.method == 0 ? bytes.substr(data_at, rec.compressed)
+                               : Inflate(bytes.substr(data_at, rec.compressed), rec.uncompressed, where, rec.name);
     const uint32_t crc = Crc32(out.data);
     if (crc != rec.crc) {
       char msg[96];
       std::snprintf(msg, sizeof msg, " fails its CRC-32 check (recorded %08x, computed %08x)", rec.crc, crc);
-      throw Error(where, entry + msg);
+      throw Error(where, "entry '" + rec.name + "'" + msg);
     }
-    entries.push_back(std::move(out));
+  };
+  const int threads = static_cast<int>(std::min<size_t>(std::max(1, options.threads), records.size()));
+  const auto run = [&](int member) {
+    // Entry k on member k % threads; errors kept by entry, so the first bad entry is the one
+    // reported whatever the threads' timing.
+    for (size_t k = static_cast<size_t>(member); k < records.size(); k += static_cast<size_t>(threads)) {
+      try {
+        extract(k);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  if (threads <= 1) {
+    run(0);
+  } else {
+    std::vector<std::thread> team;
+    for (int m = 1; m < threads; ++m) team.emplace_back(run, m);
+    run(0);
+    for (std::thread& t : team) t.join();
+  }
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
   }
   return entries;
 }

@@ -4,20 +4,35 @@
 // zip64 extra there that the central directory lacks).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace mdvae {
 
 struct ZipEntry {
-  std::string name;  // e.g. "poses.npy"
-  std::string data;  // uncompressed bytes
+  std::string name;      // e.g. "poses.npy"
+  std::string data;      // uncompressed bytes
+  bool skipped = false;  // not selected by ZipReadOptions::wanted: data not read
+};
+
+struct ZipReadOptions {
+  // Unset: every entry. Else the entries whose name it accepts are inflated and CRC-checked;
+  // the others are listed (skipped) but their data is never touched. Why: a body model's
+  // posedirs are 30 MB inflated that regression never reads, and inflating the whole model
+  // and body cost more than the denoising (docs/denoising.md "Runtime").
+  std::function<bool(const std::string& name)> wanted;
+  // Entries inflated side by side on this many threads (they are independent).
+  int threads = 1;
 };
 
 // Every entry of an in-memory zip, in central-directory order. Throws
 // mdvae::Error("<where>: <problem>") for a file that is not a zip, is
-// truncated, lies about sizes, fails a CRC or uses an unsupported method.
-std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string& where);
+// truncated, lies about sizes, fails a CRC or uses an unsupported method (the
+// directory's faults for every entry; data faults for the selected ones, the
+// first in directory order whatever the threads).
+std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string& where,
+                                     const ZipReadOptions& options = {});
 
 struct ZipWriteOptions {
   bool compress = true;      // deflate (method 8) or store (method 0)

@@ -1,9 +1,10 @@
 #include "runtime/body_arrays.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/error.h"
-#include "io/npz.h"
+#include "io/npz_select.h"
 
 namespace mdvae {
 namespace {
@@ -45,15 +46,26 @@ BodyArrays ReadBodyArrays(const std::string& path) {
                     "the pickled SMPL format is not read directly; convert it once to .npz "
                     "(see README, \"Body models\")");
   }
-  const Npz npz = ReadNpz(path);
+  // Only the arrays the rest joints need are inflated: the mesh's (posedirs alone is 30 MB of
+  // the open body) are checked to be there, not read, since regression poses no mesh.
+  NpzReadOptions read;
+  read.wanted = [](const std::string& key) {
+    return key == "v_template" || key == "shapedirs" || key == "J_regressor" || key == "kintree_table";
+  };
+  std::vector<std::string> mesh;
+  const Npz npz = ReadNpzSelected(path, read, &mesh);
+  const auto present = [&](const std::string& key) {
+    return std::find(mesh.begin(), mesh.end(), key) != mesh.end();
+  };
   const NpyArray& vt = NumericKey(npz, "v_template", path);
   const NpyArray& sd = NumericKey(npz, "shapedirs", path);
-  const NpyArray& pd = NumericKey(npz, "posedirs", path);
+  for (const char* key : {"posedirs", "weights"}) {
+    if (!present(key)) throw MakeError(path, "missing key '", key, "' (not an SMPL-family body model?)");
+  }
   const NpyArray& jr = NumericKey(npz, "J_regressor", path);
-  const NpyArray& wt = NumericKey(npz, "weights", path);
   const NpyArray& kin = NumericKey(npz, "kintree_table", path);
   CheckShape(path, "kintree_table", kin, kin.shape.size() == 2 && kin.shape[0] == 2, "[2,J]");
-  NumericKey(npz, "f", path);
+  if (!present("f")) throw MakeError(path, "missing key 'f' (not an SMPL-family body model?)");
   CheckShape(path, "v_template", vt, vt.shape.size() == 2 && vt.shape[1] == 3 && vt.shape[0] > 0, "[V,3] with V > 0");
   CheckFloating(path, "v_template", vt);
   BodyArrays b;
@@ -81,14 +93,8 @@ BodyArrays ReadBodyArrays(const std::string& path) {
   const std::string vj = " (V=" + std::to_string(V) + ", J=" + std::to_string(J) + ")";
   CheckShape(path, "shapedirs", sd, sd.shape.size() == 3 && sd.shape[0] == V && sd.shape[1] == 3, "[V,3,B]" + vj);
   CheckFloating(path, "shapedirs", sd);
-  const int64_t P = 9 * (J - 1);
-  CheckShape(path, "posedirs", pd, pd.shape == std::vector<int64_t>{V, 3, P},
-             "[V,3,9*(J-1)=" + std::to_string(P) + "]" + vj);
-  CheckFloating(path, "posedirs", pd);
   CheckShape(path, "J_regressor", jr, jr.shape == std::vector<int64_t>{J, V}, "[J,V]" + vj);
   CheckFloating(path, "J_regressor", jr);
-  CheckShape(path, "weights", wt, wt.shape == std::vector<int64_t>{V, J}, "[V,J]" + vj);
-  CheckFloating(path, "weights", wt);
 
   // BodyModel's joint_template = J_regressor v_template and joint_shapedirs = J_regressor .
   // shapedirs, in float64, held in float32. The regressor is sparse: zero weights add nothing.

@@ -29,7 +29,9 @@ struct BodyArrays {
 };
 
 // The checks and messages of smpl/body_model_data.h's LoadBodyModelData ("<path>: missing
-// key 'K' (not an SMPL-family body model?)", "<path>: key 'K' has shape [..], expected ...").
+// key 'K' (not an SMPL-family body model?)", "<path>: key 'K' has shape [..], expected ...")
+// for the arrays it reads (v_template, shapedirs, J_regressor, kintree_table); the mesh's
+// (posedirs, weights, f) must be present but are not read.
 BodyArrays ReadBodyArrays(const std::string& path);
 
 }  // namespace mdvae

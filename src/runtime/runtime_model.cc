@@ -2,7 +2,7 @@
 
 #include "common/error.h"
 #include "config/model_folder.h"
-#include "io/npz.h"
+#include "io/npz_select.h"
 
 namespace mdvae {
 namespace {
@@ -16,7 +16,15 @@ RuntimeModel LoadRuntimeModel(const std::string& model_dir) {
   m.dir = model_dir;
   m.checkpoint = FindDenoiserCheckpoint(model_dir);
   const std::string& path = m.checkpoint;
-  const Npz npz = ReadNpz(path);
+  // The weights the regression network reads, inflated on two threads: the latent prior d_z
+  // (dvae.prior.*) is not evaluated in regression (nn/regression_network.h).
+  NpzReadOptions read;
+  read.wanted = [](const std::string& key) {
+    return key == "config" || key == "prior_config" ||
+           (key.rfind(kModelPrefix, 0) == 0 && key.rfind("model/dvae.prior.", 0) != 0);
+  };
+  read.threads = 2;
+  const Npz npz = ReadNpzSelected(path, read);
   m.prior = DvaeConfigFromJson(npz.Get("prior_config").text, path + ": 'prior_config'");
   m.config = FolderDenoiserConfig(model_dir, DenoiserConfigFromJson(npz.Get("config").text, path + ": 'config'"));
   if (m.config.observation != "joints3d") {
@@ -26,7 +34,7 @@ RuntimeModel LoadRuntimeModel(const std::string& model_dir) {
   NamedWeights weights;
   const std::string prefix = kModelPrefix;
   for (const std::string& key : npz.Keys()) {
-    if (key.compare(0, prefix.size(), prefix) != 0) continue;
+    if (key.compare(0, prefix.size(), prefix) != 0 || key.rfind("model/dvae.prior.", 0) == 0) continue;
     const NpyArray& a = npz.Numeric(key);
     WeightArray w;
     w.shape = a.shape;

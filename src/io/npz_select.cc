@@ -1,0 +1,36 @@
+#include "io/npz_select.h"
+
+#include "common/atomic_file.h"
+#include "io/npy.h"
+#include "io/zip_archive.h"
+
+namespace mdvae {
+
+Npz ReadNpzSelected(const std::string& path, const NpzReadOptions& options, std::vector<std::string>* skipped) {
+  const std::string bytes = ReadFileToString(path);
+  // Like numpy.load, only members named *.npy are arrays.
+  constexpr size_t kSuffix = 4;
+  const auto is_npy = [](const std::string& name) {
+    return name.size() >= kSuffix && name.compare(name.size() - kSuffix, kSuffix, ".npy") == 0;
+  };
+  ZipReadOptions zip;
+  zip.threads = options.threads;
+  if (options.wanted) {
+    zip.wanted = [&](const std::string& name) {
+      return is_npy(name) && options.wanted(name.substr(0, name.size() - kSuffix));
+    };
+  }
+  Npz npz(path);
+  for (ZipEntry& e : ReadZipArchive(bytes, path, zip)) {
+    if (!is_npy(e.name)) continue;
+    const std::string key = e.name.substr(0, e.name.size() - kSuffix);
+    if (e.skipped) {
+      if (skipped) skipped->push_back(key);
+      continue;
+    }
+    npz.Set(key, ParseNpy(e.data, path + ": key '" + key + "'"));
+  }
+  return npz;
+}
+
+}  // namespace mdvae
