@@ -11,6 +11,7 @@
 #include "bodyfit/body_joint_fit_costs.h"
 #include "bodyfit/bone_swing_start.h"
 #include "synthetic_body.h"
+#include "fitting/body_skeleton.h"
 
 namespace mdvae {
 namespace {

@@ -17,6 +17,7 @@
 #include "smpl/joint_names.h"
 #include "smpl/open_body.h"
 #include "test_support.h"
+#include "fitting/body_skeleton.h"
 
 namespace mdvae {
 namespace {

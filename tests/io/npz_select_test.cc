@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/atomic_file.h"
 #include "io_torch/npy_tensor.h"
 #include "test_support.h"
 
