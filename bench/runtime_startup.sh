@@ -17,26 +17,28 @@ build=${MDVAE_BUILD_DIR:-build}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 
-# Milliseconds of `"$@"`, one line per run (the warm-up run first, discarded).
+# "wall_ms cpu_ms" of `"$@"`, one line per run (the warm-up run first, discarded); cpu =
+# user + system time, which another job on the machine inflates far less than the wall time.
 time_runs() {
   "$@" > /dev/null
   for ((i = 0; i < runs; ++i)); do
     local t0 t1
     t0=$(date +%s%N)
-    "$@" > /dev/null
+    /usr/bin/time -f '%U %S' -o "$out/time" "$@" > /dev/null
     t1=$(date +%s%N)
-    echo $(((t1 - t0) / 1000000))
+    awk -v wall=$(((t1 - t0) / 1000000)) '{ printf "%d %d\n", wall, ($1 + $2) * 1000 }' "$out/time"
   done
 }
 
-summary() {  # min median max of the numbers on stdin
-  sort -n | awk '{ v[NR] = $1 } END { m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2;
-                                        printf "%d / %g / %d", v[1], m, v[NR] }'
+summary() {  # min / median / max of column $1 of stdin
+  awk -v c="$1" '{ print $c }' | sort -n |
+    awk '{ v[NR] = $1 } END { m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2;
+                               printf "%d / %g / %d", v[1], m, v[NR] }'
 }
 
 echo "sample: $sample, $runs runs each after one warm-up; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-unset} OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-unset}"
-printf '| program | shared libraries | wall ms min / median / max |\n|---|---|---|\n'
+printf '| program | shared libraries | wall ms min / median / max | CPU ms (user + sys) min / median / max |\n|---|---|---|---|\n'
 for prog in lean full; do
   if [[ $prog == lean ]]; then
     cmd=("$build/mdvae-denoise" --model data/models/default "$sample" -o "$out/lean.npz")
@@ -49,6 +51,7 @@ for prog in lean full; do
   fi
   [[ -x $bin ]] || { echo "$bin: not built (bash scripts/build.sh)" >&2; exit 1; }
   libs=$(ldd "$bin" | wc -l)
-  printf '| %s | %s | %s |\n' "$name" "$libs" "$(time_runs "${cmd[@]}" | summary)"
+  time_runs "${cmd[@]}" > "$out/runs"
+  printf '| %s | %s | %s | %s |\n' "$name" "$libs" "$(summary 1 < "$out/runs")" "$(summary 2 < "$out/runs")"
 done
 echo "libtorch/libc10 in mdvae-denoise's ldd: $(ldd "$build/mdvae-denoise" | grep -c -E 'libtorch|libc10' || true)"

@@ -11,6 +11,7 @@
 //
 // usage: mdvae-denoise --model MODEL_DIR IN.npz... -o OUT [--flags of mdvae denoise]
 #include <gflags/gflags.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
@@ -205,6 +206,12 @@ int Run(const std::vector<std::string>& args) {
 }  // namespace mdvae
 
 int main(int argc, char** argv) {
+  // Large blocks from the heap, and freed memory kept for reuse rather than handed back to the
+  // kernel: reading the model makes several ~12 MB copies of its weights in turn (file,
+  // inflated entries, float arrays, layers), and with glibc's defaults each is a fresh mmap
+  // whose every page faults in zeroed; measured here, system time was about a third of the run.
+  mallopt(M_MMAP_THRESHOLD, 512 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   gflags::SetUsageMessage("mdvae-denoise --model MODEL_DIR IN.npz... -o OUT (regression mode, no LibTorch)");
   gflags::ParseCommandLineFlags(&argc, &argv, /*remove_flags=*/true);
   if (FLAGS_threads > 0) mdvae::SetBlasThreads(FLAGS_threads);

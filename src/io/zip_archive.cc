@@ -78,16 +78,19 @@ void ApplyZip64Extra(const ByteReader& r, uint64_t extra, uint64_t extra_len, Ce
   throw Error(where, "entry '" + rec.name + "' has 32-bit sizes of 0xFFFFFFFF but no zip64 extra field");
 }
 
-std::string Inflate(const std::string& in, uint64_t size, const std::string& where, const std::string& name) {
+// in: the entry's deflated bytes in place in the archive (a copy of an 11 MB model costs as much
+// as a tenth of its inflation).
+std::string Inflate(const char* in, uint64_t in_size, uint64_t size, const std::string& where,
+                    const std::string& name) {
   std::string out(size, '\0');
   z_stream z{};
   if (inflateInit2(&z, -MAX_WBITS) != Z_OK) throw Error(where, "zlib inflateInit failed");
   uint64_t in_pos = 0, out_pos = 0;
   int rc = Z_OK;
   while (rc == Z_OK) {
-    const uInt in_chunk = static_cast<uInt>(std::min<uint64_t>(in.size() - in_pos, 1u << 30));
+    const uInt in_chunk = static_cast<uInt>(std::min<uint64_t>(in_size - in_pos, 1u << 30));
     const uInt out_chunk = static_cast<uInt>(std::min<uint64_t>(size - out_pos, 1u << 30));
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data() + in_pos));
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in + in_pos));
     z.avail_in = in_chunk;
     z.next_out = reinterpret_cast<Bytef*>(out.data() + out_pos);
     z.avail_out = out_chunk;
@@ -253,7 +256,7 @@ std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string
     }
     const uint64_t data_at = records[k].data_at;
     out.data = rec.method == 0 ? bytes.substr(data_at, rec.compressed)
-                               : Inflate(bytes.substr(data_at, rec.compressed), rec.uncompressed, where, rec.name);
+                               : Inflate(bytes.data() + data_at, rec.compressed, rec.uncompressed, where, rec.name);
     const uint32_t crc = Crc32(out.data);
     if (crc != rec.crc) {
       char msg[96];

@@ -144,6 +144,32 @@ TEST(RuntimeEquivalence, BothSamplesInOneCallShareForwardPassesAndStillMatch) {
   for (size_t k = 0; k < paths.size(); ++k) ExpectSameResult(want[k], got[k], paths[k] + " (batched)");
 }
 
+// Other frame rates (resampled to 30 Hz and back, the states blended and re-projected) and a
+// clip shorter than a window (one window of its own length).
+TEST(RuntimeEquivalence, OtherRatesAndAClipShorterThanAWindowMatch) {
+  const Models& m = SharedModels();
+  const std::string path = Samples()[1];
+  struct Case {
+    double fps;
+    int64_t frames;
+  };
+  for (const Case c : {Case{60.0, 185}, Case{24.0, 20}}) {
+    Observation obs = ReadObservation(path);
+    obs.joints = obs.joints.narrow(0, 0, c.frames).contiguous();
+    obs.mask = obs.mask.narrow(0, 0, c.frames).contiguous();
+    obs.fps = c.fps;
+    ObservationArrays arrays = ReadObservationArrays(path);
+    arrays.frames = c.frames;
+    arrays.joints.resize(static_cast<size_t>(c.frames * 66));
+    arrays.mask.resize(static_cast<size_t>(c.frames * 22));
+    arrays.fps = c.fps;
+    const DenoiseResult want = Denoise(m.torch_model, m.torch_body, obs, path, TorchOptions(std::nullopt));
+    const ResultArrays got =
+        RuntimeDenoise(m.runtime_model, m.runtime_body, arrays, path, RuntimeOptions(std::nullopt));
+    ExpectSameResult(want, got, path + " at " + std::to_string(c.fps) + " Hz, " + std::to_string(c.frames) + " frames");
+  }
+}
+
 TEST(RuntimeEquivalence, TheWrittenFilesHoldTheSameKeysAndValues) {
   const Models& m = SharedModels();
   const std::string path = Samples()[1];
