@@ -9,11 +9,12 @@
 #include "bvh/bvh_clip.h"
 #include "bvh/bvh_skeleton_guess.h"
 #include "common/error.h"
-#include "io/npz.h"
+#include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
 #include "smpl/joint_names.h"
 #include "smpl/open_body.h"
 #include "test_support.h"
+#include "fitting/body_skeleton.h"
 
 namespace mdvae {
 namespace {
