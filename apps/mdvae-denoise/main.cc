@@ -24,6 +24,8 @@
 #include "common/atomic_file.h"
 #include "common/blas_threads.h"
 #include "common/error.h"
+#include "config/inference_options.h"
+#include "npz_inputs.h"
 #include "runtime/runtime_denoise.h"
 
 // The flags of `mdvae denoise` (apps/mdvae/denoise_command.cc, common_flags.cc), so that a
@@ -68,38 +70,6 @@ std::string BodyPath() {
   return path;
 }
 
-// Files, or folders of .npz files (apps/mdvae/npz_inputs.h's rules and messages).
-std::vector<std::string> Inputs(const std::vector<std::string>& args, bool* to_folder) {
-  if (args.empty()) throw Error("denoise", "no input file given");
-  std::vector<std::string> files;
-  bool folder = false;
-  for (const std::string& a : args) {
-    if (std::filesystem::is_directory(a)) {
-      folder = true;
-      std::vector<std::string> in_dir;
-      for (const auto& e : std::filesystem::directory_iterator(a)) {
-        if (e.is_regular_file() && e.path().extension() == ".npz") in_dir.push_back(e.path().string());
-      }
-      std::sort(in_dir.begin(), in_dir.end());
-      if (in_dir.empty()) throw Error(a, "folder holds no .npz file");
-      files.insert(files.end(), in_dir.begin(), in_dir.end());
-    } else {
-      if (!std::filesystem::exists(a)) throw Error(a, "no such file");
-      files.push_back(a);
-    }
-  }
-  *to_folder = folder || files.size() > 1;
-  return files;
-}
-
-std::string OutputFor(const std::string& input, const std::string& out, bool to_folder,
-                      const std::vector<std::string>& inputs) {
-  const std::string path =
-      to_folder ? (std::filesystem::path(out) / std::filesystem::path(input).filename()).string() : out;
-  for (const std::string& f : inputs) CheckNotAnInput(path, {f});
-  return path;
-}
-
 RuntimeDenoiseOptions OptionsFromFlags() {
   if (FLAGS_mode != "regression") {
     if (FLAGS_mode == "optimize" || FLAGS_mode == "finetune-clip") {
@@ -132,26 +102,8 @@ RuntimeDenoiseOptions OptionsFromFlags() {
 }
 
 InferenceOptions InferenceFromFlags(const RuntimeModel& model) {
-  InferenceOptions o = InferenceOptionsOf(model.config);
-  auto set = [&o](double InferenceOptions::*field, double value, const char* flag) {
-    o.*field = value;
-    o.Validate(flag);
-  };
-  if (FLAGS_decoder_variance_cm2 != 0.0) {
-    set(&InferenceOptions::decoder_variance_cm2, FLAGS_decoder_variance_cm2, "--decoder_variance_cm2");
-  }
-  if (FLAGS_canonical_sigma_frames != -1.0) {
-    set(&InferenceOptions::canonical_sigma_frames, FLAGS_canonical_sigma_frames, "--canonical_sigma_frames");
-  }
-  if (FLAGS_fusion_observation_sigma_frames != -1.0) {
-    set(&InferenceOptions::fusion_observation_sigma_frames, FLAGS_fusion_observation_sigma_frames,
-        "--fusion_observation_sigma_frames");
-  }
-  if (FLAGS_fusion_decoder_sigma_frames != -1.0) {
-    set(&InferenceOptions::fusion_decoder_sigma_frames, FLAGS_fusion_decoder_sigma_frames,
-        "--fusion_decoder_sigma_frames");
-  }
-  return o;
+  return WithInferenceOverrides(InferenceOptionsOf(model.config), FLAGS_decoder_variance_cm2, FLAGS_canonical_sigma_frames,
+                                FLAGS_fusion_observation_sigma_frames, FLAGS_fusion_decoder_sigma_frames);
 }
 
 int Run(const std::vector<std::string>& args) {
@@ -160,8 +112,9 @@ int Run(const std::vector<std::string>& args) {
   if (FLAGS_o.empty()) throw Error("denoise", "-o OUTPUT is required");
   const std::string out = FLAGS_o;
   RuntimeDenoiseOptions options = OptionsFromFlags();
-  bool to_folder = false;
-  const std::vector<std::string> inputs = Inputs(args, &to_folder);
+  const app::NpzInputs in = app::CollectNpzInputs(args, "denoise");
+  const std::vector<std::string>& inputs = in.files;
+  const bool to_folder = in.to_folder;
   const RuntimeModel model = LoadRuntimeModel(FLAGS_model);
   const BodyArrays body = ReadBodyArrays(BodyPath());
   CheckRuntimeModelMatchesBody(model, body, FLAGS_model);
@@ -187,7 +140,7 @@ int Run(const std::vector<std::string>& args) {
     for (size_t k = 0; k < count; ++k) {
       // Each file's runtime_s is its share (by frames) of the batch's wall time.
       denoised[k].runtime_s = seconds * static_cast<double>(observations[k].frames) / std::max(1.0, frames);
-      outputs.push_back(OutputFor(names[k], out, to_folder, inputs));
+      outputs.push_back(in.OutputFor(names[k], out));
       results.push_back(std::move(denoised[k]));
       fits.push_back(batch_fits[k]);
     }

@@ -140,26 +140,9 @@ DenoiseOptions DenoiseOptionsFromFlags() {
 
 // The model's inference settings (denoiser.json) with the flags that override them.
 InferenceOptions InferenceOptionsFromFlags(const MotionDenoiser& model) {
-  InferenceOptions o = InferenceOptionsOf(model->config());
-  auto set = [&o](double InferenceOptions::*field, double value, const char* flag) {
-    o.*field = value;
-    o.Validate(flag);
-  };
-  if (FLAGS_decoder_variance_cm2 != 0.0) {
-    set(&InferenceOptions::decoder_variance_cm2, FLAGS_decoder_variance_cm2, "--decoder_variance_cm2");
-  }
-  if (FLAGS_canonical_sigma_frames != -1.0) {
-    set(&InferenceOptions::canonical_sigma_frames, FLAGS_canonical_sigma_frames, "--canonical_sigma_frames");
-  }
-  if (FLAGS_fusion_observation_sigma_frames != -1.0) {
-    set(&InferenceOptions::fusion_observation_sigma_frames, FLAGS_fusion_observation_sigma_frames,
-        "--fusion_observation_sigma_frames");
-  }
-  if (FLAGS_fusion_decoder_sigma_frames != -1.0) {
-    set(&InferenceOptions::fusion_decoder_sigma_frames, FLAGS_fusion_decoder_sigma_frames,
-        "--fusion_decoder_sigma_frames");
-  }
-  return o;
+  return WithInferenceOverrides(InferenceOptionsOf(model->config()), FLAGS_decoder_variance_cm2,
+                                FLAGS_canonical_sigma_frames, FLAGS_fusion_observation_sigma_frames,
+                                FLAGS_fusion_decoder_sigma_frames);
 }
 
 // Regression's threads for `count` files. The intra-op pool's threads spin beside OpenBLAS's

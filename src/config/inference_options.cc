@@ -43,4 +43,25 @@ TemporalFusionOptions FusionOptionsOf(const InferenceOptions& options) {
   return o;
 }
 
+InferenceOptions WithInferenceOverrides(InferenceOptions base, double decoder_variance_cm2,
+                                        double canonical_sigma_frames, double fusion_observation_sigma_frames,
+                                        double fusion_decoder_sigma_frames) {
+  auto set = [&base](double InferenceOptions::*field, double value, const char* flag) {
+    base.*field = value;
+    base.Validate(flag);
+  };
+  if (decoder_variance_cm2 != 0.0) set(&InferenceOptions::decoder_variance_cm2, decoder_variance_cm2, "--decoder_variance_cm2");
+  if (canonical_sigma_frames != -1.0) {
+    set(&InferenceOptions::canonical_sigma_frames, canonical_sigma_frames, "--canonical_sigma_frames");
+  }
+  if (fusion_observation_sigma_frames != -1.0) {
+    set(&InferenceOptions::fusion_observation_sigma_frames, fusion_observation_sigma_frames,
+        "--fusion_observation_sigma_frames");
+  }
+  if (fusion_decoder_sigma_frames != -1.0) {
+    set(&InferenceOptions::fusion_decoder_sigma_frames, fusion_decoder_sigma_frames, "--fusion_decoder_sigma_frames");
+  }
+  return base;
+}
+
 }  // namespace mdvae

@@ -33,6 +33,12 @@ InferenceOptions InferenceOptionsOf(const DenoiserConfig& config);
 // Those settings written into `config` (what LoadDenoiserFolder takes from denoiser.json).
 void SetInferenceOptions(const InferenceOptions& options, DenoiserConfig* config);
 
+// `base` with the command-line overrides of `mdvae denoise` and `mdvae-denoise` applied, each
+// validated under its flag's name: a decoder variance of 0 and sigmas of -1 keep base's value.
+InferenceOptions WithInferenceOverrides(InferenceOptions base, double decoder_variance_cm2,
+                                        double canonical_sigma_frames, double fusion_observation_sigma_frames,
+                                        double fusion_decoder_sigma_frames);
+
 // The temporal fusion settings in metres (the unit of DenoiseResult's joints).
 TemporalFusionOptions FusionOptionsOf(const InferenceOptions& options);
 
