@@ -78,9 +78,10 @@ set_target_properties(mdvae PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY
 # mdvae-denoise: `mdvae denoise --mode regression` in a process that never loads LibTorch
 # (docs/denoising.md "Runtime"); LEAN, so it cannot link a LibTorch module by mistake.
 file(GLOB MDVAE_RUNTIME_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/mdvae-denoise/*.cc)
-# It shares the CLI's input-list rules (apps/mdvae/npz_inputs.cc needs only common/).
+# It shares the CLI's input-list rules and export-fit flags (apps/mdvae/npz_inputs.cc and
+# export_fit_flags.cc need only common/, gflags and runtime/).
 mdvae_executable(mdvae-denoise LEAN ${MDVAE_RUNTIME_APP_SOURCES} ${PROJECT_SOURCE_DIR}/apps/mdvae/npz_inputs.cc
-                 LIBS mdvae_runtime gflags)
+                 ${PROJECT_SOURCE_DIR}/apps/mdvae/export_fit_flags.cc LIBS mdvae_runtime gflags)
 target_include_directories(mdvae-denoise PRIVATE ${PROJECT_SOURCE_DIR}/apps/mdvae)
 set_target_properties(mdvae-denoise PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

@@ -25,6 +25,7 @@
 #include "common/blas_threads.h"
 #include "common/error.h"
 #include "config/inference_options.h"
+#include "export_fit_flags.h"
 #include "npz_inputs.h"
 #include "runtime/runtime_denoise.h"
 
@@ -45,13 +46,6 @@ DEFINE_string(mode, "regression", "denoise: only 'regression' runs here (the oth
 DEFINE_int32(denoise_stride, 15, "denoise: frames between window starts (overlaps are cross-faded)");
 DEFINE_int32(regression_workers, 0, "denoise: accepted for mdvae's command lines; the runtime runs one pipeline");
 DEFINE_int32(network_threads, 1, "denoise of ONE file: threads each forward pass is split over");
-DEFINE_bool(export_fit, true, "denoise: write body parameters fitted to the fused joints (false: the decoder's)");
-DEFINE_bool(export_fit_variance_weights, false, "denoise --export_fit: weight each joint by its inverse noise variance");
-DEFINE_bool(export_fit_betas_from_joints, true, "denoise --export_fit: re-estimate the betas from the fused joints");
-DEFINE_int32(export_fit_iterations, 2, "denoise --export_fit: maximum Levenberg-Marquardt iterations per clip");
-DEFINE_double(export_fit_pose_sigma, 0.5, "denoise --export_fit: radians; the pull toward the decoded rotations");
-DEFINE_double(export_fit_rotation_accel_sigma, 45.0, "denoise --export_fit: rad/s^2; rotation smoothness");
-DEFINE_double(export_fit_translation_accel_sigma, 4.5, "denoise --export_fit: m/s^2; translation smoothness");
 DEFINE_string(bvh, "", "refused here: BVH export needs mdvae (mdvae export-bvh OUT.npz -o OUT.bvh)");
 DEFINE_string(rig, "", "refused here: BVH export needs mdvae");
 
@@ -84,20 +78,10 @@ RuntimeDenoiseOptions OptionsFromFlags() {
   if (FLAGS_denoise_stride < 1) throw MakeError("--denoise_stride", "must be >= 1, got ", FLAGS_denoise_stride);
   if (FLAGS_network_threads < 1) throw MakeError("--network_threads", "must be >= 1, got ", FLAGS_network_threads);
   if (FLAGS_regression_workers < 0) throw Error("--regression_workers", "must be >= 0");
-  if (FLAGS_export_fit_iterations < 0) {
-    throw MakeError("--export_fit_iterations", "must be >= 0, got ", FLAGS_export_fit_iterations);
-  }
   RuntimeDenoiseOptions o;
   o.stride = FLAGS_denoise_stride;
   o.network_threads = FLAGS_network_threads;
-  o.export_fit.enabled = FLAGS_export_fit;
-  o.export_fit.noise_variance_weights = FLAGS_export_fit_variance_weights;
-  o.export_fit.betas_from_fused_joints = FLAGS_export_fit_betas_from_joints;
-  o.export_fit.fit.solver.max_num_iterations = FLAGS_export_fit_iterations;
-  o.export_fit.fit.pose_sigma_rad = FLAGS_export_fit_pose_sigma;
-  o.export_fit.fit.rotation_acceleration_sigma = FLAGS_export_fit_rotation_accel_sigma;
-  o.export_fit.fit.translation_acceleration_sigma = FLAGS_export_fit_translation_accel_sigma;
-  if (o.export_fit.enabled) o.export_fit.Validate("--export_fit");
+  o.export_fit = app::ExportFitOptionsFromFlags();
   return o;
 }
 

@@ -26,6 +26,7 @@
 #include "common/blas_threads.h"
 #include "common/error.h"
 #include "common_flags.h"
+#include "export_fit_flags.h"
 #include "denoise/denoise.h"
 #include "denoise/denoiser_checkpoint.h"
 #include "denoise/observation.h"
@@ -52,21 +53,6 @@ DEFINE_bool(opt_eigenvalue_scaling, true,
             "(Ceres's use_approximate_eigenvalue_bfgs_scaling) instead of starting from the identity");
 DEFINE_string(opt_warm_start, "regression",
               "denoise --mode optimize: start from 'regression' (the denoiser's posterior means) or 'prior'");
-DEFINE_bool(export_fit, true,
-            "denoise: write body parameters fitted to the fused joints (poses/trans, --bvh, --rig); false: the "
-            "decoder's parameters as they are (for comparisons)");
-DEFINE_bool(export_fit_variance_weights, false,
-            "denoise --export_fit: weight each joint of the fit by the inverse of its noise variance");
-DEFINE_bool(export_fit_betas_from_joints, true,
-            "denoise --export_fit: re-estimate the betas from the fused joints' bone lengths (false: keep the "
-            "betas estimated from the noisy observation)");
-DEFINE_int32(export_fit_iterations, 2, "denoise --export_fit: maximum Levenberg-Marquardt iterations per clip");
-DEFINE_double(export_fit_pose_sigma, 0.5,
-              "denoise --export_fit: radians; the pull of each rotation toward the decoded one (0: none)");
-DEFINE_double(export_fit_rotation_accel_sigma, 45.0,
-              "denoise --export_fit: rad/s^2; smoothness of the rotations' accelerations (0: none)");
-DEFINE_double(export_fit_translation_accel_sigma, 4.5,
-              "denoise --export_fit: m/s^2; smoothness of the translation's acceleration (0: none)");
 DEFINE_int32(finetune_clip_iterations, 50, "denoise --mode finetune-clip: Adamax iterations per clip");
 DEFINE_double(finetune_clip_lr, 1e-3, "denoise --mode finetune-clip: Adamax learning rate");
 
@@ -124,17 +110,7 @@ DenoiseOptions DenoiseOptionsFromFlags() {
   o.network_threads = FLAGS_network_threads;
   if (o.mode == DenoiseMode::kOptimize) o.latent_fit = LatentFitOptionsFromFlags();
   if (o.mode == DenoiseMode::kFinetuneClip) o.finetune_clip = ClipFinetuneOptionsFromFlags();
-  if (FLAGS_export_fit_iterations < 0) {
-    throw MakeError("--export_fit_iterations", "must be >= 0, got ", FLAGS_export_fit_iterations);
-  }
-  o.export_fit.enabled = FLAGS_export_fit;
-  o.export_fit.noise_variance_weights = FLAGS_export_fit_variance_weights;
-  o.export_fit.betas_from_fused_joints = FLAGS_export_fit_betas_from_joints;
-  o.export_fit.fit.solver.max_num_iterations = FLAGS_export_fit_iterations;
-  o.export_fit.fit.pose_sigma_rad = FLAGS_export_fit_pose_sigma;
-  o.export_fit.fit.rotation_acceleration_sigma = FLAGS_export_fit_rotation_accel_sigma;
-  o.export_fit.fit.translation_acceleration_sigma = FLAGS_export_fit_translation_accel_sigma;
-  if (o.export_fit.enabled) o.export_fit.Validate("--export_fit");
+  o.export_fit = ExportFitOptionsFromFlags();
   return o;
 }
 

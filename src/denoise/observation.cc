@@ -10,17 +10,6 @@
 namespace mdvae {
 namespace {
 
-double ReadFps(const Npz& npz, const std::string& path) {
-  for (const char* key : {"fps", "mocap_framerate", "mocap_frame_rate"}) {
-    if (npz.Has(key)) {
-      const double fps = npz.Get(key).ScalarAsDouble(path + ": " + key);
-      if (!(fps > 0.0) || !std::isfinite(fps)) throw MakeError(path, "frame rate must be > 0, got ", fps);
-      return fps;
-    }
-  }
-  throw MakeError(path, "missing key 'fps'");
-}
-
 torch::Tensor Optional(const Npz& npz, const std::string& key) {
   return npz.Has(key) ? npz.Tensor(key).to(torch::kFloat64) : torch::Tensor();
 }
@@ -37,7 +26,7 @@ Observation ReadObservation(const std::string& path) {
   if (obs.betas.defined()) obs.betas = obs.betas.reshape({-1});
   ValidateObservation(obs, path);
   obs.mask = obs.mask.to(torch::kFloat64).ne(0);
-  obs.fps = ReadFps(npz, path);
+  obs.fps = ReadObservationFps(npz, path);
   obs.gt_joints = Optional(npz, "gt_joints");
   obs.gt_poses = Optional(npz, "gt_poses");
   obs.gt_trans = Optional(npz, "gt_trans");

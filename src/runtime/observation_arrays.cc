@@ -19,7 +19,10 @@ std::string ObservationShapeText(const std::vector<int64_t>& shape) {
   return s + "]";
 }
 
-double ReadFps(const Npz& npz, const std::string& path) {
+
+}  // namespace
+
+double ReadObservationFps(const Npz& npz, const std::string& path) {
   for (const char* key : {"fps", "mocap_framerate", "mocap_frame_rate"}) {
     if (npz.Has(key)) {
       const double fps = npz.Get(key).ScalarAsDouble(path + ": " + key);
@@ -30,7 +33,6 @@ double ReadFps(const Npz& npz, const std::string& path) {
   throw MakeError(path, "missing key 'fps'");
 }
 
-}  // namespace
 
 ObservationArrays ReadObservationArrays(const std::string& path) {
   const Npz npz = ReadNpz(path);
@@ -55,7 +57,7 @@ ObservationArrays ReadObservationArrays(const std::string& path) {
   } else {
     obs.mask.assign(static_cast<size_t>(n * kObservationJoints), 1);
   }
-  obs.fps = ReadFps(npz, path);
+  obs.fps = ReadObservationFps(npz, path);
   if (npz.Has("betas")) {
     obs.betas = npz.Numeric("betas").ToDoubles(path);
     CheckBetasPlausible(obs.betas.data(), static_cast<int64_t>(obs.betas.size()), "betas", path);

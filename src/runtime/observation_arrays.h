@@ -22,6 +22,11 @@ struct ObservationArrays {
 // another shape, a non-positive frame rate, a coordinate beyond 1 km or implausible betas.
 ObservationArrays ReadObservationArrays(const std::string& path);
 
+class Npz;
+// The frame rate of an observation or AMASS file: `fps`, `mocap_framerate` or `mocap_frame_rate`;
+// throws "<path>: frame rate must be > 0, got ..." / "<path>: missing key 'fps'".
+double ReadObservationFps(const Npz& npz, const std::string& path);
+
 // joints [n*22*3] filled in place, observed [n*22] = mask AND finite: every missing entry
 // linear in time between the joint's observed frames (held at the ends), a joint never
 // observed the mean of the frame's other joints. Throws "<where>: no observed joint in N
