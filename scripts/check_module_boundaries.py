@@ -27,12 +27,14 @@ def owner(rel_path):
 
 
 def violations(root):
-    found = []
+    """(violation lines, number of .h/.cc files read)."""
+    found, read = [], 0
     for top in FOLDERS:
         for folder, _, files in os.walk(os.path.join(root, top)):
             for name in sorted(files):
                 if not name.endswith((".h", ".cc")):
                     continue
+                read += 1
                 path = os.path.join(folder, name)
                 rel = os.path.relpath(path, root).replace(os.sep, "/")
                 where_top, where_module = owner(rel)
@@ -51,7 +53,7 @@ def violations(root):
                         elif public_header:
                             found.append(f"{rel}:{number}: includes {included} "
                                          f"(a public header pulls in its module's internals)")
-    return found
+    return found, read
 
 
 def main():
@@ -59,11 +61,10 @@ def main():
     if not os.path.isdir(os.path.join(root, "src")):
         print(f"check_module_boundaries: {root}: no src/ folder", file=sys.stderr)
         return 2
-    found = violations(root)
+    found, read = violations(root)
     for line in found:
         print(line)
-    count = sum(len(files) for top in FOLDERS for _, _, files in os.walk(os.path.join(root, top)))
-    print(f"check_module_boundaries: {len(found)} violation(s) in {count} files")
+    print(f"check_module_boundaries: {len(found)} violation(s) in {read} files")
     return 1 if found else 0
 
 

@@ -29,7 +29,8 @@ class ModuleBoundaries(unittest.TestCase):
             "src/io/npz.h": '#include "io/npy.h"\n',
             "src/io/npz.cc": '#include "io/internal/zip.h"\n',
             "src/io/internal/zip.h": "",
-            "tests/io/zip_test.cc": '#include "io/internal/zip.h"\n'})
+            "tests/io/zip_test.cc": '#include "io/internal/zip.h"\n',
+            "src/io/README.md": '#include "prior/internal/x.h"\n'})  # not a source file
         self.assertEqual(code, 0, out)
         self.assertIn("0 violation(s) in 4 files", out)
 
