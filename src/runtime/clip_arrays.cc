@@ -32,6 +32,7 @@ ClipArrays ClipFromObservationArrays(const ObservationArrays& obs, const BodyArr
   const ObservationArrays prepared = PrepareObservationArrays(obs, where);
   ClipArrays clip;
   clip.name = where;
+  clip.input_mask = prepared.mask;
   if (std::abs(prepared.fps - kClipFps) < 1e-9) {
     clip.frames = prepared.frames;
     clip.joints = prepared.joints;

@@ -21,6 +21,7 @@ struct ClipArrays {
   std::vector<float> states;                         // [N*D] world states
   std::vector<double> joints;                        // [N*22*3] metres world, filled
   std::vector<char> mask;                            // [N*22] observed
+  std::vector<char> input_mask;                      // [frames at the input rate * 22] observed (the result's mask)
   std::vector<double> betas;                         // [K] (K may be 0: mean shape)
   std::vector<CanonicalTransform> frame_transforms;  // [N] or empty (the states' own)
 };

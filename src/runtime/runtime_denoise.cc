@@ -166,10 +166,8 @@ std::vector<ResultArrays> RuntimeDenoise(const RuntimeModel& model, const BodyAr
   for (size_t k = 0; k < count; ++k) {
     const ObservationArrays& obs = observations[k];
     ToInputRateArrays(obs.fps, obs.frames, &results[k]);
-    // At 30 Hz the clip's mask is the prepared observation's (resampling is the identity).
-    if (!(std::abs(obs.fps - kRuntimeFps) < 1e-9 && obs.frames == clips[k].frames)) {
-      results[k].mask = PrepareObservationArrays(obs, where[k]).mask;
-    }
+    // The prepared observation's mask, kept by the clip (not prepared a second time).
+    results[k].mask = clips[k].input_mask;
     ExportResultArrays(basis, skeleton, options.export_fit, &results[k], fits ? &(*fits)[k] : nullptr);
   }
   return results;
