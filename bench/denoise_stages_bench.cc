@@ -108,7 +108,7 @@ void BM_StageNetworks(benchmark::State& state) {
   Frames(state, in);
 }
 
-// The same forward through the lean path regression mode runs (denoise/regression_network.h).
+// The same forward through the lean path regression mode runs (denoise/internal/regression_network.h).
 void BM_StageNetworksLean(benchmark::State& state) {
   const StageInput& in = Input(state);
   torch::NoGradGuard no_grad;

@@ -5,7 +5,7 @@
 //   optimize       per-clip Ceres fit of x0 and z under the learned prior, warm started from
 //                  regression (denoise/latent_fit.h);
 //   finetune-clip  a copy of the denoiser fine-tuned on the clip, then regression
-//                  (denoise/clip_finetune.h; the seed's optimisation mode).
+//                  (denoise/internal/clip_finetune.h; the seed's optimisation mode).
 // Every mode's result is written with body parameters fitted to its fused joints
 // (denoise/export_fit.h; --export_fit=false writes the decoder's parameters instead).
 // One input -> OUT is a file; several inputs or a folder -> OUT is a folder. optimize and

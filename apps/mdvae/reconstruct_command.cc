@@ -29,7 +29,7 @@ DECLARE_int64(max_windows);
 DEFINE_string(reconstruct_split, "val", "reconstruct: dataset split to score (train, val or test)");
 DEFINE_bool(reconstruct_ik, false,
             "reconstruct: also score windows whose states come from the denoiser's joint IK of the "
-            "clean FK joints (what a joint observation gives the encoder), with the take's betas and with betas fitted to the joints (denoise/shape_from_joints.h)");
+            "clean FK joints (what a joint observation gives the encoder), with the take's betas and with betas fitted to the joints (denoise/internal/shape_from_joints.h)");
 
 namespace mdvae::app {
 namespace {

@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "bodyfit/bone_swing_start.h"
-#include "bodyfit/body_joint_fit_costs.h"
+#include "bodyfit/internal/bone_swing_start.h"
+#include "bodyfit/internal/body_joint_fit_costs.h"
 
 namespace mdvae {
 namespace {

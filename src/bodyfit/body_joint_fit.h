@@ -3,7 +3,7 @@
 // joint positions over a whole clip. What a denoised result is exported as
 // (denoise/export_fit.h): the targets are its fused joints, the warm start its decoded
 // parameters. One Ceres least-squares problem over all frames (Levenberg-Marquardt, conjugate
-// gradients on the normal equations), the cost (residual functors in bodyfit/body_joint_fit_costs.h):
+// gradients on the normal equations), the cost (residual functors in bodyfit/internal/body_joint_fit_costs.h):
 //
 //   E = sum_f sum_j w_fj |p_j(theta_f, t_f) - y_fj|^2 / joint_sigma^2                  (data)
 //     + sum_f sum_{j=1..21} |theta_fj - theta0_fj|^2 / pose_sigma^2                  (plausibility)
@@ -12,7 +12,7 @@
 //
 // theta axis-angle (joint 0 the world root orientation), t metres, p_j the joints of
 // PoseSkeletonJoints (kernels/joint_chain_fk.h), theta0 the start: the warm start turned by
-// SwingBonesOntoJoints (bodyfit/bone_swing_start.h) unless swing_start is off. The smoothness sigmas are
+// SwingBonesOntoJoints (bodyfit/internal/bone_swing_start.h) unless swing_start is off. The smoothness sigmas are
 // per frame^2: the options give them per s^2 and the clip's rate converts them.
 #pragma once
 

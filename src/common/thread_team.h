@@ -1,6 +1,6 @@
 // A fixed team of threads that run one task together, SPMD style, with a barrier between its
 // phases: rank 0 is the calling thread, ranks 1.. persistent helpers. Why not RunWorkers or
-// LibTorch's pool: the lean regression network (denoise/regression_network.h) splits every
+// LibTorch's pool: the lean regression network (denoise/internal/regression_network.h) splits every
 // LSTM step of one clip between the cores, ~200 phases of ~5 us each, so starting threads or
 // waking them through the kernel per phase would cost more than the phase. A waiting member
 // (at a barrier, or a helper between tasks) spins up to 200 us and then sleeps on a condition

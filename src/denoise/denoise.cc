@@ -4,11 +4,11 @@
 
 #include "common/error.h"
 #include "common/worker_threads.h"
-#include "denoise/clip_finetune.h"
+#include "denoise/internal/clip_finetune.h"
 #include "denoise/denoise_result_assembly.h"
 #include "denoise/export_fit.h"
 #include "denoise/latent_fit.h"
-#include "denoise/regression_denoise.h"
+#include "denoise/internal/regression_denoise.h"
 #include "motion/motion_state.h"
 #include "smpl/body_model.h"
 

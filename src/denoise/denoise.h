@@ -4,7 +4,7 @@
 //   kOptimize      per clip, Ceres fits the windows' x0 and z under the learned prior, warm
 //                  started from regression (denoise/latent_fit.h);
 //   kFinetuneClip  a copy of the denoiser fine-tuned on the clip, then regression
-//                  (denoise/clip_finetune.h; the seed's own optimisation mode).
+//                  (denoise/internal/clip_finetune.h; the seed's own optimisation mode).
 // Every mode assembles its result the same way (windows cross-faded onto the clip, the
 // estimate fused with the observation by variance, brought back to the input's frame rate).
 // The model is only read: no weight, setting or train/eval mode of it changes (no layer of

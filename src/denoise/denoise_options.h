@@ -59,7 +59,7 @@ struct LatentFitOptions {
   void Validate(const std::string& where) const;
 };
 
-// kFinetuneClip: Adamax on the clip's own windows (denoise/clip_finetune.h).
+// kFinetuneClip: Adamax on the clip's own windows (denoise/internal/clip_finetune.h).
 struct ClipFinetuneOptions {
   int iterations = 50;          // the seed's number on AMASS (200 on i3DB)
   double learning_rate = 1e-3;  // one clip gives few steps, so 10x the dataset fine-tuning's
@@ -84,7 +84,7 @@ struct DenoiseOptions {
   // the groups are independent pipelines on separate cores: the dispatch-bound small ops of
   // the IK, windows and LSTM steps scale with the cores, which more BLAS threads cannot do.
   int64_t workers = 1;
-  // Threads each regression forward pass is split over (denoise/regression_network.h: every
+  // Threads each regression forward pass is split over (denoise/internal/regression_network.h: every
   // layer's outputs divided between them, a barrier per step): what cuts one clip's latency,
   // where there is nothing to batch. Used only where one pipeline runs (workers = 1 or one
   // clip); keep OpenBLAS at one thread then (the CLI does so for a single input file).

@@ -11,7 +11,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "denoise/denoiser_checkpoint.h"
-#include "denoise/elbo_terms.h"
+#include "denoise/internal/elbo_terms.h"
 #include "prior/adamax.h"
 #include "common/progress_bar.h"
 #include "smpl/body_model.h"

@@ -1,6 +1,6 @@
 // Unsupervised fine-tuning of the denoiser on noisy clips only (seed Sec. 5.2): the encoder,
 // initial-state and noise predictors are trained by Adamax on the negative ELBO
-// (denoise/elbo_terms.h), the decoder and prior stay frozen. Windows of T+1 frames are cut
+// (denoise/internal/elbo_terms.h), the decoder and prior stay frozen. Windows of T+1 frames are cut
 // with a stride from every clip; clips (never windows of one clip) are split into train and
 // validation deterministically: clip i of the name-sorted list is validation when
 // i % val_every == val_every - 1 (with fewer clips, the last clip; one clip: its last 20% of

@@ -1,7 +1,7 @@
 #include "denoise/joint_ik.h"
 
 #include "common/error.h"
-#include "denoise/analytic_joint_ik.h"
+#include "denoise/internal/analytic_joint_ik.h"
 #include "geometry/rotations.h"
 #include "smpl/body_model.h"
 

@@ -2,10 +2,10 @@
 // parameters, batched over frames in LibTorch: the denoiser's encoder reads DVAE states,
 // so joint observations must become states first.
 //
-// Why not fitting/pose_fit.h (the Ceres BVH retargeter)? Its targets carry one weight per
+// Why not fitting/internal/pose_fit.h (the Ceres BVH retargeter)? Its targets carry one weight per
 // mapped joint for the whole take, not a per-frame visibility mask, and it fits frames one
 // by one; here every frame is independent and masked, so one batched torch problem is
-// simpler. Method: the closed-form tree walk of denoise/analytic_joint_ik.h gives every
+// simpler. Method: the closed-form tree walk of denoise/internal/analytic_joint_ik.h gives every
 // frame's root, 21 body rotations and trans; optionally LBFGS then refines them (6D,
 // Gram-Schmidt, smooth everywhere) on
 //   sum_masked ||FK(theta) - y||^2 [cm^2] + pose_prior_weight * sum ||r6_body - r6_identity||^2

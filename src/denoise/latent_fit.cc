@@ -8,7 +8,7 @@
 
 #include "common/error.h"
 #include "denoise/denoise_result_assembly.h"
-#include "denoise/latent_fit_densities.h"
+#include "denoise/internal/latent_fit_densities.h"
 #include "denoise/state_joints.h"
 #include "denoise/variance_fusion.h"
 #include "motion/motion_state.h"

@@ -4,7 +4,7 @@
 
 #include "common/error.h"
 #include "denoise/state_joints.h"
-#include "denoise/latent_fit_densities.h"
+#include "denoise/internal/latent_fit_densities.h"
 #include "motion/motion_state.h"
 
 namespace mdvae {

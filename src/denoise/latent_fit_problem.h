@@ -7,7 +7,7 @@
 // always reads a self-consistent x0), then z [W, T, Z]. Per window (seed Eq. 5, v integrated out):
 //   E = sum_{t=0..T} sum_d m_td rho(y_td - M_beta(x_t)_d)          data, x_t = x0 (t=0), mu_x(z_{1:t}, x0)
 //     + sum_{t=1..T} -log N(z_t; mu_p(z_{<t}, x0), exp(logvar_p))  motion prior
-// with rho the Student-t negative log-likelihood (denoise/latent_fit_densities.h). E is summed over
+// with rho the Student-t negative log-likelihood (denoise/internal/latent_fit_densities.h). E is summed over
 // windows (they share no parameter; one solve keeps the work BLAS-sized).
 #pragma once
 

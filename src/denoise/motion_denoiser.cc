@@ -1,6 +1,6 @@
 #include "denoise/motion_denoiser.h"
 
-#include "denoise/regression_network.h"
+#include "denoise/internal/regression_network.h"
 
 namespace mdvae {
 

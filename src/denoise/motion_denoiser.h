@@ -40,7 +40,7 @@ class MotionDenoiserImpl : public torch::nn::Module {
   // sample: reparameterised draws of x0 and z (fine-tuning); else posterior means.
   DenoiserOutput Forward(const DenoiserBatch& batch, bool sample,
                          c10::optional<at::Generator> generator = c10::nullopt);
-  // Forward(batch, false) without LibTorch ops (denoise/regression_network.h; mu_p and
+  // Forward(batch, false) without LibTorch ops (denoise/internal/regression_network.h; mu_p and
   // logvar_p undefined): what regression mode runs. The weights are copied on first use and
   // again whenever any parameter or buffer changed since (fine-tuning, a checkpoint load).
   // threads > 1 splits each layer between that many threads (RegressionNetwork::Forward).

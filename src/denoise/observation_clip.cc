@@ -4,9 +4,9 @@
 #include <vector>
 
 #include "common/error.h"
-#include "denoise/analytic_clip_states.h"
+#include "denoise/internal/analytic_clip_states.h"
 #include "config/denoiser_config.h"
-#include "denoise/shape_from_joints.h"
+#include "denoise/internal/shape_from_joints.h"
 #include "geometry/rotations.h"
 #include "motion/gap_fill.h"
 #include "motion/gaussian_kernel.h"
@@ -51,7 +51,7 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
   if (clip.joints.size(0) < 2) {
     throw MakeError(where, "clip too short: ", clip.joints.size(0), " frame(s) at 30 Hz, need >= 2");
   }
-  // Joints alone: fit the shape once from the bone lengths (denoise/shape_from_joints.h).
+  // Joints alone: fit the shape once from the bone lengths (denoise/internal/shape_from_joints.h).
   clip.betas = prepared.betas.defined() ? prepared.betas : FitBetasToBoneLengths(body, clip.joints, clip.mask);
   // The IK reads the filled joints (PrepareObservation) of every joint observed somewhere in
   // the clip: with the mask alone, a frame with nothing observed gets its root at the origin,
@@ -59,7 +59,7 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
   const auto ik_weights = ObservedSomewhere(clip.mask);
   if (ik.iterations <= 0) {
     // The analytic IK alone (regression mode): plain loops, the same values to rounding
-    // (denoise/analytic_clip_states.h).
+    // (denoise/internal/analytic_clip_states.h).
     clip.states = AnalyticIkStates(body, clip.joints, ik_weights, clip.betas);
     if (canonical_sigma_frames > 0) {
       clip.frame_transforms =

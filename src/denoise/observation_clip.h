@@ -35,7 +35,7 @@ struct ObservationClip {
 // Prepares (PrepareObservation), resamples to 30 Hz (a resampled entry is observed only if
 // every input frame it blends is), runs the joint IK and packs states. Betas: the
 // observation's `betas` when present (the mean observed shape), else fitted to the bone
-// lengths (denoise/shape_from_joints.h).
+// lengths (denoise/internal/shape_from_joints.h).
 // canonical_sigma_frames > 0: each window's canonical frame comes from the IK of the joints
 // smoothed by a Gaussian of that many frames (InferenceOptions::canonical_sigma_frames; one
 // noisy frame's heading is far off, while the prior only saw heading 0 at x_0); 0: the raw

@@ -1,7 +1,7 @@
 #include "eval/acceleration.h"
 
 #include "common/error.h"
-#include "eval/finite_points.h"
+#include "eval/internal/finite_points.h"
 
 namespace mdvae {
 

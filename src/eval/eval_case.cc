@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "common/error.h"
-#include "eval/finite_points.h"
+#include "eval/internal/finite_points.h"
 #include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
 #include "motion/resample.h"

@@ -3,7 +3,7 @@
 #include <limits>
 
 #include "common/error.h"
-#include "eval/finite_points.h"
+#include "eval/internal/finite_points.h"
 
 namespace mdvae {
 

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "eval/acceleration.h"
-#include "eval/finite_points.h"
+#include "eval/internal/finite_points.h"
 #include "eval/position_error.h"
 #include "eval/procrustes.h"
 

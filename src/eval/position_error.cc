@@ -1,6 +1,6 @@
 #include "eval/position_error.h"
 
-#include "eval/finite_points.h"
+#include "eval/internal/finite_points.h"
 
 namespace mdvae {
 

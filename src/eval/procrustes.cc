@@ -1,6 +1,6 @@
 #include "eval/procrustes.h"
 
-#include "eval/finite_points.h"
+#include "eval/internal/finite_points.h"
 
 namespace mdvae {
 

@@ -10,7 +10,7 @@
 
 #include "bvh/bvh_forward_kinematics.h"
 #include "common/error.h"
-#include "fitting/builtin_joint_maps.h"
+#include "fitting/internal/builtin_joint_maps.h"
 #include "fitting/bvh_retargeter.h"
 #include "fitting/joint_map.h"
 #include "geometry/axis_rotation.h"

@@ -3,7 +3,7 @@
 #include <cctype>
 
 #include "common/error.h"
-#include "geometry/rotation_checks.h"
+#include "geometry/internal/rotation_checks.h"
 #include "geometry/rotations.h"
 
 namespace mdvae {

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "common/error.h"
-#include "geometry/rotation_checks.h"
+#include "geometry/internal/rotation_checks.h"
 
 namespace mdvae {
 namespace {

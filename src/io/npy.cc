@@ -7,7 +7,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "io/npy_header.h"
-#include "io/pickled_string.h"
+#include "io/internal/pickled_string.h"
 
 namespace mdvae {
 namespace {

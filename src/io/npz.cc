@@ -3,7 +3,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "io/npy_header.h"
-#include "io/zip_archive.h"
+#include "io/internal/zip_archive.h"
 
 namespace mdvae {
 

@@ -2,7 +2,7 @@
 
 #include "common/atomic_file.h"
 #include "io/npy.h"
-#include "io/zip_archive.h"
+#include "io/internal/zip_archive.h"
 
 namespace mdvae {
 

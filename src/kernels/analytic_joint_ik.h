@@ -15,7 +15,7 @@
 // Weights are the visibility mask (0 = no data); the result is finite for any finite input.
 // Plain loops over frames, not torch ops: a frame is ~100 tiny 3x3 problems, which eager
 // torch would run as thousands of dispatch-bound ops. LibTorch-free (the runtime's IK);
-// denoise/analytic_joint_ik.h has the tensor form.
+// denoise/internal/analytic_joint_ik.h has the tensor form.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // The per-clip IK work of regression mode on buffers: a clip's world DVAE states from the
 // analytic IK of its joints, and the canonical frames of its smoothed joints (why each:
-// denoise/analytic_clip_states.h, which wraps these for tensors; the runtime calls them
+// denoise/internal/analytic_clip_states.h, which wraps these for tensors; the runtime calls them
 // directly). LibTorch-free.
 //
 // The float32 roundings of the torch path are kept: the IK reads the joints as the body's

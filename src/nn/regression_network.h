@@ -14,7 +14,7 @@
 // per-call dispatch and allocation cost more than their arithmetic (denoising.md "Speed").
 // Immutable after construction: threads may share one. LibTorch-free: built from plain
 // float32 weights (nn/weight_array.h) by name, the checkpoint's parameter names less
-// "model/"; denoise/regression_network.h builds it from a MotionDenoiser and wraps its
+// "model/"; denoise/internal/regression_network.h builds it from a MotionDenoiser and wraps its
 // buffers as DenoiserOutput tensors, the runtime reads the weights from the .npz.
 #pragma once
 

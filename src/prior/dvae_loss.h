@@ -53,7 +53,7 @@ struct DvaeLossTerms {
 };
 
 struct DvaeLossOptions {
-  double kl_weight = 1.0;   // KL annealing: see KlAnnealingWeight (prior/training_schedule.h)
+  double kl_weight = 1.0;   // KL annealing: see KlAnnealingWeight (prior/internal/training_schedule.h)
   double reg_weight = 1.0;  // the seed weighs the three terms equally
   StateToBody body;         // empty: no SMPL regulariser
 };

@@ -17,7 +17,7 @@
 #include "motion/motion_state.h"
 #include "kernels/state_units.h"
 #include "common/progress_bar.h"
-#include "prior/training_schedule.h"
+#include "prior/internal/training_schedule.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {

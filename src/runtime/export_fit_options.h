@@ -17,7 +17,7 @@ struct ExportFitOptions {
   // v0 = (1 cm)^2 and m the mean of v + v0 (mean weight about 1). Off by default: measured on the
   // committed samples it changed the written motion's MPJPE by under 0.1 mm (docs/denoising.md).
   bool noise_variance_weights = false;
-  // Betas re-estimated from the fused joints' bone lengths (denoise/shape_from_joints.h), which
+  // Betas re-estimated from the fused joints' bone lengths (denoise/internal/shape_from_joints.h), which
   // the denoising has freed of most of the noise; false: the result's, estimated from the noisy
   // observation. On the 4-cm sample the observation's estimate makes the bones 5-25 mm short
   // (hips 86 mm against 99, feet 95 against 118) and the written motion 26.9 mm off against the

@@ -1,5 +1,5 @@
 // Regression's forward passes over a clip's windows and what it keeps of them (RunWindows in
-// denoise/regression_denoise.cc, on arrays): the decoded states x_0..x_T, M_beta of them, the
+// denoise/internal/regression_denoise.cc, on arrays): the decoded states x_0..x_T, M_beta of them, the
 // noise variance E[v] = beta / (alpha - 1) averaged over x, y, z, and (for the per-frame
 // fusion only) Eq. 11's estimate. float32 where the LibTorch path holds float32.
 #pragma once

@@ -9,7 +9,7 @@
 
 #include "common/error.h"
 #include "smpl/joint_names.h"
-#include "smpl/open_body_internal.h"
+#include "smpl/internal/open_body_parts.h"
 
 namespace mdvae {
 namespace {

@@ -1,4 +1,4 @@
-#include "denoise/analytic_clip_states.h"
+#include "denoise/internal/analytic_clip_states.h"
 
 #include <gtest/gtest.h>
 

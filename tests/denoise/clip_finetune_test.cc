@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "denoise/denoise_test_util.h"
-#include "denoise/clip_finetune.h"
+#include "denoise/internal/clip_finetune.h"
 #include "denoise/denoise.h"
 
 namespace mdvae {

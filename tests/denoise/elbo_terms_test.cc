@@ -1,4 +1,4 @@
-#include "denoise/elbo_terms.h"
+#include "denoise/internal/elbo_terms.h"
 
 #include <gtest/gtest.h>
 

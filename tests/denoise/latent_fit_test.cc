@@ -15,7 +15,7 @@
 #include "denoise/state_joints.h"
 #include "denoise/latent_fit.h"
 #include "denoise/latent_fit_problem.h"
-#include "denoise/latent_fit_densities.h"
+#include "denoise/internal/latent_fit_densities.h"
 #include "motion/motion_state.h"
 #include "smpl/body_model.h"
 #include "smpl/open_body.h"

@@ -5,7 +5,7 @@
 #include "common/error.h"
 
 #include "denoise/denoise_test_util.h"
-#include "denoise/elbo_terms.h"
+#include "denoise/internal/elbo_terms.h"
 #include "denoise/observation_clip.h"
 #include "test_support.h"
 

@@ -1,4 +1,4 @@
-#include "denoise/regression_network.h"
+#include "denoise/internal/regression_network.h"
 
 #include <gtest/gtest.h>
 

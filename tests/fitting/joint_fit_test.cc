@@ -6,8 +6,8 @@
 #include <random>
 
 #include "fitting/body_skeleton.h"
-#include "fitting/pose_fit.h"
-#include "fitting/shape_fit.h"
+#include "fitting/internal/pose_fit.h"
+#include "fitting/internal/shape_fit.h"
 #include "synthetic_body.h"
 
 namespace mdvae {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
-#include "fitting/builtin_joint_maps.h"
+#include "fitting/internal/builtin_joint_maps.h"
 #include "test_support.h"
 
 namespace mdvae {

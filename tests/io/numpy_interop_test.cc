@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "io_torch/npy_tensor.h"
-#include "io/zip_archive.h"
+#include "io/internal/zip_archive.h"
 #include "io_test_helpers.h"
 
 namespace mdvae {

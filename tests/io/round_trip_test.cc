@@ -5,7 +5,7 @@
 
 #include "io_torch/npy_tensor.h"
 #include "io/npy_header.h"
-#include "io/zip_archive.h"
+#include "io/internal/zip_archive.h"
 #include "io_test_helpers.h"
 
 namespace mdvae {

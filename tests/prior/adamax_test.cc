@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
-#include "prior/training_schedule.h"
+#include "prior/internal/training_schedule.h"
 
 namespace mdvae {
 namespace {

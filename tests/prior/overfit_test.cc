@@ -6,7 +6,7 @@
 #include "prior/adamax.h"
 #include "prior/dvae_loss.h"
 #include "prior/motion_dvae.h"
-#include "prior/training_schedule.h"
+#include "prior/internal/training_schedule.h"
 #include "prior_test_util.h"
 
 namespace mdvae {

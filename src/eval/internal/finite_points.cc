@@ -1,4 +1,4 @@
-#include "eval/finite_points.h"
+#include "eval/internal/finite_points.h"
 
 #include <limits>
 #include <sstream>

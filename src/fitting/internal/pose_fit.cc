@@ -1,4 +1,4 @@
-#include "fitting/pose_fit.h"
+#include "fitting/internal/pose_fit.h"
 
 #include <ceres/ceres.h>
 #include <glog/logging.h>

@@ -1,4 +1,4 @@
-#include "prior/training_schedule.h"
+#include "prior/internal/training_schedule.h"
 
 #include <algorithm>
 #include <cmath>

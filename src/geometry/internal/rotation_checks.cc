@@ -1,4 +1,4 @@
-#include "geometry/rotation_checks.h"
+#include "geometry/internal/rotation_checks.h"
 
 #include <sstream>
 

@@ -10,7 +10,7 @@
 #include "fitting/body_skeleton.h"
 #include "smpl/body_model.h"
 #include "smpl/open_body.h"
-#include "synthetic_body.h"
+#include "fitting/synthetic_body.h"
 
 namespace mdvae {
 namespace {

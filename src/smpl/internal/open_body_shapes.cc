@@ -7,7 +7,7 @@
 
 #include "common/error.h"
 #include "smpl/joint_names.h"
-#include "smpl/open_body_internal.h"
+#include "smpl/internal/open_body_parts.h"
 
 namespace mdvae::open_body {
 namespace {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "bodyfit/fit_targets.h"
-#include "fitting/shape_fit.h"
+#include "fitting/internal/shape_fit.h"
 
 namespace mdvae {
 

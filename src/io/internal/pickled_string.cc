@@ -1,4 +1,4 @@
-#include "io/pickled_string.h"
+#include "io/internal/pickled_string.h"
 
 #include <cstdint>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "denoise/latent_fit_densities.h"
+#include "denoise/internal/latent_fit_densities.h"
 
 namespace mdvae {
 

@@ -1,4 +1,4 @@
-#include "bodyfit/body_joint_fit_costs.h"
+#include "bodyfit/internal/body_joint_fit_costs.h"
 
 #include <ceres/rotation.h>
 

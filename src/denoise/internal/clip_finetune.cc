@@ -1,10 +1,10 @@
-#include "denoise/clip_finetune.h"
+#include "denoise/internal/clip_finetune.h"
 
 #include <chrono>
 
-#include "denoise/elbo_terms.h"
+#include "denoise/internal/elbo_terms.h"
 #include "denoise/finetune.h"
-#include "denoise/regression_denoise.h"
+#include "denoise/internal/regression_denoise.h"
 #include "prior/adamax.h"
 #include "smpl/body_model.h"
 

@@ -1,4 +1,4 @@
-#include "fitting/shape_fit.h"
+#include "fitting/internal/shape_fit.h"
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "smpl/joint_names.h"
-#include "smpl/open_body_internal.h"
+#include "smpl/internal/open_body_parts.h"
 
 namespace mdvae::open_body {
 namespace {

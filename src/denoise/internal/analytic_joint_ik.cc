@@ -1,4 +1,4 @@
-#include "denoise/analytic_joint_ik.h"
+#include "denoise/internal/analytic_joint_ik.h"
 
 #include <ATen/Parallel.h>
 

@@ -1,4 +1,4 @@
-#include "fitting/builtin_joint_maps.h"
+#include "fitting/internal/builtin_joint_maps.h"
 
 #include <algorithm>
 #include <set>

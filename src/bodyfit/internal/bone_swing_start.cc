@@ -1,4 +1,4 @@
-#include "bodyfit/bone_swing_start.h"
+#include "bodyfit/internal/bone_swing_start.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>

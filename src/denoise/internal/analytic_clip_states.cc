@@ -1,10 +1,10 @@
-#include "denoise/analytic_clip_states.h"
+#include "denoise/internal/analytic_clip_states.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "common/error.h"
-#include "denoise/analytic_joint_ik.h"
+#include "denoise/internal/analytic_joint_ik.h"
 #include "kernels/clip_states.h"
 #include "kernels/state_layout.h"
 #include "smpl/body_joint_kernels.h"

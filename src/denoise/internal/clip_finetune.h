@@ -2,7 +2,7 @@
 // seed's own optimisation mode (Sec. 5.2: a fixed number of iterations per clip, 50 on AMASS,
 // 200 on i3DB): a COPY of the denoiser has its encoder, initial-state and noise predictors
 // fine-tuned on the windows of the clip itself (Adamax on the negative ELBO of
-// denoise/elbo_terms.h, decoder and prior frozen, full KL weight), then regression mode runs
+// denoise/internal/elbo_terms.h, decoder and prior frozen, full KL weight), then regression mode runs
 // with the tuned copy. The given model is untouched, so every clip starts from the same weights.
 #pragma once
 

@@ -1,4 +1,4 @@
-#include "io/zip_archive.h"
+#include "io/internal/zip_archive.h"
 
 #include <zlib.h>
 

@@ -1,4 +1,4 @@
-#include "denoise/shape_from_joints.h"
+#include "denoise/internal/shape_from_joints.h"
 
 #include <algorithm>
 

@@ -9,9 +9,9 @@
 #include <random>
 
 #include "common/error.h"
-#include "bodyfit/body_joint_fit_costs.h"
-#include "bodyfit/bone_swing_start.h"
-#include "synthetic_body.h"
+#include "bodyfit/internal/body_joint_fit_costs.h"
+#include "bodyfit/internal/bone_swing_start.h"
+#include "fitting/synthetic_body.h"
 #include "fitting/body_skeleton.h"
 
 namespace mdvae {

@@ -1,4 +1,4 @@
-#include "denoise/regression_denoise.h"
+#include "denoise/internal/regression_denoise.h"
 
 #include <ATen/Parallel.h>
 
