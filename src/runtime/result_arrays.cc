@@ -26,16 +26,20 @@ NpyArray Poses(const MotionArrays& m, int64_t n) {
 
 void WriteResultArrays(const std::string& path, const ResultArrays& r) {
   const int64_t n = r.frames;
-  if (static_cast<int64_t>(r.motion.root_orient.size()) != 3 * n || static_cast<int64_t>(r.joints.size()) != 66 * n) {
+  // A result without body parameters (a live stream's joints) writes no parameter keys.
+  if ((!r.motion.empty() && static_cast<int64_t>(r.motion.root_orient.size()) != 3 * n) ||
+      static_cast<int64_t>(r.joints.size()) != 66 * n) {
     throw MakeError(path, "result of ", n, " frames has ", r.motion.root_orient.size() / 3, " poses and ",
                     r.joints.size() / 66, " joint frames");
   }
   Npz npz;
-  npz.Set("poses", Poses(r.motion, n));
-  npz.Set("trans", NpyArray::FromDoubles({n, 3}, r.motion.trans));
-  npz.Set("betas", NpyArray::FromDoubles({static_cast<int64_t>(r.motion.betas.size())}, r.motion.betas));
-  npz.Set("gender", NpyArray::FromString(""));
-  npz.Set("mocap_framerate", Scalar(r.fps));
+  if (!r.motion.empty()) {
+    npz.Set("poses", Poses(r.motion, n));
+    npz.Set("trans", NpyArray::FromDoubles({n, 3}, r.motion.trans));
+    npz.Set("betas", NpyArray::FromDoubles({static_cast<int64_t>(r.motion.betas.size())}, r.motion.betas));
+    npz.Set("gender", NpyArray::FromString(""));
+    npz.Set("mocap_framerate", Scalar(r.fps));
+  }
   npz.Set("joints", NpyArray::FromDoubles({n, 22, 3}, r.joints));
   if (!r.motion_joints.empty()) npz.Set("motion_joints", NpyArray::FromDoubles({n, 22, 3}, r.motion_joints));
   npz.Set("decoded_joints", NpyArray::FromDoubles({n, 22, 3}, r.decoded_joints));

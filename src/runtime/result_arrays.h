@@ -32,7 +32,7 @@ struct ResultArrays {
 };
 
 // WriteDenoiseResult's .npz (docs/denoising.md): poses (N x 156, hands zero) / trans / betas /
-// gender / mocap_framerate of `motion`, then joints, motion_joints, decoded_joints,
+// gender / mocap_framerate of `motion` (none when `motion` is empty), then joints, motion_joints, decoded_joints,
 // decoded_poses / decoded_trans / decoded_betas, noise_variance, mask, fps, runtime_s; keys of
 // fields not set are left out. Atomic (io/npz.h).
 void WriteResultArrays(const std::string& path, const ResultArrays& result);
