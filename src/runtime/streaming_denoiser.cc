@@ -37,6 +37,7 @@ StreamingDenoiser::StreamingDenoiser(const RuntimeModel& model, const BodyArrays
     : model_(model), body_(body), options_(options) {
   options_.Validate("stream");
   CheckRuntimeModelMatchesBody(model_, body_, "stream");
+  basis_ = body_.Basis(kJoints);
   const int64_t context = options_.context > 0 ? options_.context : model_.prior.window + 1;
   // The input frames that span `context` frames at 30 Hz.
   segment_frames_ = static_cast<int64_t>(std::floor((context - 1) * options_.fps / kModelFps + 1e-9)) + 1;
@@ -112,7 +113,7 @@ void StreamingDenoiser::UpdateShape() {
   if (std::find(seen.mask.begin(), seen.mask.end(), 1) != seen.mask.end()) {
     const ObservationArrays filled = PrepareObservationArrays(seen, "stream");
     std::vector<char> m(filled.mask);
-    betas_ = FitBetasToBoneLengthsFrames(body_.Basis(kJoints), filled.joints.data(),
+    betas_ = FitBetasToBoneLengthsFrames(basis_, filled.joints.data(),
                                          reinterpret_cast<const bool*>(m.data()), n);
   }
   if (n >= options_.shape_frames) {

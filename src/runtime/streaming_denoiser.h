@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "config/inference_options.h"
+#include "kernels/rest_joints.h"
 #include "runtime/body_arrays.h"
 #include "runtime/runtime_model.h"
 
@@ -84,6 +85,7 @@ class StreamingDenoiser {
   const RuntimeModel& model_;
   const BodyArrays& body_;
   StreamingDenoiserOptions options_;
+  RestJointBasis basis_;  // the body's first 22 joints, for the shape fit
   int64_t segment_frames_ = 0;
   int64_t pushed_ = 0;  // frames pushed so far
   int64_t next_ = 0;    // the next frame to return
