@@ -46,6 +46,10 @@ DEFINE_double(train_kl_max, 1.0,
 DEFINE_bool(train_sample, true,
             "train: draw z from the posterior (false: use its means, a diagnostic without sampling noise)");
 
+DEFINE_double(train_mirror, 0.0,
+              "train: mirror each training window left-right with this probability (0: off; "
+              "docs/prior.md measures 0.5)");
+
 namespace mdvae::app {
 namespace {
 
@@ -123,6 +127,7 @@ MDVAE_COMMAND(train, "train",
   options.kl_anneal_epochs_of_200 = FLAGS_train_kl_anneal;
   options.kl_max = FLAGS_train_kl_max;
   options.sample_latents = FLAGS_train_sample;
+  options.mirror_probability = FLAGS_train_mirror;
 
   InstallTrainingSignalHandlers();
   Trainer trainer(config, options, body, dist.get());

@@ -10,7 +10,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
-#include "fitting/body_skeleton.h"
+#include "bodyfit/body_skeleton.h"
 #include "smpl/joint_names.h"
 
 namespace mdvae {

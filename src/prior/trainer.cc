@@ -14,6 +14,7 @@
 #include "prior/state_normalizer.h"
 #include "common/error.h"
 #include "geometry/rotations.h"
+#include "motion/mirror_state.h"
 #include "motion/motion_state.h"
 #include "kernels/state_units.h"
 #include "common/progress_bar.h"
@@ -73,6 +74,23 @@ std::string MetricsCsvRow(const EpochMetrics& m) {
   return s.str();
 }
 
+// The augmentation of TrainerOptions::mirror_probability: each window of the (shard of the)
+// batch is mirrored with that probability. The draws come from a generator seeded by the
+// run's seed, the step and the rank, not from the sampler's, so that switching the
+// augmentation on or off leaves the latent sampling of a run unchanged, and a resumed run
+// repeats them.
+torch::Tensor MirrorSomeWindows(const torch::Tensor& windows, double probability, int64_t seed,
+                                int64_t step, int rank) {
+  if (probability <= 0) return windows;
+  auto gen = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(seed) * 1000003ull +
+                                                      static_cast<uint64_t>(step) * 7919ull +
+                                                      static_cast<uint64_t>(rank) + 17ull);
+  const torch::Tensor flip =
+      torch::rand({windows.size(0)}, gen, torch::TensorOptions().dtype(torch::kFloat64)) < probability;
+  const auto shape = std::vector<int64_t>{windows.size(0), 1, 1};
+  return torch::where(flip.reshape(shape), MirrorStates(windows), windows);
+}
+
 ValidationResult Validate(MotionDvae& model, const torch::Tensor& windows,
                           const DvaeLossOptions& loss_options, int64_t batch_size) {
   torch::NoGradGuard no_grad;
@@ -117,6 +135,13 @@ Trainer::Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody b
   }
   if (options_.grad_clip_norm < 0) throw MakeError("--train_grad_clip", "must be >= 0, got ", options_.grad_clip_norm);
   if (!(options_.kl_max > 0)) throw MakeError("--train_kl_max", "must be positive, got ", options_.kl_max);
+  if (!(options_.mirror_probability >= 0 && options_.mirror_probability <= 1)) {
+    throw MakeError("--train_mirror", "must be a probability in [0, 1], got ", options_.mirror_probability);
+  }
+  if (options_.mirror_probability > 0 && config_.state_dim != StateLayout::kDim) {
+    throw MakeError("--train_mirror", "mirrors states of ", StateLayout::kDim, " numbers; config '",
+                    config_.name, "' has state_dim ", config_.state_dim);
+  }
   if (options_.kl_anneal_epochs_of_200 < 0) {
     throw MakeError("--train_kl_anneal", "must be >= 0, got ", options_.kl_anneal_epochs_of_200);
   }
@@ -309,7 +334,8 @@ Trainer::EpochRun Trainer::RunEpoch(const torch::Tensor& train, RunState& run, T
     loss_options.kl_weight = epoch.kl_weight;
     optimizer_->zero_grad();
     if (s1 > s0) {
-      const auto window = train.index_select(0, order.slice(0, b0 + s0, b0 + s1));
+      const auto window = MirrorSomeWindows(train.index_select(0, order.slice(0, b0 + s0, b0 + s1)),
+                                            options_.mirror_probability, p.seed, p.step, rank());
       const DvaeOutput out = model_->Forward(window, options_.sample_latents, rng_);
       const DvaeLossTerms t = DvaeLoss(out, window, loss_options);
       // Each rank's loss is a mean over its shard; weigh it so that the averaged

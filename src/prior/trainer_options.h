@@ -34,6 +34,10 @@ struct TrainerOptions {
   // false: train on the posterior means (no reparameterised noise), a diagnostic that tells
   // whether the sampling noise is what keeps the decoder from using z (docs/prior.md).
   bool sample_latents = true;
+  // Each training window is mirrored left-right (motion/mirror_state.h) with this probability,
+  // drawn per step from a generator seeded by (seed, step): a resumed run makes the same draws.
+  // 0 (the seed's recipe): no augmentation.
+  double mirror_probability = 0.0;
 };
 
 // options with every 0 of epochs, batch_size and learning_rate replaced by the config's value.

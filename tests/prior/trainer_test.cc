@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "motion/mirror_state.h"
 #include "motion/motion_state.h"
 #include "motion/motion_test_helpers.h"
 #include "prior/prior_test_util.h"
@@ -107,6 +108,61 @@ TEST_F(TrainerTest, KillAndResumeGivesBitIdenticalWeights) {
   };
   EXPECT_EQ(strip_seconds(Lines(mid_dir + "/metrics.csv")),
             strip_seconds(Lines(full_dir + "/metrics.csv")));
+}
+
+TEST_F(TrainerTest, MirrorAugmentationFlipsWindowsAndResumesExactly) {
+  const auto train = Windows(20, 1), val = Windows(5, 2);
+  // Probability 1 mirrors every window: the same run as one on mirrored windows without it.
+  // Both continue one checkpoint, so that they share the state statistics (taken from the
+  // data a run starts on).
+  const std::string start_dir = testing::TempDir();
+  TrainerOptions o = Options(start_dir);
+  o.max_steps = 1;
+  Trainer(Config(), o).Train(train, val);
+  const auto continued = [&](const torch::Tensor& windows, double probability) {
+    const std::string dir = testing::TempDir();
+    std::filesystem::copy(start_dir, dir, std::filesystem::copy_options::recursive);
+    TrainerOptions c = Options(dir);
+    c.resume = true;
+    c.mirror_probability = probability;
+    Trainer t(Config(), c);
+    t.Train(windows, val);
+    return t.model();
+  };
+  ExpectSameWeights(continued(train, 1.0), continued(MirrorStates(train), 0.0));
+  Trainer always(Config(), [&] {
+    TrainerOptions a = Options(testing::TempDir());
+    a.mirror_probability = 1.0;
+    return a;
+  }());
+  always.Train(train, val);
+  // Probability 0.5 mirrors some windows of each batch: a different run from both...
+  o = Options(testing::TempDir());
+  o.mirror_probability = 0.5;
+  Trainer half(Config(), o);
+  half.Train(train, val);
+  Trainer plain(Config(), Options(testing::TempDir()));
+  plain.Train(train, val);
+  const auto weight = [](MotionDvae m) { return m->parameters().front().clone(); };
+  EXPECT_FALSE(torch::equal(weight(half.model()), weight(plain.model())));
+  EXPECT_FALSE(torch::equal(weight(half.model()), weight(always.model())));
+  // ...and one that a stop and resume in mid-epoch repeats bit for bit.
+  o = Options(testing::TempDir());
+  o.mirror_probability = 0.5;
+  o.max_steps = 4;
+  Trainer(Config(), o).Train(train, val);
+  o.max_steps = 0;
+  o.resume = true;
+  Trainer resumed(Config(), o);
+  EXPECT_TRUE(resumed.Train(train, val).finished);
+  ExpectSameWeights(half.model(), resumed.model());
+  // Out of range, or states that are not the motion state, are refused.
+  o = Options(testing::TempDir());
+  o.mirror_probability = 1.5;
+  EXPECT_NE(ErrorOf([&] { Trainer refused(Config(), o); }).find("--train_mirror"), std::string::npos);
+  o.mirror_probability = 0.5;
+  EXPECT_NE(ErrorOf([&] { Trainer refused(prior_test::TinyConfig(12), o); }).find("state_dim 12"),
+            std::string::npos);
 }
 
 TEST_F(TrainerTest, RecipeKnobsShapeTheKlWeightAndRefuseBadValues) {
