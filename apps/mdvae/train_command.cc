@@ -102,8 +102,8 @@ MDVAE_COMMAND(train, "train",
     if (pass == 0 && dist) dist->Barrier();
   }
   if (main_rank) {
-    std::cerr << "train: " << train.size() << " windows from " << train.takes.size() << " takes"
-              << (train.from_cache ? " (cached)" : "") << ", val: " << val.size() << " windows\n";
+    LOG(INFO) << "train: " << train.size() << " windows from " << train.takes.size() << " takes"
+              << (train.from_cache ? " (cached)" : "") << ", val: " << val.size() << " windows";
     if (!has_val) LOG(WARNING) << FLAGS_data << ": no 'val' takes; no validation and no best.npz";
   }
 

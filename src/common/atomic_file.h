@@ -30,6 +30,12 @@ class AtomicFileWriter {
 // Whole-file convenience wrapper over AtomicFileWriter.
 void WriteFileAtomically(const std::string& path, const std::string& bytes);
 
+// Removes the temporaries ("<name>.tmp.<pid>") in `dir` whose writer no longer runs: what a
+// process killed in the middle of a write leaves behind. Returns how many it removed; a
+// folder that does not exist has none. Why: a long run killed mid-checkpoint and resumed
+// would otherwise collect them.
+int RemoveStaleTemporaries(const std::string& dir);
+
 // Reads a whole file; throws mdvae::Error("<path>: cannot open ...") if absent.
 std::string ReadFileToString(const std::string& path);
 

@@ -235,6 +235,11 @@ TrainingProgress Trainer::ResumeOrStart(const torch::Tensor& train) {
   TrainingProgress p;
   p.seed = options_.seed;
   p.num_windows = W;
+  if (is_main()) {
+    if (const int stale = RemoveStaleTemporaries(options_.run_dir)) {
+      LOG(WARNING) << options_.run_dir << ": removed " << stale << " temporary file(s) of a killed run";
+    }
+  }
   if (std::filesystem::exists(latest)) {
     if (!options_.resume) {
       throw Error(latest.string(), "exists; pass --resume to continue it or choose another --out");

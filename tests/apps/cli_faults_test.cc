@@ -28,12 +28,6 @@ std::string FolderWithModelAndClip() {
   return dir;
 }
 
-int TemporaryFilesIn(const std::string& dir) {
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().find(".tmp.") != std::string::npos;
-  return n;
-}
-
 std::string DenoiseLine(const std::string& dir, const std::string& out, const std::string& extra = "") {
   return "\"$MDVAE\" denoise --model '" + dir + "/model' '" + dir + "/in.npz' -o '" + out + "' --progress=false --denoise_stride 3 " + extra;
 }

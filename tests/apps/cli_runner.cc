@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -73,5 +74,13 @@ void ExpectOneErrorLine(const CliResult& r, const std::vector<std::string>& part
 }
 
 void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+int TemporaryFilesIn(const std::string& dir) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    n += e.path().filename().string().find(".tmp.") != std::string::npos;
+  }
+  return n;
+}
 
 }  // namespace mdvae::testing

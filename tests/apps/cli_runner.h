@@ -27,4 +27,7 @@ void ExpectOneErrorLine(const CliResult& r, const std::vector<std::string>& part
 
 void WriteText(const std::string& path, const std::string& text);
 
+// Files in `dir` named like an atomic write's temporary ("<name>.tmp.<pid>").
+int TemporaryFilesIn(const std::string& dir);
+
 }  // namespace mdvae::testing

@@ -140,6 +140,13 @@ TEST(BadNpy, PickledObjects) {
   EXPECT_EQ(NpyError(ObjectNpy("\x80\x03t.")), "corrupt pickle in object array (no MARK)");
   EXPECT_THAT(NpyError(RawNpy("{'descr': '|O', 'fortran_order': False, 'shape': (2,), }", ".")),
               StartsWith("unsupported object array of shape (2,)"));
+  // Found by fuzz/pickled_string_fuzzer (a leak): a list appended to itself (EMPTY_LIST,
+  // BINPUT 0, BINGET 0, APPEND) and an object whose BUILD state is itself are refused, and
+  // their values freed (the sanitizer build checks the latter).
+  EXPECT_EQ(NpyError(ObjectNpy(std::string("\x80\x03]q\0h\0a.", 9))),
+            "unsupported object array: the pickle is not a numpy array of str");
+  EXPECT_EQ(NpyError(ObjectNpy(std::string("\x80\x03Nq\0h\0b.", 9))),
+            "unsupported object array: the pickle is not a numpy array of str");
 }
 
 // A one-entry zip "x.npy" (stored unless told) of a valid 3x4 float array.

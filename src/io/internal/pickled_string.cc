@@ -13,22 +13,18 @@ namespace mdvae {
 namespace {
 
 // An inert Python value. Containers are shared (memo and stack hold the same
-// list, as Python references do) so that APPEND after BINPUT is seen by both.
+// list, as Python references do) so that APPEND after BINPUT is seen by both. Values are
+// owned by the machine that made them and referenced by plain pointers: a pickle can make
+// a list that contains itself, which reference counting would never free.
 struct PyValue {
   enum Kind { kNone, kBool, kInt, kFloat, kStr, kBytes, kTuple, kList, kDict, kGlobal, kCall, kMark };
   Kind kind = kNone;
   std::string text;  // kStr (UTF-8), kBytes, kGlobal ("module.name")
   int64_t number = 0;
-  std::vector<std::shared_ptr<PyValue>> items;  // kTuple/kList; kCall: {callable, args}
-  std::shared_ptr<PyValue> state;               // set by BUILD
+  std::vector<PyValue*> items;  // kTuple/kList; kCall: {callable, args}
+  PyValue* state = nullptr;      // set by BUILD
 };
-using Value = std::shared_ptr<PyValue>;
-
-Value Make(PyValue::Kind kind) {
-  auto v = std::make_shared<PyValue>();
-  v->kind = kind;
-  return v;
-}
+using Value = PyValue*;
 
 const char* KindName(PyValue::Kind k) {
   switch (k) {
@@ -163,6 +159,11 @@ class PickleMachine {
   }
 
  private:
+  Value Make(PyValue::Kind kind) {
+    arena_.push_back(std::make_unique<PyValue>());
+    arena_.back()->kind = kind;
+    return arena_.back().get();
+  }
   [[noreturn]] void Corrupt(const std::string& what) const {
     throw Error(where_, "corrupt pickle in object array (" + what + ")");
   }
@@ -241,6 +242,7 @@ class PickleMachine {
   const std::string& s_;
   const std::string& where_;
   size_t pos_ = 0;
+  std::vector<std::unique_ptr<PyValue>> arena_;  // every value made, freed with the machine
   std::vector<Value> stack_;
   std::map<uint64_t, Value> memo_;
 };
@@ -253,7 +255,8 @@ bool IsReconstruct(const Value& v) {
 }  // namespace
 
 std::string ExtractPickledString(const std::string& pickle, const std::string& where) {
-  Value root = PickleMachine(pickle, where).Run();
+  PickleMachine machine(pickle, where);  // owns the values root points into
+  const Value root = machine.Run();
   if (root->kind == PyValue::kStr || root->kind == PyValue::kBytes) return root->text;
   // ndarray pickles as _reconstruct(ndarray, (0,), b'b') then BUILD with the
   // state (version, shape, dtype, is_fortran, [elements...]).

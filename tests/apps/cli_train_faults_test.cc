@@ -1,0 +1,84 @@
+// Faults during `mdvae train`, the program a long run lives in: a disk that fills while a
+// checkpoint is written, and a process killed without warning. The run folder must keep its
+// last complete checkpoint, hold no temporary, and resume from it.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "apps/cli_runner.h"
+#include "common/atomic_file.h"
+#include "io/npz.h"
+#include "motion/motion_sequence.h"
+#include "motion/motion_test_helpers.h"
+#include "test_support.h"
+
+namespace mdvae::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A dataset folder of four 70-frame random takes (three to train on, one to validate).
+std::string TinyDataset() {
+  const std::string dir = TempDir() + "/data";
+  fs::create_directories(dir);
+  std::ofstream manifest(dir + "/manifest.csv");
+  manifest << "take,source,frames,fps,split\n";
+  for (int i = 0; i < 4; ++i) {
+    const std::string take = "take" + std::to_string(i);
+    MotionSequence s = RandomSequence(70, 30.0, 0, 100 + i, 10);
+    s.pose_body *= 0.2;  // a body in reach of a walk, not a contortion
+    WriteAmass(dir + "/" + take + ".npz", s);
+    manifest << take << ",synthetic,70,30," << (i < 3 ? "train" : "val") << "\n";
+  }
+  return dir;
+}
+
+std::string TrainLine(const std::string& data, const std::string& run, const std::string& extra) {
+  return "\"$MDVAE\" train --config tiny --data '" + data + "' --out '" + run +
+         "' --stride 2 --progress=false " + extra;
+}
+
+int64_t StepOf(const std::string& checkpoint) {
+  return static_cast<int64_t>(ReadNpz(checkpoint).Get("step").ScalarAsDouble(checkpoint));
+}
+
+TEST(CliTrainFaults, AFullDiskKeepsTheLastCheckpointAndTheRunResumes) {
+  const std::string data = TinyDataset(), run = TempDir() + "/run";
+  ASSERT_EQ(RunShell(TrainLine(data, run, "--epochs 1")).exit_code, 0);
+  const std::string checkpoint = run + "/checkpoint.npz";
+  const std::string before = ReadFileToString(checkpoint);
+  const int64_t steps_per_epoch = StepOf(checkpoint);
+  ASSERT_GT(before.size(), 64u * 1024u);  // larger than the limit below
+  // 64 KiB per file: the next checkpoint's write fails as on a full disk (see cli_faults_test).
+  const CliResult full = RunShell("ulimit -f 64; trap '' XFSZ; " + TrainLine(data, run, "--resume --epochs 2"));
+  ExpectOneErrorLine(full, {checkpoint, "write failed ("});
+  EXPECT_EQ(ReadFileToString(checkpoint), before);
+  EXPECT_EQ(TemporaryFilesIn(run), 0);
+  // Room again: the run goes on from the checkpoint that survived.
+  const CliResult resumed = RunShell(TrainLine(data, run, "--resume --epochs 2"));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(StepOf(checkpoint), 2 * steps_per_epoch);
+}
+
+TEST(CliTrainFaults, AKilledRunLeavesACompleteCheckpointThatResumes) {
+  const std::string data = TinyDataset(), run = TempDir() + "/run";
+  // Far more epochs than 4 s allow, killed without warning once it has saved a checkpoint.
+  const CliResult killed = RunShell(TrainLine(data, run, "--epochs 100000") +
+                                    " & pid=$!; sleep 4; kill -9 $pid; wait $pid; echo \"status $?\"");
+  EXPECT_NE(killed.out.find("status 137"), std::string::npos) << killed.out << killed.err;
+  const std::string checkpoint = run + "/checkpoint.npz";
+  ASSERT_TRUE(fs::exists(checkpoint));
+  const int64_t step = StepOf(checkpoint);  // reads: the file is whole
+  EXPECT_GT(step, 0);
+  // The killed run goes on where its checkpoint stands: three more steps, then a clean stop.
+  // A temporary the kill may have caught in the middle of a write is gone then.
+  const CliResult resumed =
+      RunShell(TrainLine(data, run, "--epochs 100000 --resume --train_max_steps 3"));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(StepOf(checkpoint), step + 3);
+  EXPECT_EQ(TemporaryFilesIn(run), 0);
+}
+
+}  // namespace
+}  // namespace mdvae::testing
