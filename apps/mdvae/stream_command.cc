@@ -33,6 +33,8 @@ DEFINE_int32(stream_lookahead, 3, "stream: frames of look-ahead L (frame t leave
 DEFINE_int32(stream_hop, 1, "stream: frames denoised per segment (cost per frame ~ 1/hop, latency + hop - 1)");
 DEFINE_int32(stream_context, 0, "stream: frames at 30 Hz each segment spans (0: the model's window)");
 DEFINE_double(stream_fps, 30.0, "stream: the frame rate of the lines on stdin");
+DEFINE_bool(stream_local_linear, true,
+            "stream: the fusion fits a line to the residuals near each frame (false: a constant, as offline)");
 
 namespace mdvae::app {
 namespace {
@@ -46,6 +48,7 @@ StreamingDenoiserOptions OptionsFromFlags(const RuntimeModel& model, double fps)
   o.hop = FLAGS_stream_hop;
   o.context = FLAGS_stream_context;
   o.fps = fps;
+  o.local_linear_fusion = FLAGS_stream_local_linear;
   o.inference = WithInferenceOverrides(InferenceOptionsOf(model.config), FLAGS_decoder_variance_cm2,
                                        FLAGS_canonical_sigma_frames, FLAGS_fusion_observation_sigma_frames,
                                        FLAGS_fusion_decoder_sigma_frames);

@@ -39,6 +39,7 @@ TemporalFusionOptions FusionOptionsOf(const InferenceOptions& options) {
   TemporalFusionOptions o;
   o.observation_sigma_frames = options.fusion_observation_sigma_frames;
   o.decoder_sigma_frames = options.fusion_decoder_sigma_frames;
+  o.local_linear = options.fusion_local_linear;
   o.decoder_variance = options.decoder_variance_cm2 / (kStateUnitsPerMetre * kStateUnitsPerMetre);
   return o;
 }

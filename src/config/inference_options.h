@@ -23,6 +23,10 @@ struct InferenceOptions {
   // fusion_decoder_sigma_frames. Both 0: Eq. 11 frame by frame.
   double fusion_observation_sigma_frames = 0.0;
   double fusion_decoder_sigma_frames = 0.0;
+  // Fit a line rather than a constant to the residuals near each frame (TemporalFusionOptions::
+  // local_linear). Not part of denoiser.json: off for whole clips (where it changes little but
+  // the ends), on in the streaming denoiser, whose newest frames have only past neighbours.
+  bool fusion_local_linear = false;
 
   // Throws "<where>: <field> must be ..." (the messages of DenoiserConfig::Validate).
   void Validate(const std::string& where) const;

@@ -141,19 +141,37 @@ void TemporalFusionFrames(const double* decoded, const double* observed, const d
           : std::vector<double>(static_cast<size_t>(n * joints), options.decoder_variance);
   const std::vector<double> taps = GaussianTaps(options.observation_sigma_frames, options.truncate);
   const auto radius = static_cast<int64_t>(taps.size() / 2);
-  std::vector<double> precision(static_cast<size_t>(joints)), sum(static_cast<size_t>(c));
+  // Per joint the weighted moments S0 (with the prior's precision), S1, S2 of the offset d = u - t;
+  // per coordinate T0 = sum k w e and T1 = sum k w d e (the residuals are stored weighted).
+  std::vector<double> s0(static_cast<size_t>(joints)), s1(s0.size()), s2(s0.size());
+  std::vector<double> t0(static_cast<size_t>(c)), t1(t0.size());
   for (int64_t t = 0; t < n; ++t) {
     const int64_t lo = std::max<int64_t>(0, t - radius), hi = std::min<int64_t>(n - 1, t + radius);
-    for (int64_t j = 0; j < joints; ++j) precision[j] = 1.0 / prior_variance[t * joints + j];
-    std::fill(sum.begin(), sum.end(), 0.0);
+    for (int64_t j = 0; j < joints; ++j) s0[j] = 1.0 / prior_variance[t * joints + j];
+    std::fill(s1.begin(), s1.end(), 0.0);
+    std::fill(s2.begin(), s2.end(), 0.0);
+    std::fill(t0.begin(), t0.end(), 0.0);
+    std::fill(t1.begin(), t1.end(), 0.0);
     for (int64_t u = lo; u <= hi; ++u) {
-      const double k = taps[u - t + radius];
+      const double k = taps[u - t + radius], d = static_cast<double>(u - t);
       const double* w = r.weight.data() + u * joints;
       const double* e = r.residual.data() + u * c;
-      for (int64_t j = 0; j < joints; ++j) precision[j] += k * w[j];
-      for (int64_t i = 0; i < c; ++i) sum[i] += k * e[i];
+      for (int64_t j = 0; j < joints; ++j) s0[j] += k * w[j];
+      for (int64_t i = 0; i < c; ++i) t0[i] += k * e[i];
+      if (!options.local_linear) continue;
+      for (int64_t j = 0; j < joints; ++j) s1[j] += k * w[j] * d, s2[j] += k * w[j] * d * d;
+      for (int64_t i = 0; i < c; ++i) t1[i] += k * d * e[i];
     }
-    for (int64_t i = 0; i < c; ++i) po[t * c + i] = base[t * c + i] + sum[i] / precision[i / 3];
+    for (int64_t i = 0; i < c; ++i) {
+      const int64_t j = i / 3;
+      // The weighted least-squares line's intercept, (T0 S2 - T1 S1) / (S0 S2 - S1^2); the
+      // constant fit T0 / S0 where no slope can be told (one frame, or the constant option).
+      const double det = s0[j] * s2[j] - s1[j] * s1[j];
+      const double a = options.local_linear && det > 1e-12 * s0[j] * s2[j]
+                           ? (t0[i] * s2[j] - t1[i] * s1[j]) / det
+                           : t0[i] / s0[j];
+      po[t * c + i] = base[t * c + i] + a;
+    }
   }
 }
 

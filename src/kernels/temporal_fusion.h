@@ -20,7 +20,12 @@
 //  - bridge_gaps: across unobserved frames the residual is interpolated linearly between the
 //    nearest observed ones (held at the clip's ends) with the joint's mean precision, so that a
 //    gap follows the decoder's shape anchored at both ends instead of the bare decoder.
-// With sigma_o = sigma_d = 0 and neither refinement this is Eq. 11 exactly. S_d is a Gaussian
+//  - local_linear: the correction near t is fitted as a + b (u - t) rather than a constant a
+//    (the prior still on a alone), and x_t takes a. Where the kernel's weights are symmetric
+//    about t the slope drops out and a is the constant fit; where they are not, at the newest
+//    frames of a stream, the constant fit of a one-sided window lags a moving residual by about
+//    sigma_o frames' worth of its trend, and the line does not.
+// With sigma_o = sigma_d = 0 and no refinement this is Eq. 11 exactly. S_d is a Gaussian
 // smoother of sigma_d frames (0 = off) that removes the decoded motion's own jitter. Both widths
 // are in frames of the clip (30 Hz in the pipeline) and tuned on a validation split
 // (docs/denoising.md, "Temporal fusion").
@@ -37,6 +42,7 @@ struct TemporalFusionOptions {
   double truncate = 3.0;                  // kernel half-width in sigmas
   bool adapt_decoder_variance = true;     // s_t^2 from the local residual power (>= decoder_variance)
   bool bridge_gaps = true;                // interpolate the residual across unobserved frames
+  bool local_linear = false;              // fit a line, not a constant, to the residuals near t
   bool PerFrame() const { return observation_sigma_frames == 0.0 && decoder_sigma_frames == 0.0; }
 };
 

@@ -149,7 +149,9 @@ std::vector<StreamedFrame> StreamingDenoiser::Emit(int64_t last) {
   } else {
     RuntimeDenoiseOptions run;
     run.stride = model_.prior.window;
-    run.inference = options_.inference;
+    InferenceOptions inference = options_.inference.value_or(InferenceOptionsOf(model_.config));
+    inference.fusion_local_linear = options_.local_linear_fusion;
+    run.inference = inference;
     run.network_threads = options_.network_threads;
     run.export_fit.enabled = false;
     ResultArrays r = RuntimeDenoise(model_, body_, segment, "stream", run);

@@ -45,6 +45,9 @@ struct StreamingDenoiserOptions {
   std::vector<double> betas;
   int64_t shape_frames = 90;
   std::optional<InferenceOptions> inference;  // unset: the model's (denoiser.json)
+  // The fusion fits a line, not a constant, to the residuals near each frame (the newest frame
+  // of a segment has only past neighbours, where a constant fit lags; docs/denoising.md).
+  bool local_linear_fusion = true;
   int network_threads = 1;
 
   // Throws "<where>: ..." for values out of range.

@@ -106,6 +106,35 @@ TEST(TemporalFusion, RecoversASlowOffsetOfTheDecoder) {
   EXPECT_LT((TemporalFusion(decoded, truth, all, c.variance, o) - truth).abs().max().item<double>(), 1e-9);
 }
 
+TEST(TemporalFusion, LocalLinearFollowsATrendUpToTheNewestFrame) {
+  // The decoder falls behind the truth by 0.1 per frame (a residual linear in time), the
+  // observation is exact and the prior uninformative. A constant fit of a symmetric window
+  // recovers a linear residual exactly, but at the clip's ends the window is one-sided and the
+  // constant fit lags (at the last frame by 0.1 x the mean offset of the half kernel's taps,
+  // d = 0..9 for sigma 3 truncated at 3 sigma); the line is exact everywhere, and equals the
+  // constant fit wherever the window is whole.
+  torch::manual_seed(8);
+  const int64_t n = 40;
+  const auto truth = torch::cumsum(0.1 * torch::randn({n, 2, 3}, kF64), 0);
+  const auto lag = (0.1 * torch::arange(n, kF64)).view({n, 1, 1});
+  const auto decoded = truth - lag;
+  const auto all = torch::ones({n, 2}, torch::kBool);
+  const auto v = torch::full({n, 2}, 0.01, kF64);
+  TemporalFusionOptions o;
+  o.observation_sigma_frames = 3.0;
+  o.decoder_variance = 1e12;
+  o.adapt_decoder_variance = false;
+  const auto constant = TemporalFusion(decoded, truth, all, v, o);
+  o.local_linear = true;
+  const auto line = TemporalFusion(decoded, truth, all, v, o);
+  EXPECT_LT((line - truth).abs().max().item<double>(), 1e-8);
+  double taps = 0, moment = 0;
+  for (int d = 0; d <= 9; ++d) taps += std::exp(-d * d / 18.0), moment += d * std::exp(-d * d / 18.0);
+  EXPECT_NEAR((constant[n - 1] - truth[n - 1]).abs().max().item<double>(), 0.1 * moment / taps, 1e-9);
+  EXPECT_NEAR((constant[n - 1] - truth[n - 1]).abs().min().item<double>(), 0.1 * moment / taps, 1e-9);
+  EXPECT_LT((constant.slice(0, 9, n - 9) - line.slice(0, 9, n - 9)).abs().max().item<double>(), 1e-8);
+}
+
 TEST(TemporalFusion, PoolsWhiteNoiseOverTime) {
   // White noise of variance s^2 on a decoder that is exactly right: frame-by-frame Eq. 11 with
   // an uninformative prior returns the observation; pooling over sigma_o frames cuts the error.
