@@ -33,8 +33,8 @@ DEFINE_int32(stream_lookahead, 3, "stream: frames of look-ahead L (frame t leave
 DEFINE_int32(stream_hop, 1, "stream: frames denoised per segment (cost per frame ~ 1/hop, latency + hop - 1)");
 DEFINE_int32(stream_context, 0, "stream: frames at 30 Hz each segment spans (0: the model's window)");
 DEFINE_double(stream_fps, 30.0, "stream: the frame rate of the lines on stdin");
-DEFINE_bool(stream_local_linear, true,
-            "stream: the fusion fits a line to the residuals near each frame (false: a constant, as offline)");
+DEFINE_bool(stream_local_linear, false,
+            "stream: the fusion fits a line, not a constant, to the residuals near each frame");
 
 namespace mdvae::app {
 namespace {

@@ -24,8 +24,8 @@ struct InferenceOptions {
   double fusion_observation_sigma_frames = 0.0;
   double fusion_decoder_sigma_frames = 0.0;
   // Fit a line rather than a constant to the residuals near each frame (TemporalFusionOptions::
-  // local_linear). Not part of denoiser.json: off for whole clips (where it changes little but
-  // the ends), on in the streaming denoiser, whose newest frames have only past neighbours.
+  // local_linear). Not part of denoiser.json; off by default everywhere, the streaming
+  // denoiser's newest frames included (StreamingDenoiserOptions::local_linear_fusion).
   bool fusion_local_linear = false;
 
   // Throws "<where>: <field> must be ..." (the messages of DenoiserConfig::Validate).

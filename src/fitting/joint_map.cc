@@ -51,6 +51,13 @@ Json ParseJson(const std::string& text, const std::string& where) {
     const size_t colon = problem.find(": ", problem.find("column"));
     if (colon != std::string::npos) problem = problem.substr(colon + 2);
     throw MakeError(where, "line ", LineOf(text, e.byte == 0 ? 0 : e.byte - 1), ": ", problem);
+  } catch (const Json::exception& e) {
+    // Not a syntax error but a value the parser refuses, e.g. a number beyond double's range
+    // (found by fuzz/json_fuzzer): "[json.exception.out_of_range.406] number overflow ...".
+    std::string problem = e.what();
+    const size_t bracket = problem.find("] ");
+    if (bracket != std::string::npos) problem = problem.substr(bracket + 2);
+    throw Error(where, problem);
   }
   if (!repeated.empty()) throw MakeError(where, "repeated key '", repeated, "'");
   return doc;

@@ -46,8 +46,9 @@ struct StreamingDenoiserOptions {
   int64_t shape_frames = 90;
   std::optional<InferenceOptions> inference;  // unset: the model's (denoiser.json)
   // The fusion fits a line, not a constant, to the residuals near each frame (the newest frame
-  // of a segment has only past neighbours, where a constant fit lags; docs/denoising.md).
-  bool local_linear_fusion = true;
+  // of a segment has only past neighbours). Off: measured worse on the validation split at
+  // L = 0 and 3 (docs/denoising.md, "Streaming"), the line's noise outweighing the lag it removes.
+  bool local_linear_fusion = false;
   int network_threads = 1;
 
   // Throws "<where>: ..." for values out of range.

@@ -139,6 +139,9 @@ TEST(JointMap, ErrorsNameTheProblem) {
             "'\"A\": p'");
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"joints\": {\"A\": [1]}}", "m.json"); }),
             "m.json: joint 'A': value must be a body joint name or an object");
+  // Found by fuzz/json_fuzzer: a number beyond double's range escaped as nlohmann's exception.
+  EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"joints\": {\"A\": {\"body\": \"pelvis\", \"weight\": 1E400}}}", "m.json"); }),
+            "m.json: number overflow parsing '1E400'");
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"name\": \"x\"}", "m.json"); }),
             "m.json: missing or empty \"joints\" object");
   EXPECT_EQ(ErrorOf([] { ParseJointMap("{\"joints\": {\"A\": {\"body\": \"pelvis\", \"weight\": -1}}}", "m.json"); }),

@@ -78,7 +78,6 @@ TEST(StreamingDenoiser, ASegmentHoldingTheWholeClipIsTheOfflineResult) {
   o.lookahead = 30;  // the first frame leaves when the 31st arrives: one segment, the whole clip
   o.context = 31;
   o.betas = {0.5, -0.3};  // given, so both runs read the same shape
-  o.local_linear_fusion = false;  // the offline fusion (checked on its own below)
   ObservationArrays with_betas = clip;
   with_betas.betas = o.betas;
   const ResultArrays want_b = RuntimeDenoise(S().model, S().body, with_betas, "clip", offline);
@@ -98,8 +97,7 @@ TEST(StreamingDenoiser, ASegmentHoldingTheWholeClipIsTheOfflineResult) {
   double shape_diff = 0;
   for (size_t k = 0; k < want.joints.size(); ++k) shape_diff = std::max(shape_diff, std::abs(want.joints[k] - want_b.joints[k]));
   EXPECT_GT(shape_diff, 1e-6);
-  // The streaming default fits a line in the fusion: the same decoded motion and noise, other
-  // fused joints.
+  // A line in the fusion instead: the same decoded motion and noise, other fused joints.
   o.local_linear_fusion = true;
   StreamingDenoiser linear(S().model, S().body, o);
   const std::vector<StreamedFrame> lin = StreamAll(&linear, clip);
