@@ -148,10 +148,12 @@ void TemporalFusionFrames(const double* decoded, const double* observed, const d
   for (int64_t t = 0; t < n; ++t) {
     const int64_t lo = std::max<int64_t>(0, t - radius), hi = std::min<int64_t>(n - 1, t + radius);
     for (int64_t j = 0; j < joints; ++j) s0[j] = 1.0 / prior_variance[t * joints + j];
-    std::fill(s1.begin(), s1.end(), 0.0);
-    std::fill(s2.begin(), s2.end(), 0.0);
     std::fill(t0.begin(), t0.end(), 0.0);
-    std::fill(t1.begin(), t1.end(), 0.0);
+    if (options.local_linear) {  // the slope's moments, read only then
+      std::fill(s1.begin(), s1.end(), 0.0);
+      std::fill(s2.begin(), s2.end(), 0.0);
+      std::fill(t1.begin(), t1.end(), 0.0);
+    }
     for (int64_t u = lo; u <= hi; ++u) {
       const double k = taps[u - t + radius], d = static_cast<double>(u - t);
       const double* w = r.weight.data() + u * joints;

@@ -21,7 +21,7 @@ MirrorMap BuildMirrorMap() {
   m.source.resize(L::kDim);
   m.sign.assign(L::kDim, 1.0);
   for (int64_t k = 0; k < L::kDim; ++k) m.source[k] = k;
-  m.sign[L::kTrans.offset] = 1.0;  // trans_x also takes -2 p_0x, added in MirrorStates
+  // trans keeps its source and sign; trans_x also takes -2 p_0x, added in MirrorStates.
   // 6D = (c0, c1): M R M has columns (-M c0, M c1).
   const double six_sign[6] = {1, -1, -1, -1, 1, 1};
   for (int k = 0; k < 6; ++k) m.sign[L::kRootOrient.offset + k] = six_sign[k];
@@ -62,9 +62,11 @@ torch::Tensor MirrorStates(const torch::Tensor& x) {
     throw MakeError("MirrorStates", "states must be [..., ", StateLayout::kDim, "], got ",
                     x.defined() ? x.sizes() : c10::IntArrayRef{});
   }
+  // Built once: the trainer mirrors on every step.
   static const MirrorMap map = BuildMirrorMap();
-  const torch::Tensor source = torch::tensor(map.source, torch::kInt64);
-  const torch::Tensor sign = torch::tensor(map.sign, x.options());
+  static const torch::Tensor source = torch::tensor(map.source, torch::kInt64);
+  static const torch::Tensor sign64 = torch::tensor(map.sign, torch::kFloat64);
+  const torch::Tensor sign = sign64.to(x.options());
   torch::Tensor y = x.index_select(-1, source) * sign;
   const int64_t tx = StateLayout::kTrans.offset, p0x = StateLayout::kJoints.offset;
   y.select(-1, tx).sub_(x.select(-1, p0x), 2.0);

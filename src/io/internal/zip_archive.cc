@@ -303,6 +303,20 @@ std::string BuildZipArchive(const std::vector<ZipEntry>& entries, const ZipWrite
     const bool ascii = std::all_of(e.name.begin(), e.name.end(), [](char c) { return (c & 0x80) == 0; });
     const uint16_t flags = ascii ? 0 : 0x800;  // bit 11: UTF-8 name
     const uint16_t method = options.compress ? 8 : 0;
+    // The fields the local header and the central directory record share, in the same order
+    // (version needed .. extra field length); sizes of 4 GiB and more go in the zip64 extra.
+    const auto put_entry_fields = [&](std::string& to, size_t extra_size) {
+      Put(to, version, 2);
+      Put(to, flags, 2);
+      Put(to, method, 2);
+      Put(to, kDosTime, 2);
+      Put(to, kDosDate, 2);
+      Put(to, crc, 4);
+      Put(to, big_sizes ? k32Max : payload.size(), 4);
+      Put(to, big_sizes ? k32Max : e.data.size(), 4);
+      Put(to, e.name.size(), 2);
+      Put(to, extra_size, 2);
+    };
 
     std::string local_extra;
     if (big_sizes) {
@@ -312,16 +326,7 @@ std::string BuildZipArchive(const std::vector<ZipEntry>& entries, const ZipWrite
       Put(local_extra, payload.size(), 8);
     }
     Put(out, kLocalSig, 4);
-    Put(out, version, 2);
-    Put(out, flags, 2);
-    Put(out, method, 2);
-    Put(out, kDosTime, 2);
-    Put(out, kDosDate, 2);
-    Put(out, crc, 4);
-    Put(out, big_sizes ? k32Max : payload.size(), 4);
-    Put(out, big_sizes ? k32Max : e.data.size(), 4);
-    Put(out, e.name.size(), 2);
-    Put(out, local_extra.size(), 2);
+    put_entry_fields(out, local_extra.size());
     out += e.name;
     out += local_extra;
     out += payload;
@@ -340,16 +345,7 @@ std::string BuildZipArchive(const std::vector<ZipEntry>& entries, const ZipWrite
     }
     Put(central, kCentralSig, 4);
     Put(central, (3 << 8) | version, 2);  // made by: Unix
-    Put(central, version, 2);
-    Put(central, flags, 2);
-    Put(central, method, 2);
-    Put(central, kDosTime, 2);
-    Put(central, kDosDate, 2);
-    Put(central, crc, 4);
-    Put(central, big_sizes ? k32Max : payload.size(), 4);
-    Put(central, big_sizes ? k32Max : e.data.size(), 4);
-    Put(central, e.name.size(), 2);
-    Put(central, central_extra.size(), 2);
+    put_entry_fields(central, central_extra.size());
     Put(central, 0, 2);  // comment
     Put(central, 0, 2);  // disk
     Put(central, 0, 2);  // internal attributes
