@@ -314,6 +314,37 @@ BvhClip SequenceToBodyBvh(const MotionSequence& seq, const BodySkeleton& skeleto
   return clip;
 }
 
+// A studio rig's root joint (its hips, or a floor projection above them) is rarely where the
+// body's pelvis is: the import's fit leaves the rig's hips several centimetres from the pelvis
+// (Bandai: 44 mm). Placing the root on the pelvis would move the whole rig by that offset, and a
+// re-import would then move the body by it too. Since the rotations do not depend on where the
+// root is, the whole skeleton translates with it, and the translation that best fits the mapped
+// joints to their body joints (least squares, with the map's weights, as the import fits them)
+// is the weighted mean of their residuals.
+template <typename Target>
+void ShiftRootOntoMappedJoints(const BvhClip& rig, const std::vector<int>& starts,
+                               const std::vector<int>& body_of, const std::vector<double>& weight_of,
+                               const Target& target,
+                               const std::vector<Eigen::Vector3d>& position, int64_t f,
+                               Eigen::MatrixXd* frames) {
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  double total_weight = 0.0;
+  for (int j = 0; j < rig.num_joints(); ++j) {
+    if (body_of[j] < 0) continue;
+    shift += weight_of[j] * (target(j) - position[j]);
+    total_weight += weight_of[j];
+  }
+  if (total_weight <= 0.0) return;
+  shift /= total_weight;
+  for (int j = 0; j < rig.num_joints(); ++j) {
+    if (rig.joints[j].parent >= 0) continue;
+    for (size_t c = 0; c < rig.joints[j].channels.size(); ++c) {
+      const BvhChannel ch = rig.joints[j].channels[c];
+      if (IsPositionChannel(ch)) (*frames)(f, starts[j] + c) += shift[BvhChannelAxis(ch)];
+    }
+  }
+}
+
 BvhClip SequenceToRigBvh(const MotionSequence& seq_in, const BodySkeleton& skeleton,
                          const BvhClip& rig, const std::string& rig_where,
                          const RigExportOptions& options) {
@@ -329,7 +360,11 @@ BvhClip SequenceToRigBvh(const MotionSequence& seq_in, const BodySkeleton& skele
 
   const int nj = rig.num_joints();
   std::vector<int> body_of(nj, -1);  // rig joint -> body joint (-1: unmapped)
-  for (int k = 0; k < map.size(); ++k) body_of[map.bvh_joint[k]] = map.body_joint[k];
+  std::vector<double> weight_of(nj, 0.0);
+  for (int k = 0; k < map.size(); ++k) {
+    body_of[map.bvh_joint[k]] = map.body_joint[k];
+    weight_of[map.bvh_joint[k]] = map.weight[k];
+  }
   const std::vector<std::vector<DrivingTarget>> driving = DrivingTargets(rig, body_of);
   // World -> rig coordinates, and the body's standing rest (model y up turned
   // to world z up): a body joint's rotation relative to it is what a mapped
@@ -355,8 +390,9 @@ BvhClip SequenceToRigBvh(const MotionSequence& seq_in, const BodySkeleton& skele
       const int p = joint.parent;
       const Eigen::Matrix3d parent_global = p < 0 ? Eigen::Matrix3d::Identity() : global[p];
       // Position: below the root every position channel keeps its OFFSET; the
-      // root sits on its body joint, or (unmapped, e.g. a floor projection) so
-      // that its nearest mapped joints do on average.
+      // root starts on its body joint, or (unmapped, e.g. a floor projection) so
+      // that its nearest mapped joints do on average, and is then moved so that
+      // all mapped joints do (ShiftRootOntoMappedJoints).
       Eigen::Vector3d x;
       if (p >= 0) {
         x = position[p] + parent_global * joint.offset;
@@ -412,6 +448,7 @@ BvhClip SequenceToRigBvh(const MotionSequence& seq_in, const BodySkeleton& skele
       }
       global[j] = parent_global * BvhChannelRotation(joint.channels, values.data());
     }
+    ShiftRootOntoMappedJoints(rig, starts, body_of, weight_of, target, position, f, &out.frames);
   }
   return out;
 }

@@ -35,7 +35,9 @@ struct RigExportOptions {
 // up-axis guesses), resampled to the rig's rate when the rates differ. Mapped
 // joints are driven so that the rig's bones point where the body's do;
 // unmapped joints keep their rest rotation, and every position channel below
-// the root keeps its OFFSET. `rig_where` names the rig in errors (its path).
+// the root keeps its OFFSET. The root's position channels place the rig where
+// its mapped joints best fit their body joints (least squares, each frame), not
+// its root on the pelvis: a studio's hips are centimetres from the body's. `rig_where` names the rig in errors (its path).
 // Throws mdvae::Error for an invalid sequence, a rig no map fits (one line
 // listing the unmapped names) or a map naming joints the rig lacks.
 BvhClip SequenceToRigBvh(const MotionSequence& seq, const BodySkeleton& skeleton,

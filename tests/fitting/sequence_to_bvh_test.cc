@@ -270,8 +270,15 @@ TEST(SequenceToRigBvh, OtherBoneLengthsAndRateKeepTheBoneDirections) {
       const Eigen::Vector3d got = (fk[2 * f].col(b) - fk[2 * f].col(a)).normalized();
       EXPECT_LT((want - got).norm(), 1e-9) << f << " " << from << "->" << to;
     }
-    // The rig's root sits on the body's pelvis.
-    EXPECT_LT((fk[2 * f].col(0) - body.col(0)).norm(), 1e-12);
+    // The rig is placed where its joints best fit the body's (least squares over
+    // the mapped joints, all 22 here): their residuals average to zero, although
+    // its shorter bones leave its root off the pelvis.
+    Eigen::Vector3d mean_residual = Eigen::Vector3d::Zero();
+    for (int j = 0; j < 22; ++j) {
+      mean_residual += fk[2 * f].col(out.JointIndex(SmplJointNames()[j])) - body.col(j);
+    }
+    EXPECT_LT(mean_residual.norm() / 22.0, 1e-9) << f;
+    EXPECT_GT((fk[2 * f].col(0) - body.col(0)).norm(), 1e-3) << f;
   }
 }
 
@@ -305,6 +312,25 @@ TEST(SequenceToRigBvh, DrivesTheBandaiRigAndImportsBack) {
   const RetargetResult r = RetargetBvh(out, "exported.bvh", s, options);
   EXPECT_EQ(r.joint_map_name, "bandai");
   EXPECT_LT(r.mean_residual, 0.02);
+}
+
+// What a studio gets back: a take imported, written on its own rig and imported
+// again. The rig's hips sit 4-5 cm from the fitted pelvis; placing the rig's root on
+// the pelvis moved the re-imported body by that much (47 mm on these frames).
+TEST(SequenceToRigBvh, ARealTakeExportedOnItsRigImportsBackToTheSameJoints) {
+  const std::string path = testing::SourceDir() + "/data/mocap/dataset-1_walk_normal_001.bvh";
+  BvhClip take = ReadBvh(path);
+  take.frames = Eigen::MatrixXd(take.frames.topRows(40));
+  const BodySkeleton& s = OpenSkeleton();
+  RetargetOptions options;
+  options.fit = RealTakeFitOptions();
+  options.fit.log_summaries = false;
+  const RetargetResult first = RetargetBvh(take, path, s, options);
+  const BvhClip exported = SequenceToRigBvh(first.sequence, s, take, path);
+  const RetargetResult again = RetargetBvh(exported, "exported.bvh", s, options);
+  const double mpjpe_m = (again.fit_joints - first.fit_joints).norm(2, /*dim=*/-1).mean().item<double>();
+  // 7.3 mm: the rig's own bone lengths and the fit's residuals (5-6 mm on Bandai takes) stay.
+  EXPECT_LT(mpjpe_m, 0.010);
 }
 
 BvhClip TinyRig(const std::vector<std::string>& names) {
