@@ -30,8 +30,14 @@ DenoiserConfig FolderDenoiserConfig(const std::string& model_dir, const Denoiser
   const auto b = nlohmann::json::parse(DenoiserConfigToJson(json));
   for (const auto& [key, value] : a.items()) {
     if (b[key] != value) {
-      throw MakeError(where, "'", key, "' is ", b[key].dump(), " but the checkpoint was fine-tuned with ",
-                      value.dump(), " (a denoiser.json of another model?)");
+      // Values are shown only when short: a whole prior config would push the hint off the
+      // one error line.
+      const std::string here = b[key].dump(), there = value.dump();
+      if (here.size() + there.size() > 80) {
+        throw MakeError(where, "'", key, "' differs from the checkpoint's (a denoiser.json of another model?)");
+      }
+      throw MakeError(where, "'", key, "' is ", here, " but the checkpoint was fine-tuned with ", there,
+                      " (a denoiser.json of another model?)");
     }
   }
   return expected;

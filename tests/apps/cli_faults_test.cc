@@ -1,5 +1,6 @@
 // Faults a user's machine throws at `mdvae denoise`: a full disk, an output path that cannot be
-// a file, a model folder missing its weights, two processes writing one output, a process
+// a file, a file system that refuses files, a model folder missing its weights or holding
+// truncated weights or another model's settings, two processes writing one output, a process
 // killed mid-run. Each must end in one error line (or a complete result), never a partial
 // output, and never touch a previous output or an input.
 #include <gtest/gtest.h>
@@ -58,6 +59,31 @@ TEST(CliFaults, AModelFolderWithoutItsWeightsNamesTheFolder) {
   fs::remove(dir + "/model/best.npz");
   ExpectOneErrorLine(RunShell(DenoiseLine(dir, dir + "/out.npz")), {dir + "/model"});
   EXPECT_FALSE(fs::exists(dir + "/out.npz"));
+}
+
+TEST(CliFaults, ATruncatedCheckpointOrAnotherModelsSettingsNameTheFile) {
+  const std::string dir = FolderWithModelAndClip();
+  const std::string weights = dir + "/model/best.npz";
+  const std::string bytes = ReadFileToString(weights);
+  WriteText(weights, bytes.substr(0, bytes.size() / 2));
+  ExpectOneErrorLine(RunShell(DenoiseLine(dir, dir + "/out.npz")), {weights});
+  WriteText(weights, bytes);
+  // The shipped model's denoiser.json beside the tiny model's weights.
+  fs::copy_file(std::string(MDVAE_SOURCE_DIR) + "/data/models/default/denoiser.json", dir + "/model/denoiser.json");
+  ExpectOneErrorLine(RunShell(DenoiseLine(dir, dir + "/out.npz")),
+                     {dir + "/model/denoiser.json", "a denoiser.json of another model?"});
+  EXPECT_FALSE(fs::exists(dir + "/out.npz"));
+  EXPECT_EQ(TemporaryFilesIn(dir), 0);
+}
+
+TEST(CliFaults, AnOutputOnAFileSystemThatRefusesFilesIsOneLine) {
+  // /proc refuses new files even to root (tests run as root, which ignores permission bits):
+  // the same failed open() as a read-only mount.
+  const std::string dir = FolderWithModelAndClip();
+  const std::string input = ReadFileToString(dir + "/in.npz");
+  ExpectOneErrorLine(RunShell(DenoiseLine(dir, "/proc/mdvae-denoised.npz")),
+                     {"/proc/mdvae-denoised.npz", "cannot open for writing"});
+  EXPECT_EQ(ReadFileToString(dir + "/in.npz"), input);
 }
 
 TEST(CliFaults, TwoProcessesWritingOneOutputLeaveOneCompleteResult) {
