@@ -63,9 +63,11 @@ TEST(CliTrainFaults, AFullDiskKeepsTheLastCheckpointAndTheRunResumes) {
 
 TEST(CliTrainFaults, AKilledRunLeavesACompleteCheckpointThatResumes) {
   const std::string data = TinyDataset(), run = TempDir() + "/run";
-  // Far more epochs than 4 s allow, killed without warning once it has saved a checkpoint.
-  const CliResult killed = RunShell(TrainLine(data, run, "--epochs 100000") +
-                                    " & pid=$!; sleep 4; kill -9 $pid; wait $pid; echo \"status $?\"");
+  // Far more epochs than the test waits for, killed without warning half a second after it
+  // has saved its first checkpoint (waited for, not timed: a loaded machine may take a minute).
+  const CliResult killed = RunShell(TrainLine(data, run, "--epochs 100000") + " & pid=$!; for i in $(seq 1200); do [ -f '" +
+                                    run + "/checkpoint.npz' ] && break; sleep 0.1; done; sleep 0.5; kill -9 $pid; "
+                                    "wait $pid; echo \"status $?\"");
   EXPECT_NE(killed.out.find("status 137"), std::string::npos) << killed.out << killed.err;
   const std::string checkpoint = run + "/checkpoint.npz";
   ASSERT_TRUE(fs::exists(checkpoint));
