@@ -66,11 +66,33 @@ mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
 mdvae_module(denoise DEPS mdvae_fitting mdvae_eval mdvae_prior mdvae_motion mdvae_smpl mdvae_nn mdvae_config
              mdvae_kernels mdvae_runtime Ceres::ceres)
 
+# view/ writes the self-contained HTML motion viewer (docs/viewer.md). The page inlines
+# three.js (third_party/three/) and the viewer's own script and style, embedded at build time.
+mdvae_module(view DEPS mdvae_io_torch mdvae_smpl mdvae_motion)
+set(MDVAE_VIEW_ASSETS
+  ThreeViewerJs=${PROJECT_SOURCE_DIR}/third_party/three/three-viewer.min.js
+  ViewerJs=${PROJECT_SOURCE_DIR}/src/view/assets/viewer.js
+  ViewerCss=${PROJECT_SOURCE_DIR}/src/view/assets/viewer.css)
+set(MDVAE_VIEW_ASSET_FILES ${MDVAE_VIEW_ASSETS})
+list(TRANSFORM MDVAE_VIEW_ASSET_FILES REPLACE "^[A-Za-z]+=" "")
+add_custom_command(
+  OUTPUT ${PROJECT_BINARY_DIR}/generated/view/viewer_assets.cc
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${PROJECT_BINARY_DIR}/generated/view/viewer_assets.cc
+          -DNAMESPACE=mdvae::view_internal "-DENTRIES=${MDVAE_VIEW_ASSETS}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text_files.cmake
+  DEPENDS ${MDVAE_VIEW_ASSET_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_text_files.cmake
+  COMMENT "Embedding the viewer's three.js, script and style"
+  VERBATIM)
+target_sources(mdvae_view PRIVATE ${PROJECT_BINARY_DIR}/generated/view/viewer_assets.cc)
+# A 0.6 MB literal gains nothing from the PCH or a unity batch.
+set_source_files_properties(${PROJECT_BINARY_DIR}/generated/view/viewer_assets.cc PROPERTIES
+  SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
+
 # One library target for users of the project.
 add_library(mdvae_lib INTERFACE)
 target_link_libraries(mdvae_lib INTERFACE
   mdvae_common mdvae_io mdvae_kernels mdvae_config mdvae_nn mdvae_bodyfit mdvae_runtime mdvae_io_torch mdvae_geometry mdvae_smpl
-  mdvae_bvh mdvae_motion mdvae_fitting mdvae_prior mdvae_eval mdvae_denoise)
+  mdvae_bvh mdvae_motion mdvae_fitting mdvae_prior mdvae_eval mdvae_denoise mdvae_view)
 
 file(GLOB MDVAE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/mdvae/*.cc)
 mdvae_executable(mdvae ${MDVAE_APP_SOURCES} LIBS mdvae_lib)
