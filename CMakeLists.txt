@@ -112,6 +112,11 @@ if(MDVAE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   mdvae_test_program()
+  # The viewer page in headless chromium (tests/web/; skipped, exit 77, without chromium or node).
+  add_test(NAME view.chromium
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/web/run_view_test.sh $<TARGET_FILE:mdvae>
+                   ${PROJECT_BINARY_DIR}/web-tests)
+  set_tests_properties(view.chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 endif()
 
 if(MDVAE_BUILD_PYTHON)

@@ -13,13 +13,15 @@
 #   python3-pytest       runs the Python module's tests (python/tests, from ctest)
 #   cmake ninja-build g++
 #   clang libclang-rt-14-dev   the fuzz targets (fuzz/, scripts/fuzz.sh: libFuzzer, ASan, UBSan)
+#   chromium             the motion viewer's browser test (ctest view.chromium, tests/web/: headless,
+#                        software WebGL); node >= 20 and npm run it (playwright-core), not installed here
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 PACKAGES=(cmake ninja-build g++ libtorch-dev libceres-dev libeigen3-dev libgflags-dev
   libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev libopenblas0-pthread
   libgloo-dev zlib1g-dev nlohmann-json3-dev python3-numpy pybind11-dev python3-dev python3-pytest
-  clang libclang-rt-14-dev)
+  clang libclang-rt-14-dev chromium)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,189 @@
+// The viewer page in a real browser (ctest view.chromium, via run_view_test.sh): Debian's
+// chromium, headless, software WebGL (SwiftShader), driven by playwright-core. Loads pages that
+// `mdvae view` wrote and checks what a user would see: no script error, no request beyond the
+// file itself, a canvas on which every joint's screen position shows a drawn pixel (not the
+// background) and each sequence's colour somewhere, scrubbing and playing change the frame, the
+// error curve has one series per measured sequence and seeks on click, and hovering a joint names
+// it with its noise variance. Writes a screenshot of the viewer.
+//
+//   node view_chromium_test.mjs NODE_MODULES_DIR VIEW.html MESH.html SCREENSHOT.png
+import { createRequire } from 'node:module';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+
+const [modulesDir, viewPage, meshPage, screenshotPath] = process.argv.slice(2);
+const { chromium } = createRequire(path.join(path.resolve(modulesDir), 'node_modules') + '/')('playwright-core');
+
+let failures = 0;
+function check(ok, what, detail) {
+  console.log((ok ? 'ok   ' : 'FAIL ') + what + (detail === undefined ? '' : ': ' + detail));
+  if (!ok) failures += 1;
+}
+
+function hexToRgb(hex) {
+  return [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
+}
+function close(a, b, tolerance) {
+  return a.every((v, i) => Math.abs(v - b[i]) <= tolerance);
+}
+
+// Opens `file` in a fresh page; returns {page, problems}: page errors, console errors and any
+// request that is not the file itself.
+async function open(context, file) {
+  const page = await context.newPage();
+  const problems = [];
+  page.on('pageerror', (e) => problems.push('page error: ' + e.message));
+  page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
+  const url = 'file://' + path.resolve(file);
+  await page.route('**/*', (route) => {
+    if (route.request().url() === url) return route.continue();
+    problems.push('request: ' + route.request().url());
+    return route.abort();
+  });
+  await page.goto(url);
+  try {
+    await page.waitForFunction(() => window.mdvaeViewer !== undefined, null, { timeout: 15000 });
+  } catch (e) {
+    throw new Error(file + ': the viewer did not start (' + (problems.join(' | ') || e.message) + ')');
+  }
+  return { page, problems };
+}
+
+// The canvas's RGB at each joint's projected screen position (device pixels of the drawing
+// buffer; the renderer keeps it, preserveDrawingBuffer).
+async function jointPixels(page) {
+  return page.evaluate(() => {
+    const viewer = window.mdvaeViewer;
+    viewer.render();
+    const canvas = document.querySelector('.mdvae-stage canvas');
+    const rect = canvas.getBoundingClientRect();
+    const copy = document.createElement('canvas');
+    copy.width = canvas.width;
+    copy.height = canvas.height;
+    const ctx = copy.getContext('2d');
+    ctx.drawImage(canvas, 0, 0);
+    return viewer.projectedJoints().map((j) => {
+      const px = Math.floor(((j.x - rect.left) / rect.width) * canvas.width);
+      const py = Math.floor(((j.y - rect.top) / rect.height) * canvas.height);
+      const rgb = Array.from(ctx.getImageData(px, py, 1, 1).data.slice(0, 3));
+      return { ...j, rgb };
+    });
+  });
+}
+
+const started = Date.now();
+const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'mdvae-chromium-'));
+const context = await chromium.launchPersistentContext(profile, {
+  executablePath: process.env.MDVAE_CHROMIUM || '/usr/bin/chromium',
+  headless: true,
+  viewport: { width: 1100, height: 900 },
+  // No GPU here: WebGL through SwiftShader. The networking flags keep a closed network quiet.
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+         '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update',
+         '--disable-sync'],
+});
+try {
+  // ---- the page of an observation (noisy + ground truth) and a denoise output ----
+  const { page, problems } = await open(context, viewPage);
+  const gl = await page.evaluate(() => {
+    const c = document.createElement('canvas').getContext('webgl2');
+    const info = c && c.getExtension('WEBGL_debug_renderer_info');
+    return c ? (info ? c.getParameter(info.UNMASKED_RENDERER_WEBGL) : 'webgl2') : null;
+  });
+  console.log('WebGL renderer: ' + gl);
+  const canvasSize = await page.evaluate(() => {
+    const c = document.querySelector('.mdvae-stage canvas');
+    return c ? [c.width, c.height] : null;
+  });
+  check(canvasSize !== null && canvasSize[0] > 0 && canvasSize[1] > 0, 'the viewer has a canvas', JSON.stringify(canvasSize));
+  const background = hexToRgb(await page.evaluate(() => window.mdvaeViewer.backgroundColor()));
+  const frames = await page.evaluate(() => window.mdvaeViewer.numFrames());
+  check(frames === 185, 'the clip has the sample\'s 185 frames', frames);
+
+  // Frame 30: the estimator's sample drops its first 9 frames, so every sequence shows here.
+  await page.evaluate(() => window.mdvaeViewer.setFrame(30));
+  const pixels = await jointPixels(page);
+  const sequences = [...new Set(pixels.map((p) => p.label))];
+  check(pixels.length >= 3 * 22 - 10, 'joints of 3 sequences project into the view', pixels.length + ' joints');
+  const onBackground = pixels.filter((p) => close(p.rgb, background, 3));
+  check(onBackground.length === 0, 'every projected joint shows a drawn pixel, not the background',
+        onBackground.length ? onBackground.length + ' on the background, e.g. ' +
+          onBackground.slice(0, 4).map((p) => p.label + '/' + p.name + ' ' + p.rgb).join('; ') : undefined);
+  for (const label of sequences) {
+    const color = hexToRgb(pixels.find((p) => p.label === label).color);
+    const own = pixels.filter((p) => p.label === label && close(p.rgb, color, 8)).length;
+    check(own > 0, 'sequence "' + label + '" is drawn in its colour', own + ' joint pixels');
+  }
+
+  // Scrubbing: the slider moves the frame and the skeleton.
+  await page.evaluate(() => {
+    const s = document.querySelector('.mdvae-scrubber');
+    s.value = '120';
+    s.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  const scrubbed = await page.evaluate(() => window.mdvaeViewer.frame());
+  check(scrubbed === 120, 'the scrubber sets the frame', scrubbed);
+  const moved = await jointPixels(page);
+  const shift = Math.max(...moved.map((p, i) => (pixels[i] ? Math.hypot(p.x - pixels[i].x, p.y - pixels[i].y) : 0)));
+  check(shift > 2, 'the skeleton moved on screen between frames 30 and 120', shift.toFixed(1) + ' px');
+  check((await page.textContent('.mdvae-frame-label')).startsWith('frame 121 / 185'), 'the frame label follows');
+
+  // The error curve: one series per sequence measured against the reference (2 here).
+  const series = await page.locator('.mdvae-error-curve .mdvae-error-series').count();
+  check(series === 2, 'the error curve has a series per non-reference sequence', series);
+  const box = await page.locator('.mdvae-error-svg').boundingBox();
+  const margin = { left: 52, right: 12 };
+  await page.mouse.click(box.x + margin.left + 0.25 * (box.width - margin.left - margin.right), box.y + box.height / 2);
+  const clicked = await page.evaluate(() => window.mdvaeViewer.frame());
+  check(Math.abs(clicked - 0.25 * (frames - 1)) <= 2, 'clicking the curve seeks to that frame', clicked);
+  const cursorX = Number(await page.getAttribute('.mdvae-error-cursor', 'x1'));
+  check(Math.abs(cursorX - (margin.left + 0.25 * (box.width - margin.left - margin.right))) < 3,
+        'the curve marks the current frame', cursorX.toFixed(1));
+
+  // Hover: a joint of the denoise output names itself and its predicted noise variance.
+  let tip = '';
+  for (const p of await jointPixels(page)) {
+    if (p.label !== 'regression') continue;
+    await page.mouse.move(p.x, p.y);
+    tip = await page.evaluate(() => {
+      const t = document.querySelector('.mdvae-tooltip');
+      return t.style.display === 'block' ? t.textContent : '';
+    });
+    if (tip.startsWith('regression:')) break;
+  }
+  check(/^regression: [a-z_0-9]+ \(joint \d+\)/.test(tip) && tip.includes('noise variance') && tip.includes('cm'),
+        'hovering a joint shows its name and noise variance', JSON.stringify(tip));
+
+  // Playing advances the frame at the clip's rate.
+  await page.evaluate(() => { window.mdvaeViewer.setFrame(0); window.mdvaeViewer.play(); });
+  await page.waitForTimeout(700);
+  const played = await page.evaluate(() => { window.mdvaeViewer.pause(); return window.mdvaeViewer.frame(); });
+  check(played >= 5 && played <= 40, 'playing advances the frame (about 30 fps)', played + ' frames in 0.7 s');
+
+  await page.evaluate(() => window.mdvaeViewer.setFrame(90));
+  await page.mouse.move(0, 0);
+  await page.locator('#mdvae-viewer').screenshot({ path: screenshotPath });
+  check(fs.statSync(screenshotPath).size > 10000, 'screenshot written', screenshotPath);
+  check(problems.length === 0, 'no page error, console error or network request', problems.join(' | ') || undefined);
+
+  // ---- the page with the ground truth's body mesh ----
+  const mesh = await open(context, meshPage);
+  const meshCount = await mesh.page.evaluate(() => window.mdvaeViewer.meshCount());
+  check(meshCount === 1, 'the mesh page has one skinned mesh', meshCount);
+  await mesh.page.evaluate(() => window.mdvaeViewer.setFrame(30));
+  const withMesh = await jointPixels(mesh.page);
+  await mesh.page.click('.mdvae-mesh-toggle input');
+  const withoutMesh = await jointPixels(mesh.page);
+  const changed = withMesh.filter((p, i) => !close(p.rgb, withoutMesh[i].rgb, 2)).length;
+  check(changed > withMesh.length / 2, 'the mesh is drawn over the skeleton (hiding it changes the joint pixels)',
+        changed + ' of ' + withMesh.length);
+  check(mesh.problems.length === 0, 'mesh page: no page error, console error or network request',
+        mesh.problems.join(' | ') || undefined);
+} finally {
+  await context.close();
+  fs.rmSync(profile, { recursive: true, force: true });
+}
+console.log((failures ? failures + ' check(s) failed' : 'all checks passed') + ' in ' +
+            ((Date.now() - started) / 1000).toFixed(1) + ' s');
+process.exit(failures ? 1 : 0);
