@@ -8,7 +8,7 @@
   const JOINT_RADIUS = 0.022;  // metres
   const BONE_RADIUS = 0.009;
   const CURVE_HEIGHT = 170;    // px of the error curve
-  const CURVE_MARGIN = { left: 52, right: 12, top: 10, bottom: 24 };
+  const CURVE_MARGIN = { left: 52, right: 12, top: 20, bottom: 24 };
 
   const data = JSON.parse(document.getElementById('mdvae-viewer-data').textContent);
   const root = document.getElementById('mdvae-viewer');
@@ -432,7 +432,7 @@
       const t = svgElement('text', { x: m.left - 6, y: y(v) + 4, 'text-anchor': 'end' }, svg);
       t.textContent = String(+v.toFixed(1));
     });
-    const unit = svgElement('text', { x: 4, y: m.top + 10 }, svg);
+    const unit = svgElement('text', { x: m.left - 6, y: 12, 'text-anchor': 'end' }, svg);
     unit.textContent = 'mm';
     const xLabel = svgElement('text', { x: m.left + plotW, y: CURVE_HEIGHT - 6, 'text-anchor': 'end' }, svg);
     xLabel.textContent = 'frame (error per frame vs ' + clip.sequences[clip.reference].label + ')';
