@@ -204,8 +204,11 @@ void ReadFile(const std::string& path, const std::string& label, LazyBody& body,
   const int64_t frames = static_cast<int64_t>(main.sequence.joints.size()) / (kNumBodyJoints * 3);
   main.sequence.num_frames = frames;
   main.sequence.label = label;
-  const bool observation = npz.Has("mask") || npz.Has("gt_joints");
-  if (npz.Has("mask")) {
+  // A denoise output carries its observation's `mask` too, but its joints fill what the mask
+  // hid: only an observation's joints are hidden by its mask.
+  const bool denoise_output = npz.Has("noise_variance") || npz.Has("decoded_joints");
+  const bool observation = !denoise_output && (npz.Has("mask") || npz.Has("gt_joints"));
+  if (observation && npz.Has("mask")) {
     const std::vector<float> mask = PerJointArray(npz, "mask", path, frames);
     for (size_t i = 0; i < mask.size(); ++i) {
       if (mask[i] == 0) main.sequence.joints[i * 3] = main.sequence.joints[i * 3 + 1] = main.sequence.joints[i * 3 + 2] = NAN;

@@ -1,7 +1,9 @@
 // A viewer clip (view/viewer_page.h) from the project's .npz files, as `mdvae view` reads them:
 //  - a file with `joints` [N,22,3] (a denoise output, a smoothing baseline, a prior sample): that
-//    sequence, with the file's `noise_variance` [N,22] (m^2) where it has one;
-//  - an observation (a file with `mask` or `gt_joints`): its noisy `joints` (joints whose `mask`
+//    sequence, with the file's `noise_variance` [N,22] (m^2) where it has one, and its
+//    `poses`/`trans`/`betas` as the body for a mesh where it has them;
+//  - an observation (a file with `mask` or `gt_joints`, and neither `noise_variance` nor
+//    `decoded_joints`, which mark a denoise output): its noisy `joints` (joints whose `mask`
 //    is 0 hidden), and `gt_joints` as a sequence of its own labelled "ground truth" (once for
 //    several observations of one clip: a ground truth equal to one already shown is skipped);
 //  - an AMASS-style take (`poses`/`trans`/`betas`, no `joints`): the body's forward kinematics.

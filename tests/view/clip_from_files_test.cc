@@ -115,6 +115,32 @@ TEST(ViewerClipFromFiles, TakeWithoutJointsThroughForwardKinematics) {
   EXPECT_NEAR(mesh.local_rotations[3], std::cos(angle / 2), 1e-5);
 }
 
+// A full denoise output: its joints are shown whole (its `mask` is the input's, which its
+// estimate fills), and its fitted parameters give the mesh.
+TEST(ViewerClipFromFiles, DenoiseOutputKeepsItsJointsAndGivesItsBody) {
+  const std::string path = TempDir() + "/output.npz";
+  torch::manual_seed(4);
+  const torch::Tensor joints = torch::randn({6, 22, 3}, torch::kFloat64);
+  torch::Tensor mask = torch::ones({6, 22}, torch::kUInt8);
+  mask.narrow(0, 0, 2).zero_();
+  Npz output;
+  output.Set("joints", joints);
+  output.Set("mask", mask);
+  output.Set("noise_variance", torch::full({6, 22}, 0.002, torch::kFloat64));
+  output.Set("poses", 0.2 * torch::randn({6, 156}, torch::kFloat64));
+  output.Set("trans", torch::randn({6, 3}, torch::kFloat64));
+  output.Set("betas", torch::zeros({16}, torch::kFloat64));
+  output.Set("mocap_framerate", torch::tensor(30.0, torch::kFloat64));
+  WriteNpz(path, output);
+  ClipFromFilesOptions options;
+  options.mesh = true;
+  const ViewerClip clip = ViewerClipFromFiles({path}, options);
+  ASSERT_EQ(clip.sequences.size(), 1u);
+  EXPECT_EQ(clip.sequences[0].joints, ClipFloats(joints));
+  ASSERT_EQ(clip.meshes.size(), 1u);
+  EXPECT_EQ(clip.meshes[0].translations, ClipFloats(output.Tensor("trans")));
+}
+
 TEST(ViewerClipFromFiles, RefusesWhatItCannotShow) {
   const std::string dir = TempDir();
   Npz nothing;

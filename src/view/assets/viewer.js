@@ -243,7 +243,7 @@
     meshToggleLabel.style.display = meshViews.length ? '' : 'none';
     scene.add(clipGroup);
 
-    const distance = Math.max(2.4, bounds.extent * 1.3);
+    const distance = Math.max(3.0, bounds.extent * 1.4);
     controls.target.copy(bounds.centre);
     camera.position.set(bounds.centre.x + 0.6 * distance, bounds.centre.y - 0.8 * distance,
                         bounds.centre.z + 0.35 * distance);
