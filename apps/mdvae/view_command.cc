@@ -21,6 +21,8 @@ DEFINE_bool(view_mesh, false, "view: also show the body mesh of the first sequen
 DEFINE_double(view_fps, 0, "view: playback rate (0: the files' fps, else 30)");
 DEFINE_string(view_title, "", "view: the page title (default: the clip's name)");
 DEFINE_bool(view_autoplay, false, "view: start playing when the page opens");
+DEFINE_bool(view_clips, false,
+            "view: each argument is one clip, its files joined by commas (the page's selector switches clips)");
 
 namespace mdvae::app {
 namespace {
@@ -33,45 +35,59 @@ std::vector<std::string> SplitCommas(const std::string& text) {
   if (text.back() == ',') parts.push_back("");
   return parts;
 }
+
+// The input files of each clip: all arguments as one clip, or (--view_clips) one per argument.
+std::vector<std::vector<std::string>> ClipInputs(const std::vector<std::string>& args) {
+  if (args.empty()) throw Error("view", "no input file given");
+  if (!FLAGS_view_clips) return {args};
+  std::vector<std::vector<std::string>> clips;
+  for (const std::string& arg : args) {
+    clips.push_back(SplitCommas(arg));
+    for (const std::string& file : clips.back()) {
+      if (file.empty()) throw Error(arg, "a clip's list of files has an empty name");
+    }
+  }
+  return clips;
+}
 }  // namespace
 
-MDVAE_COMMAND(view, "view", "MOTION.npz... -o VIEW.html [--view_reference K] [--view_labels a,b] [--view_mesh]",
+MDVAE_COMMAND(view, "view",
+              "MOTION.npz... -o VIEW.html [--view_reference K] [--view_labels a,b] [--view_mesh] "
+              "[--view_clips A.npz,B.npz C.npz,D.npz]",
               "Write a self-contained HTML page that plays motions overlaid, with per-frame errors") {
   const std::string out = RequireOutputFlag("view");
-  if (args.empty()) throw Error("view", "no input file given");
-  for (const std::string& in : args) CheckNotAnInput(out, {in});
+  const std::vector<std::vector<std::string>> clip_inputs = ClipInputs(args);
+  for (const auto& files : clip_inputs) {
+    for (const std::string& in : files) CheckNotAnInput(out, {in});
+  }
   if (FLAGS_view_fps < 0) throw MakeError("--view_fps", "must be >= 0, got ", FLAGS_view_fps);
   ClipFromFilesOptions options;
   options.labels = SplitCommas(FLAGS_view_labels);
-  if (!options.labels.empty() && options.labels.size() != args.size()) {
-    throw MakeError("--view_labels", options.labels.size(), " label(s) for ", args.size(), " input file(s)");
-  }
   options.reference = FLAGS_view_reference;
   options.fps = FLAGS_view_fps;
   options.mesh = FLAGS_view_mesh;
-  // The body is needed only for takes without joints and for the mesh; read it then.
-  options.body_path = FLAGS_body;
+  options.body_path = FLAGS_body;  // read only for takes without joints and for the mesh
+  options.reference_name = "--view_reference";
+  options.labels_name = "--view_labels";
+  // Every clip is read and checked before the page is written: a bad input leaves no page.
   ViewerPage page;
-  try {
-    page.clips.push_back(ViewerClipFromFiles(args, options));
-  } catch (const Error& e) {
-    const std::string what = e.what();
-    // The library names a bad reference "reference: ..."; the user typed --view_reference.
-    if (what.rfind("reference: ", 0) == 0) throw Error("--view_reference", what.substr(11));
-    throw;
-  }
-  const ViewerClip& clip = page.clips[0];
-  page.title = FLAGS_view_title.empty() ? clip.name : FLAGS_view_title;
+  for (const auto& files : clip_inputs) page.clips.push_back(ViewerClipFromFiles(files, options));
+  page.title = !FLAGS_view_title.empty()      ? FLAGS_view_title
+               : page.clips.size() == 1 ? page.clips[0].name
+                                        : std::to_string(page.clips.size()) + " clips";
   ViewerPageOptions page_options;
   page_options.autoplay = FLAGS_view_autoplay;
   WriteViewerPage(page, page_options, out);
-  std::string labels;
-  for (const ViewerSequence& s : clip.sequences) labels += (labels.empty() ? "" : ", ") + s.label;
-  std::cout << "view: " << clip.sequences.size() << " sequence(s) (" << labels << "), "
-            << clip.sequences[0].num_frames << " frames at " << clip.fps << " fps, reference "
-            << (clip.reference >= 0 ? clip.sequences[clip.reference].label : std::string("none"))
-            << (clip.meshes.empty() ? "" : ", mesh") << " -> " << out << " ("
-            << std::filesystem::file_size(out) / 1024 << " KiB)\n";
+  for (const ViewerClip& clip : page.clips) {
+    std::string labels;
+    for (const ViewerSequence& s : clip.sequences) labels += (labels.empty() ? "" : ", ") + s.label;
+    std::cout << "view: " << clip.name << ": " << clip.sequences.size() << " sequence(s) (" << labels << "), "
+              << clip.sequences[0].num_frames << " frames at " << clip.fps << " fps, reference "
+              << (clip.reference >= 0 ? clip.sequences[clip.reference].label : std::string("none"))
+              << (clip.meshes.empty() ? "" : ", mesh") << "\n";
+  }
+  std::cout << "view: " << page.clips.size() << " clip(s) -> " << out << " (" << std::filesystem::file_size(out) / 1024
+            << " KiB)\n";
   return 0;
 }
 

@@ -236,7 +236,8 @@ void ReadFile(const std::string& path, const std::string& label, LazyBody& body,
   }
 }
 
-int64_t ResolveReference(const std::vector<SourcedSequence>& seqs, const std::string& reference) {
+int64_t ResolveReference(const std::vector<SourcedSequence>& seqs, const std::string& reference,
+                         const std::string& where) {
   if (reference == "none") return -1;
   if (reference.empty()) {
     for (size_t i = 0; i < seqs.size(); ++i) {
@@ -246,16 +247,18 @@ int64_t ResolveReference(const std::vector<SourcedSequence>& seqs, const std::st
   }
   const bool is_index = reference.find_first_not_of("0123456789") == std::string::npos;
   if (is_index) {
-    const int64_t k = std::stoll(reference);
-    if (k < static_cast<int64_t>(seqs.size())) return k;
-    throw MakeError("reference", reference, " is not a sequence index (there are ", seqs.size(), ")");
+    // At most 9 digits, so that stoll cannot overflow; no clip has that many sequences.
+    if (reference.size() <= 9 && std::stoll(reference) < static_cast<int64_t>(seqs.size())) {
+      return std::stoll(reference);
+    }
+    throw MakeError(where, reference, " is not a sequence index (there are ", seqs.size(), ")");
   }
   for (size_t i = 0; i < seqs.size(); ++i) {
     if (seqs[i].sequence.label == reference) return static_cast<int64_t>(i);
   }
   std::string labels;
   for (const SourcedSequence& s : seqs) labels += (labels.empty() ? "" : ", ") + s.sequence.label;
-  throw MakeError("reference", "no sequence is labelled '", reference, "' (sequences: ", labels, ")");
+  throw MakeError(where, "no sequence is labelled '", reference, "' (sequences: ", labels, ")");
 }
 
 }  // namespace
@@ -263,7 +266,7 @@ int64_t ResolveReference(const std::vector<SourcedSequence>& seqs, const std::st
 ViewerClip ViewerClipFromFiles(const std::vector<std::string>& paths, const ClipFromFilesOptions& options) {
   if (paths.empty()) throw Error("view", "no input file given");
   if (!options.labels.empty() && options.labels.size() != paths.size()) {
-    throw MakeError("labels", options.labels.size(), " label(s) for ", paths.size(), " file(s)");
+    throw MakeError(options.labels_name, options.labels.size(), " label(s) for ", paths.size(), " input file(s)");
   }
   const std::vector<std::string> labels = options.labels.empty() ? DefaultLabels(paths) : options.labels;
   LazyBody body(options.body_path);
@@ -283,7 +286,7 @@ ViewerClip ViewerClipFromFiles(const std::vector<std::string>& paths, const Clip
   }
   ViewerClip clip;
   clip.fps = options.fps > 0 ? options.fps : fps.value_or(30.0);
-  clip.reference = ResolveReference(seqs, options.reference);
+  clip.reference = ResolveReference(seqs, options.reference, options.reference_name);
   if (clip.reference >= 0) {
     const SourcedSequence& ref = seqs[clip.reference];
     for (const SourcedSequence& s : seqs) {

@@ -31,6 +31,10 @@ struct ClipFromFilesOptions {
   std::string body_path;  // the body model, for takes without joints and for meshes
   bool mesh = false;      // add the mesh of the first sequence with body parameters
   std::string name;       // the clip's name; empty: the reference's (or first) file name
+  // What errors about `reference` and `labels` call them ("<name>: ..."); a command passes its
+  // flags' names.
+  std::string reference_name = "reference";
+  std::string labels_name = "labels";
 };
 
 // Throws mdvae::Error("<file>: <problem>") for a missing or unreadable file, a file with

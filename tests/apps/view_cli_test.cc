@@ -22,7 +22,8 @@ TEST(ViewCli, WritesOnePageFromAnObservationAndAnOutput) {
   const std::string page = TempDir() + "/view.html";
   const auto r = RunMdvae({"view", kViewCliSample, kViewCliOutput, "--view_labels", "noisy,regression", "-o", page});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("view: 3 sequence(s) (noisy, ground truth, regression), 185 frames at 30 fps, reference ground truth"),
+  EXPECT_NE(r.out.find("view: dataset-1_bye_active_001_estimator: 3 sequence(s) (noisy, ground truth, regression), "
+                       "185 frames at 30 fps, reference ground truth\nview: 1 clip(s) -> "),
             std::string::npos)
       << r.out;
   const std::string html = ReadFileToString(page);
@@ -37,10 +38,24 @@ TEST(ViewCli, MeshOfTheGroundTruthStaysWithinItsStatedSize) {
   const std::string page = TempDir() + "/mesh.html";
   const auto r = RunMdvae({"view", kViewCliSample, "--view_mesh", "-o", page});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find(", mesh -> "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("reference ground truth, mesh\n"), std::string::npos) << r.out;
   const std::string html = ReadFileToString(page);
   EXPECT_NE(html.find("\"meshes\":[{"), std::string::npos);
   EXPECT_LT(fs::file_size(page), 1300u * 1024);  // + ~0.35 MB of body, 0.4 KB a frame
+}
+
+// --view_clips: one clip per argument, each its own files; the page's selector switches them.
+TEST(ViewCli, SeveralClipsOnOnePage) {
+  const std::string page = TempDir() + "/clips.html";
+  const std::string gaussian = "data/samples/dataset-1_bye_active_001_joints-gaussian.npz";
+  const auto r = RunMdvae({"view", "--view_clips", kViewCliSample + "," + kViewCliOutput, gaussian, "-o", page});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("view: dataset-1_bye_active_001_estimator: 3 sequence(s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("view: dataset-1_bye_active_001_joints-gaussian: 2 sequence(s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("view: 2 clip(s) -> "), std::string::npos) << r.out;
+  EXPECT_NE(ReadFileToString(page).find("<title>2 clips</title>"), std::string::npos);
+  ExpectOneErrorLine(RunMdvae({"view", "--view_clips", kViewCliSample + ",", "-o", page}),
+                     {kViewCliSample + ",: a clip's list of files has an empty name"});
 }
 
 TEST(ViewCli, BadInputsGiveOneLineAndNoPage) {
@@ -68,6 +83,7 @@ TEST(ViewCli, BadInputsGiveOneLineAndNoPage) {
       {{dir + "/not_a_zip.npz"}, {"not_a_zip.npz"}},
       {{kViewCliSample, dir + "/short.npz"}, {"short.npz: 10 frames, but the reference 'ground truth'", "has 185"}},
       {{kViewCliSample, "--view_reference", "7"}, {"--view_reference: 7 is not a sequence index (there are 2)"}},
+      {{kViewCliSample, "--view_reference", "99999999999999999999"}, {"--view_reference: 99999999999999999999 is not"}},
       {{kViewCliSample, "--view_reference", "method"}, {"--view_reference: no sequence is labelled 'method'"}},
       {{kViewCliSample, kViewCliOutput, "--view_labels", "one"}, {"--view_labels: 1 label(s) for 2 input file(s)"}},
       {{dir + "/short.npz", "--view_mesh"}, {"short.npz: no input has body parameters"}},

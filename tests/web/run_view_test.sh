@@ -31,5 +31,7 @@ sample=data/samples/dataset-1_bye_active_001_estimator.npz
 output=tests/fixtures/denoise_outputs/dataset-1_bye_active_001_estimator.regression.npz
 "$MDVAE" view "$sample" "$output" --view_labels noisy,regression -o "$WORK/view.html"
 "$MDVAE" view "$sample" --view_labels noisy --view_mesh -o "$WORK/mesh.html"
+gaussian=data/samples/dataset-1_bye_active_001_joints-gaussian.npz
+"$MDVAE" view --view_clips "$sample,$output" "$gaussian" -o "$WORK/clips.html"
 MDVAE_CHROMIUM="$CHROMIUM" node tests/web/view_chromium_test.mjs "$WORK" "$WORK/view.html" "$WORK/mesh.html" \
-  "$WORK/viewer.png"
+  "$WORK/clips.html" "$WORK/viewer.png"

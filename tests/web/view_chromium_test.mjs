@@ -4,15 +4,16 @@
 // file itself, a canvas on which every joint's screen position shows a drawn pixel (not the
 // background) and each sequence's colour somewhere, scrubbing and playing change the frame, the
 // error curve has one series per measured sequence and seeks on click, and hovering a joint names
-// it with its noise variance. Writes a screenshot of the viewer.
+// it with its noise variance; a page of several clips switches between them. Writes a screenshot
+// of the viewer.
 //
-//   node view_chromium_test.mjs NODE_MODULES_DIR VIEW.html MESH.html SCREENSHOT.png
+//   node view_chromium_test.mjs NODE_MODULES_DIR VIEW.html MESH.html CLIPS.html SCREENSHOT.png
 import { createRequire } from 'node:module';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 
-const [modulesDir, viewPage, meshPage, screenshotPath] = process.argv.slice(2);
+const [modulesDir, viewPage, meshPage, clipsPage, screenshotPath] = process.argv.slice(2);
 const { chromium } = createRequire(path.join(path.resolve(modulesDir), 'node_modules') + '/')('playwright-core');
 
 let failures = 0;
@@ -180,6 +181,22 @@ try {
         changed + ' of ' + withMesh.length);
   check(mesh.problems.length === 0, 'mesh page: no page error, console error or network request',
         mesh.problems.join(' | ') || undefined);
+
+  // ---- two clips on one page: the selector switches clip, skeletons and curve ----
+  const clips = await open(context, clipsPage);
+  const options = await clips.page.locator('.mdvae-clip-select option').count();
+  check(options === 2, 'the clip selector lists both clips', options);
+  await clips.page.selectOption('.mdvae-clip-select', '1');
+  const switched = await clips.page.evaluate(() => [window.mdvaeViewer.clipIndex(), window.mdvaeViewer.frame(),
+                                                    window.mdvaeViewer.errorSeriesCount()]);
+  check(switched[0] === 1 && switched[1] === 0 && switched[2] === 1,
+        'selecting clip 2 shows it from frame 0 with its one measured sequence', JSON.stringify(switched));
+  await clips.page.evaluate(() => window.mdvaeViewer.setFrame(30));
+  const second = await jointPixels(clips.page);
+  check(second.length >= 2 * 22 - 6 && second.every((p) => !close(p.rgb, background, 3)),
+        'clip 2\'s joints are drawn', second.length + ' joints');
+  check(clips.problems.length === 0, 'clips page: no page error, console error or network request',
+        clips.problems.join(' | ') || undefined);
 } finally {
   await context.close();
   fs.rmSync(profile, { recursive: true, force: true });
