@@ -72,9 +72,9 @@ MDVAE_COMMAND(view, "view",
   // Every clip is read and checked before the page is written: a bad input leaves no page.
   ViewerPage page;
   for (const auto& files : clip_inputs) page.clips.push_back(ViewerClipFromFiles(files, options));
-  page.title = !FLAGS_view_title.empty()      ? FLAGS_view_title
-               : page.clips.size() == 1 ? page.clips[0].name
-                                        : std::to_string(page.clips.size()) + " clips";
+  page.title = !FLAGS_view_title.empty() ? FLAGS_view_title
+               : page.clips.size() == 1  ? page.clips[0].name
+                                         : std::to_string(page.clips.size()) + " clips";
   ViewerPageOptions page_options;
   page_options.autoplay = FLAGS_view_autoplay;
   WriteViewerPage(page, page_options, out);

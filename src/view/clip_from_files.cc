@@ -181,8 +181,15 @@ struct SourcedSequence {
   std::optional<MotionSequence> body;  // the parameters that drive it, where known
 };
 
-void ReadFile(const std::string& path, const std::string& label, LazyBody& body, std::vector<SourcedSequence>* out,
-              std::optional<double>* fps) {
+// A mesh plays the joints' frames: its parameters must have as many.
+void CheckBodyFrames(const std::string& path, const MotionSequence& seq, int64_t frames) {
+  if (seq.num_frames() != frames) {
+    throw MakeError(path, "body parameters have ", seq.num_frames(), " frames, the joints ", frames);
+  }
+}
+
+void ReadFile(const std::string& path, const std::string& label, bool with_body, LazyBody& body,
+              std::vector<SourcedSequence>* out, std::optional<double>* fps) {
   if (!std::filesystem::is_regular_file(path)) throw Error(path, "no such file");
   const Npz npz = ReadNpz(path);
   *fps = FrameRate(npz, path);
@@ -211,14 +218,20 @@ void ReadFile(const std::string& path, const std::string& label, LazyBody& body,
   if (observation && npz.Has("mask")) {
     const std::vector<float> mask = PerJointArray(npz, "mask", path, frames);
     for (size_t i = 0; i < mask.size(); ++i) {
-      if (mask[i] == 0) main.sequence.joints[i * 3] = main.sequence.joints[i * 3 + 1] = main.sequence.joints[i * 3 + 2] = NAN;
+      if (mask[i] == 0)
+        main.sequence.joints[i * 3] = main.sequence.joints[i * 3 + 1] = main.sequence.joints[i * 3 + 2] = NAN;
     }
     bool any_seen = false;
     for (float x : main.sequence.joints) any_seen = any_seen || std::isfinite(x);
     if (!any_seen) throw Error(path, "'mask' hides every joint");
   }
   if (npz.Has("noise_variance")) main.sequence.noise_variance = PerJointArray(npz, "noise_variance", path, frames);
-  if (!observation && has_pose_keys) main.body = ReadAmass(path);
+  // Body parameters are read only for a mesh, so a file whose parameters are unusable still
+  // shows its joints.
+  if (with_body && !observation && has_pose_keys) {
+    main.body = ReadAmass(path);
+    CheckBodyFrames(path, *main.body, frames);
+  }
   out->push_back(std::move(main));
   if (npz.Has("gt_joints")) {
     SourcedSequence gt;
@@ -228,7 +241,7 @@ void ReadFile(const std::string& path, const std::string& label, LazyBody& body,
     gt.sequence.color = kGroundTruthColor;
     gt.sequence.joints = JointArray(npz, "gt_joints", path, frames);
     gt.sequence.num_frames = frames;
-    if (npz.Has("gt_poses") && npz.Has("gt_trans")) gt.body = GroundTruthMotion(npz, path, frames);
+    if (with_body && npz.Has("gt_poses") && npz.Has("gt_trans")) gt.body = GroundTruthMotion(npz, path, frames);
     for (const SourcedSequence& s : *out) {
       if (s.ground_truth && s.sequence.joints == gt.sequence.joints) return;  // shown already
     }
@@ -275,7 +288,7 @@ ViewerClip ViewerClipFromFiles(const std::vector<std::string>& paths, const Clip
   std::string fps_file;
   for (size_t i = 0; i < paths.size(); ++i) {
     std::optional<double> file_fps;
-    ReadFile(paths[i], labels[i], body, &seqs, &file_fps);
+    ReadFile(paths[i], labels[i], options.mesh, body, &seqs, &file_fps);
     if (!file_fps || options.fps > 0) continue;
     if (fps && std::abs(*fps - *file_fps) > 1e-6) {
       throw MakeError(paths[i], *file_fps, " fps, but ", fps_file, " has ", *fps,
@@ -302,7 +315,8 @@ ViewerClip ViewerClipFromFiles(const std::vector<std::string>& paths, const Clip
     size_t with_body = 0;
     while (with_body < seqs.size() && !seqs[with_body].body) ++with_body;
     if (with_body == seqs.size()) {
-      throw Error(paths[0], "no input has body parameters (poses/trans/betas, or an observation's gt_poses) for a mesh");
+      throw Error(paths[0],
+                  "no input has body parameters (poses/trans/betas, or an observation's gt_poses) for a mesh");
     }
     clip.meshes.push_back(MeshOf(*seqs[with_body].body, body, static_cast<int64_t>(with_body)));
   }

@@ -17,8 +17,7 @@ namespace {
 using view_internal::Base64OfArray;
 
 // Colours of sequences given none, by position (readable on the page's dark background).
-const char* const kPalette[] = {"#ff6b6b", "#4dabf7", "#51cf66", "#fcc419",
-                                "#cc5de8", "#ff922b", "#22b8cf", "#f06595"};
+const char* const kPalette[] = {"#ff6b6b", "#4dabf7", "#51cf66", "#fcc419", "#cc5de8", "#ff922b", "#22b8cf", "#f06595"};
 
 bool IsHexColor(const std::string& c) {
   if (c.size() != 7 || c[0] != '#') return false;
@@ -136,7 +135,8 @@ nlohmann::json ClipJson(const ViewerClip& clip) {
     sj["color"] = s.color.empty() ? kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))] : s.color;
     sj["frames"] = s.num_frames;
     sj["joints"] = Base64OfArray(s.joints);
-    sj["noise_variance"] = s.noise_variance.empty() ? nlohmann::json() : nlohmann::json(Base64OfArray(s.noise_variance));
+    sj["noise_variance"] =
+        s.noise_variance.empty() ? nlohmann::json() : nlohmann::json(Base64OfArray(s.noise_variance));
     if (clip.reference >= 0 && static_cast<int64_t>(i) != clip.reference) {
       sj["error_mm"] = Base64OfArray(PerFrameJointErrorMm(s, clip.sequences[clip.reference]));
     } else {
@@ -153,11 +153,20 @@ std::string EscapeHtml(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -170,10 +179,14 @@ std::string JsonForScript(const nlohmann::json& j) {
   std::string out;
   out.reserve(text.size());
   for (char c : text) {
-    if (c == '<') out += "\\u003c";
-    else if (c == '>') out += "\\u003e";
-    else if (c == '&') out += "\\u0026";
-    else out += c;
+    if (c == '<')
+      out += "\\u003c";
+    else if (c == '>')
+      out += "\\u003e";
+    else if (c == '&')
+      out += "\\u0026";
+    else
+      out += c;
   }
   return out;
 }
@@ -182,8 +195,8 @@ std::string JsonForScript(const nlohmann::json& j) {
 
 std::vector<float> PerFrameJointErrorMm(const ViewerSequence& sequence, const ViewerSequence& reference) {
   if (sequence.num_frames != reference.num_frames) {
-    throw MakeError("sequence '" + sequence.label + "'", sequence.num_frames, " frames, reference '",
-                    reference.label, "' has ", reference.num_frames);
+    throw MakeError("sequence '" + sequence.label + "'", sequence.num_frames, " frames, reference '", reference.label,
+                    "' has ", reference.num_frames);
   }
   std::vector<float> error(sequence.num_frames, NAN);
   for (int64_t f = 0; f < sequence.num_frames; ++f) {

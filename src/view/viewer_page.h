@@ -15,10 +15,10 @@ namespace mdvae {
 
 // One motion: 22 body joints (SMPL 0..21) per frame, world frame (metres, z up).
 struct ViewerSequence {
-  std::string label;             // legend text, e.g. "ground truth", "regression"
-  std::string color;             // "#rrggbb"; empty: the page's palette by position
+  std::string label;  // legend text, e.g. "ground truth", "regression"
+  std::string color;  // "#rrggbb"; empty: the page's palette by position
   int64_t num_frames = 0;
-  std::vector<float> joints;     // [num_frames,22,3] C order; NaN = joint not seen that frame
+  std::vector<float> joints;          // [num_frames,22,3] C order; NaN = joint not seen that frame
   std::vector<float> noise_variance;  // [num_frames,22] m^2 (denoise outputs), or empty
 };
 
@@ -28,13 +28,13 @@ struct ViewerSequence {
 // each frame only 24 rotations and a translation (0.5 KB), where baked float vertices would cost
 // 97 KB a frame (18 MB for a 185-frame clip).
 struct ViewerMesh {
-  int64_t sequence = -1;             // index of the sequence in the clip whose body this is
-  std::vector<float> rest_vertices;  // [V,3] template + shape blend shapes of the betas, body frame
-  std::vector<uint32_t> faces;       // [F,3]
-  std::vector<uint8_t> skin_joints;  // [V,4] joint indices of the 4 largest weights
-  std::vector<float> skin_weights;   // [V,4] those weights, renormalised to sum 1
-  std::vector<float> rest_joints;    // [J,3] joints of the shaped rest mesh
-  std::vector<int32_t> parents;      // [J], parents[0] = -1
+  int64_t sequence = -1;               // index of the sequence in the clip whose body this is
+  std::vector<float> rest_vertices;    // [V,3] template + shape blend shapes of the betas, body frame
+  std::vector<uint32_t> faces;         // [F,3]
+  std::vector<uint8_t> skin_joints;    // [V,4] joint indices of the 4 largest weights
+  std::vector<float> skin_weights;     // [V,4] those weights, renormalised to sum 1
+  std::vector<float> rest_joints;      // [J,3] joints of the shaped rest mesh
+  std::vector<int32_t> parents;        // [J], parents[0] = -1
   std::vector<float> local_rotations;  // [num_frames,J,4] quaternions (x, y, z, w), parent frame
   std::vector<float> translations;     // [num_frames,3] metres, added to the root joint
 };
@@ -59,7 +59,7 @@ struct ViewerPage {
 };
 
 struct ViewerPageOptions {
-  bool autoplay = false;        // start playing when the page opens
+  bool autoplay = false;  // start playing when the page opens
   int64_t canvas_height_px = 520;
 };
 

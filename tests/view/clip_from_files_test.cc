@@ -51,20 +51,23 @@ TEST(ViewerClipFromFiles, ObservationAndOutputWithTheGroundTruthAsReference) {
   // Reference by label and by index, or none.
   ClipFromFilesOptions options;
   options.reference = "estimator.regression";
-  EXPECT_EQ(ViewerClipFromFiles({SourceDir() + "/" + kClipSample, SourceDir() + "/" + kClipOutput}, options).reference, 2);
+  EXPECT_EQ(ViewerClipFromFiles({SourceDir() + "/" + kClipSample, SourceDir() + "/" + kClipOutput}, options).reference,
+            2);
   options.reference = "0";
   EXPECT_EQ(ViewerClipFromFiles({SourceDir() + "/" + kClipSample}, options).reference, 0);
   options.reference = "none";
   EXPECT_EQ(ViewerClipFromFiles({SourceDir() + "/" + kClipSample}, options).reference, -1);
   options.reference = "smoothed";
-  EXPECT_EQ(ErrorOf([&] { ViewerClipFromFiles({SourceDir() + "/" + kClipSample}, options); }),
-            "reference: no sequence is labelled 'smoothed' (sequences: dataset-1_bye_active_001_estimator, ground truth)");
+  EXPECT_EQ(
+      ErrorOf([&] { ViewerClipFromFiles({SourceDir() + "/" + kClipSample}, options); }),
+      "reference: no sequence is labelled 'smoothed' (sequences: dataset-1_bye_active_001_estimator, ground truth)");
 }
 
 // Two observations of one clip show its ground truth once.
 TEST(ViewerClipFromFiles, OneGroundTruthForTwoObservationsOfAClip) {
   const ViewerClip clip = ViewerClipFromFiles(
-      {SourceDir() + "/" + kClipSample, SourceDir() + "/data/samples/dataset-1_bye_active_001_joints-gaussian.npz"}, {});
+      {SourceDir() + "/" + kClipSample, SourceDir() + "/data/samples/dataset-1_bye_active_001_joints-gaussian.npz"},
+      {});
   ASSERT_EQ(clip.sequences.size(), 3u);
   EXPECT_EQ(clip.sequences[2].label, "joints-gaussian");
   EXPECT_EQ(clip.reference, 1);
@@ -93,7 +96,8 @@ TEST(ViewerClipFromFiles, TakeWithoutJointsThroughForwardKinematics) {
   torch::Tensor pose = torch::zeros({5, body.num_joints(), 3}, torch::kFloat64);
   pose.narrow(1, 0, 22).copy_(poses.narrow(1, 0, 66).reshape({5, 22, 3}));
   const torch::Tensor joints = body.Forward(pose, betas, trans, /*with_vertices=*/false).joints.narrow(1, 0, 22);
-  const torch::Tensor shown = torch::from_blob(const_cast<float*>(clip.sequences[0].joints.data()), {5, 22, 3}, torch::kFloat32);
+  const torch::Tensor shown =
+      torch::from_blob(const_cast<float*>(clip.sequences[0].joints.data()), {5, 22, 3}, torch::kFloat32);
   EXPECT_LT(MaxAbsDiff(shown, joints), 1e-5);
   // The mesh: the body's vertices, faces and 24 joints, weights summing to 1, the take's frames.
   ASSERT_EQ(clip.meshes.size(), 1u);
@@ -104,7 +108,8 @@ TEST(ViewerClipFromFiles, TakeWithoutJointsThroughForwardKinematics) {
   EXPECT_EQ(mesh.parents.size(), 24u);
   EXPECT_EQ(mesh.local_rotations.size(), 5u * 24 * 4);
   for (size_t v = 0; v < mesh.skin_weights.size(); v += 4) {
-    EXPECT_NEAR(mesh.skin_weights[v] + mesh.skin_weights[v + 1] + mesh.skin_weights[v + 2] + mesh.skin_weights[v + 3], 1.0, 1e-5);
+    EXPECT_NEAR(mesh.skin_weights[v] + mesh.skin_weights[v + 1] + mesh.skin_weights[v + 2] + mesh.skin_weights[v + 3],
+                1.0, 1e-5);
   }
   // Skinning the rest mesh with the frame's joint transforms (what the browser does) puts the
   // root at the forward kinematics' root: the rotation of joint 0 about its rest position + trans.
@@ -139,6 +144,13 @@ TEST(ViewerClipFromFiles, DenoiseOutputKeepsItsJointsAndGivesItsBody) {
   EXPECT_EQ(clip.sequences[0].joints, ClipFloats(joints));
   ASSERT_EQ(clip.meshes.size(), 1u);
   EXPECT_EQ(clip.meshes[0].translations, ClipFloats(output.Tensor("trans")));
+  // Parameters of another frame count: refused for a mesh, not read without one.
+  output.Set("poses", torch::zeros({5, 156}, torch::kFloat64));
+  output.Set("trans", torch::zeros({5, 3}, torch::kFloat64));
+  WriteNpz(path, output);
+  EXPECT_EQ(ErrorOf([&] { ViewerClipFromFiles({path}, options); }),
+            path + ": body parameters have 5 frames, the joints 6");
+  EXPECT_EQ(ViewerClipFromFiles({path}, {}).sequences[0].joints, ClipFloats(joints));
 }
 
 TEST(ViewerClipFromFiles, RefusesWhatItCannotShow) {
@@ -157,19 +169,25 @@ TEST(ViewerClipFromFiles, RefusesWhatItCannotShow) {
   Npz nan;
   nan.Set("joints", torch::full({4, 22, 3}, NAN, torch::kFloat64));
   WriteNpz(dir + "/nan.npz", nan);
-  EXPECT_EQ(ErrorOf([&] { ViewerClipFromFiles({dir + "/nan.npz"}, {}); }), dir + "/nan.npz: 'joints' holds no finite value");
+  EXPECT_EQ(ErrorOf([&] { ViewerClipFromFiles({dir + "/nan.npz"}, {}); }),
+            dir + "/nan.npz: 'joints' holds no finite value");
   Npz short_clip;
   short_clip.Set("joints", torch::zeros({4, 22, 3}, torch::kFloat64));
   WriteNpz(dir + "/short.npz", short_clip);
-  const std::string message = ErrorOf([&] { ViewerClipFromFiles({SourceDir() + "/" + kClipSample, dir + "/short.npz"}, {}); });
+  const std::string message = ErrorOf([&] {
+    ViewerClipFromFiles({SourceDir() + "/" + kClipSample, dir + "/short.npz"}, {});
+  });
   EXPECT_EQ(message.rfind(dir + "/short.npz: 4 frames, but the reference 'ground truth'", 0), 0u) << message;
   ClipFromFilesOptions no_reference;
   no_reference.reference = "none";
-  EXPECT_EQ(ViewerClipFromFiles({SourceDir() + "/" + kClipSample, dir + "/short.npz"}, no_reference).sequences.size(), 3u);
+  EXPECT_EQ(ViewerClipFromFiles({SourceDir() + "/" + kClipSample, dir + "/short.npz"}, no_reference).sequences.size(),
+            3u);
   Npz fast = short_clip;
   fast.Set("fps", torch::tensor(60.0, torch::kFloat64));
   WriteNpz(dir + "/fast.npz", fast);
-  const std::string rates = ErrorOf([&] { ViewerClipFromFiles({SourceDir() + "/" + kClipSample, dir + "/fast.npz"}, no_reference); });
+  const std::string rates = ErrorOf([&] {
+    ViewerClipFromFiles({SourceDir() + "/" + kClipSample, dir + "/fast.npz"}, no_reference);
+  });
   EXPECT_EQ(rates.rfind(dir + "/fast.npz: 60 fps, but ", 0), 0u) << rates;
   EXPECT_EQ(ErrorOf([&] {
               ClipFromFilesOptions mesh;

@@ -91,7 +91,7 @@ TEST(ViewerPage, PerFrameErrorIsTheMeanOverCommonJoints) {
   const std::vector<float> error = PerFrameJointErrorMm(shifted, reference);
   ASSERT_EQ(error.size(), 3u);
   EXPECT_NEAR(error[0], (11 * 5.0 + 11 * 10.0) / 22, 1e-3);  // 7.5 mm
-  EXPECT_NEAR(error[1], 10.0, 1e-3);                          // the 11 seen joints: 5 mm * 2
+  EXPECT_NEAR(error[1], 10.0, 1e-3);                         // the 11 seen joints: 5 mm * 2
   EXPECT_TRUE(std::isnan(error[2]));
   EXPECT_NE(ErrorOf([&] { PerFrameJointErrorMm(ViewerRampSequence("short", 2), reference); }).find("2 frames"),
             std::string::npos);
@@ -135,7 +135,8 @@ TEST(ViewerPage, EmbeddedDataDecodesToTheInputs) {
   EXPECT_TRUE(c["sequences"][0]["noise_variance"].is_null());
   EXPECT_EQ(DecodeViewerArray<float>(c["sequences"][1]["noise_variance"]), clip.sequences[1].noise_variance);
   EXPECT_TRUE(c["sequences"][0]["error_mm"].is_null());  // the reference has no curve
-  EXPECT_EQ(DecodeViewerArray<float>(c["sequences"][1]["error_mm"]), PerFrameJointErrorMm(clip.sequences[1], clip.sequences[0]));
+  EXPECT_EQ(DecodeViewerArray<float>(c["sequences"][1]["error_mm"]),
+            PerFrameJointErrorMm(clip.sequences[1], clip.sequences[0]));
   // The extra section sits above the viewer, as given.
   const size_t table = html.find("<table id=\"results\">");
   ASSERT_NE(table, std::string::npos);
