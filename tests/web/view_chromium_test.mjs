@@ -31,7 +31,7 @@ function close(a, b, tolerance) {
 
 // Opens `file` in a fresh page; returns {page, problems}: page errors, console errors and any
 // request that is not the file itself.
-async function open(context, file) {
+async function open(context, file, startTimeoutMs = 15000) {
   const page = await context.newPage();
   const problems = [];
   page.on('pageerror', (e) => problems.push('page error: ' + e.message));
@@ -44,7 +44,7 @@ async function open(context, file) {
   });
   await page.goto(url);
   try {
-    await page.waitForFunction(() => window.mdvaeViewer !== undefined, null, { timeout: 15000 });
+    await page.waitForFunction(() => window.mdvaeViewer !== undefined, null, { timeout: startTimeoutMs });
   } catch (e) {
     throw new Error(file + ': the viewer did not start (' + (problems.join(' | ') || e.message) + ')');
   }
@@ -126,7 +126,8 @@ try {
   const scrubbed = await page.evaluate(() => window.mdvaeViewer.frame());
   check(scrubbed === 120, 'the scrubber sets the frame', scrubbed);
   const moved = await jointPixels(page);
-  const shift = Math.max(...moved.map((p, i) => (pixels[i] ? Math.hypot(p.x - pixels[i].x, p.y - pixels[i].y) : 0)));
+  const shift = Math.max(...moved.map((p, i) => (pixels[i] ? Math.hypot(p.x - pixels[i].x, p.y - pixels[i].y)
+                                                             : 0)));
   check(shift > 2, 'the skeleton moved on screen between frames 30 and 120', shift.toFixed(1) + ' px');
   check((await page.textContent('.mdvae-frame-label')).startsWith('frame 121 / 185'), 'the frame label follows');
 
@@ -181,6 +182,14 @@ try {
         changed + ' of ' + withMesh.length);
   check(mesh.problems.length === 0, 'mesh page: no page error, console error or network request',
         mesh.problems.join(' | ') || undefined);
+
+  // ---- the harness itself: a copy of the page whose viewer throws must be caught ----
+  const broken = path.join(path.dirname(path.resolve(viewPage)), 'broken-view.html');
+  const html = fs.readFileSync(viewPage, 'utf8');
+  check(html.includes('  window.mdvaeViewer = {'), 'the page defines window.mdvaeViewer where the harness expects');
+  fs.writeFileSync(broken, html.replace('  window.mdvaeViewer = {', '  null.x; window.mdvaeViewer = {'));
+  const caught = await open(context, broken, 3000).then(() => '', (e) => e.message);
+  check(caught.includes('page error'), 'a viewer that throws fails this test', caught);
 
   // ---- two clips on one page: the selector switches clip, skeletons and curve ----
   const clips = await open(context, clipsPage);
