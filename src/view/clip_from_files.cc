@@ -20,10 +20,10 @@ namespace {
 
 constexpr char kGroundTruthColor[] = "#e9ecef";  // near white: the ground truth stands apart
 
+// The project's one shape string (geometry/shape_string.h) for an array as read: a meta tensor
+// has the shape and no data.
 std::string ShapeText(const std::vector<int64_t>& shape) {
-  std::string s = "[";
-  for (size_t i = 0; i < shape.size(); ++i) s += (i ? "," : "") + std::to_string(shape[i]);
-  return s + "]";
+  return ShapeString(torch::empty(shape, torch::TensorOptions().device(torch::kMeta)));
 }
 
 // `key` as [N,22,3] floats (N from the array, or checked against `frames` when >= 0).

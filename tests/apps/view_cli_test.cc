@@ -78,7 +78,7 @@ TEST(ViewCli, BadInputsGiveOneLineAndNoPage) {
   const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
       {{dir + "/absent.npz"}, {"absent.npz: no such file"}},
       {{dir + "/no_joints.npz"}, {"no_joints.npz: holds no 'joints'"}},
-      {{dir + "/wrong_shape.npz"}, {"wrong_shape.npz: 'joints' has shape [10,22,2], expected [N,22,3]"}},
+      {{dir + "/wrong_shape.npz"}, {"wrong_shape.npz: 'joints' has shape [10, 22, 2], expected [N,22,3]"}},
       {{dir + "/nan_only.npz"}, {"nan_only.npz: 'joints' holds no finite value"}},
       {{dir + "/not_a_zip.npz"}, {"not_a_zip.npz"}},
       {{kViewCliSample, dir + "/short.npz"}, {"short.npz: 10 frames, but the reference 'ground truth'", "has 185"}},

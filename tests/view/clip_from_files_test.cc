@@ -13,6 +13,7 @@
 #include "smpl/body_model.h"
 #include "smpl/default_body.h"
 #include "test_support.h"
+#include "view/viewer_tensors.h"
 
 namespace mdvae::testing {
 namespace {
@@ -153,6 +154,24 @@ TEST(ViewerClipFromFiles, DenoiseOutputKeepsItsJointsAndGivesItsBody) {
   EXPECT_EQ(ViewerClipFromFiles({path}, {}).sequences[0].joints, ClipFloats(joints));
 }
 
+// Sequences made in memory (a study's methods) carry their tensors' values as float32.
+TEST(ViewerTensors, SequenceFromTensors) {
+  torch::manual_seed(5);
+  const torch::Tensor joints = torch::randn({3, 22, 3}, torch::kFloat64);
+  const torch::Tensor variance = torch::rand({3, 22}, torch::kFloat64);
+  const ViewerSequence s = MakeViewerSequence("method", joints, variance, "#00ff00");
+  EXPECT_EQ(s.label, "method");
+  EXPECT_EQ(s.color, "#00ff00");
+  EXPECT_EQ(s.num_frames, 3);
+  EXPECT_EQ(s.joints, ClipFloats(joints));
+  EXPECT_EQ(s.noise_variance, ClipFloats(variance));
+  EXPECT_TRUE(MakeViewerSequence("gt", joints).noise_variance.empty());
+  EXPECT_EQ(ErrorOf([&] { MakeViewerSequence("method", joints.narrow(1, 0, 21)); }),
+            "method: joints have shape [3, 21, 3], expected [N,22,3] floating point");
+  EXPECT_EQ(ErrorOf([&] { MakeViewerSequence("method", joints, variance.narrow(0, 0, 2)); }),
+            "method: noise_variance has shape [2, 22], expected [3,22] floating point");
+}
+
 TEST(ViewerClipFromFiles, RefusesWhatItCannotShow) {
   const std::string dir = TempDir();
   Npz nothing;
@@ -165,7 +184,7 @@ TEST(ViewerClipFromFiles, RefusesWhatItCannotShow) {
   wrong.Set("joints", torch::zeros({4, 24, 3}, torch::kFloat64));
   WriteNpz(dir + "/wrong.npz", wrong);
   EXPECT_EQ(ErrorOf([&] { ViewerClipFromFiles({dir + "/wrong.npz"}, {}); }),
-            dir + "/wrong.npz: 'joints' has shape [4,24,3], expected [N,22,3]");
+            dir + "/wrong.npz: 'joints' has shape [4, 24, 3], expected [N,22,3]");
   Npz nan;
   nan.Set("joints", torch::full({4, 22, 3}, NAN, torch::kFloat64));
   WriteNpz(dir + "/nan.npz", nan);

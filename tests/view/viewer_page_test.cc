@@ -61,8 +61,8 @@ size_t CountOccurrences(const std::string& text, const std::string& what) {
 
 TEST(ViewerBase64, RoundTripsEveryLength) {
   for (size_t n = 0; n < 10; ++n) {
-    std::vector<uint8_t> bytes(n);
-    for (size_t i = 0; i < n; ++i) bytes[i] = static_cast<uint8_t>(37 * i + 250);
+    std::vector<uint8_t> bytes;
+    for (size_t i = 0; i < n; ++i) bytes.push_back(static_cast<uint8_t>(37 * i + 250));
     EXPECT_EQ(Base64Decode(Base64Encode(bytes.data(), n)), bytes) << n;
   }
   const std::string man = "Man";
