@@ -163,6 +163,18 @@ try {
   const played = await page.evaluate(() => { window.mdvaeViewer.pause(); return window.mdvaeViewer.frame(); });
   check(played >= 5 && played <= 40, 'playing advances the frame (about 30 fps)', played + ' frames in 0.7 s');
 
+  // The controls: the Play button toggles, space on it toggles once more, arrows step a frame.
+  await page.click('.mdvae-play');
+  const afterClick = await page.evaluate(() => window.mdvaeViewer.isPlaying());
+  await page.keyboard.press(' ');
+  const afterSpace = await page.evaluate(() => window.mdvaeViewer.isPlaying());
+  check(afterClick === true && afterSpace === false, 'Play starts, space on the focused button pauses',
+        JSON.stringify([afterClick, afterSpace]));
+  await page.evaluate(() => { window.mdvaeViewer.setFrame(10); document.activeElement.blur(); });
+  await page.keyboard.press('ArrowRight');
+  const stepped = await page.evaluate(() => window.mdvaeViewer.frame());
+  check(stepped === 11, 'the right arrow steps one frame', stepped);
+
   await page.evaluate(() => window.mdvaeViewer.setFrame(90));
   await page.mouse.move(0, 0);
   await page.locator('#mdvae-viewer').screenshot({ path: screenshotPath });

@@ -357,7 +357,8 @@
     render();
   });
   window.addEventListener('keydown', function (e) {
-    if (e.target && (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT')) return;
+    // A focused control handles its own keys (space on the Play button clicks it once).
+    if (e.target && ['INPUT', 'SELECT', 'BUTTON'].indexOf(e.target.tagName) >= 0) return;
     if (e.key === ' ') { e.preventDefault(); if (playing) pause(); else play(); }
     if (e.key === 'ArrowRight') setFrame(frame + 1);
     if (e.key === 'ArrowLeft') setFrame(frame - 1);
