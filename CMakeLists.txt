@@ -61,6 +61,8 @@ mdvae_module(motion DEPS mdvae_io_torch mdvae_geometry mdvae_smpl mdvae_kernels)
 mdvae_module(fitting DEPS mdvae_bodyfit mdvae_smpl mdvae_bvh mdvae_motion Ceres::ceres)
 mdvae_module(prior DEPS mdvae_motion mdvae_smpl mdvae_nn mdvae_config)
 mdvae_module(eval DEPS mdvae_motion mdvae_smpl)
+# filters/ holds the classical temporal filters of joint tracks (the study's baselines).
+mdvae_module(filters DEPS mdvae_motion)
 # denoise/ holds every denoising mode (the optimisation mode solves with Ceres) and fits the
 # exported parameters with fitting/.
 mdvae_module(denoise DEPS mdvae_fitting mdvae_eval mdvae_prior mdvae_motion mdvae_smpl mdvae_nn mdvae_config
@@ -70,7 +72,7 @@ mdvae_module(denoise DEPS mdvae_fitting mdvae_eval mdvae_prior mdvae_motion mdva
 add_library(mdvae_lib INTERFACE)
 target_link_libraries(mdvae_lib INTERFACE
   mdvae_common mdvae_io mdvae_kernels mdvae_config mdvae_nn mdvae_bodyfit mdvae_runtime mdvae_io_torch mdvae_geometry mdvae_smpl
-  mdvae_bvh mdvae_motion mdvae_fitting mdvae_prior mdvae_eval mdvae_denoise)
+  mdvae_bvh mdvae_motion mdvae_fitting mdvae_prior mdvae_eval mdvae_denoise mdvae_filters)
 
 file(GLOB MDVAE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/mdvae/*.cc)
 mdvae_executable(mdvae ${MDVAE_APP_SOURCES} LIBS mdvae_lib)
