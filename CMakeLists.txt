@@ -67,12 +67,15 @@ mdvae_module(filters DEPS mdvae_motion)
 # exported parameters with fitting/.
 mdvae_module(denoise DEPS mdvae_fitting mdvae_eval mdvae_prior mdvae_motion mdvae_smpl mdvae_nn mdvae_config
              mdvae_kernels mdvae_runtime Ceres::ceres)
+# study/ runs accuracy-versus-speed studies: denoise modes and the classical baselines on the
+# same seeded noisy clips, scored as `mdvae evaluate` scores them.
+mdvae_module(study DEPS mdvae_denoise mdvae_eval mdvae_filters mdvae_prior)
 
 # One library target for users of the project.
 add_library(mdvae_lib INTERFACE)
 target_link_libraries(mdvae_lib INTERFACE
   mdvae_common mdvae_io mdvae_kernels mdvae_config mdvae_nn mdvae_bodyfit mdvae_runtime mdvae_io_torch mdvae_geometry mdvae_smpl
-  mdvae_bvh mdvae_motion mdvae_fitting mdvae_prior mdvae_eval mdvae_denoise mdvae_filters)
+  mdvae_bvh mdvae_motion mdvae_fitting mdvae_prior mdvae_eval mdvae_denoise mdvae_filters mdvae_study)
 
 file(GLOB MDVAE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/mdvae/*.cc)
 mdvae_executable(mdvae ${MDVAE_APP_SOURCES} LIBS mdvae_lib)
