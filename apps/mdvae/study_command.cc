@@ -20,7 +20,7 @@ DEFINE_string(methods, "noisy,regression,baselines",
               "study: methods, comma-separated: noisy, regression, optimize:N, finetune-clip:N (a bare number "
               "continues the budgets: optimize:1,3,10), gaussian, savgol, one-euro, butterworth, kalman, baselines");
 DEFINE_int32(max_clips, 0, "study: score only the first N clips of the split (0: all)");
-DEFINE_int32(study_tune_clips, 0, "study: tune on the first N clips of the tuning split (0: --max_clips)");
+DEFINE_int32(study_tune_clips, 0, "study: tune on N clips spread over the tuning split (0: all)");
 DEFINE_int32(study_seed, 3000, "study: seed base of the noisy clips (3000: scripts/make-noisy-corpus.sh's files)");
 DEFINE_int32(study_max_new_cells, 0,
              "study: stop after computing this many clip x method cells (0: no limit); rerun to continue");

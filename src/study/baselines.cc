@@ -42,8 +42,8 @@ std::vector<BaselineParams> BaselineGrid(BaselineKind kind, double fps) {
       }
       break;
     case BaselineKind::kOneEuro:
-      for (double c : {0.25, 0.5, 1.0, 2.0, 4.0}) {
-        for (double b : {0.0, 0.5, 2.0, 8.0}) {
+      for (double c : {0.25, 0.5, 1.0, 2.0, 4.0, 8.0}) {
+        for (double b : {0.0, 0.5, 2.0, 8.0, 32.0}) {
           p.one_euro = {c, b, 1.0};
           grid.push_back(p);
         }

@@ -40,7 +40,7 @@ std::string BaselineParamString(const BaselineParams& params);
 // The grid tuned over, in a fixed order (ties go to the first):
 //   gaussian     sigma_frames 1 1.5 2 3 4 6 8
 //   savgol       window 5 9 13 17 25 33 45 x order 2 4
-//   one-euro     min_cutoff_hz 0.25 0.5 1 2 4 x beta 0 0.5 2 8
+//   one-euro     min_cutoff_hz 0.25 0.5 1 2 4 8 x beta 0 0.5 2 8 32
 //   butterworth  order 2 4 x cutoff_hz 1 1.5 2 3 4 6 8 (those below fps / 2)
 //   kalman       q 0.1 0.3 1 3 10 30 100 300 m^2/s^3 at r = 0.0016 m^2
 std::vector<BaselineParams> BaselineGrid(BaselineKind kind, double fps);

@@ -70,8 +70,10 @@ class StudyResources {
   std::optional<MotionDenoiser> model_;
 };
 
-void Fail(const std::string& line, StudySummary* summary, std::ostream& log) {
-  log << "study: " << line << " (skipped)\n";
+// One line per failure; with a progress bar on the same stream, its line is cleared first (the
+// bar redraws below on its next update).
+void Fail(const std::string& line, StudySummary* summary, std::ostream& log, bool progress) {
+  log << (progress ? "\r\033[K" : "") << "study: " << line << " (skipped)\n";
   summary->failures.push_back(line);
 }
 
@@ -95,20 +97,25 @@ std::vector<ProtocolClips> PrepareClips(const StudyOptions& o, StudyResources* r
   const std::vector<std::string> all_scored = SplitTakes(o.data_dir, o.split);
   const std::vector<std::string> all_tune = SplitTakes(o.data_dir, o.tune_split);
   const auto scored = Spread(all_scored, o.max_clips);
-  const auto tune = Spread(all_tune, o.tune_clips > 0 ? o.tune_clips : o.max_clips);
+  const auto tune = Spread(all_tune, o.tune_clips);
   bool needs_tuning = false;
   for (const StudyMethod& m : o.methods) needs_tuning = needs_tuning || m.kind == StudyMethodKind::kBaseline;
   std::vector<ProtocolClips> out;
+  const int64_t total = static_cast<int64_t>(o.protocols.size() * ((needs_tuning ? tune.size() : 0) + scored.size()));
+  ProgressBar bar("study clips", total, o.progress, "clip");
+  int64_t done = 0;
   for (NoiseProtocol p : o.protocols) {
     ProtocolClips pc{p, {}, {}};
     auto make = [&](const std::string& split, const std::string& take, int64_t index) -> std::string {
       const std::string path = StudyClipPath(o.study_dir, split, p, take);
+      ++done;
+      bar.Update(done, done, NoiseProtocolName(p) + " " + split);
       try {
         const uint64_t seed = StudyClipSeed(o.seed, split == o.tune_split, p, index);
         if (MakeStudyClip(o.data_dir, take, res->corrupt_body(), p, o.noise, seed, o.fps, path)) ++summary->clips_made;
         return path;
       } catch (const std::exception& e) {
-        Fail(e.what(), summary, log);
+        Fail(e.what(), summary, log, o.progress);
         return "";
       }
     };
@@ -124,7 +131,17 @@ std::vector<ProtocolClips> PrepareClips(const StudyOptions& o, StudyResources* r
     }
     out.push_back(std::move(pc));
   }
+  bar.Finish("");
   return out;
+}
+
+// True when the cached rows are the grid's settings, in order.
+bool SameGrid(const std::vector<TuningRow>& rows, const std::vector<BaselineParams>& grid) {
+  if (rows.size() != grid.size()) return false;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    if (rows[k].params != BaselineParamString(grid[k])) return false;
+  }
+  return true;
 }
 
 // Stage 2: each baseline's setting per protocol, from the cache or tuned now.
@@ -132,19 +149,25 @@ std::map<std::pair<NoiseProtocol, BaselineKind>, BaselineParams> TuneBaselines(
     const StudyOptions& o, const std::vector<ProtocolClips>& clips, std::vector<TuningRow>* table,
     StudySummary* summary, std::ostream& log) {
   std::map<std::pair<NoiseProtocol, BaselineKind>, BaselineParams> chosen;
+  int64_t baselines = 0, done = 0;
+  for (const StudyMethod& m : o.methods) baselines += m.kind == StudyMethodKind::kBaseline ? 1 : 0;
+  ProgressBar bar("study tuning", baselines * static_cast<int64_t>(clips.size()), o.progress && baselines > 0,
+                  "baseline");
   for (const ProtocolClips& pc : clips) {
     const std::string protocol = NoiseProtocolName(pc.protocol);
     std::vector<TuningClip> loaded;  // read once per protocol, on first need
     bool read = false;
     for (const StudyMethod& m : o.methods) {
       if (m.kind != StudyMethodKind::kBaseline) continue;
+      ++done;
+      bar.Update(done, done, protocol + " " + m.name);
       const std::string cache = (fs::path(o.study_dir) / "tuning" / protocol / (m.name + ".csv")).string();
       std::vector<TuningRow> rows;
       BaselineParams best;
-      if (fs::exists(cache)) {
-        rows = ParseTuningCsv(ReadFileToString(cache), cache);
+      if (fs::exists(cache)) rows = ParseTuningCsv(ReadFileToString(cache), cache);
+      if (!rows.empty() && SameGrid(rows, BaselineGrid(m.baseline, o.fps))) {
         best = ChosenParams(m.baseline, o.fps, rows, cache);
-      } else {
+      } else {  // not tuned yet, or tuned over another grid
         if (!read) {
           for (const std::string& path : pc.tune) {
             try {
@@ -152,7 +175,7 @@ std::map<std::pair<NoiseProtocol, BaselineKind>, BaselineParams> TuneBaselines(
               if (!obs.gt_joints.defined()) throw Error(path, "no gt_joints");
               loaded.push_back({obs.joints, obs.mask, obs.gt_joints, obs.fps});
             } catch (const std::exception& e) {
-              Fail(e.what(), summary, log);
+              Fail(e.what(), summary, log, o.progress);
             }
           }
           read = true;
@@ -160,7 +183,7 @@ std::map<std::pair<NoiseProtocol, BaselineKind>, BaselineParams> TuneBaselines(
         try {
           rows = TuneBaseline(m.baseline, protocol, loaded, &best);
         } catch (const Error& e) {
-          Fail(e.what(), summary, log);  // its cells then fail with "not tuned"
+          Fail(e.what(), summary, log, o.progress);  // its cells then fail with "not tuned"
           continue;
         }
         fs::create_directories(fs::path(cache).parent_path());
@@ -170,6 +193,7 @@ std::map<std::pair<NoiseProtocol, BaselineKind>, BaselineParams> TuneBaselines(
       chosen[{pc.protocol, m.baseline}] = best;
     }
   }
+  if (baselines > 0) bar.Finish("");
   return chosen;
 }
 
@@ -254,6 +278,46 @@ StudyCell ComputeCell(const StudyOptions& o, const StudyMethod& m, const Baselin
   return cell;
 }
 
+// What a study folder's results depend on, beyond the clip and the method of a cell: a
+// folder made with other settings would mix cached results of two studies, so it is refused.
+// --max_clips and --methods may change between runs (cells are per clip and method).
+std::string SettingsKey(const StudyOptions& o) {
+  std::ostringstream s;
+  s.precision(17);
+  const NoiseOptions& n = o.noise;
+  const DenoiseOptions& d = o.denoise;
+  s << "data " << fs::absolute(o.data_dir).lexically_normal().string() << "\nsplit " << o.split << "\ntune_split "
+    << o.tune_split << "\ntune_clips " << o.tune_clips << "\nseed " << o.seed << "\nfps " << o.fps << "\nmodel "
+    << (o.model_dir.empty() ? "" : fs::absolute(o.model_dir).lexically_normal().string()) << "\nbody "
+    << fs::absolute(o.body_path).lexically_normal().string() << "\nnoise " << n.joint_sigma << " "
+    << n.pose_target_error << " " << n.pose_trans_ratio << " " << n.pose_tolerance << " " << n.jitter_std << " "
+    << n.jitter_rho << " " << n.spike_rate << " " << n.spike_min << " " << n.spike_max << " " << n.drop_frame_rate << " "
+    << n.drop_run_min << " " << n.drop_run_max << " " << n.drop_joint_rate << "\ncontact " << o.contact.height_margin
+    << " " << o.contact.max_vertical_speed << "\ndenoise stride " << d.stride << " line_search "
+    << LineSearchDirectionName(d.latent_fit.solver.line_search_direction_type) << " lbfgs_rank "
+    << d.latent_fit.solver.max_lbfgs_rank << " finetune_lr " << d.finetune_clip.learning_rate << " export_fit "
+    << d.export_fit.enabled << "\n";
+  return s.str();
+}
+
+// Writes STUDY_DIR/settings.txt on the first run; later runs must match it.
+void CheckSettings(const StudyOptions& o) {
+  const std::string path = (fs::path(o.study_dir) / "settings.txt").string();
+  const std::string key = SettingsKey(o);
+  if (!fs::exists(path)) {
+    WriteFileAtomically(path, key);
+    return;
+  }
+  const std::string old = ReadFileToString(path);
+  if (old == key) return;
+  std::istringstream a(old), b(key);
+  std::string la, lb;
+  while (std::getline(a, la) && std::getline(b, lb) && la == lb) {
+  }
+  throw MakeError(path, "this study was made with other settings ('", la, "', now '", lb,
+                  "'): use another folder, or delete this one to start again");
+}
+
 std::string Heading(const StudyOptions& o, const std::vector<ProtocolClips>& clips) {
   std::ostringstream s;
   s << "# Study\n\nDataset `" << o.data_dir << "`, scored on split `" << o.split << "`";
@@ -298,6 +362,7 @@ void RunStudy(const StudyOptions& o, StudySummary* summary, std::ostream& log) {
   o.Validate();
   *summary = StudySummary{};
   fs::create_directories(o.study_dir);
+  CheckSettings(o);
   // What writes killed midway left behind, in every folder of the study.
   RemoveStaleTemporaries(o.study_dir);
   for (const auto& e : fs::recursive_directory_iterator(o.study_dir)) {
@@ -321,19 +386,25 @@ void RunStudy(const StudyOptions& o, StudySummary* summary, std::ostream& log) {
         if (summary->stopped_early) break;
         const std::string cache = (fs::path(o.study_dir) / "cells" / protocol / m.name / (take + ".csv")).string();
         try {
+          const BaselineParams* params = nullptr;
+          if (m.kind == StudyMethodKind::kBaseline) {
+            const auto it = chosen.find({pc.protocol, m.baseline});
+            if (it == chosen.end()) throw Error(m.name, "not tuned (no usable validation clip)");
+            params = &it->second;
+          }
+          // A cached cell counts when it ran the setting tuned now (a new grid may choose another).
+          std::optional<StudyCell> cached;
           if (fs::exists(cache)) {
-            cells.push_back(ReadStudyCellFile(cache));
+            cached = ReadStudyCellFile(cache);
+            if (params && cached->params != BaselineParamString(*params)) cached.reset();
+          }
+          if (cached) {
+            cells.push_back(*cached);
             ++summary->cells_reused;
           } else if (o.max_new_cells > 0 && summary->cells_computed >= o.max_new_cells) {
             summary->stopped_early = true;
             break;
           } else {
-            const BaselineParams* params = nullptr;
-            if (m.kind == StudyMethodKind::kBaseline) {
-              const auto it = chosen.find({pc.protocol, m.baseline});
-              if (it == chosen.end()) throw Error(m.name, "not tuned (no usable validation clip)");
-              params = &it->second;
-            }
             const StudyCell cell = ComputeCell(o, m, params, protocol, take, clip, &res);
             fs::create_directories(fs::path(cache).parent_path());
             WriteStudyCellFile(cache, cell);
@@ -343,7 +414,7 @@ void RunStudy(const StudyOptions& o, StudySummary* summary, std::ostream& log) {
           }
         } catch (const std::exception& e) {
           ++summary->cells_failed;
-          Fail(protocol + " " + m.name + " " + take + ": " + e.what(), summary, log);
+          Fail(protocol + " " + m.name + " " + take + ": " + e.what(), summary, log, o.progress);
         }
         ++done;
         bar.Update(done, done, protocol + " " + m.name);

@@ -39,7 +39,7 @@ struct StudyOptions {
   double fps = 30.0;       // clips are resampled to this rate first (`corrupt --corrupt_fps`)
   uint64_t seed = 3000;    // study/study_clips.h's seed rule
   int64_t max_clips = 0;   // > 0: only N takes of the split, spread evenly over it (manifest order)
-  int64_t tune_clips = 0;  // > 0: only N takes of the tuning split, likewise; 0: max_clips
+  int64_t tune_clips = 0;  // > 0: only N takes of the tuning split, likewise; 0: all of them
   int64_t max_new_cells = 0;  // > 0: stop after computing this many cells (rerun to continue)
   DenoiseOptions denoise;     // the denoise methods' settings; mode and budget set per method
   FootContactOptions contact;

@@ -176,6 +176,8 @@ TEST(StudyCli, ALimitedRunResumesFromItsCacheToTheSameCsv) {
   for (const auto& [path, time] : cached) EXPECT_EQ(fs::last_write_time(path), time) << path;  // not recomputed
   EXPECT_EQ(StudyCsvWithoutTimes(part + "/study.csv"), StudyCsvWithoutTimes(full + "/study.csv"));
   EXPECT_EQ(ReadFileToString(part + "/tuning.csv"), ReadFileToString(full + "/tuning.csv"));
+  // Other noisy clips would mix two studies in one folder: refused.
+  ExpectOneErrorLine(study(part, {"--study_seed", "7"}), {"settings.txt", "other settings", "seed 3000"});
 }
 
 TEST(StudyCli, ACorruptTakeIsOneLineAndTheRestIsScored) {
