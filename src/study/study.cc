@@ -72,7 +72,9 @@ class StudyResources {
 
 // One line per failure; with a progress bar on the same stream, its line is cleared first (the
 // bar redraws below on its next update).
-void Fail(const std::string& line, StudySummary* summary, std::ostream& log, bool progress) {
+void Fail(const std::string& text, StudySummary* summary, std::ostream& log, bool progress) {
+  // LibTorch's errors carry a backtrace after their first line: the first line says it.
+  const std::string line = text.substr(0, text.find('\n'));
   log << (progress ? "\r\033[K" : "") << "study: " << line << " (skipped)\n";
   summary->failures.push_back(line);
 }
@@ -108,16 +110,17 @@ std::vector<ProtocolClips> PrepareClips(const StudyOptions& o, StudyResources* r
     ProtocolClips pc{p, {}, {}};
     auto make = [&](const std::string& split, const std::string& take, int64_t index) -> std::string {
       const std::string path = StudyClipPath(o.study_dir, split, p, take);
-      ++done;
-      bar.Update(done, done, NoiseProtocolName(p) + " " + split);
+      std::string made = path;
       try {
         const uint64_t seed = StudyClipSeed(o.seed, split == o.tune_split, p, index);
         if (MakeStudyClip(o.data_dir, take, res->corrupt_body(), p, o.noise, seed, o.fps, path)) ++summary->clips_made;
-        return path;
       } catch (const std::exception& e) {
         Fail(e.what(), summary, log, o.progress);
-        return "";
+        made.clear();
       }
+      ++done;
+      bar.Update(done, done, NoiseProtocolName(p) + " " + split);
+      return made;
     };
     if (needs_tuning) {
       for (const auto& [index, take] : tune) {
@@ -148,6 +151,7 @@ bool SameGrid(const std::vector<TuningRow>& rows, const std::vector<BaselinePara
 std::map<std::pair<NoiseProtocol, BaselineKind>, BaselineParams> TuneBaselines(
     const StudyOptions& o, const std::vector<ProtocolClips>& clips, std::vector<TuningRow>* table,
     StudySummary* summary, std::ostream& log) {
+  torch::NoGradGuard no_grad;
   std::map<std::pair<NoiseProtocol, BaselineKind>, BaselineParams> chosen;
   int64_t baselines = 0, done = 0;
   for (const StudyMethod& m : o.methods) baselines += m.kind == StudyMethodKind::kBaseline ? 1 : 0;
@@ -159,8 +163,8 @@ std::map<std::pair<NoiseProtocol, BaselineKind>, BaselineParams> TuneBaselines(
     bool read = false;
     for (const StudyMethod& m : o.methods) {
       if (m.kind != StudyMethodKind::kBaseline) continue;
+      bar.Update(done, done, protocol + " " + m.name);  // done: the baselines finished before this one
       ++done;
-      bar.Update(done, done, protocol + " " + m.name);
       const std::string cache = (fs::path(o.study_dir) / "tuning" / protocol / (m.name + ".csv")).string();
       std::vector<TuningRow> rows;
       BaselineParams best;
@@ -193,6 +197,7 @@ std::map<std::pair<NoiseProtocol, BaselineKind>, BaselineParams> TuneBaselines(
       chosen[{pc.protocol, m.baseline}] = best;
     }
   }
+  bar.Update(done, done, "");
   if (baselines > 0) bar.Finish("");
   return chosen;
 }
@@ -235,6 +240,7 @@ double Predict(const StudyOptions& o, const StudyMethod& m, const BaselineParams
     WriteDenoiseResult(pred, r);
     return cpu_s;
   }
+  torch::NoGradGuard no_grad;
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu = std::clock();
   const torch::Tensor joints = RunBaseline(*params, obs.joints, obs.mask, obs.fps);
@@ -263,6 +269,7 @@ StudyCell ComputeCell(const StudyOptions& o, const StudyMethod& m, const Baselin
     pred = (fs::path(o.study_dir) / "predictions" / protocol / m.name / (take + ".npz")).string();
     cpu_s = Predict(o, m, params, clip, pred, res);
   }
+  torch::NoGradGuard no_grad;
   const EvalCase c = LoadEvalCase(clip, pred, "", res->provider());
   const std::vector<ReportRow> rows = ScoreEvalCase(c, res->provider(), o.contact);
   const std::string label = RowOf(m);
@@ -368,7 +375,8 @@ void RunStudy(const StudyOptions& o, StudySummary* summary, std::ostream& log) {
   for (const auto& e : fs::recursive_directory_iterator(o.study_dir)) {
     if (e.is_directory()) RemoveStaleTemporaries(e.path().string());
   }
-  torch::NoGradGuard no_grad;
+  // No NoGradGuard over the whole study: finetune-clip trains a copy of the denoiser inside
+  // Denoise (and fails under a caller's NoGradGuard); the filters and the scoring take their own.
   StudyResources res(o);
   if (NeedsModel(o.methods)) res.model();  // an unusable model stops the study before any work
   const std::vector<ProtocolClips> clips = PrepareClips(o, &res, summary, log);

@@ -95,13 +95,14 @@ std::string StudyCsvWithoutTimes(const std::string& path) {
 TEST(StudyCli, NumbersAreEvaluatesOnTheSameFiles) {
   const std::string data = StudyTinyDataset(), out = TempDir() + "/study";
   const CliResult r = RunMdvae({"study", "--data", data, "-o", out, "--protocols", "estimator", "--methods",
-                                "noisy,regression,gaussian,kalman", "--model", "data/models/default", "--threads", "1"});
+                                "noisy,regression,optimize:2,finetune-clip:2,gaussian,kalman", "--model", "data/models/default", "--threads", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = ReadStudyCsv(out + "/study.csv");
-  ASSERT_EQ(rows.size(), 8u);  // 2 test clips x 4 methods
+  ASSERT_EQ(rows.size(), 12u);  // 2 test clips x 6 methods
   // Every (clip, method) against `evaluate --gt CLIP --pred PREDICTION` on the study's files.
   const std::map<std::string, std::string> label = {
-      {"noisy", "noisy input"}, {"regression", "exported motion"}, {"gaussian", "fused joints"}, {"kalman", "fused joints"}};
+      {"noisy", "noisy input"},       {"regression", "exported motion"}, {"optimize:2", "exported motion"},
+      {"finetune-clip:2", "exported motion"}, {"gaussian", "fused joints"}, {"kalman", "fused joints"}};
   const std::map<std::string, std::string> columns = {
       {"mpjpe_mm", "mpjpe_mm"},         {"pa_mpjpe_mm", "pa_mpjpe_mm"},   {"v2v_mm", "v2v_mm"},
       {"accel_err_m_s2", "accel_err_m_s2"}, {"accel_m_s2", "accel_m_s2"}, {"skate_m_s", "skate_m_s"},
@@ -133,10 +134,11 @@ TEST(StudyCli, NumbersAreEvaluatesOnTheSameFiles) {
     EXPECT_EQ(Printed6g(row.at("obs_accel_err_m_s2")), by_label[twin].at("accel_err_m_s2")) << row.at("method");
     EXPECT_EQ(Printed6g(row.at("gt_accel_m_s2")), by_label["ground truth"].at("accel_m_s2"));
     EXPECT_EQ(Printed6g(row.at("gt_skate_m_s")), by_label["ground truth"].at("skate_m_s"));
+    if (row.at("method") != "noisy") EXPECT_TRUE(std::isfinite(StudyNum(row.at("wall_ms_per_frame"))));
     if (row.at("method") == "regression") EXPECT_TRUE(std::isfinite(StudyNum(row.at("v2v_mm"))));
     if (row.at("method") == "kalman") EXPECT_NE(row.at("params"), "");
   }
-  EXPECT_GT(compared, 40);
+  EXPECT_GT(compared, 60);
   // The outputs are there, and the summary names the tuned settings.
   for (const char* f : {"summary.md", "tuning.csv", "estimator_mpjpe_vs_runtime.svg", "estimator_accel_vs_mpjpe.svg"}) {
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
@@ -176,6 +178,20 @@ TEST(StudyCli, ALimitedRunResumesFromItsCacheToTheSameCsv) {
   for (const auto& [path, time] : cached) EXPECT_EQ(fs::last_write_time(path), time) << path;  // not recomputed
   EXPECT_EQ(StudyCsvWithoutTimes(part + "/study.csv"), StudyCsvWithoutTimes(full + "/study.csv"));
   EXPECT_EQ(ReadFileToString(part + "/tuning.csv"), ReadFileToString(full + "/tuning.csv"));
+  // Another tuned setting (as a changed grid would choose): only that baseline's cells rerun.
+  const std::string tuning = part + "/tuning/estimator/gaussian.csv";
+  std::string text = ReadFileToString(tuning);
+  const size_t chosen = text.find(",1\n");
+  ASSERT_NE(chosen, std::string::npos);
+  text[chosen + 1] = '0';
+  text.replace(text.find(",0\n"), 3, ",1\n");  // the first setting of the grid now
+  WriteText(tuning, text);
+  r = study(part, {});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("study: 2 cell(s) computed, 22 reused"), std::string::npos) << r.out;
+  for (const auto& row : ReadStudyCsv(part + "/study.csv")) {
+    if (row.at("protocol") == "estimator" && row.at("method") == "gaussian") EXPECT_EQ(row.at("params"), "sigma_frames=1");
+  }
   // Other noisy clips would mix two studies in one folder: refused.
   ExpectOneErrorLine(study(part, {"--study_seed", "7"}), {"settings.txt", "other settings", "seed 3000"});
 }
