@@ -1,5 +1,5 @@
 // The study's cached cells and tuning tables read back as written, and its means and
-// summary say what the cells say.
+// summary say what the cells say; the clips' seeds are the noisy corpus script's.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +7,7 @@
 
 #include "study/baseline_tuning.h"
 #include "study/study_cell.h"
+#include "study/study_clips.h"
 #include "study/study_report.h"
 #include "test_support.h"
 
@@ -88,6 +89,23 @@ TEST(StudyTables, TuningPicksTheLowestValidationErrorAndReadsBack) {
   EXPECT_EQ(BaselineParamString(ChosenParams(BaselineKind::kGaussian, 30.0, back, "t.csv")), rows[argmin].params);
   EXPECT_EQ(testing::ErrorOf([] { TuneBaseline(BaselineKind::kKalman, "estimator", {}, nullptr); }),
             "kalman: no validation clip to tune on (estimator)");
+}
+
+}  // namespace
+}  // namespace mdvae
+
+namespace mdvae {
+namespace {
+
+TEST(StudyTables, ClipSeedsAreMakeNoisyCorpusBases) {
+  // scripts/make-noisy-corpus.sh: val joints-gaussian 3000, val estimator 4000, test 5000 / 6000,
+  // plus the take's index in the split.
+  EXPECT_EQ(StudyClipSeed(3000, /*tuning_split=*/true, NoiseProtocol::kJointsGaussian, 0), 3000u);
+  EXPECT_EQ(StudyClipSeed(3000, /*tuning_split=*/true, NoiseProtocol::kEstimator, 7), 4007u);
+  EXPECT_EQ(StudyClipSeed(3000, /*tuning_split=*/false, NoiseProtocol::kJointsGaussian, 12), 5012u);
+  EXPECT_EQ(StudyClipSeed(3000, /*tuning_split=*/false, NoiseProtocol::kEstimator, 0), 6000u);
+  // pose-params apart from both.
+  EXPECT_EQ(StudyClipSeed(3000, /*tuning_split=*/false, NoiseProtocol::kPoseParams, 0), 8000u);
 }
 
 }  // namespace
