@@ -182,8 +182,8 @@ std::vector<std::string> WriteStudyReports(const std::string& dir, const std::ve
       {"tuning.csv", FormatTuningCsv(tuning)},
   };
   for (const std::string& p : Protocols(means)) {
-    files.emplace_back(p + "_mpjpe_vs_runtime.svg", MpjpeVsRuntimeSvg(means, p));
-    files.emplace_back(p + "_accel_vs_mpjpe.svg", AccelVsMpjpeSvg(means, p));
+    files.emplace_back(p + "_mpjpe_vs_runtime.svg", SvgDocument(MpjpeVsRuntimeSvg(means, p)));
+    files.emplace_back(p + "_accel_vs_mpjpe.svg", SvgDocument(AccelVsMpjpeSvg(means, p)));
   }
   std::vector<std::string> written;
   for (const auto& [name, text] : files) {

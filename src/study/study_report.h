@@ -37,7 +37,7 @@ std::vector<size_t> RuntimeParetoFront(const std::vector<StudyMean>& means, cons
 std::string FormatStudySummary(const std::vector<StudyMean>& means, const std::vector<TuningRow>& tuning,
                                const std::string& heading);
 
-// SVG documents for one protocol (study/svg_plot.h).
+// The <svg> elements of one protocol's plots (study/svg_plot.h; SvgDocument for a file).
 std::string MpjpeVsRuntimeSvg(const std::vector<StudyMean>& means, const std::string& protocol);
 std::string AccelVsMpjpeSvg(const std::vector<StudyMean>& means, const std::string& protocol);
 

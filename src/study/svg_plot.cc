@@ -41,6 +41,10 @@ std::string XmlEscape(const std::string& text) {
   return out;
 }
 
+std::string SvgDocument(const std::string& svg_element) {
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + svg_element;
+}
+
 std::vector<double> LinearTicks(double lo, double hi, int count) {
   if (!(hi > lo)) return {lo};
   const double raw = (hi - lo) / std::max(1, count);
@@ -99,8 +103,7 @@ std::string ScatterPlotSvg(const std::vector<PlotPoint>& all, const PlotOptions&
   }
 
   std::ostringstream s;
-  s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << o.height
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << o.height
     << "\" viewBox=\"0 0 " << o.width << " " << o.height << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
     << "<text x=\"" << o.width / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << XmlEscape(o.title)

@@ -1,7 +1,8 @@
 // A small hand-written SVG scatter plot for study reports: axes with ticks and labels (x
 // optionally logarithmic), one colour per group with a legend, each point labelled, and an
 // optional front (e.g. the Pareto front) drawn as a dashed staircase through ringed points.
-// Returns the SVG document as a string, so a report (markdown, HTML) can embed it as is.
+// Returns the <svg> element as a string, so an HTML report can inline it as is; SvgDocument
+// makes it a standalone .svg file.
 #pragma once
 
 #include <string>
@@ -24,6 +25,9 @@ struct PlotOptions {
 // front: indices into points (by increasing x) to join and ring; may be empty.
 std::string ScatterPlotSvg(const std::vector<PlotPoint>& points, const PlotOptions& options,
                            const std::vector<size_t>& front = {});
+
+// The XML declaration + `svg_element`: what a standalone .svg file holds.
+std::string SvgDocument(const std::string& svg_element);
 
 // Escapes &, <, >, " for SVG / XML text and attribute values.
 std::string XmlEscape(const std::string& text);

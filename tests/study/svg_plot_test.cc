@@ -57,7 +57,10 @@ TEST(StudySvgPlot, IsWellFormedWithAxesLegendAndFront) {
   o.y_label = "MPJPE (mm)";
   o.log_x = true;
   const std::string svg = ScatterPlotSvg(points, o, {0, 1, 2});
-  EXPECT_EQ(XmlProblem(svg), "");
+  EXPECT_EQ(XmlProblem(svg), "");  // the element an HTML page inlines
+  EXPECT_EQ(svg.rfind("<svg ", 0), 0u);
+  EXPECT_EQ(XmlProblem(SvgDocument(svg)), "");  // the file
+  EXPECT_EQ(SvgDocument(svg).rfind("<?xml", 0), 0u);
   EXPECT_NE(svg.find("a&lt;b &amp; &quot;c&quot;"), std::string::npos);
   EXPECT_NE(svg.find("wall time (ms per frame) (log scale)"), std::string::npos);
   EXPECT_NE(svg.find(">Pareto front<"), std::string::npos);
