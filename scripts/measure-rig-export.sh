@@ -5,15 +5,17 @@
 #   scripts/measure-rig-export.sh MODEL_DIR NOISY_DIR MANIFEST OUT_DIR [PER_RIG] [MDVAE]
 #
 # NOISY_DIR: noisy test clips of scripts/make-noisy-corpus.sh (one per take, named after it);
-# MANIFEST: the dataset's manifest.csv (take -> source BVH). For the first PER_RIG (default 6)
-# clips of each source folder (one folder = one studio rig), four BVH files are written and
+# MANIFEST: the dataset's manifest.csv (take -> source BVH). For PER_RIG (default 6) clips of
+# each source folder (one folder = one studio rig; evenly spaced over its test takes in manifest
+# order), three BVH files are written and
 # re-imported with `mdvae import-bvh` (the same automatic joint map the corpus was built with),
 # and each is scored with `mdvae evaluate` against the clip's ground truth:
 #   gt-rig      the ground-truth body parameters exported on the rig: the floor the rig trip sets
 #   denoised    `mdvae denoise --bvh --rig TAKE.bvh`: the written motion on the studio's skeleton
 #   body        `mdvae denoise --bvh` on the body's own skeleton
 # and the denoise output's own parameters ("exported motion" of the .npz) for reference.
-# OUT_DIR/rig-export.csv has one row per clip x route; OUT_DIR/summary.md the means per rig.
+# OUT_DIR/rig-export.csv has one row per clip x route; OUT_DIR/summary.md the means per rig. A
+# clip whose commands fail is reported on stderr (its log in OUT_DIR/work/TAKE/log) and skipped.
 set -euo pipefail
 model=${1:?usage: measure-rig-export.sh MODEL_DIR NOISY_DIR MANIFEST OUT_DIR [PER_RIG] [MDVAE]}
 noisy=${2:?usage}
@@ -29,43 +31,59 @@ mpjpe_of() {
   awk -F, -v row="$2" 'NR > 1 && $2 == row { print $4; exit }' "$1"
 }
 
-csv="$out/rig-export.csv"
-echo "rig,take,route,mpjpe_mm" > "$csv.tmp"
-# One rig per source folder; takes in manifest order, test split only.
-declare -A taken=()
-while IFS=, read -r take source _frames _fps _mean _max split; do
-  [[ "$split" == test && -f "$noisy/$take.npz" ]] || continue
-  rig=$(basename "$(dirname "$(dirname "$source")")")/$(basename "$(dirname "$source")")
-  (( ${taken[$rig]:-0} < per_rig )) || continue
-  taken[$rig]=$(( ${taken[$rig]:-0} + 1 ))
-  w="$out/work/$take"
+# measure_clip RIG TAKE SOURCE: the clip's rows in OUT_DIR/work/TAKE/rows.csv; non-zero when a
+# command fails.
+measure_clip() {
+  local rig=$1 take=$2 source=$3
+  local w="$out/work/$take"
   mkdir -p "$w"
-  clip="$noisy/$take.npz"
+  rm -f "$w/rows.csv"
+  local clip="$noisy/$take.npz" fps
   # The ground truth's parameters as a sequence export-bvh reads.
-  /usr/bin/python3 - "$clip" "$w/gt.npz" <<'EOF'
+  /usr/bin/python3 - "$clip" "$w/gt.npz" <<'EOF' || return 1
 import sys, numpy as np
 z = np.load(sys.argv[1])
 np.savez(sys.argv[2], poses=z["gt_poses"], trans=z["gt_trans"], betas=z["gt_betas"],
          fps=z["fps"])
 EOF
-  "$mdvae" export-bvh "$w/gt.npz" -o "$w/gt-rig.bvh" --rig "$source" "${threads[@]}" 2> "$w/log"
+  "$mdvae" export-bvh "$w/gt.npz" -o "$w/gt-rig.bvh" --rig "$source" "${threads[@]}" 2> "$w/log" || return 1
   "$mdvae" denoise "$clip" -o "$w/denoised.npz" --model "$model" --bvh "$w/denoised-rig.bvh" \
-    --rig "$source" "${threads[@]}" 2>> "$w/log"
+    --rig "$source" "${threads[@]}" 2>> "$w/log" || return 1
   "$mdvae" denoise "$clip" -o "$w/body.npz" --model "$model" --bvh "$w/denoised-body.bvh" \
-    "${threads[@]}" 2>> "$w/log"
-  "$mdvae" evaluate --gt "$clip" --pred "$w/denoised.npz" -o "$w/npz" "${threads[@]}" > /dev/null 2>> "$w/log"
-  echo "$rig,$take,denoise output parameters,$(mpjpe_of "$w/npz.csv" "exported motion")" >> "$csv.tmp"
-  echo "$rig,$take,fused joints,$(mpjpe_of "$w/npz.csv" "fused joints")" >> "$csv.tmp"
+    "${threads[@]}" 2>> "$w/log" || return 1
+  "$mdvae" evaluate --gt "$clip" --pred "$w/denoised.npz" -o "$w/npz" "${threads[@]}" > /dev/null 2>> "$w/log" || return 1
+  echo "$rig,$take,denoise output parameters,$(mpjpe_of "$w/npz.csv" "exported motion")" >> "$w/rows.csv"
+  echo "$rig,$take,fused joints,$(mpjpe_of "$w/npz.csv" "fused joints")" >> "$w/rows.csv"
   # A rig at another rate (the Daz-friendly CMU takes: 120 Hz) is written at its rate; the
   # re-import comes back to the clip's.
-  fps=$(/usr/bin/python3 -c 'import sys, numpy as np; print(float(np.load(sys.argv[1])["fps"]))' "$clip")
+  fps=$(/usr/bin/python3 -c 'import sys, numpy as np; print(float(np.load(sys.argv[1])["fps"]))' "$clip") || return 1
   for route in gt-rig denoised-rig denoised-body; do
-    "$mdvae" import-bvh "$w/$route.bvh" -o "$w/$route.npz" --resample_fps "$fps" "${threads[@]}" 2>> "$w/log"
-    "$mdvae" evaluate --gt "$clip" --pred "$w/$route.npz" -o "$w/$route" "${threads[@]}" > /dev/null 2>> "$w/log"
-    echo "$rig,$take,$route re-imported,$(mpjpe_of "$w/$route.csv" "exported motion")" >> "$csv.tmp"
+    "$mdvae" import-bvh "$w/$route.bvh" -o "$w/$route.npz" --resample_fps "$fps" "${threads[@]}" 2>> "$w/log" || return 1
+    "$mdvae" evaluate --gt "$clip" --pred "$w/$route.npz" -o "$w/$route" "${threads[@]}" > /dev/null 2>> "$w/log" || return 1
+    echo "$rig,$take,$route re-imported,$(mpjpe_of "$w/$route.csv" "exported motion")" >> "$w/rows.csv"
   done
-  echo "measure-rig-export: $rig $take done" >&2
-done < <(tail -n +2 "$manifest")
+}
+
+csv="$out/rig-export.csv"
+echo "rig,take,route,mpjpe_mm" > "$csv.tmp"
+# One rig per source folder: "rig take source" lines of the test takes that have a noisy clip.
+listing=$(awk -F, 'NR > 1 && $7 == "test" { n = split($2, d, "/"); print d[n - 2] "/" d[n - 1], $1, $2 }' "$manifest")
+for rig in $(echo "$listing" | cut -d' ' -f1 | sort -u); do
+  mapfile -t takes < <(echo "$listing" | awk -v r="$rig" '$1 == r { print $2 " " $3 }' |
+    while read -r t s; do [[ -f "$noisy/$t.npz" ]] && echo "$t $s"; done)
+  count=${#takes[@]}
+  (( count > 0 )) || continue
+  picks=$(( count < per_rig ? count : per_rig ))
+  for (( i = 0; i < picks; i++ )); do
+    read -r take source <<< "${takes[$(( i * count / picks ))]}"
+    if measure_clip "$rig" "$take" "$source"; then
+      cat "$out/work/$take/rows.csv" >> "$csv.tmp"
+      echo "measure-rig-export: $rig $take done" >&2
+    else
+      echo "measure-rig-export: $rig $take failed (see $out/work/$take/log); skipped" >&2
+    fi
+  done
+done
 mv "$csv.tmp" "$csv"
 
 /usr/bin/python3 - "$csv" "$out/summary.md" <<'EOF'
