@@ -423,7 +423,30 @@ BvhClip SequenceToRigBvh(const MotionSequence& seq_in, const BodySkeleton& skele
       }
       position[j] = x;
       Eigen::Matrix3d wanted = parent_global;  // unmapped: rest rotation
-      if (body_of[j] >= 0) {
+      if (p < 0 && body_of[j] < 0 && driving[j].size() >= 2) {
+        // An unmapped root that carries several mapped joints (the Daz-friendly CMU rig's
+        // `hip`, above the thighs and the abdomen) turns with the body's pelvis: held at its
+        // rest rotation, a body that turns round would get its left and right hips swapped.
+        // Its position and rotation depend on each other; two rounds settle them (the final
+        // translation comes from ShiftRootOntoMappedJoints anyway).
+        const Eigen::Matrix3d reference = rig_from_world * body.global[0] * standing.transpose() * axes.to_world;
+        for (int round = 0; round < 2; ++round) {
+          std::vector<Eigen::Vector3d> bones;
+          for (const auto& t : driving[j]) bones.push_back(target(t.rig_joint) - x);
+          wanted = DrivenRotation(reference, driving[j], bones);
+          Eigen::Vector3d placed = Eigen::Vector3d::Zero();
+          for (const auto& t : driving[j]) placed += target(t.rig_joint) - wanted * t.rest_vector;
+          placed /= static_cast<double>(driving[j].size());
+          for (size_t c = 0; c < joint.channels.size(); ++c) {
+            const BvhChannel ch = joint.channels[c];
+            if (IsPositionChannel(ch)) {
+              out.frames(f, col + c) = placed[BvhChannelAxis(ch)];
+              x[BvhChannelAxis(ch)] = placed[BvhChannelAxis(ch)];
+            }
+          }
+        }
+        position[j] = x;
+      } else if (body_of[j] >= 0) {
         const Eigen::Matrix3d reference =
             rig_from_world * body.global[body_of[j]] * standing.transpose() * axes.to_world;
         std::vector<Eigen::Vector3d> bones;

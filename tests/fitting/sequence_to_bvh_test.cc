@@ -13,6 +13,8 @@
 #include "bvh/bvh_writer.h"
 #include "common/error.h"
 #include "fitting/bvh_retargeter.h"
+#include "common/atomic_file.h"
+#include "fitting/joint_map.h"
 #include "bodyfit/fit_targets.h"
 #include "smpl/joint_names.h"
 #include "smpl/open_body.h"
@@ -312,6 +314,40 @@ TEST(SequenceToRigBvh, DrivesTheBandaiRigAndImportsBack) {
   const RetargetResult r = RetargetBvh(out, "exported.bvh", s, options);
   EXPECT_EQ(r.joint_map_name, "bandai");
   EXPECT_LT(r.mean_residual, 0.02);
+}
+
+// A rig whose root is not mapped but carries the hips and the spine (as the Daz-friendly CMU
+// rig's `hip` does): the body's own skeleton with a map that leaves the pelvis out. Turned
+// round, the body must not get its hips swapped: the root turns with the body's pelvis.
+TEST(SequenceToRigBvh, AnUnmappedRootAboveTheHipsTurnsWithThePelvis) {
+  const BodySkeleton& s = OpenSkeleton();
+  MotionSequence seq = TestSequence(12, 30.0);
+  for (int f = 0; f < 12; ++f) {
+    Eigen::Vector3d aa(seq.root_orient[f][0].item<double>(), seq.root_orient[f][1].item<double>(),
+                       seq.root_orient[f][2].item<double>());
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(M_PI * f / 11.0, Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(aa.norm(), aa.normalized()).toRotationMatrix();
+    const Eigen::AngleAxisd turned(r);
+    for (int k = 0; k < 3; ++k) seq.root_orient[f][k] = turned.angle() * turned.axis()[k];
+  }
+  const BvhClip rig = SequenceToBodyBvh(seq, s);
+  JointMap map;
+  map.name = "no_pelvis";
+  for (int j = 1; j < 22; ++j) map.entries.push_back({SmplJointNames()[j], SmplJointNames()[j], 1.0});
+  const std::string map_path = testing::TempDir() + "/no_pelvis.json";
+  WriteFileAtomically(map_path, JointMapToJson(map));
+  RigExportOptions options;
+  options.joint_map_path = map_path;
+  const BvhClip out = SequenceToRigBvh(seq, s, rig, "rig.bvh", options);
+  const auto fk = WorldFk(out, 0.01);
+  for (int f = 0; f < 12; ++f) {
+    const Eigen::Matrix3Xd body = BodyJoints(s, seq, f);
+    for (int j : {smpl_joint::kLHip, smpl_joint::kRHip, smpl_joint::kLAnkle, smpl_joint::kRAnkle}) {
+      // Within 0.3 mm (the rotation fit's weak prior toward the pelvis's own rotation); held at
+      // rest, the root left the turned body's hips up to a hip width (~0.2 m) off.
+      EXPECT_LT((fk[f].col(out.JointIndex(SmplJointNames()[j])) - body.col(j)).norm(), 1e-3) << f << " " << j;
+    }
+  }
 }
 
 // What a studio gets back: a take imported, written on its own rig and imported
