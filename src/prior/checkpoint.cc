@@ -55,6 +55,7 @@ void SaveCheckpoint(const std::string& path, MotionDvae& model, const Adamax* op
   npz.Set("data/seed", Scalar64(progress.seed));
   npz.Set("data/num_windows", Scalar64(progress.num_windows));
   npz.Set("best_val_loss", ScalarF64(progress.best_val_loss));
+  npz.Set("best_val_kl_weight", ScalarF64(progress.best_val_kl_weight));
   npz.Set("train/sums", torch::tensor(progress.epoch_sums.empty() ? std::vector<double>{}
                                                                    : progress.epoch_sums,
                                       torch::kFloat64));
@@ -135,6 +136,9 @@ void LoadCheckpoint(const std::string& path, MotionDvae& model, Adamax* optimize
     p.seed = GetInt(npz, "data/seed");
     p.num_windows = GetInt(npz, "data/num_windows");
     p.best_val_loss = npz.Get("best_val_loss").ScalarAsDouble(path + ": 'best_val_loss'");
+    if (npz.Has("best_val_kl_weight")) {
+      p.best_val_kl_weight = npz.Get("best_val_kl_weight").ScalarAsDouble(path + ": 'best_val_kl_weight'");
+    }
     const auto sums = npz.Tensor("train/sums").to(torch::kFloat64).contiguous();
     p.epoch_sums.assign(sums.data_ptr<double>(), sums.data_ptr<double>() + sums.numel());
     p.epoch_seconds = npz.Get("train/seconds").ScalarAsDouble(path + ": 'train/seconds'");

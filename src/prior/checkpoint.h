@@ -8,6 +8,8 @@
 //                                          from a generator seeded with seed + e
 //   train/sums, train/seconds              partial sums of the epoch in progress
 //   best_val_loss                          best validation loss so far (float64)
+//   best_val_kl_weight                     the KL weight that loss was measured with (float64;
+//                                          absent in older files: read as 1, the default)
 //   config                                 the DvaeConfig JSON (0-d unicode)
 // Files are written atomically (WriteNpz). Loading checks everything before it
 // changes the model, so a refused checkpoint leaves the model untouched.
@@ -35,6 +37,9 @@ struct TrainingProgress {
   int64_t seed = 0;        // data order and sampling seed
   int64_t num_windows = 0; // training windows the run was started on
   double best_val_loss = std::numeric_limits<double>::infinity();
+  // The validation loss weights the KL term with the run's final KL weight; a loss measured with
+  // another weight is not comparable, so the trainer starts the best anew when it changes.
+  double best_val_kl_weight = 1.0;
   std::vector<double> epoch_sums;  // running sums of the epoch in progress (trainer-defined)
   double epoch_seconds = 0.0;      // wall time spent in the epoch in progress
 };

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "common/atomic_file.h"
@@ -254,12 +255,21 @@ TrainingProgress Trainer::ResumeOrStart(const torch::Tensor& train) {
                                                       static_cast<uint64_t>(p.step) * 31ull + rank());
     }
     if (is_main()) LOG(INFO) << "resuming " << latest.string() << " at epoch " << p.epoch << " batch " << p.batch;
+    if (p.best_val_kl_weight != options_.kl_max) {
+      // Another objective: its losses would never beat (or always beat) the old best.
+      if (is_main()) {
+        LOG(INFO) << "the validation objective changed (KL weight " << p.best_val_kl_weight << " -> "
+                  << options_.kl_max << "): best.npz is chosen anew from here";
+      }
+      p.best_val_loss = std::numeric_limits<double>::infinity();
+    }
   } else {
     if (options_.resume && is_main()) LOG(INFO) << latest.string() << " not found; starting a new run";
     // Every rank derives the same statistics from rank 0's copy (broadcast below).
     model_->SetStateStatistics(ComputeStateStatistics(train));
     if (dist_) dist_->Broadcast(model_->buffers());
   }
+  p.best_val_kl_weight = options_.kl_max;
   if (p.epoch_sums.size() != kNumSums) p.epoch_sums.assign(kNumSums, 0.0);
   if (is_main()) {
     std::filesystem::create_directories(options_.run_dir);

@@ -39,6 +39,7 @@ TrainingProgress SomeProgress() {
   p.seed = 9;
   p.num_windows = 123;
   p.best_val_loss = 12.5;
+  p.best_val_kl_weight = 4.0;
   p.epoch_sums = {1, 2, 3, 4, 5};
   p.epoch_seconds = 6.25;
   return p;
@@ -83,6 +84,7 @@ TEST(CheckpointTest, RoundTripRestoresWeightsOptimiserGeneratorAndProgress) {
   EXPECT_EQ(p.seed, 9);
   EXPECT_EQ(p.num_windows, 123);
   EXPECT_EQ(p.best_val_loss, 12.5);
+  EXPECT_EQ(p.best_val_kl_weight, 4.0);
   EXPECT_EQ(p.epoch_sums, (std::vector<double>{1, 2, 3, 4, 5}));
   EXPECT_EQ(p.epoch_seconds, 6.25);
 }
@@ -97,7 +99,7 @@ TEST(CheckpointTest, KeysAreTheDocumentedOnes) {
                           "optim/decoder.lstm.weight_ih/exp_avg",
                           "optim/decoder.lstm.weight_ih/exp_inf", "optim/decoder.lstm.weight_ih/step",
                           "rng/torch", "epoch", "batch", "step", "data/seed", "data/num_windows",
-                          "best_val_loss", "train/sums", "train/seconds", "config"}) {
+                          "best_val_loss", "best_val_kl_weight", "train/sums", "train/seconds", "config"}) {
     EXPECT_TRUE(npz.Has(key)) << key;
   }
   EXPECT_EQ(npz.Get("rng/torch").dtype, DType::kUInt8);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "io/npz.h"
 #include "motion/mirror_state.h"
 #include "motion/motion_state.h"
 #include "motion/motion_test_helpers.h"
@@ -231,6 +232,30 @@ TEST_F(TrainerTest, WritesMetricsWithTheScaledScheduleAndCheckpoints) {
   EXPECT_EQ(ErrorOf([&] { other.Train(Windows(21, 1), Windows(5, 2)); }),
             dir + "/checkpoint.npz: was trained on 20 windows but the data gives 21 (exact resume "
                   "needs the same data)");
+}
+
+TEST_F(TrainerTest, ResumingWithAnotherKlWeightChoosesTheBestCheckpointAnew) {
+  const std::string dir = testing::TempDir() + "/beta";
+  std::filesystem::remove_all(dir);
+  TrainerOptions o = Options(dir);
+  o.kl_anneal_epochs_of_200 = 0;
+  DvaeConfig c = Config();
+  c.epochs = 2;
+  Trainer(c, o).Train(Windows(20, 1), Windows(5, 2));
+  const auto step_of = [](const std::string& path) {
+    return static_cast<int64_t>(ReadNpz(path).Get("step").ScalarAsDouble(path));
+  };
+  ASSERT_EQ(step_of(dir + "/best.npz"), step_of(dir + "/checkpoint.npz"));
+  // One more epoch with the KL counted four times: its validation loss is on another scale, so
+  // it is the best of the new objective whatever the old best was.
+  o.resume = true;
+  o.kl_max = 4.0;
+  c.epochs = 3;
+  const TrainResult r = Trainer(c, o).Train(Windows(20, 1), Windows(5, 2));
+  ASSERT_EQ(r.epochs.size(), 1u);
+  EXPECT_EQ(step_of(dir + "/best.npz"), step_of(dir + "/checkpoint.npz"));
+  EXPECT_EQ(ReadNpz(dir + "/best.npz").Get("best_val_kl_weight").ScalarAsDouble("best"), 4.0);
+  EXPECT_EQ(r.progress.best_val_loss, r.epochs[0].val_total);
 }
 
 TEST_F(TrainerTest, StopRequestSavesAndReturns) {
