@@ -68,8 +68,8 @@ mdvae_module(filters DEPS mdvae_motion)
 mdvae_module(denoise DEPS mdvae_fitting mdvae_eval mdvae_prior mdvae_motion mdvae_smpl mdvae_nn mdvae_config
              mdvae_kernels mdvae_runtime Ceres::ceres)
 # study/ runs accuracy-versus-speed studies: denoise modes and the classical baselines on the
-# same seeded noisy clips, scored as `mdvae evaluate` scores them.
-mdvae_module(study DEPS mdvae_denoise mdvae_eval mdvae_filters mdvae_prior)
+# same seeded noisy clips, scored as `mdvae evaluate` scores them; its HTML report is a viewer page.
+mdvae_module(study DEPS mdvae_denoise mdvae_eval mdvae_filters mdvae_prior mdvae_view)
 
 # view/ writes the self-contained HTML motion viewer (docs/viewer.md). The page inlines
 # three.js (third_party/three/) and the viewer's own script and style, embedded at build time.
@@ -121,7 +121,12 @@ if(MDVAE_BUILD_TESTS)
   add_test(NAME view.chromium
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/web/run_view_test.sh $<TARGET_FILE:mdvae>
                    ${PROJECT_BINARY_DIR}/web-tests)
-  set_tests_properties(view.chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+  set_tests_properties(view.chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 RESOURCE_LOCK web-tests)
+  # A tiny study's report.html in headless chromium (tables, plots, the viewer of its clips).
+  add_test(NAME study.chromium
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/web/run_study_report_test.sh $<TARGET_FILE:mdvae>
+                   ${PROJECT_BINARY_DIR}/web-tests)
+  set_tests_properties(study.chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RESOURCE_LOCK web-tests)
 endif()
 
 if(MDVAE_BUILD_PYTHON)

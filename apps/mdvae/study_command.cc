@@ -22,6 +22,10 @@ DEFINE_string(methods, "noisy,regression,baselines",
 DEFINE_int32(max_clips, 0, "study: score only the first N clips of the split (0: all)");
 DEFINE_int32(study_tune_clips, 0, "study: tune on N clips spread over the tuning split (0: all)");
 DEFINE_int32(study_seed, 3000, "study: seed base of the noisy clips (3000: scripts/make-noisy-corpus.sh's files)");
+DEFINE_int32(study_view_clips, 2,
+             "study: clips per protocol shown in report.html's 3D viewer, spread over the scored clips (0: no "
+             "viewer)");
+DEFINE_int32(study_view_max_frames, 300, "study: report.html shows each viewed clip's first N frames");
 DEFINE_int32(study_max_new_cells, 0,
              "study: stop after computing this many clip x method cells (0: no limit); rerun to continue");
 // `corrupt`'s protocol flags (corrupt_command.cc), `evaluate`'s contact thresholds
@@ -121,6 +125,8 @@ MDVAE_COMMAND(study, "study",
   o.denoise.finetune_clip.learning_rate = FLAGS_finetune_clip_lr;
   o.denoise.export_fit = ExportFitOptionsFromFlags();
   o.progress = FLAGS_progress;
+  o.report.view_clips = FLAGS_study_view_clips;
+  o.report.view_max_frames = FLAGS_study_view_max_frames;
   o.Validate();
   o.body_path = BodyPathFromFlags();
 

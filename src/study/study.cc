@@ -24,6 +24,7 @@
 #include "study/baseline_tuning.h"
 #include "study/study_cell.h"
 #include "study/study_clips.h"
+#include "study/study_html_report.h"
 #include "study/study_report.h"
 
 namespace mdvae {
@@ -266,7 +267,7 @@ StudyCell ComputeCell(const StudyOptions& o, const StudyMethod& m, const Baselin
   std::string pred = clip;
   double cpu_s = NAN;
   if (m.kind != StudyMethodKind::kNoisyInput) {
-    pred = (fs::path(o.study_dir) / "predictions" / protocol / m.name / (take + ".npz")).string();
+    pred = StudyPredictionPath(o.study_dir, protocol, m.name, take);
     cpu_s = Predict(o, m, params, clip, pred, res);
   }
   torch::NoGradGuard no_grad;
@@ -350,6 +351,10 @@ void StudyOptions::Validate() const {
   if (protocols.empty()) throw Error("--protocols", "no protocol given");
   if (split == tune_split) throw MakeError("--split", "the scored split and the tuning split are both '", split, "'");
   if (max_clips < 0 || tune_clips < 0 || max_new_cells < 0) throw Error("--max_clips", "counts must be >= 0");
+  if (report.view_clips < 0) throw MakeError("--study_view_clips", "must be >= 0, got ", report.view_clips);
+  if (report.view_max_frames < 1) {
+    throw MakeError("--study_view_max_frames", "must be >= 1, got ", report.view_max_frames);
+  }
   if (!(fps > 0)) throw MakeError("--corrupt_fps", "must be > 0, got ", fps);
   if (NeedsModel(methods) && model_dir.empty()) throw Error("--model", "the denoise methods need a denoiser folder");
   ValidateNoiseOptions(noise);
@@ -430,7 +435,11 @@ void RunStudy(const StudyOptions& o, StudySummary* summary, std::ostream& log) {
     }
   }
   bar.Finish("");
-  if (!summary->stopped_early) summary->reports = WriteStudyReports(o.study_dir, cells, tuning, Heading(o, clips));
+  if (!summary->stopped_early) {
+    const std::string heading = Heading(o, clips);
+    summary->reports = WriteStudyReports(o.study_dir, cells, tuning, heading);
+    summary->reports.push_back(WriteStudyHtmlReport(o.study_dir, o.split, cells, tuning, heading, o.report, log));
+  }
   summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

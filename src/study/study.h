@@ -6,7 +6,9 @@
 //   TuneBaselines   each baseline's grid on the tuning split (study/baseline_tuning.h), cached
 //   RunCells        protocol x clip x method; each cell's prediction and scores cached
 //                   (study/study_cell.h), so a killed study resumes where it stopped
-//   WriteReports    study.csv, summary.md, tuning.csv, SVG plots (study/study_report.h)
+//   WriteReports    study.csv, summary.md, tuning.csv, SVG plots (study/study_report.h) and
+//                   report.html, the tables, plots and a 3D viewer of chosen clips in one page
+//                   (study/study_html_report.h)
 // Folder layout (docs/study.md): STUDY_DIR/clips/<split>/<protocol>/<take>.npz,
 // STUDY_DIR/tuning/<protocol>/<baseline>.csv, STUDY_DIR/predictions/<protocol>/<method>/<take>.npz,
 // STUDY_DIR/cells/<protocol>/<method>/<take>.csv and the reports at the top.
@@ -22,6 +24,7 @@
 #include "denoise/denoise_options.h"
 #include "eval/foot_skating.h"
 #include "eval/noise_protocols.h"
+#include "study/study_html_report.h"
 #include "study/study_method.h"
 
 namespace mdvae {
@@ -44,9 +47,11 @@ struct StudyOptions {
   DenoiseOptions denoise;     // the denoise methods' settings; mode and budget set per method
   FootContactOptions contact;
   bool progress = true;       // progress bar with ETA on stderr
+  StudyHtmlReportOptions report;  // report.html's viewer: how many clips, how many frames each
 
   // Throws mdvae::Error("<flag-like name>: ...") for missing folders, no method or protocol,
-  // the tuning split equal to the scored split, or bad counts.
+  // the tuning split equal to the scored split, or bad counts (report.view_clips < 0 and
+  // report.view_max_frames < 1 among them).
   void Validate() const;
 };
 

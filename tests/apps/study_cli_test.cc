@@ -1,13 +1,17 @@
 // `mdvae study` end to end on a tiny dataset cut from the committed sample's ground truth:
-// its numbers are evaluate's, a limited run resumes from its cache to the same CSV, and a
-// corrupt take is one line and skipped.
+// its numbers are evaluate's, a limited run resumes from its cache to the same CSV, a corrupt
+// take is one line and skipped, and report.html holds the summary's values, the plots and the
+// chosen clips' sequences.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "apps/cli_runner.h"
 #include "common/atomic_file.h"
@@ -209,6 +213,88 @@ TEST(StudyCli, ACorruptTakeIsOneLineAndTheRestIsScored) {
   const auto rows = ReadStudyCsv(out + "/study.csv");
   ASSERT_EQ(rows.size(), 2u);
   for (const auto& row : rows) EXPECT_EQ(row.at("clip"), "tb");
+}
+
+// The viewer's data block of a page (view/viewer_page.cc writes it as JSON in a script tag).
+nlohmann::json StudyViewerData(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"mdvae-viewer-data\">";
+  const size_t begin = html.find(open);
+  if (begin == std::string::npos) return nullptr;
+  const size_t end = html.find("</script>", begin);
+  return nlohmann::json::parse(html.substr(begin + open.size(), end - begin - open.size()));
+}
+
+// summary.md's rows of the means tables, as the cells of the HTML table print them.
+std::vector<std::string> SummaryRowsAsHtml(const std::string& summary_md) {
+  std::vector<std::string> rows;
+  std::istringstream in(summary_md);
+  bool in_means = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("## ", 0) == 0) in_means = line.find("Baselines tuned") == std::string::npos;
+    if (!in_means || line.rfind("| ", 0) != 0 || line.rfind("| method", 0) == 0) continue;
+    std::string html = "<tr>", cell;
+    std::istringstream fields(line.substr(2));
+    while (std::getline(fields, cell, '|')) {
+      const size_t b = cell.find_first_not_of(' '), e = cell.find_last_not_of(' ');
+      html += "<td>" + (b == std::string::npos ? std::string() : cell.substr(b, e - b + 1)) + "</td>";
+    }
+    rows.push_back(html + "</tr>");
+  }
+  return rows;
+}
+
+TEST(StudyCli, TheHtmlReportHoldsTheTablePlotsAndChosenClips) {
+  const std::string data = StudyTinyDataset(), out = TempDir() + "/study";
+  const std::vector<std::string> common = {"study", "--data", data, "-o", out, "--protocols",
+                                           "joints-gaussian,estimator", "--methods", "noisy,regression,gaussian",
+                                           "--model", "data/models/default", "--threads", "1", "--progress=false"};
+  std::vector<std::string> args = common;
+  args.insert(args.end(), {"--study_view_clips", "1", "--study_view_max_frames", "40"});
+  const CliResult r = RunMdvae(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("study: wrote " + out + "/report.html"), std::string::npos) << r.out;
+  const std::string html = ReadFileToString(out + "/report.html");
+  // Every means row of summary.md (2 protocols x 3 methods), with the same printed values.
+  const std::vector<std::string> rows = SummaryRowsAsHtml(ReadFileToString(out + "/summary.md"));
+  ASSERT_EQ(rows.size(), 6u);
+  std::string unmarked = html;  // the Pareto rows carry a class
+  const std::string pareto = "<tr class=\"mdvae-pareto\">";
+  for (size_t at; (at = unmarked.find(pareto)) != std::string::npos;) unmarked.replace(at, pareto.size(), "<tr>");
+  EXPECT_NE(html.find(pareto), std::string::npos);
+  for (const std::string& row : rows) EXPECT_NE(unmarked.find(row), std::string::npos) << row;
+  EXPECT_NE(html.find("mdvae-tuning-table"), std::string::npos);
+  // The four plots, inline (no XML declaration inside the page).
+  size_t svgs = 0;
+  for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
+  EXPECT_GE(svgs, 4u);
+  EXPECT_NE(html.find("MPJPE against run time"), std::string::npos);
+  EXPECT_EQ(html.find("<?xml"), std::string::npos);
+  // The viewer: one clip per protocol (the first of the two test takes), ground truth, noisy
+  // input and both methods, cut to 40 of the 45 frames, measured against the ground truth.
+  const nlohmann::json viewer = StudyViewerData(html);
+  ASSERT_TRUE(viewer.is_object());
+  ASSERT_EQ(viewer["clips"].size(), 2u);
+  EXPECT_EQ(viewer["clips"][0]["name"], "joints-gaussian / tb");
+  EXPECT_EQ(viewer["clips"][1]["name"], "estimator / tb");
+  for (const auto& clip : viewer["clips"]) {
+    std::set<std::string> labels;
+    for (const auto& s : clip["sequences"]) {
+      labels.insert(s["label"].get<std::string>());
+      EXPECT_EQ(s["frames"], 40) << s["label"];
+      EXPECT_EQ(s["noise_variance"].is_null(), s["label"] != "regression") << s["label"];
+    }
+    EXPECT_EQ(labels, (std::set<std::string>{"ground truth", "noisy input", "regression", "gaussian"}));
+    EXPECT_EQ(clip["sequences"][clip["reference"].get<int>()]["label"], "ground truth");
+  }
+  // Without a viewer the page keeps the tables and plots; every cell comes from the cache.
+  args = common;
+  args.insert(args.end(), {"--study_view_clips", "0"});
+  ASSERT_EQ(RunMdvae(args).exit_code, 0);
+  const std::string plain = ReadFileToString(out + "/report.html");
+  EXPECT_TRUE(StudyViewerData(plain).is_null());
+  EXPECT_NE(plain.find("mdvae-study-table"), std::string::npos);
+  EXPECT_NE(plain.find("<svg"), std::string::npos);
+  EXPECT_LT(plain.size(), html.size());
 }
 
 TEST(StudyCli, RefusesToTuneOnTheScoredSplit) {
