@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "eval/noise_protocols.h"
 #include "study/study_clips.h"
+#include "study/study_report.h"
 #include "study/svg_plot.h"
 #include "view/clip_from_files.h"
 
@@ -17,24 +18,6 @@ namespace mdvae {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The summary's number formats (study_report.cc), so the two reports print the same values.
-std::string HtmlFixed(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
-std::string HtmlMillis(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
 
 // The markdown heading as HTML: "# ..." lines dropped (the page has its title), `code` kept.
 std::string HeadingHtml(const std::string& markdown) {
@@ -173,10 +156,10 @@ std::vector<std::string> StudyHtmlSections(const std::vector<StudyMean>& means, 
       const StudyCell& c = m.mean;
       const bool on_front = std::find(front.begin(), front.end(), i) != front.end();
       std::string row = Cells({XmlEscape(m.method), XmlEscape(m.params), std::to_string(m.clips),
-                               HtmlFixed(c.mpjpe_mm, 1), HtmlFixed(c.obs_mpjpe_mm, 1), HtmlFixed(c.pa_mpjpe_mm, 1),
-                               HtmlFixed(c.v2v_mm, 1), HtmlFixed(c.accel_err_m_s2, 2), HtmlFixed(c.accel_m_s2, 2),
-                               HtmlFixed(c.gt_accel_m_s2, 2), HtmlFixed(c.skate_m_s, 3),
-                               HtmlMillis(c.wall_ms_per_frame), HtmlMillis(c.cpu_ms_per_frame), on_front ? "yes" : ""},
+                               StudyFixed(c.mpjpe_mm, 1), StudyFixed(c.obs_mpjpe_mm, 1), StudyFixed(c.pa_mpjpe_mm, 1),
+                               StudyFixed(c.v2v_mm, 1), StudyFixed(c.accel_err_m_s2, 2), StudyFixed(c.accel_m_s2, 2),
+                               StudyFixed(c.gt_accel_m_s2, 2), StudyFixed(c.skate_m_s, 3),
+                               StudyMillis(c.wall_ms_per_frame), StudyMillis(c.cpu_ms_per_frame), on_front ? "yes" : ""},
                               "td");
       if (on_front) row.replace(0, 4, "<tr class=\"mdvae-pareto\">");
       s += row;
@@ -196,7 +179,7 @@ std::vector<std::string> StudyHtmlSections(const std::vector<StudyMean>& means, 
     for (const TuningRow& r : tuning) {
       const std::string b = r.chosen ? "<b>" : "", e = r.chosen ? "</b>" : "";
       s += Cells({XmlEscape(r.protocol), XmlEscape(r.method), b + XmlEscape(r.params) + e,
-                  b + HtmlFixed(r.val_mpjpe_mm, 2) + e, std::to_string(r.clips)},
+                  b + StudyFixed(r.val_mpjpe_mm, 2) + e, std::to_string(r.clips)},
                  "td");
     }
     sections.push_back(s + "</table>\n</details>");

@@ -13,24 +13,6 @@
 namespace mdvae {
 namespace {
 
-std::string Fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
-// Wall time per frame with enough digits for the fast baselines (0.004 ms) and the slow modes.
-std::string Millis(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
-
 std::vector<std::string> Protocols(const std::vector<StudyMean>& means) {
   std::vector<std::string> out;
   for (const StudyMean& m : means) {
@@ -56,6 +38,23 @@ std::vector<size_t> OfProtocol(const std::vector<StudyMean>& means, const std::s
 }
 
 }  // namespace
+
+std::string StudyFixed(double v, int digits) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+std::string StudyMillis(double v) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
 
 std::vector<StudyMean> MeanCells(const std::vector<StudyCell>& cells) {
   std::vector<StudyMean> means;
@@ -123,10 +122,10 @@ std::string FormatStudySummary(const std::vector<StudyMean>& means, const std::v
       const StudyCell& c = m.mean;
       const bool on_front = std::find(front.begin(), front.end(), i) != front.end();
       s << "| " << m.method << " | " << (m.params.empty() ? "" : m.params) << " | " << m.clips << " | "
-        << Fixed(c.mpjpe_mm, 1) << " | " << Fixed(c.obs_mpjpe_mm, 1) << " | " << Fixed(c.pa_mpjpe_mm, 1) << " | "
-        << Fixed(c.v2v_mm, 1) << " | " << Fixed(c.accel_err_m_s2, 2) << " | " << Fixed(c.accel_m_s2, 2) << " | "
-        << Fixed(c.gt_accel_m_s2, 2) << " | " << Fixed(c.skate_m_s, 3) << " | " << Millis(c.wall_ms_per_frame)
-        << " | " << Millis(c.cpu_ms_per_frame) << " | " << (on_front ? "yes" : "") << " |\n";
+        << StudyFixed(c.mpjpe_mm, 1) << " | " << StudyFixed(c.obs_mpjpe_mm, 1) << " | " << StudyFixed(c.pa_mpjpe_mm, 1) << " | "
+        << StudyFixed(c.v2v_mm, 1) << " | " << StudyFixed(c.accel_err_m_s2, 2) << " | " << StudyFixed(c.accel_m_s2, 2) << " | "
+        << StudyFixed(c.gt_accel_m_s2, 2) << " | " << StudyFixed(c.skate_m_s, 3) << " | " << StudyMillis(c.wall_ms_per_frame)
+        << " | " << StudyMillis(c.cpu_ms_per_frame) << " | " << (on_front ? "yes" : "") << " |\n";
     }
   }
   if (!tuning.empty()) {
@@ -136,7 +135,7 @@ std::string FormatStudySummary(const std::vector<StudyMean>& means, const std::v
     for (const TuningRow& r : tuning) {
       const std::string b = r.chosen ? "**" : "";
       s << "| " << r.protocol << " | " << r.method << " | " << b << r.params << b << " | " << b
-        << Fixed(r.val_mpjpe_mm, 2) << b << " | " << r.clips << " |\n";
+        << StudyFixed(r.val_mpjpe_mm, 2) << b << " | " << r.clips << " |\n";
     }
   }
   return s.str();

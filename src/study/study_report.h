@@ -24,6 +24,12 @@ struct StudyMean {
 // One per (protocol, method), in first-seen order.
 std::vector<StudyMean> MeanCells(const std::vector<StudyCell>& cells);
 
+// The summary's number formats, shared by every report so that they print the same values:
+// `digits` after the point, and wall time per frame with 3 significant digits (enough for the
+// fast baselines' 0.004 ms and the slow modes); "n/a" for NaN.
+std::string StudyFixed(double v, int digits);
+std::string StudyMillis(double v);
+
 // StudyCsvHeader() then one StudyCsvRow per cell, newline-terminated.
 std::string FormatStudyCsv(const std::vector<StudyCell>& cells);
 

@@ -9,28 +9,13 @@ cd "$(dirname "$0")/../.."
 MDVAE=$1
 WORK=$2
 SHOT=${3:-$WORK/study-report.png}
-CHROMIUM=${MDVAE_CHROMIUM:-/usr/bin/chromium}
-if [ ! -x "$CHROMIUM" ]; then
-  echo "study.chromium: $CHROMIUM not found (scripts/install-deps.sh installs chromium); skipped"
-  exit 77
-fi
-if ! command -v node > /dev/null || ! command -v npm > /dev/null ||
-   [ "$(node -p 'process.versions.node.split(".")[0]')" -lt 20 ]; then
-  echo "study.chromium: node >= 20 and npm are needed (playwright-core); skipped"
-  exit 77
-fi
+TEST_NAME=study.chromium
+# shellcheck source=tests/web/browser_test_setup.sh
+source tests/web/browser_test_setup.sh
 PYTHON=${MDVAE_PYTHON:-/usr/bin/python3}
 if ! "$PYTHON" -c 'import numpy' 2> /dev/null; then
   echo "study.chromium: $PYTHON with numpy is needed to cut the tiny dataset; skipped"
   exit 77
-fi
-mkdir -p "$WORK"
-lock_sum=$(sha256sum tests/web/package-lock.json | cut -d' ' -f1)
-if [ "$(cat "$WORK/npm-ci.done" 2>/dev/null)" != "$lock_sum" ]; then
-  cp tests/web/package.json tests/web/package-lock.json "$WORK/"
-  (cd "$WORK" && npm ci --no-audit --no-fund --ignore-scripts > npm-ci.log 2>&1) ||
-    { cat "$WORK/npm-ci.log"; exit 1; }
-  echo "$lock_sum" > "$WORK/npm-ci.done"
 fi
 data=$WORK/study-data
 rm -rf "$data" "$WORK/study"

@@ -7,74 +7,16 @@
 // background) in its colour. Writes a screenshot of the page.
 //
 //   node study_report_chromium_test.mjs NODE_MODULES_DIR REPORT.html SCREENSHOT.png
-import { createRequire } from 'node:module';
 import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
 
+import { Checks, close, hexToRgb, jointPixels, openViewerPage as open, withChromium } from './chromium_harness.mjs';
+
 const [modulesDir, reportPage, screenshotPath] = process.argv.slice(2);
-const { chromium } = createRequire(path.join(path.resolve(modulesDir), 'node_modules') + '/')('playwright-core');
+const checks = new Checks();
+const check = checks.check.bind(checks);
 
-let failures = 0;
-function check(ok, what, detail) {
-  console.log((ok ? 'ok   ' : 'FAIL ') + what + (detail === undefined ? '' : ': ' + detail));
-  if (!ok) failures += 1;
-}
-const hexToRgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
-const close = (a, b, tolerance) => a.every((v, i) => Math.abs(v - b[i]) <= tolerance);
-
-// Opens `file`; returns {page, problems}: page errors, console errors, requests beyond the file.
-async function open(context, file, startTimeoutMs = 15000) {
-  const page = await context.newPage();
-  const problems = [];
-  page.on('pageerror', (e) => problems.push('page error: ' + e.message));
-  page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
-  const url = 'file://' + path.resolve(file);
-  await page.route('**/*', (route) => {
-    if (route.request().url() === url) return route.continue();
-    problems.push('request: ' + route.request().url());
-    return route.abort();
-  });
-  await page.goto(url);
-  try {
-    await page.waitForFunction(() => window.mdvaeViewer !== undefined, null, { timeout: startTimeoutMs });
-  } catch (e) {
-    throw new Error(file + ': the viewer did not start (' + (problems.join(' | ') || e.message) + ')');
-  }
-  return { page, problems };
-}
-
-// The canvas's RGB at each joint's projected screen position (view_chromium_test.mjs's probe).
-async function jointPixels(page) {
-  return page.evaluate(() => {
-    const viewer = window.mdvaeViewer;
-    viewer.render();
-    const canvas = document.querySelector('.mdvae-stage canvas');
-    const rect = canvas.getBoundingClientRect();
-    const copy = document.createElement('canvas');
-    copy.width = canvas.width;
-    copy.height = canvas.height;
-    const ctx = copy.getContext('2d');
-    ctx.drawImage(canvas, 0, 0);
-    return viewer.projectedJoints().map((j) => {
-      const px = Math.floor(((j.x - rect.left) / rect.width) * canvas.width);
-      const py = Math.floor(((j.y - rect.top) / rect.height) * canvas.height);
-      return { ...j, rgb: Array.from(ctx.getImageData(px, py, 1, 1).data.slice(0, 3)) };
-    });
-  });
-}
-
-const started = Date.now();
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'mdvae-chromium-'));
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath: process.env.MDVAE_CHROMIUM || '/usr/bin/chromium',
-  headless: true,
-  viewport: { width: 1280, height: 900 },
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-         '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update',
-         '--disable-sync'],
-});
-try {
+await withChromium(modulesDir, { width: 1280, height: 900 }, async (context) => {
   const { page, problems } = await open(context, reportPage);
 
   // The means tables: one per protocol, a row per method, MPJPE a number on every row.
@@ -140,10 +82,5 @@ try {
   fs.writeFileSync(broken, html.replace('  window.mdvaeViewer = {', '  null.x; window.mdvaeViewer = {'));
   const caught = await open(context, broken, 3000).then(() => '', (e) => e.message);
   check(caught.includes('page error'), 'a report whose viewer throws fails this test', caught);
-} finally {
-  await context.close();
-  fs.rmSync(profile, { recursive: true, force: true });
-}
-console.log((failures ? failures + ' check(s) failed' : 'all checks passed') + ' in ' +
-            ((Date.now() - started) / 1000).toFixed(1) + ' s');
-process.exit(failures ? 1 : 0);
+});
+checks.finish();

@@ -8,83 +8,16 @@
 // of the viewer.
 //
 //   node view_chromium_test.mjs NODE_MODULES_DIR VIEW.html MESH.html CLIPS.html SCREENSHOT.png
-import { createRequire } from 'node:module';
 import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
 
+import { Checks, close, hexToRgb, jointPixels, openViewerPage as open, withChromium } from './chromium_harness.mjs';
+
 const [modulesDir, viewPage, meshPage, clipsPage, screenshotPath] = process.argv.slice(2);
-const { chromium } = createRequire(path.join(path.resolve(modulesDir), 'node_modules') + '/')('playwright-core');
+const checks = new Checks();
+const check = checks.check.bind(checks);
 
-let failures = 0;
-function check(ok, what, detail) {
-  console.log((ok ? 'ok   ' : 'FAIL ') + what + (detail === undefined ? '' : ': ' + detail));
-  if (!ok) failures += 1;
-}
-
-function hexToRgb(hex) {
-  return [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
-}
-function close(a, b, tolerance) {
-  return a.every((v, i) => Math.abs(v - b[i]) <= tolerance);
-}
-
-// Opens `file` in a fresh page; returns {page, problems}: page errors, console errors and any
-// request that is not the file itself.
-async function open(context, file, startTimeoutMs = 15000) {
-  const page = await context.newPage();
-  const problems = [];
-  page.on('pageerror', (e) => problems.push('page error: ' + e.message));
-  page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
-  const url = 'file://' + path.resolve(file);
-  await page.route('**/*', (route) => {
-    if (route.request().url() === url) return route.continue();
-    problems.push('request: ' + route.request().url());
-    return route.abort();
-  });
-  await page.goto(url);
-  try {
-    await page.waitForFunction(() => window.mdvaeViewer !== undefined, null, { timeout: startTimeoutMs });
-  } catch (e) {
-    throw new Error(file + ': the viewer did not start (' + (problems.join(' | ') || e.message) + ')');
-  }
-  return { page, problems };
-}
-
-// The canvas's RGB at each joint's projected screen position (device pixels of the drawing
-// buffer; the renderer keeps it, preserveDrawingBuffer).
-async function jointPixels(page) {
-  return page.evaluate(() => {
-    const viewer = window.mdvaeViewer;
-    viewer.render();
-    const canvas = document.querySelector('.mdvae-stage canvas');
-    const rect = canvas.getBoundingClientRect();
-    const copy = document.createElement('canvas');
-    copy.width = canvas.width;
-    copy.height = canvas.height;
-    const ctx = copy.getContext('2d');
-    ctx.drawImage(canvas, 0, 0);
-    return viewer.projectedJoints().map((j) => {
-      const px = Math.floor(((j.x - rect.left) / rect.width) * canvas.width);
-      const py = Math.floor(((j.y - rect.top) / rect.height) * canvas.height);
-      const rgb = Array.from(ctx.getImageData(px, py, 1, 1).data.slice(0, 3));
-      return { ...j, rgb };
-    });
-  });
-}
-
-const started = Date.now();
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'mdvae-chromium-'));
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath: process.env.MDVAE_CHROMIUM || '/usr/bin/chromium',
-  headless: true,
-  viewport: { width: 1100, height: 900 },
-  // No GPU here: WebGL through SwiftShader. The networking flags keep a closed network quiet.
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-         '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update',
-         '--disable-sync'],
-});
-try {
+await withChromium(modulesDir, { width: 1100, height: 900 }, async (context) => {
   // ---- the page of an observation (noisy + ground truth) and a denoise output ----
   const { page, problems } = await open(context, viewPage);
   const gl = await page.evaluate(() => {
@@ -218,10 +151,5 @@ try {
         'clip 2\'s joints are drawn', second.length + ' joints');
   check(clips.problems.length === 0, 'clips page: no page error, console error or network request',
         clips.problems.join(' | ') || undefined);
-} finally {
-  await context.close();
-  fs.rmSync(profile, { recursive: true, force: true });
-}
-console.log((failures ? failures + ' check(s) failed' : 'all checks passed') + ' in ' +
-            ((Date.now() - started) / 1000).toFixed(1) + ' s');
-process.exit(failures ? 1 : 0);
+});
+checks.finish();
