@@ -16,6 +16,7 @@
 #include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
 #include "motion/resample.h"
+#include "noise_flags.h"
 #include "npz_inputs.h"
 #include "smpl/body_model.h"
 
@@ -35,15 +36,9 @@ DEFINE_int32(corrupt_drop_run_min, 5, "corrupt estimator: shortest run of missin
 DEFINE_int32(corrupt_drop_run_max, 15, "corrupt estimator: longest run of missing frames");
 DEFINE_double(corrupt_drop_joint_rate, 0.02, "corrupt estimator: fraction of joint-frames missing");
 
-namespace mdvae::app {
+namespace mdvae {
 
-// Several inputs (or a folder) write OUT/<name>.npz each; input k (in the order given,
-// folders sorted by name) uses seed S + k, so one call reproduces a whole corpus.
-MDVAE_COMMAND(corrupt, "corrupt", "CLEAN.npz... -o NOISY.npz|DIR [--protocol P] [--seed S]",
-              "Corrupt a clean AMASS sequence into a noisy observation (ground truth kept)") {
-  const std::string out = RequireOutputFlag("corrupt");
-  const NpzInputs inputs = CollectNpzInputs(args, "corrupt");
-  const NoiseProtocol protocol = ParseNoiseProtocol(FLAGS_protocol);
+NoiseOptions NoiseOptionsFromFlags() {
   NoiseOptions o;
   o.joint_sigma = FLAGS_corrupt_joint_sigma;
   o.pose_target_error = FLAGS_corrupt_pose_target;
@@ -59,6 +54,21 @@ MDVAE_COMMAND(corrupt, "corrupt", "CLEAN.npz... -o NOISY.npz|DIR [--protocol P] 
   o.drop_run_max = FLAGS_corrupt_drop_run_max;
   o.drop_joint_rate = FLAGS_corrupt_drop_joint_rate;
   ValidateNoiseOptions(o);
+  return o;
+}
+
+}  // namespace mdvae
+
+namespace mdvae::app {
+
+// Several inputs (or a folder) write OUT/<name>.npz each; input k (in the order given,
+// folders sorted by name) uses seed S + k, so one call reproduces a whole corpus.
+MDVAE_COMMAND(corrupt, "corrupt", "CLEAN.npz... -o NOISY.npz|DIR [--protocol P] [--seed S]",
+              "Corrupt a clean AMASS sequence into a noisy observation (ground truth kept)") {
+  const std::string out = RequireOutputFlag("corrupt");
+  const NpzInputs inputs = CollectNpzInputs(args, "corrupt");
+  const NoiseProtocol protocol = ParseNoiseProtocol(FLAGS_protocol);
+  const NoiseOptions o = NoiseOptionsFromFlags();
   if (FLAGS_corrupt_fps < 0) throw MakeError("--corrupt_fps", "must be >= 0, got ", FLAGS_corrupt_fps);
   if (FLAGS_seed < 0) throw MakeError("--seed", "must be >= 0, got ", FLAGS_seed);
 

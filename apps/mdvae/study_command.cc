@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "common_flags.h"
 #include "export_fit_flags.h"
+#include "noise_flags.h"
 #include "study/study.h"
 
 DEFINE_string(split, "test", "study: the dataset split the methods are scored on");
@@ -32,19 +33,6 @@ DEFINE_int32(study_max_new_cells, 0,
 // (evaluate_command.cc) and `denoise`'s solver flags (denoise_command.cc) apply here too.
 DECLARE_string(data);  // train_command.cc: a dataset folder
 DECLARE_double(corrupt_fps);
-DECLARE_double(corrupt_joint_sigma);
-DECLARE_double(corrupt_pose_target);
-DECLARE_double(corrupt_pose_trans_ratio);
-DECLARE_double(corrupt_pose_tolerance);
-DECLARE_double(corrupt_jitter_std);
-DECLARE_double(corrupt_jitter_rho);
-DECLARE_double(corrupt_spike_rate);
-DECLARE_double(corrupt_spike_min);
-DECLARE_double(corrupt_spike_max);
-DECLARE_double(corrupt_drop_frame_rate);
-DECLARE_int32(corrupt_drop_run_min);
-DECLARE_int32(corrupt_drop_run_max);
-DECLARE_double(corrupt_drop_joint_rate);
 DECLARE_double(eval_contact_height);
 DECLARE_double(eval_contact_vspeed);
 DECLARE_int32(denoise_stride);
@@ -70,24 +58,6 @@ std::vector<NoiseProtocol> ParseProtocols(const std::string& list) {
   return out;
 }
 
-NoiseOptions NoiseOptionsFromFlags() {
-  NoiseOptions o;
-  o.joint_sigma = FLAGS_corrupt_joint_sigma;
-  o.pose_target_error = FLAGS_corrupt_pose_target;
-  o.pose_trans_ratio = FLAGS_corrupt_pose_trans_ratio;
-  o.pose_tolerance = FLAGS_corrupt_pose_tolerance;
-  o.jitter_std = FLAGS_corrupt_jitter_std;
-  o.jitter_rho = FLAGS_corrupt_jitter_rho;
-  o.spike_rate = FLAGS_corrupt_spike_rate;
-  o.spike_min = FLAGS_corrupt_spike_min;
-  o.spike_max = FLAGS_corrupt_spike_max;
-  o.drop_frame_rate = FLAGS_corrupt_drop_frame_rate;
-  o.drop_run_min = FLAGS_corrupt_drop_run_min;
-  o.drop_run_max = FLAGS_corrupt_drop_run_max;
-  o.drop_joint_rate = FLAGS_corrupt_drop_joint_rate;
-  ValidateNoiseOptions(o);
-  return o;
-}
 
 }  // namespace
 
