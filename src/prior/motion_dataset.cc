@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/csv_line.h"
 #include "common/error.h"
 #include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
@@ -21,18 +22,6 @@ namespace {
 
 // Bumped when the window preparation changes, so stale caches are rebuilt.
 constexpr const char* kCacheVersion = "mdvae-windows-v1";
-
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    if (!cell.empty() && cell.back() == '\r') cell.pop_back();
-    out.push_back(cell);
-  }
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
 
 // FNV-1a, 64 bit: stable across compilers and runs (std::hash is not).
 struct Fnv1a {

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "common/csv_line.h"
 #include "common/error.h"
 #include "eval/position_error.h"
 
@@ -69,10 +70,7 @@ std::vector<TuningRow> ParseTuningCsv(const std::string& text, const std::string
   }
   std::vector<TuningRow> rows;
   while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string field;
-    while (std::getline(ls, field, ',')) f.push_back(field);
+    const std::vector<std::string> f = SplitCsvLine(line);
     if (f.size() != 6) throw MakeError(where, "a row has ", f.size(), " fields, not 6");
     TuningRow r;
     r.protocol = f[0], r.method = f[1], r.params = f[2];

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/csv_line.h"
 #include "common/error.h"
 
 namespace mdvae {
@@ -15,15 +16,6 @@ std::string Number(double v) {
   s.precision(10);
   s << v;
   return s.str();
-}
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string f;
-  std::stringstream in(line);
-  while (std::getline(in, f, ',')) fields.push_back(f);
-  if (!line.empty() && line.back() == ',') fields.push_back("");
-  return fields;
 }
 
 double ParseNumber(const std::string& text, const std::string& where, const char* column) {
@@ -96,7 +88,7 @@ std::string StudyCsvRow(const StudyCell& cell) {
 }
 
 StudyCell ParseStudyCsvRow(const std::string& line, const std::string& where) {
-  const std::vector<std::string> f = SplitCsv(line);
+  const std::vector<std::string> f = SplitCsvLine(line);
   const size_t want = kTextColumns + StudyNumericColumns().size();
   if (f.size() != want) throw MakeError(where, "expected ", want, " fields, got ", f.size());
   StudyCell c;

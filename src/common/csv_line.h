@@ -1,0 +1,14 @@
+// Splitting one line of the project's own CSV files (manifest.csv, a study's cells and tuning
+// table): plain comma-separated fields, no quoting (no field the project writes holds a comma).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mdvae {
+
+// The fields of `line`, a trailing '\r' dropped from each (files edited on Windows), and a
+// trailing comma giving a last empty field ("a,b," is three fields).
+std::vector<std::string> SplitCsvLine(const std::string& line);
+
+}  // namespace mdvae
