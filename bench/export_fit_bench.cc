@@ -2,10 +2,10 @@
 // committed samples with the shipped denoiser (data/models/default), one thread:
 //  - BM_RegressionWithoutExportFit/<sample>: Denoise in regression mode, --export_fit=false;
 //  - BM_ExportFit/<sample>/<iterations>: ExportDenoiseResult alone on that result (the default
-//    options but the Levenberg-Marquardt iterations; 0 = the betas and the swing start, whose
-//    cost Ceres still evaluates once);
+//    options but the Levenberg-Marquardt iterations per frame; 0 = the betas and the swing start);
 //  - BM_ExportFitVarianceWeights/<sample>: the defaults with the noise-variance weights.
-// Counters: iterations (Ceres's), final_mm (mean distance of the written joints to the fused ones).
+// Counters: iterations (per frame, or Ceres's over the clip with a smoothness term), final_mm
+// (mean distance of the written joints to the fused ones).
 // The goal (issue: "must not undo the speed goals") is BM_ExportFit <= 20% of the first.
 #include <benchmark/benchmark.h>
 
@@ -74,7 +74,9 @@ void ExportFitCase(benchmark::State& state, bool variance_weights, int iteration
     benchmark::DoNotOptimize(r.motion_joints);
   }
   state.SetItemsProcessed(state.iterations() * obs.num_frames());
-  state.counters["iterations"] = std::max(0.0, static_cast<double>(summary.solver.iterations.size()) - 1);
+  state.counters["iterations"] =
+      summary.per_frame ? static_cast<double>(summary.frame_iterations) / std::max<int64_t>(1, summary.frames)
+                        : std::max(0.0, static_cast<double>(summary.solver.iterations.size()) - 1);
   state.counters["final_mm"] = 1000 * summary.final_joint_error_m;
 }
 
@@ -82,7 +84,7 @@ void BM_ExportFit(benchmark::State& state) { ExportFitCase(state, false, static_
 void BM_ExportFitVarianceWeights(benchmark::State& state) { ExportFitCase(state, true, -1); }
 
 BENCHMARK(BM_RegressionWithoutExportFit)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ExportFit)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExportFit)->ArgsProduct({{0, 1}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ExportFitVarianceWeights)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -10,13 +10,15 @@ DEFINE_bool(export_fit_variance_weights, false,
 DEFINE_bool(export_fit_betas_from_joints, true,
             "denoise --export_fit: re-estimate the betas from the fused joints' bone lengths (false: keep the "
             "betas estimated from the noisy observation)");
-DEFINE_int32(export_fit_iterations, 2, "denoise --export_fit: maximum Levenberg-Marquardt iterations per clip");
+DEFINE_int32(export_fit_iterations, 2,
+             "denoise --export_fit: maximum Levenberg-Marquardt iterations per frame (per clip with a smoothness "
+             "term)");
 DEFINE_double(export_fit_pose_sigma, 0.5,
               "denoise --export_fit: radians; the pull of each rotation toward the decoded one (0: none)");
-DEFINE_double(export_fit_rotation_accel_sigma, 45.0,
-              "denoise --export_fit: rad/s^2; smoothness of the rotations' accelerations (0: none)");
-DEFINE_double(export_fit_translation_accel_sigma, 4.5,
-              "denoise --export_fit: m/s^2; smoothness of the translation's acceleration (0: none)");
+DEFINE_double(export_fit_rotation_accel_sigma, 0.0,
+              "denoise --export_fit: rad/s^2; smoothness of the rotations' accelerations (0: none; 45 smooths)");
+DEFINE_double(export_fit_translation_accel_sigma, 0.0,
+              "denoise --export_fit: m/s^2; smoothness of the translation's acceleration (0: none; 4.5 smooths)");
 
 namespace mdvae::app {
 

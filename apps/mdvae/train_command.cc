@@ -22,6 +22,9 @@ DEFINE_string(data, "", "train: dataset folder (manifest.csv + one .npz per take
 DEFINE_string(out, "", "train: run folder (checkpoint.npz, best.npz, metrics.csv, config.json)");
 DEFINE_bool(resume, false, "train: continue RUN_DIR/checkpoint.npz exactly");
 DEFINE_int32(epochs, 0, "train: epochs (0: the config's)");
+DEFINE_int32(train_schedule_epochs, 0,
+             "train: epochs the learning-rate milestones and KL annealing are scaled to (0: --epochs); "
+             "epochs past it run at the final learning rate (extends a finished run without rescaling)");
 DEFINE_int32(batch_size, 0, "train: windows per step over all ranks (0: the config's)");
 DEFINE_double(lr, 0.0, "train: base learning rate (0: the config's)");
 DEFINE_int32(stride, 10, "train: frames between the starts of training windows");
@@ -114,6 +117,7 @@ MDVAE_COMMAND(train, "train",
   TrainerOptions options;
   options.run_dir = FLAGS_out;
   options.epochs = FLAGS_epochs;
+  options.schedule_epochs = FLAGS_train_schedule_epochs;
   options.batch_size = FLAGS_batch_size;
   options.learning_rate = FLAGS_lr;
   options.seed = FLAGS_seed;

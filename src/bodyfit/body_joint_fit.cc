@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "common/error.h"
 #include "bodyfit/internal/bone_swing_start.h"
 #include "bodyfit/internal/body_joint_fit_costs.h"
+#include "bodyfit/internal/frame_levenberg_marquardt.h"
 
 namespace mdvae {
 namespace {
@@ -69,11 +71,16 @@ std::string BodyJointFitSummary::OneLine() const {
   std::ostringstream s;
   s.precision(3);
   s << "export fit: " << frames << " frames, joint error " << 1000 * initial_joint_error_m << " -> "
-    << 1000 * start_joint_error_m << " (swing start) -> " << 1000 * final_joint_error_m << " mm, "
-    << solver.iterations.size() - (solver.iterations.empty() ? 0 : 1)
-    << " iterations, " << seconds << " s (Jacobians " << solver.jacobian_evaluation_time_in_seconds
-    << " s, linear solves " << solver.linear_solver_time_in_seconds << " s, "
-    << ceres::TerminationTypeToString(solver.termination_type) << ")";
+    << 1000 * start_joint_error_m << " (swing start) -> " << 1000 * final_joint_error_m << " mm, ";
+  if (per_frame) {
+    s << static_cast<double>(frame_iterations) / static_cast<double>(std::max<int64_t>(frames, 1))
+      << " iterations per frame, " << seconds << " s";
+    return s.str();
+  }
+  s << solver.iterations.size() - (solver.iterations.empty() ? 0 : 1) << " iterations, " << seconds
+    << " s (Jacobians " << solver.jacobian_evaluation_time_in_seconds << " s, linear solves "
+    << solver.linear_solver_time_in_seconds << " s, " << ceres::TerminationTypeToString(solver.termination_type)
+    << ")";
   return s.str();
 }
 
@@ -141,17 +148,28 @@ std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const dou
   s.initial_joint_error_m = MeanJointError(skeleton, betas, UnwrapAxisAngles(start), y, sqrt_w);
   s.start_joint_error_m = MeanJointError(skeleton, betas, frames, y, sqrt_w);
 
+  const double inv_pose_sigma = options.pose_sigma_rad > 0 ? 1.0 / options.pose_sigma_rad : 0.0;
+  const auto frame_cost = [&](size_t f) {
+    return BodyJointFrameCost{&skeleton.parents, rest.data(), &y[f * kFitJoints * 3], &sqrt_w[f * kFitJoints],
+                              prior[f].data(), inv_pose_sigma};
+  };
+  const bool temporal = options.rotation_acceleration_sigma > 0 || options.translation_acceleration_sigma > 0;
   // No iteration allowed: the swing start is the result, and Ceres is not called (it would
   // still evaluate every frame's Jacobian once, which costs as much as a regression pass).
-  if (n > 0 && options.solver.max_num_iterations > 0) {
+  if (n > 0 && options.solver.max_num_iterations > 0 && !temporal && options.per_frame_solver) {
+    s.per_frame = true;
+    const FrameSolveOptions frame_options{options.solver.max_num_iterations, options.solver.function_tolerance};
+    FrameLevenbergMarquardt solver(skeleton.parents);
+    for (size_t f = 0; f < n; ++f) {
+      const BodyJointFrameAnalyticCost cost(frame_cost(f));
+      s.frame_iterations += solver.Solve(cost, frame_options, frames[f].data()).iterations;
+    }
+  } else if (n > 0 && options.solver.max_num_iterations > 0) {
     ceres::Problem problem;
-    const double inv_pose_sigma = options.pose_sigma_rad > 0 ? 1.0 / options.pose_sigma_rad : 0.0;
     std::vector<double*> blocks(kFrameBlocks);
     for (size_t f = 0; f < n; ++f) {
       for (int b = 0; b < kFrameBlocks; ++b) blocks[b] = frames[f].data() + 3 * b;
-      problem.AddResidualBlock(MakeBodyJointFrameCost({&skeleton.parents, rest.data(), &y[f * kFitJoints * 3],
-                                                       &sqrt_w[f * kFitJoints], prior[f].data(), inv_pose_sigma}),
-                               nullptr, blocks);
+      problem.AddResidualBlock(MakeBodyJointFrameCost(frame_cost(f)), nullptr, blocks);
     }
     // Accelerations in per-frame^2 units: sigma per s^2 / fps^2.
     const double frame2 = 1.0 / (fps * fps);

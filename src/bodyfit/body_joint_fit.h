@@ -10,6 +10,9 @@
 //     + sum_{f=1..N-2} |theta_{f-1} - 2 theta_f + theta_{f+1}|^2 / rotation_sigma^2
 //                    + |t_{f-1} - 2 t_f + t_{f+1}|^2 / translation_sigma^2            (smoothness)
 //
+// Without the smoothness term (both sigmas 0, the export fit's default) the frames are
+// independent problems of 69 parameters, each solved on its own by a dense Levenberg-Marquardt
+// (bodyfit/internal/frame_levenberg_marquardt.h) at a fraction of the clip solve's cost.
 // theta axis-angle (joint 0 the world root orientation), t metres, p_j the joints of
 // PoseSkeletonJoints (kernels/joint_chain_fk.h), theta0 the start: the warm start turned by
 // SwingBonesOntoJoints (bodyfit/internal/bone_swing_start.h) unless swing_start is off. The smoothness sigmas are
@@ -41,9 +44,15 @@ struct BodyJointFitOptions {
   // twist and the leaf joints' rotations (head, wrists, feet) free; this term keeps them
   // at the warm start, and it is weak enough not to pull determined rotations back.
   double pose_sigma_rad = 0.5;  // 0 = no term
-  // Smoothness of the parameters' accelerations (0 = no term).
-  double rotation_acceleration_sigma = 45.0;    // rad/s^2 (0.05 rad/frame^2 at 30 Hz)
-  double translation_acceleration_sigma = 4.5;  // m/s^2 (5 mm/frame^2 at 30 Hz)
+  // Smoothness of the parameters' accelerations (0 = no term). Off by default: the targets
+  // (fused joints) are already smooth, and on validation the term made the written motion
+  // worse (docs/denoising.md, "Export fit"). 45 rad/s^2 and 4.5 m/s^2 (0.05 rad and 5 mm per
+  // frame^2 at 30 Hz) is a setting that smooths.
+  double rotation_acceleration_sigma = 0.0;    // rad/s^2
+  double translation_acceleration_sigma = 0.0;  // m/s^2
+  // Without a smoothness term: true solves frame by frame (solver.max_num_iterations and
+  // function_tolerance apply per frame), false hands the whole clip to Ceres (the reference).
+  bool per_frame_solver = true;
   // Start from the warm start with every bone turned onto its target (its twist kept).
   bool swing_start = true;
 
@@ -57,7 +66,9 @@ struct BodyJointFitSummary {
   double start_joint_error_m = 0;    // the same after the swing start
   double final_joint_error_m = 0;    // the same at the result
   double seconds = 0;                // wall time of the whole fit (set-up included)
-  ceres::Solver::Summary solver;     // the solve, as Ceres reports it
+  bool per_frame = false;            // solved frame by frame (then `solver` is empty)
+  int64_t frame_iterations = 0;      // per frame: iterations summed over the frames
+  ceres::Solver::Summary solver;     // the clip solve, as Ceres reports it
 
   std::string OneLine() const;
 };

@@ -296,7 +296,7 @@ TrainResult Trainer::Train(const torch::Tensor& train, const torch::Tensor& val,
     return "";
   };
   run.schedule.base_lr = options_.learning_rate;
-  run.schedule.total_epochs = options_.epochs;
+  run.schedule.total_epochs = options_.schedule_epochs;
   run.loss_options.reg_weight = options_.reg_weight;
   run.loss_options.body = body_;
   run.val_options = run.loss_options;
@@ -345,7 +345,7 @@ Trainer::EpochRun Trainer::RunEpoch(const torch::Tensor& train, RunState& run, T
     const int64_t b0 = p.batch * B, n = std::min(W, b0 + B) - b0;
     const auto [s0, s1] = ShardOfBatch(n, rank(), world());
     epoch.kl_weight = options_.kl_max * KlAnnealingWeight(e + static_cast<double>(p.batch) / num_batches,
-                                                          options_.epochs, options_.kl_anneal_epochs_of_200);
+                                                          options_.schedule_epochs, options_.kl_anneal_epochs_of_200);
     loss_options.kl_weight = epoch.kl_weight;
     optimizer_->zero_grad();
     if (s1 > s0) {

@@ -14,6 +14,11 @@ namespace mdvae {
 struct TrainerOptions {
   std::string run_dir;               // checkpoint.npz, best.npz, metrics.csv, config.json
   int epochs = 0;                    // 0: config.epochs
+  // The epochs the learning-rate milestones and the KL annealing are scaled to (0: epochs).
+  // More epochs than this continue at the schedule's final learning rate: a finished run
+  // extended with a larger `epochs` and this at its old value goes on where it stopped,
+  // where a larger `epochs` alone would rescale every milestone (and raise the rate).
+  int schedule_epochs = 0;
   int batch_size = 0;                // 0: config.batch_size (the global batch over all ranks)
   double learning_rate = 0.0;        // 0: config.learning_rate (base of the step schedule)
   int64_t seed = 0;                  // weights init, data order (seed + epoch), sampling
@@ -40,9 +45,11 @@ struct TrainerOptions {
   double mirror_probability = 0.0;
 };
 
-// options with every 0 of epochs, batch_size and learning_rate replaced by the config's value.
+// options with every 0 of epochs, batch_size and learning_rate replaced by the config's value
+// (and schedule_epochs 0 by epochs).
 inline TrainerOptions ResolveTrainerOptions(TrainerOptions options, const DvaeConfig& config) {
   if (options.epochs <= 0) options.epochs = config.epochs;
+  if (options.schedule_epochs <= 0) options.schedule_epochs = options.epochs;
   if (options.batch_size <= 0) options.batch_size = config.batch_size;
   if (options.learning_rate <= 0) options.learning_rate = config.learning_rate;
   return options;

@@ -218,12 +218,56 @@ TEST(BodyJointFit, SmoothnessTermLowersTheAccelerationOfNoisyTargets) {
     }
     return sum;
   };
-  BodyJointFitOptions rough, smooth;
-  rough.rotation_acceleration_sigma = rough.translation_acceleration_sigma = 0;
+  BodyJointFitOptions rough, smooth;  // rough: the default, no smoothness term
+  smooth.rotation_acceleration_sigma = 45.0;
+  smooth.translation_acceleration_sigma = 4.5;
   rough.solver.max_num_iterations = smooth.solver.max_num_iterations = 30;
   const double a_rough = acceleration(FitBodyToJoints(s, betas, targets, {}, truth, 30.0, rough));
   const double a_smooth = acceleration(FitBodyToJoints(s, betas, targets, {}, truth, 30.0, smooth));
   EXPECT_LT(a_smooth, 0.7 * a_rough);
+}
+
+TEST(BodyJointFit, PerFrameSolverReachesTheClipSolversOptimum) {
+  // Without the smoothness term each frame is its own problem: the per-frame Levenberg-Marquardt
+  // and Ceres over the whole clip must land on the same parameters (noisy targets, so that the
+  // plausibility term and the data disagree and the optimum is not the truth).
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {0.1, -0.2};
+  const std::vector<FrameParams> truth = SmoothBodyClip(6, 5);
+  std::vector<double> targets = ClipJoints(s, betas, truth);
+  std::mt19937 rng(21);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  for (double& v : targets) v += noise(rng);
+  std::vector<FrameParams> start = truth;
+  for (FrameParams& f : start) {
+    for (int i = 0; i < kFrameParams; ++i) f[i] += i < kPoseParams ? 0.1 : 0.03;
+  }
+  BodyJointFitOptions per_frame, clip;
+  for (BodyJointFitOptions* o : {&per_frame, &clip}) {
+    o->swing_start = false;
+    o->solver.max_num_iterations = 100;
+    o->solver.function_tolerance = o->solver.gradient_tolerance = o->solver.parameter_tolerance = 1e-15;
+  }
+  clip.per_frame_solver = false;
+  clip.solver.max_linear_solver_iterations = 500;
+  BodyJointFitSummary a, b;
+  const std::vector<FrameParams> x = FitBodyToJoints(s, betas, targets, {}, start, 30.0, per_frame, &a);
+  const std::vector<FrameParams> y = FitBodyToJoints(s, betas, targets, {}, start, 30.0, clip, &b);
+  EXPECT_TRUE(a.per_frame);
+  EXPECT_FALSE(b.per_frame);
+  EXPECT_GT(a.frame_iterations, static_cast<int64_t>(truth.size()));
+  EXPECT_GT(a.initial_joint_error_m, 0.05);
+  EXPECT_NEAR(a.final_joint_error_m, b.final_joint_error_m, 1e-8);
+  for (size_t f = 0; f < truth.size(); ++f) {
+    // 1e-5: the twists of the leaves are held by the plausibility term alone (curvature 4 per
+    // rad^2), so a cost within 1e-12 of the optimum leaves them ~1e-6 apart.
+    for (int i = 0; i < kFrameParams; ++i) ASSERT_NEAR(x[f][i], y[f][i], 1e-5) << f << " " << i;
+  }
+  // Each frame gets at most max_num_iterations.
+  per_frame.solver.max_num_iterations = 2;
+  FitBodyToJoints(s, betas, targets, {}, start, 30.0, per_frame, &a);
+  EXPECT_LE(a.frame_iterations, 2 * static_cast<int64_t>(truth.size()));
+  EXPECT_LT(a.final_joint_error_m, a.initial_joint_error_m);
 }
 
 TEST(BodyJointFit, ZeroWeightsAndNonFiniteTargetsAreLeftOut) {

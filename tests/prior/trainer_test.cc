@@ -234,6 +234,31 @@ TEST_F(TrainerTest, WritesMetricsWithTheScaledScheduleAndCheckpoints) {
                   "needs the same data)");
 }
 
+TEST_F(TrainerTest, ExtendingAFinishedRunKeepsItsScheduleAndRunsAtTheFinalRate) {
+  const std::string dir = testing::TempDir() + "/extended";
+  std::filesystem::remove_all(dir);
+  Trainer first(Config(), Options(dir));
+  ASSERT_EQ(first.Train(Windows(20, 1), Windows(5, 2)).epochs.size(), 3u);
+  // Two more epochs on the 3-epoch schedule: lr 1e-2 halved at epochs 1, 1, 2 stays 1.25e-3,
+  // the annealed KL weight stays 1.
+  TrainerOptions o = Options(dir);
+  o.resume = true;
+  o.epochs = 5;
+  o.schedule_epochs = 3;
+  Trainer extended(Config(), o);
+  const TrainResult r = extended.Train(Windows(20, 1), Windows(5, 2));
+  ASSERT_EQ(r.epochs.size(), 2u);
+  for (const auto& m : r.epochs) {
+    EXPECT_DOUBLE_EQ(m.lr, 1.25e-3);
+    EXPECT_EQ(m.kl_weight, 1.0);
+  }
+  EXPECT_EQ(extended.options().schedule_epochs, 3);
+  // Without it, the schedule follows epochs (5: milestones at epochs 1, 2, 4).
+  TrainerOptions rescaled = Options(dir);
+  rescaled.epochs = 5;
+  EXPECT_EQ(Trainer(Config(), rescaled).options().schedule_epochs, 5);
+}
+
 TEST_F(TrainerTest, ResumingWithAnotherKlWeightChoosesTheBestCheckpointAnew) {
   const std::string dir = testing::TempDir() + "/beta";
   std::filesystem::remove_all(dir);
