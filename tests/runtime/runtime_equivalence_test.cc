@@ -60,6 +60,10 @@ double MaxAbs(const torch::Tensor& want, const std::vector<double>& got, const s
 double ExpectSameResult(const DenoiseResult& want, const ResultArrays& got, const std::string& name) {
   SCOPED_TRACE(name);
   constexpr double kTolerance = 1e-5;
+  // The export fit's rotations: the two paths' fused joints differ by ~1e-6 m (float32
+  // networks), and two Levenberg-Marquardt steps per frame carry that into the
+  // fitted rotations about ten times larger (1.4e-5 rad on the 4-cm sample with per-frame fusion).
+  constexpr double kRotationTolerance = 5e-5;
   EXPECT_EQ(want.joints.size(0), got.frames);
   EXPECT_EQ(want.fps, got.fps);
   const torch::Tensor mask = want.mask.to(torch::kFloat64);
@@ -81,7 +85,8 @@ double ExpectSameResult(const DenoiseResult& want, const ResultArrays& got, cons
       {"decoded.betas", MaxAbs(want.decoded_motion.betas, got.decoded_motion.betas, "d.betas")},
   };
   for (const auto& [field, diff] : fields) {
-    EXPECT_LT(diff, kTolerance) << field;
+    const bool fitted_rotation = std::string(field) == "motion.root_orient" || std::string(field) == "motion.pose_body";
+    EXPECT_LT(diff, fitted_rotation ? kRotationTolerance : kTolerance) << field;
     worst = std::max(worst, diff);
   }
   std::cout << "[ runtime  ] " << name << ": max |runtime - LibTorch| = " << worst << "\n";
