@@ -13,6 +13,9 @@ DEFINE_bool(export_fit_betas_from_joints, true,
 DEFINE_int32(export_fit_iterations, 2,
              "denoise --export_fit: maximum Levenberg-Marquardt iterations per frame (per clip with a smoothness "
              "term)");
+DEFINE_int32(export_fit_chord_steps, 0,
+             "denoise --export_fit: after each iteration, up to this many steps reusing its factorisation (frame by "
+             "frame)");
 DEFINE_double(export_fit_pose_sigma, 0.5,
               "denoise --export_fit: radians; the pull of each rotation toward the decoded one (0: none)");
 DEFINE_double(export_fit_rotation_accel_sigma, 0.0,
@@ -31,6 +34,7 @@ ExportFitOptions ExportFitOptionsFromFlags() {
   o.noise_variance_weights = FLAGS_export_fit_variance_weights;
   o.betas_from_fused_joints = FLAGS_export_fit_betas_from_joints;
   o.fit.solver.max_num_iterations = FLAGS_export_fit_iterations;
+  o.fit.frame_chord_steps = FLAGS_export_fit_chord_steps;
   o.fit.pose_sigma_rad = FLAGS_export_fit_pose_sigma;
   o.fit.rotation_acceleration_sigma = FLAGS_export_fit_rotation_accel_sigma;
   o.fit.translation_acceleration_sigma = FLAGS_export_fit_translation_accel_sigma;

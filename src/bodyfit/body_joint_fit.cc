@@ -65,6 +65,7 @@ void BodyJointFitOptions::Validate(const std::string& where) const {
   if (!(joint_sigma_m > 0)) throw MakeError(where, "joint_sigma_m must be > 0, got ", joint_sigma_m);
   std::string message;
   if (!solver.IsValid(&message)) throw MakeError(where, message);
+  if (frame_chord_steps < 0) throw MakeError(where, "frame_chord_steps must be >= 0, got ", frame_chord_steps);
 }
 
 std::string BodyJointFitSummary::OneLine() const {
@@ -73,8 +74,10 @@ std::string BodyJointFitSummary::OneLine() const {
   s << "export fit: " << frames << " frames, joint error " << 1000 * initial_joint_error_m << " -> "
     << 1000 * start_joint_error_m << " (swing start) -> " << 1000 * final_joint_error_m << " mm, ";
   if (per_frame) {
-    s << static_cast<double>(frame_iterations) / static_cast<double>(std::max<int64_t>(frames, 1))
-      << " iterations per frame, " << seconds << " s";
+    const double per_frame_count = static_cast<double>(std::max<int64_t>(frames, 1));
+    s << static_cast<double>(frame_iterations) / per_frame_count << " iterations per frame";
+    if (frame_chord_steps > 0) s << " (+" << static_cast<double>(frame_chord_steps) / per_frame_count << " chord steps)";
+    s << ", " << seconds << " s";
     return s.str();
   }
   s << solver.iterations.size() - (solver.iterations.empty() ? 0 : 1) << " iterations, " << seconds
@@ -158,11 +161,14 @@ std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const dou
   // still evaluate every frame's Jacobian once, which costs as much as a regression pass).
   if (n > 0 && options.solver.max_num_iterations > 0 && !temporal && options.per_frame_solver) {
     s.per_frame = true;
-    const FrameSolveOptions frame_options{options.solver.max_num_iterations, options.solver.function_tolerance};
+    const FrameSolveOptions frame_options{options.solver.max_num_iterations, options.solver.function_tolerance,
+                                          options.frame_chord_steps};
     FrameLevenbergMarquardt solver(skeleton.parents);
     for (size_t f = 0; f < n; ++f) {
       const BodyJointFrameAnalyticCost cost(frame_cost(f));
-      s.frame_iterations += solver.Solve(cost, frame_options, frames[f].data()).iterations;
+      const FrameSolveSummary frame = solver.Solve(cost, frame_options, frames[f].data());
+      s.frame_iterations += frame.iterations;
+      s.frame_chord_steps += frame.chord_steps;
     }
   } else if (n > 0 && options.solver.max_num_iterations > 0) {
     ceres::Problem problem;

@@ -53,6 +53,9 @@ struct BodyJointFitOptions {
   // Without a smoothness term: true solves frame by frame (solver.max_num_iterations and
   // function_tolerance apply per frame), false hands the whole clip to Ceres (the reference).
   bool per_frame_solver = true;
+  // Frame by frame: after each iteration, up to this many steps that reuse its factorisation
+  // (bodyfit/internal/frame_levenberg_marquardt.h), each about a fifth of an iteration's cost.
+  int frame_chord_steps = 0;
   // Start from the warm start with every bone turned onto its target (its twist kept).
   bool swing_start = true;
 
@@ -68,6 +71,7 @@ struct BodyJointFitSummary {
   double seconds = 0;                // wall time of the whole fit (set-up included)
   bool per_frame = false;            // solved frame by frame (then `solver` is empty)
   int64_t frame_iterations = 0;      // per frame: iterations summed over the frames
+  int64_t frame_chord_steps = 0;     // per frame: accepted chord steps summed over the frames
   ceres::Solver::Summary solver;     // the clip solve, as Ceres reports it
 
   std::string OneLine() const;

@@ -264,10 +264,17 @@ TEST(BodyJointFit, PerFrameSolverReachesTheClipSolversOptimum) {
     for (int i = 0; i < kFrameParams; ++i) ASSERT_NEAR(x[f][i], y[f][i], 1e-5) << f << " " << i;
   }
   // Each frame gets at most max_num_iterations.
-  per_frame.solver.max_num_iterations = 2;
+  per_frame.solver.max_num_iterations = 1;
   FitBodyToJoints(s, betas, targets, {}, start, 30.0, per_frame, &a);
-  EXPECT_LE(a.frame_iterations, 2 * static_cast<int64_t>(truth.size()));
+  EXPECT_LE(a.frame_iterations, static_cast<int64_t>(truth.size()));
   EXPECT_LT(a.final_joint_error_m, a.initial_joint_error_m);
+  // Chord steps after the one iteration (its factorisation reused) go further toward the optimum.
+  per_frame.frame_chord_steps = 2;
+  FitBodyToJoints(s, betas, targets, {}, start, 30.0, per_frame, &b);
+  EXPECT_GT(b.frame_chord_steps, 0);
+  EXPECT_LE(b.frame_chord_steps, 2 * static_cast<int64_t>(truth.size()));
+  EXPECT_LT(b.final_joint_error_m, a.final_joint_error_m);
+  EXPECT_EQ(b.frame_iterations, a.frame_iterations);
 }
 
 TEST(BodyJointFit, ZeroWeightsAndNonFiniteTargetsAreLeftOut) {

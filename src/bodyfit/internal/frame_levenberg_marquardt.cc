@@ -1,12 +1,12 @@
 #include "bodyfit/internal/frame_levenberg_marquardt.h"
 
-#include "bodyfit/internal/tree_block_cholesky.h"
-
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+
+#include "bodyfit/internal/tree_block_cholesky.h"
 
 namespace mdvae {
 namespace {
@@ -46,16 +46,33 @@ class FrameNormalEquations {
   const Hessian& H() const { return h_; }
   const Gradient& g() const { return g_; }
 
+  // J^T r with the residuals of the last Evaluate and the Jacobian of the last linearisation
+  // (a chord step's gradient).
+  Gradient FrozenGradient() const {
+    Gradient g;
+    for (int k = 0; k < kFrameBlocks; ++k) g.segment<3>(3 * k) = BlockGradient(k);
+    return g;
+  }
+
  private:
-  void Linearise() {
+  Eigen::Vector3d BlockGradient(int k) const {
     const Eigen::Map<const Eigen::Matrix<double, kRows, 1>> r(residuals_.data());
+    const BlockJacobian& jk = jacobians_[k];
+    Eigen::Vector3d gk = Eigen::Vector3d::Zero();
+    for (uint32_t m = moved_[k]; m; m &= m - 1) {
+      const int j = __builtin_ctz(m);
+      gk.noalias() += jk.block<3, 3>(3 * j, 0).transpose() * r.segment<3>(3 * j);
+    }
+    if (k >= 1 && k < kFitJoints) {
+      const int row = kBodyJointResiduals + 3 * (k - 1);
+      gk.noalias() += jk.block<3, 3>(row, 0).transpose() * r.segment<3>(row);
+    }
+    return gk;
+  }
+
+  void Linearise() {
     for (int k = 0; k < kFrameBlocks; ++k) {
       const BlockJacobian& jk = jacobians_[k];
-      Eigen::Vector3d gk = Eigen::Vector3d::Zero();
-      for (uint32_t m = moved_[k]; m; m &= m - 1) {
-        const int j = __builtin_ctz(m);
-        gk.noalias() += jk.block<3, 3>(3 * j, 0).transpose() * r.segment<3>(3 * j);
-      }
       for (int l = k; l < kFrameBlocks; ++l) {
         // Blocks of unrelated joints stay the zeros they were made with (their rows are apart).
         if ((moved_[k] & moved_[l]) == 0 && l != k) continue;
@@ -69,12 +86,10 @@ class FrameNormalEquations {
         if (l != k) h_.block<3, 3>(3 * l, 3 * k) = hkl.transpose();
       }
       if (k >= 1 && k < kFitJoints) {
-        const int row = kBodyJointResiduals + 3 * (k - 1);
-        const auto prior = jk.block<3, 3>(row, 0);
+        const auto prior = jk.block<3, 3>(kBodyJointResiduals + 3 * (k - 1), 0);
         h_.block<3, 3>(3 * k, 3 * k).noalias() += prior.transpose() * prior;
-        gk.noalias() += prior.transpose() * r.segment<3>(row);
       }
-      g_.segment<3>(3 * k) = gk;
+      g_.segment<3>(3 * k) = BlockGradient(k);
     }
   }
 
@@ -132,12 +147,24 @@ FrameSolveSummary FrameLevenbergMarquardt::Solve(const BodyJointFrameAnalyticCos
       continue;
     }
     const double rho = predicted > 0 ? (current - cost_trial) / predicted : 0.0;
-    const double relative = (current - cost_trial) / current;
+    const double before = current;
     std::copy(trial.begin(), trial.end(), x);
     current = cost_trial;
     lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
     growth = 2.0;
-    if (relative < options.function_tolerance) break;
+    // Chord steps (Shamanskii): the same factorisation with the gradient at the new point, taken
+    // with the step's Jacobian; each costs a residual evaluation and two triangular sweeps, a
+    // fifth of an iteration. Kept only while they lower the cost.
+    for (int c = 0; c < options.chord_steps; ++c) {
+      const Gradient chord = cholesky.Solve(-normal.FrozenGradient());
+      for (int i = 0; i < kFrameParams; ++i) trial[i] = x[i] + chord[i];
+      const double cost_chord = normal.Evaluate(cost, trial.data(), false);
+      if (!(std::isfinite(cost_chord) && cost_chord < current)) break;
+      std::copy(trial.begin(), trial.end(), x);
+      current = cost_chord;
+      ++s.chord_steps;
+    }
+    if ((before - current) / before < options.function_tolerance) break;
     // The Jacobian at the new point, unless no iteration is left to use it.
     if (s.iterations < options.max_iterations) normal.Evaluate(cost, x, true);
   }
