@@ -93,3 +93,14 @@ export async function jointPixels(page) {
     });
   });
 }
+
+// The harness's own check: a copy of `file` whose viewer throws before it starts (written beside
+// it as `brokenName`) must make openViewerPage fail with a page error; `what` names the page.
+export async function checkBrokenViewerIsCaught(checks, context, file, brokenName, what) {
+  const broken = path.join(path.dirname(path.resolve(file)), brokenName);
+  const html = fs.readFileSync(file, 'utf8');
+  checks.check(html.includes('  window.mdvaeViewer = {'), 'the page defines window.mdvaeViewer where the harness expects');
+  fs.writeFileSync(broken, html.replace('  window.mdvaeViewer = {', '  null.x; window.mdvaeViewer = {'));
+  const caught = await openViewerPage(context, broken, 3000).then(() => '', (e) => e.message);
+  checks.check(caught.includes('page error'), what + ' fails this test', caught);
+}

@@ -8,9 +8,10 @@
 //
 //   node study_report_chromium_test.mjs NODE_MODULES_DIR REPORT.html SCREENSHOT.png
 import fs from 'node:fs';
-import path from 'node:path';
 
-import { Checks, close, hexToRgb, jointPixels, openViewerPage as open, withChromium } from './chromium_harness.mjs';
+import {
+  Checks, checkBrokenViewerIsCaught, close, hexToRgb, jointPixels, openViewerPage as open, withChromium,
+} from './chromium_harness.mjs';
 
 const [modulesDir, reportPage, screenshotPath] = process.argv.slice(2);
 const checks = new Checks();
@@ -76,11 +77,6 @@ await withChromium(modulesDir, { width: 1280, height: 900 }, async (context) => 
   check(problems.length === 0, 'no page error, console error or network request', problems.join(' | ') || undefined);
 
   // The harness itself: a copy whose viewer throws must be caught.
-  const broken = path.join(path.dirname(path.resolve(reportPage)), 'broken-report.html');
-  const html = fs.readFileSync(reportPage, 'utf8');
-  check(html.includes('  window.mdvaeViewer = {'), 'the page defines window.mdvaeViewer where the harness expects');
-  fs.writeFileSync(broken, html.replace('  window.mdvaeViewer = {', '  null.x; window.mdvaeViewer = {'));
-  const caught = await open(context, broken, 3000).then(() => '', (e) => e.message);
-  check(caught.includes('page error'), 'a report whose viewer throws fails this test', caught);
+  await checkBrokenViewerIsCaught(checks, context, reportPage, 'broken-report.html', 'a report whose viewer throws');
 });
 checks.finish();

@@ -9,9 +9,10 @@
 //
 //   node view_chromium_test.mjs NODE_MODULES_DIR VIEW.html MESH.html CLIPS.html SCREENSHOT.png
 import fs from 'node:fs';
-import path from 'node:path';
 
-import { Checks, close, hexToRgb, jointPixels, openViewerPage as open, withChromium } from './chromium_harness.mjs';
+import {
+  Checks, checkBrokenViewerIsCaught, close, hexToRgb, jointPixels, openViewerPage as open, withChromium,
+} from './chromium_harness.mjs';
 
 const [modulesDir, viewPage, meshPage, clipsPage, screenshotPath] = process.argv.slice(2);
 const checks = new Checks();
@@ -129,12 +130,7 @@ await withChromium(modulesDir, { width: 1100, height: 900 }, async (context) => 
         mesh.problems.join(' | ') || undefined);
 
   // ---- the harness itself: a copy of the page whose viewer throws must be caught ----
-  const broken = path.join(path.dirname(path.resolve(viewPage)), 'broken-view.html');
-  const html = fs.readFileSync(viewPage, 'utf8');
-  check(html.includes('  window.mdvaeViewer = {'), 'the page defines window.mdvaeViewer where the harness expects');
-  fs.writeFileSync(broken, html.replace('  window.mdvaeViewer = {', '  null.x; window.mdvaeViewer = {'));
-  const caught = await open(context, broken, 3000).then(() => '', (e) => e.message);
-  check(caught.includes('page error'), 'a viewer that throws fails this test', caught);
+  await checkBrokenViewerIsCaught(checks, context, viewPage, 'broken-view.html', 'a viewer that throws');
 
   // ---- two clips on one page: the selector switches clip, skeletons and curve ----
   const clips = await open(context, clipsPage);
