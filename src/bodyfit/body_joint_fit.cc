@@ -148,7 +148,7 @@ std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const dou
   const std::vector<double> rest = SkeletonRestJoints(skeleton, betas);
   BodyJointFitSummary s;
   s.frames = static_cast<int64_t>(n);
-  s.initial_joint_error_m = MeanJointError(skeleton, betas, UnwrapAxisAngles(start), y, sqrt_w);
+  s.initial_joint_error_m = MeanJointError(skeleton, betas, start, y, sqrt_w);  // a 2 pi twin turns alike
   s.start_joint_error_m = MeanJointError(skeleton, betas, frames, y, sqrt_w);
 
   const double inv_pose_sigma = options.pose_sigma_rad > 0 ? 1.0 / options.pose_sigma_rad : 0.0;
@@ -163,9 +163,10 @@ std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const dou
     s.per_frame = true;
     const FrameSolveOptions frame_options{options.solver.max_num_iterations, options.solver.function_tolerance,
                                           options.frame_chord_steps};
-    FrameLevenbergMarquardt solver(skeleton.parents);
+    BodyJointFrameAnalyticCost cost(frame_cost(0));
+    FrameLevenbergMarquardt solver(cost);
     for (size_t f = 0; f < n; ++f) {
-      const BodyJointFrameAnalyticCost cost(frame_cost(f));
+      cost.SetFrame(frame_cost(f));
       const FrameSolveSummary frame = solver.Solve(cost, frame_options, frames[f].data());
       s.frame_iterations += frame.iterations;
       s.frame_chord_steps += frame.chord_steps;

@@ -31,7 +31,8 @@
 namespace mdvae {
 
 // Levenberg-Marquardt with CGNR (Jacobi preconditioner, at most 10 CG steps), at most 2
-// iterations, a relative cost change of 1e-4 for convergence, one thread, no logging.
+// iterations, a relative cost change of 1e-4 for convergence, one thread, no logging. The
+// frame-by-frame solve reads only max_num_iterations and function_tolerance (per frame).
 ceres::Solver::Options DefaultBodyJointFitSolverOptions();
 
 struct BodyJointFitOptions {

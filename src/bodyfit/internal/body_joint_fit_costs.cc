@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "common/error.h"
 #include "kernels/joint_chain_fk.h"
 
 namespace mdvae {
@@ -52,6 +53,11 @@ BodyJointFrameAnalyticCost::BodyJointFrameAnalyticCost(const BodyJointFrameCost&
   for (int j = 1; j < kFitJoints; ++j) {
     for (int k = parents[j]; k >= 0; k = parents[k]) descendants_[k] |= 1u << j;
   }
+}
+
+void BodyJointFrameAnalyticCost::SetFrame(const BodyJointFrameCost& cost) {
+  if (cost.parents != cost_.parents) throw MakeError("body joint frame cost", "SetFrame needs the same skeleton");
+  cost_ = cost;
 }
 
 bool BodyJointFrameAnalyticCost::Evaluate(double const* const* blocks, double* residuals,

@@ -73,6 +73,13 @@ class BodyJointFrameAnalyticCost : public ceres::CostFunction {
   explicit BodyJointFrameAnalyticCost(const BodyJointFrameCost& cost);
   bool Evaluate(double const* const* blocks, double* residuals, double** jacobians) const override;
 
+  // Another frame of the same skeleton (cost.parents must be the one this was made with), so
+  // that a frame-by-frame solve reuses one cost instead of building one per frame.
+  void SetFrame(const BodyJointFrameCost& cost);
+  // Bit j: joint j lies strictly below joint k (the data rows joint k's rotation moves).
+  uint32_t descendants(int k) const { return descendants_[k]; }
+  const std::vector<int>* parents() const { return cost_.parents; }
+
  private:
   BodyJointFrameCost cost_;
   std::array<uint32_t, kFitJoints> descendants_;  // bit j of [k]: j lies strictly below k

@@ -22,11 +22,8 @@ using BlockJacobian = Eigen::Matrix<double, kRows, 3, Eigen::RowMajor>;
 // rows of block k (k = 1..21) depend on it alone.
 class FrameNormalEquations {
  public:
-  explicit FrameNormalEquations(const std::vector<int>& parents) {
-    moved_.fill(0);
-    for (int j = 1; j < kFitJoints; ++j) {
-      for (int k = parents[j]; k >= 0; k = parents[k]) moved_[k] |= 1u << j;
-    }
+  explicit FrameNormalEquations(const BodyJointFrameAnalyticCost& cost) {
+    for (int k = 0; k < kFitJoints; ++k) moved_[k] = cost.descendants(k);
     moved_[kFitJoints] = (1u << kFitJoints) - 1;
     for (int b = 0; b < kFrameBlocks; ++b) jacobian_pointers_[b] = jacobians_[b].data();
     h_.setZero();
@@ -104,13 +101,13 @@ class FrameNormalEquations {
 }  // namespace
 
 struct FrameLevenbergMarquardt::Workspace {
-  explicit Workspace(const std::vector<int>& parents) : normal(parents), cholesky(parents) {}
+  explicit Workspace(const BodyJointFrameAnalyticCost& cost) : normal(cost), cholesky(*cost.parents()) {}
   FrameNormalEquations normal;
   TreeBlockCholesky cholesky;
 };
 
-FrameLevenbergMarquardt::FrameLevenbergMarquardt(const std::vector<int>& parents)
-    : w_(std::make_unique<Workspace>(parents)) {}
+FrameLevenbergMarquardt::FrameLevenbergMarquardt(const BodyJointFrameAnalyticCost& cost)
+    : w_(std::make_unique<Workspace>(cost)) {}
 
 FrameLevenbergMarquardt::~FrameLevenbergMarquardt() = default;
 

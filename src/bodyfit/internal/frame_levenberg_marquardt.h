@@ -33,8 +33,8 @@ struct FrameSolveSummary {
 // solver serves every frame of a skeleton (its buffers are reused; not thread-safe).
 class FrameLevenbergMarquardt {
  public:
-  // parents: the skeleton's [kFitJoints] (which rows each rotation moves).
-  explicit FrameLevenbergMarquardt(const std::vector<int>& parents);
+  // For the frames of `cost`'s skeleton (its parents and which rows each rotation moves).
+  explicit FrameLevenbergMarquardt(const BodyJointFrameAnalyticCost& cost);
   ~FrameLevenbergMarquardt();
 
   // The result is never costlier than the start.
