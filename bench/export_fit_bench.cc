@@ -1,13 +1,15 @@
 // What the export fit (denoise/export_fit.h) costs against the denoising it follows, on the
 // committed samples with the shipped denoiser (data/models/default), one thread:
 //  - BM_RegressionWithoutExportFit/<sample>: Denoise in regression mode, --export_fit=false;
-//  - BM_ExportFit/<sample>/<iterations>: ExportDenoiseResult alone on that result (the default
-//    options but the Levenberg-Marquardt iterations per frame; 0 = the betas and the swing start);
+//  - BM_ExportFitDefault/<sample>: ExportDenoiseResult alone on that result, default options
+//    (1 Levenberg-Marquardt iteration per frame and 2 chord steps);
+//  - BM_ExportFit/<sample>/<iterations>: the defaults but <iterations> per frame and no chord
+//    steps (0 = the betas and the swing start);
 //  - BM_ExportFitVarianceWeights/<sample>: the defaults with the noise-variance weights;
 //  - BM_ExportFitChord/<sample>/<steps>: 1 iteration per frame and up to <steps> chord steps.
 // Counters: iterations (per frame, or Ceres's over the clip with a smoothness term), final_mm
 // (mean distance of the written joints to the fused ones).
-// The goal (issue: "must not undo the speed goals") is BM_ExportFit <= 20% of the first.
+// The goal (issue: "must not undo the speed goals") is BM_ExportFitDefault <= 20% of the first.
 #include <benchmark/benchmark.h>
 
 #include <ATen/Parallel.h>
@@ -60,7 +62,8 @@ void BM_RegressionWithoutExportFit(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * obs.num_frames());
 }
 
-void ExportFitCase(benchmark::State& state, bool variance_weights, int iterations, int chord_steps = 0) {
+// iterations, chord_steps: -1 = the default.
+void ExportFitCase(benchmark::State& state, bool variance_weights, int iterations, int chord_steps) {
   OneThread();
   const std::string path = SamplePath(state.range(0));
   const Observation obs = ReadObservation(path);
@@ -68,7 +71,7 @@ void ExportFitCase(benchmark::State& state, bool variance_weights, int iteration
   ExportFitOptions options;
   options.noise_variance_weights = variance_weights;
   if (iterations >= 0) options.fit.solver.max_num_iterations = iterations;
-  options.fit.frame_chord_steps = chord_steps;
+  if (chord_steps >= 0) options.fit.frame_chord_steps = chord_steps;
   BodyJointFitSummary summary;
   for (auto _ : state) {
     DenoiseResult r = decoded;
@@ -82,12 +85,14 @@ void ExportFitCase(benchmark::State& state, bool variance_weights, int iteration
   state.counters["final_mm"] = 1000 * summary.final_joint_error_m;
 }
 
-void BM_ExportFit(benchmark::State& state) { ExportFitCase(state, false, static_cast<int>(state.range(1))); }
-void BM_ExportFitVarianceWeights(benchmark::State& state) { ExportFitCase(state, true, -1); }
+void BM_ExportFitDefault(benchmark::State& state) { ExportFitCase(state, false, -1, -1); }
+void BM_ExportFit(benchmark::State& state) { ExportFitCase(state, false, static_cast<int>(state.range(1)), 0); }
+void BM_ExportFitVarianceWeights(benchmark::State& state) { ExportFitCase(state, true, -1, -1); }
 // 1 iteration per frame and up to N chord steps reusing its factorisation.
 void BM_ExportFitChord(benchmark::State& state) { ExportFitCase(state, false, 1, static_cast<int>(state.range(1))); }
 
 BENCHMARK(BM_RegressionWithoutExportFit)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExportFitDefault)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ExportFit)->ArgsProduct({{0, 1}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ExportFitVarianceWeights)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ExportFitChord)->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -10,14 +10,17 @@ DEFINE_bool(export_fit_variance_weights, false,
 DEFINE_bool(export_fit_betas_from_joints, true,
             "denoise --export_fit: re-estimate the betas from the fused joints' bone lengths (false: keep the "
             "betas estimated from the noisy observation)");
-DEFINE_int32(export_fit_iterations, 2,
+DEFINE_int32(export_fit_iterations, 1,
              "denoise --export_fit: maximum Levenberg-Marquardt iterations per frame (per clip with a smoothness "
-             "term)");
-DEFINE_int32(export_fit_chord_steps, 0,
+             "term: pass 2 or more there)");
+DEFINE_int32(export_fit_chord_steps, 2,
              "denoise --export_fit: after each iteration, up to this many steps reusing its factorisation (frame by "
              "frame)");
 DEFINE_double(export_fit_pose_sigma, 0.5,
               "denoise --export_fit: radians; the pull of each rotation toward the decoded one (0: none)");
+DEFINE_int32(export_fit_smoothing_sweeps, 0,
+             "denoise --export_fit: with --export_fit_rotation_accel_sigma alone, Gauss-Seidel sweeps frame by frame "
+             "instead of the clip solve (0: the clip solve)");
 DEFINE_double(export_fit_rotation_accel_sigma, 0.0,
               "denoise --export_fit: rad/s^2; smoothness of the rotations' accelerations (0: none; 45 smooths)");
 DEFINE_double(export_fit_translation_accel_sigma, 0.0,
@@ -36,6 +39,7 @@ ExportFitOptions ExportFitOptionsFromFlags() {
   o.fit.solver.max_num_iterations = FLAGS_export_fit_iterations;
   o.fit.frame_chord_steps = FLAGS_export_fit_chord_steps;
   o.fit.pose_sigma_rad = FLAGS_export_fit_pose_sigma;
+  o.fit.frame_smoothing_sweeps = FLAGS_export_fit_smoothing_sweeps;
   o.fit.rotation_acceleration_sigma = FLAGS_export_fit_rotation_accel_sigma;
   o.fit.translation_acceleration_sigma = FLAGS_export_fit_translation_accel_sigma;
   if (o.enabled) o.Validate("--export_fit");

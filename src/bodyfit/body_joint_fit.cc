@@ -45,8 +45,11 @@ ceres::Solver::Options DefaultBodyJointFitSolverOptions() {
   o.linear_solver_type = ceres::CGNR;
   o.preconditioner_type = ceres::JACOBI;
   // From the swing start (BodyJointFitOptions::swing_start) the cost is within a few per cent
-  // of its minimum after two iterations; each costs a Jacobian of the whole clip.
-  o.max_num_iterations = 2;
+  // of its minimum after two iterations. Frame by frame, one iteration and two chord steps
+  // (BodyJointFitOptions::frame_chord_steps) get as close for 0.7 of the cost (on validation,
+  // 0.07 mm from two iterations; docs/results/2026-12-18_export_fit_per_frame.md); the clip
+  // solve (a smoothness term on) has no chord steps and wants 2 or more.
+  o.max_num_iterations = 1;
   o.function_tolerance = 1e-4;
   // The step need not be exact for a trust-region method; Ceres's default cap is 500.
   o.max_linear_solver_iterations = 10;
@@ -66,6 +69,9 @@ void BodyJointFitOptions::Validate(const std::string& where) const {
   std::string message;
   if (!solver.IsValid(&message)) throw MakeError(where, message);
   if (frame_chord_steps < 0) throw MakeError(where, "frame_chord_steps must be >= 0, got ", frame_chord_steps);
+  if (frame_smoothing_sweeps < 0) {
+    throw MakeError(where, "frame_smoothing_sweeps must be >= 0, got ", frame_smoothing_sweeps);
+  }
 }
 
 std::string BodyJointFitSummary::OneLine() const {
@@ -80,7 +86,11 @@ std::string BodyJointFitSummary::OneLine() const {
     s << ", " << seconds << " s";
     return s.str();
   }
-  s << solver.iterations.size() - (solver.iterations.empty() ? 0 : 1) << " iterations, " << seconds
+  if (solver.iterations.empty()) {  // no solve asked for: the swing start is the result
+    s << "no iterations, " << seconds << " s";
+    return s.str();
+  }
+  s << solver.iterations.size() - 1 << " iterations, " << seconds
     << " s (Jacobians " << solver.jacobian_evaluation_time_in_seconds << " s, linear solves "
     << solver.linear_solver_time_in_seconds << " s, " << ceres::TerminationTypeToString(solver.termination_type)
     << ")";
@@ -111,6 +121,25 @@ std::vector<FrameParams> UnwrapAxisAngles(const std::vector<FrameParams>& frames
   }
   return out;
 }
+
+namespace {
+
+// The smoothness term's pull on frame f with its neighbours fixed: the second differences
+// centred at f-1, f and f+1 that exist, |x_{f-2} - 2 x_{f-1} + x_f|^2 + 4 |x_f - (x_{f-1} +
+// x_{f+1}) / 2|^2 + |x_f - 2 x_{f+1} + x_{f+2}|^2, are sum_k c_k |x_f - m_k|^2: *weight =
+// sum_k c_k and *pull = sum_k c_k m_k (unnormalised), every parameter of the frame.
+void SmoothnessPull(const std::vector<FrameParams>& x, size_t f, FrameParams* pull, double* weight) {
+  const size_t n = x.size();
+  const auto add = [&](double c, const auto& mean) {
+    for (int i = 0; i < kFrameParams; ++i) (*pull)[i] += c * mean(i);
+    *weight += c;
+  };
+  if (f >= 1 && f + 1 < n) add(4.0, [&](int i) { return 0.5 * (x[f - 1][i] + x[f + 1][i]); });
+  if (f >= 2) add(1.0, [&](int i) { return 2 * x[f - 1][i] - x[f - 2][i]; });
+  if (f + 2 < n) add(1.0, [&](int i) { return 2 * x[f + 1][i] - x[f + 2][i]; });
+}
+
+}  // namespace
 
 std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const double* betas,
                                          const std::vector<double>& targets, const std::vector<double>& weights,
@@ -157,19 +186,45 @@ std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const dou
                               prior[f].data(), inv_pose_sigma};
   };
   const bool temporal = options.rotation_acceleration_sigma > 0 || options.translation_acceleration_sigma > 0;
+  // Accelerations in per-frame^2 units: sigma per s^2 / fps^2.
+  const double frame2 = 1.0 / (fps * fps);
+  const auto inverse = [frame2](double sigma) { return sigma > 0 ? 1.0 / (sigma * frame2) : 0.0; };
+  const double inv_rot = inverse(options.rotation_acceleration_sigma);
+  const double inv_trans = inverse(options.translation_acceleration_sigma);
+  const bool sweeps = options.frame_smoothing_sweeps > 0 && options.translation_acceleration_sigma == 0;
   // No iteration allowed: the swing start is the result, and Ceres is not called (it would
   // still evaluate every frame's Jacobian once, which costs as much as a regression pass).
-  if (n > 0 && options.solver.max_num_iterations > 0 && !temporal && options.per_frame_solver) {
+  if (n > 0 && options.solver.max_num_iterations > 0 && (!temporal || sweeps) && options.per_frame_solver) {
     s.per_frame = true;
     const FrameSolveOptions frame_options{options.solver.max_num_iterations, options.solver.function_tolerance,
                                           options.frame_chord_steps};
     BodyJointFrameAnalyticCost cost(frame_cost(0));
     FrameLevenbergMarquardt solver(cost);
-    for (size_t f = 0; f < n; ++f) {
-      cost.SetFrame(frame_cost(f));
+    const auto solve = [&](size_t f, const BodyJointFrameCost& c) {
+      cost.SetFrame(c);
       const FrameSolveSummary frame = solver.Solve(cost, frame_options, frames[f].data());
       s.frame_iterations += frame.iterations;
       s.frame_chord_steps += frame.chord_steps;
+    };
+    for (size_t f = 0; f < n; ++f) solve(f, frame_cost(f));
+    const int passes = temporal ? options.frame_smoothing_sweeps : 0;
+    FrameParams anchor{};
+    for (int pass = 0; pass < passes; ++pass) {
+      for (size_t f = 0; f < n; ++f) {
+        const double w_pose = inv_pose_sigma * inv_pose_sigma;
+        const double w_smooth = inv_rot * inv_rot;
+        double weight = 0;
+        for (int i = 0; i < kPoseParams; ++i) anchor[i] = 0;
+        SmoothnessPull(frames, f, &anchor, &weight);
+        if (!(weight > 0)) continue;
+        BodyJointFrameCost c = frame_cost(f);
+        for (int i = 0; i < kPoseParams; ++i) {
+          anchor[i] = (w_pose * prior[f][i] + w_smooth * anchor[i]) / (w_pose + w_smooth * weight);
+        }
+        c.prior_pose = anchor.data();
+        c.inv_pose_sigma = std::sqrt(w_pose + w_smooth * weight);
+        solve(f, c);
+      }
     }
   } else if (n > 0 && options.solver.max_num_iterations > 0) {
     ceres::Problem problem;
@@ -178,11 +233,6 @@ std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const dou
       for (int b = 0; b < kFrameBlocks; ++b) blocks[b] = frames[f].data() + 3 * b;
       problem.AddResidualBlock(MakeBodyJointFrameCost(frame_cost(f)), nullptr, blocks);
     }
-    // Accelerations in per-frame^2 units: sigma per s^2 / fps^2.
-    const double frame2 = 1.0 / (fps * fps);
-    const auto inverse = [frame2](double sigma) { return sigma > 0 ? 1.0 / (sigma * frame2) : 0.0; };
-    const double inv_rot = inverse(options.rotation_acceleration_sigma);
-    const double inv_trans = inverse(options.translation_acceleration_sigma);
     for (int b = 0; b < kFrameBlocks; ++b) {
       const double inv = b < kFitJoints ? inv_rot : inv_trans;
       if (!(inv > 0)) continue;

@@ -10,9 +10,16 @@
 //     + sum_{f=1..N-2} |theta_{f-1} - 2 theta_f + theta_{f+1}|^2 / rotation_sigma^2
 //                    + |t_{f-1} - 2 t_f + t_{f+1}|^2 / translation_sigma^2            (smoothness)
 //
-// Without the smoothness term (both sigmas 0, the export fit's default) the frames are
-// independent problems of 69 parameters, each solved on its own by a dense Levenberg-Marquardt
-// (bodyfit/internal/frame_levenberg_marquardt.h) at a fraction of the clip solve's cost.
+// Without the smoothness term (both sigmas 0, the export fit's default) the frames are solved
+// one after the other, 69 parameters each, by a dense Levenberg-Marquardt
+// (bodyfit/internal/frame_levenberg_marquardt.h) at a fraction of the clip solve's cost; there
+// a rotation step term takes the smoothness term's place for the twists joint positions leave
+// free (frame_rotation_step_sigma_rad):
+//
+//     + sum_{f>=1} sum_{j=1..21} |theta_fj - theta*_{f-1,j}|^2 / step_sigma^2        (steps)
+//
+// theta*_{f-1} the previous frame's solution (fixed when frame f is solved). Both quadratic
+// pulls on theta_fj are one: toward their precision-weighted mean with the summed precision.
 // theta axis-angle (joint 0 the world root orientation), t metres, p_j the joints of
 // PoseSkeletonJoints (kernels/joint_chain_fk.h), theta0 the start: the warm start turned by
 // SwingBonesOntoJoints (bodyfit/internal/bone_swing_start.h) unless swing_start is off. The smoothness sigmas are
@@ -30,8 +37,8 @@
 
 namespace mdvae {
 
-// Levenberg-Marquardt with CGNR (Jacobi preconditioner, at most 10 CG steps), at most 2
-// iterations, a relative cost change of 1e-4 for convergence, one thread, no logging. The
+// Levenberg-Marquardt with CGNR (Jacobi preconditioner, at most 10 CG steps), at most 1
+// iteration (per frame, followed by frame_chord_steps; pass 2 or more for the clip solve), a relative cost change of 1e-4 for convergence, one thread, no logging. The
 // frame-by-frame solve reads only max_num_iterations and function_tolerance (per frame).
 ceres::Solver::Options DefaultBodyJointFitSolverOptions();
 
@@ -54,9 +61,15 @@ struct BodyJointFitOptions {
   // Without a smoothness term: true solves frame by frame (solver.max_num_iterations and
   // function_tolerance apply per frame), false hands the whole clip to Ceres (the reference).
   bool per_frame_solver = true;
+  // With a rotation smoothness term (and none on the translation): this many Gauss-Seidel
+  // sweeps over the frames after the frame-by-frame solve, each frame solved again with its
+  // neighbours fixed, instead of the clip solve (0). The term's pull on a frame folds into the
+  // plausibility term (a quadratic toward its precision-weighted mean); it reaches joints 1..21,
+  // not the root's orientation and translation, which joint positions determine.
+  int frame_smoothing_sweeps = 0;
   // Frame by frame: after each iteration, up to this many steps that reuse its factorisation
   // (bodyfit/internal/frame_levenberg_marquardt.h), each about a fifth of an iteration's cost.
-  int frame_chord_steps = 0;
+  int frame_chord_steps = 2;
   // Start from the warm start with every bone turned onto its target (its twist kept).
   bool swing_start = true;
 

@@ -3,6 +3,8 @@
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -227,6 +229,72 @@ TEST(BodyJointFit, SmoothnessTermLowersTheAccelerationOfNoisyTargets) {
   EXPECT_LT(a_smooth, 0.7 * a_rough);
 }
 
+TEST(BodyJointFit, SmoothingSweepsLowerTheSmoothedObjectiveEveryTime) {
+  // Each Gauss-Seidel sweep solves every frame again with its neighbours fixed, and a frame's
+  // folded cost differs from the whole objective by a constant: the objective (data,
+  // plausibility toward the swing start, smoothness of joints 1..21) can only go down.
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {0.1, -0.2};
+  const std::vector<FrameParams> truth = SmoothBodyClip(12, 9);
+  std::vector<double> targets = ClipJoints(s, betas, truth);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  for (double& v : targets) v += noise(rng);
+  BodyJointFitOptions options;
+  const double fps = 30.0, rotation_sigma = 45.0;
+  const std::vector<FrameParams> theta0 = UnwrapAxisAngles(SwingBonesOntoJoints(s, betas, targets, {}, truth));
+  const auto objective = [&](const std::vector<FrameParams>& x) {
+    const std::vector<double> j = ClipJoints(s, betas, x);
+    double e = 0;
+    for (size_t i = 0; i < j.size(); ++i) e += std::pow((j[i] - targets[i]) / options.joint_sigma_m, 2);
+    const double inv_rot = fps * fps / rotation_sigma;  // per frame^2
+    for (size_t f = 0; f < x.size(); ++f) {
+      for (int i = 3; i < kPoseParams; ++i) {
+        e += std::pow((x[f][i] - theta0[f][i]) / options.pose_sigma_rad, 2);
+        if (f >= 1 && f + 1 < x.size()) e += std::pow(inv_rot * (x[f - 1][i] - 2 * x[f][i] + x[f + 1][i]), 2);
+      }
+    }
+    return e;
+  };
+  double previous = objective(FitBodyToJoints(s, betas, targets, {}, truth, fps, options));  // no sweep
+  options.rotation_acceleration_sigma = rotation_sigma;
+  for (int sweeps : {1, 2, 4}) {
+    options.frame_smoothing_sweeps = sweeps;
+    BodyJointFitSummary summary;
+    const double e = objective(FitBodyToJoints(s, betas, targets, {}, truth, fps, options, &summary));
+    EXPECT_TRUE(summary.per_frame) << sweeps;
+    EXPECT_LE(summary.frame_iterations, static_cast<int64_t>((sweeps + 1) * truth.size())) << sweeps;
+    EXPECT_LT(e, previous) << sweeps;
+    previous = e;
+  }
+  // A smoothness term on the translation has no sweep: that is the clip solve.
+  options.translation_acceleration_sigma = 4.5;
+  BodyJointFitSummary clip;
+  FitBodyToJoints(s, betas, targets, {}, truth, fps, options, &clip);
+  EXPECT_FALSE(clip.per_frame);
+}
+
+TEST(BodyJointFit, SwingStartAimsEachBoneAlongItsTargetBone) {
+  // The targets' left hip is 3 cm off the skeleton's reach: the knee's bone must still point
+  // along the targets' knee-to-ankle bone (from the knee's target, not from where the hip's
+  // miss placed the knee).
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {0.2, -0.1};
+  const std::vector<FrameParams> truth = SmoothBodyClip(4, 3);
+  std::vector<double> targets = ClipJoints(s, betas, truth);
+  for (size_t f = 0; f < truth.size(); ++f) targets[(f * kFitJoints + 1) * 3] += 0.03;  // joint 1, x
+  const std::vector<FrameParams> swung = SwingBonesOntoJoints(s, betas, targets, {}, SmoothBodyClip(4, 4));
+  const std::vector<double> joints = ClipJoints(s, betas, swung);
+  for (size_t f = 0; f < truth.size(); ++f) {
+    const auto at = [&](const std::vector<double>& v, int j) {
+      return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(&v[(f * kFitJoints + j) * 3]));
+    };
+    const Eigen::Vector3d got = (at(joints, 7) - at(joints, 4)).normalized();
+    const Eigen::Vector3d want = (at(targets, 7) - at(targets, 4)).normalized();
+    EXPECT_LT((got - want).norm(), 1e-9) << f;
+  }
+}
+
 TEST(BodyJointFit, PerFrameSolverReachesTheClipSolversOptimum) {
   // Without the smoothness term each frame is its own problem: the per-frame Levenberg-Marquardt
   // and Ceres over the whole clip must land on the same parameters (noisy targets, so that the
@@ -263,8 +331,9 @@ TEST(BodyJointFit, PerFrameSolverReachesTheClipSolversOptimum) {
     // rad^2), so a cost within 1e-12 of the optimum leaves them ~1e-6 apart.
     for (int i = 0; i < kFrameParams; ++i) ASSERT_NEAR(x[f][i], y[f][i], 1e-5) << f << " " << i;
   }
-  // Each frame gets at most max_num_iterations.
+  // Each frame gets at most max_num_iterations (no chord steps: the default has two).
   per_frame.solver.max_num_iterations = 1;
+  per_frame.frame_chord_steps = 0;
   FitBodyToJoints(s, betas, targets, {}, start, 30.0, per_frame, &a);
   EXPECT_LE(a.frame_iterations, static_cast<int64_t>(truth.size()));
   EXPECT_LT(a.final_joint_error_m, a.initial_joint_error_m);

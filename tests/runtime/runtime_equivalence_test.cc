@@ -61,7 +61,7 @@ double ExpectSameResult(const DenoiseResult& want, const ResultArrays& got, cons
   SCOPED_TRACE(name);
   constexpr double kTolerance = 1e-5;
   // The export fit's rotations: the two paths' fused joints differ by ~1e-6 m (float32
-  // networks), and two Levenberg-Marquardt steps per frame carry that into the
+  // networks), and the Levenberg-Marquardt and chord steps per frame carry that into the
   // fitted rotations about ten times larger (1.4e-5 rad on the 4-cm sample with per-frame fusion).
   constexpr double kRotationTolerance = 5e-5;
   EXPECT_EQ(want.joints.size(0), got.frames);
