@@ -384,6 +384,25 @@ TEST(BodyJointFit, SwingStartPutsEveryJointOnItsTargetWhenTheBonesFit) {
   }
 }
 
+TEST(BodyJointFit, NoIterationsReturnsTheSwingStartAndSaysSo) {
+  const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
+  const double betas[kFitBetas] = {0.2, -0.4};
+  const std::vector<FrameParams> truth = SmoothBodyClip(3, 2);
+  const std::vector<double> targets = ClipJoints(s, betas, truth);
+  const std::vector<FrameParams> start = SmoothBodyClip(3, 7);
+  BodyJointFitOptions options;
+  options.solver.max_num_iterations = 0;
+  BodyJointFitSummary summary;
+  const std::vector<FrameParams> out = FitBodyToJoints(s, betas, targets, {}, start, 30.0, options, &summary);
+  const std::vector<FrameParams> swung = UnwrapAxisAngles(SwingBonesOntoJoints(s, betas, targets, {}, start));
+  for (size_t f = 0; f < out.size(); ++f) {
+    for (int i = 0; i < kFrameParams; ++i) EXPECT_EQ(out[f][i], swung[f][i]);
+  }
+  const std::string line = summary.OneLine();
+  EXPECT_NE(line.find("no iterations"), std::string::npos) << line;
+  EXPECT_EQ(line.find("FAILURE"), std::string::npos) << line;
+}
+
 TEST(BodyJointFit, UnwrapsAxisAnglesAcrossPi) {
   // A turn through pi about z: past pi the axis-angle of [0, pi] flips to -(2 pi - angle) z.
   std::vector<FrameParams> frames(3);
