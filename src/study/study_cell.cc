@@ -10,14 +10,6 @@
 namespace mdvae {
 namespace {
 
-std::string Number(double v) {
-  if (!std::isfinite(v)) return "";
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
 double ParseNumber(const std::string& text, const std::string& where, const char* column) {
   if (text.empty()) return NAN;
   char* end = nullptr;
@@ -29,6 +21,14 @@ double ParseNumber(const std::string& text, const std::string& where, const char
 constexpr size_t kTextColumns = 6;  // protocol, clip, method, params, frames, threads
 
 }  // namespace
+
+std::string StudySignificant(double v, int digits, const char* missing) {
+  if (!std::isfinite(v)) return missing;
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
 
 const std::vector<StudyColumn>& StudyNumericColumns() {
   static const std::vector<StudyColumn> columns = {
@@ -83,7 +83,7 @@ std::string StudyCsvHeader() {
 std::string StudyCsvRow(const StudyCell& cell) {
   std::string r = cell.protocol + "," + cell.clip + "," + cell.method + "," + cell.params + "," +
                   std::to_string(cell.frames) + "," + std::to_string(cell.threads);
-  for (const StudyColumn& c : StudyNumericColumns()) r += "," + Number(cell.*(c.field));
+  for (const StudyColumn& c : StudyNumericColumns()) r += "," + StudySignificant(cell.*(c.field), 10, "");
   return r;
 }
 

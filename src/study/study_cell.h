@@ -41,6 +41,10 @@ const std::vector<StudyColumn>& StudyNumericColumns();
 void SetCellMetrics(const MotionMetrics& all, const MotionMetrics& observed, const MotionMetrics& gt,
                     StudyCell* cell);
 
+// v with `digits` significant digits, `missing` for NaN and infinities: the CSV rows below keep
+// 10 and "", the reports (study_report.h) 3 and "n/a".
+std::string StudySignificant(double v, int digits, const char* missing);
+
 // "protocol,clip,method,params,frames,threads,wall_ms_per_frame,..." (no newline).
 std::string StudyCsvHeader();
 // One row (no newline); NaN as an empty field; numbers with 10 significant digits.

@@ -48,13 +48,7 @@ std::string StudyFixed(double v, int digits) {
   return s.str();
 }
 
-std::string StudyMillis(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
+std::string StudyMillis(double v) { return StudySignificant(v, 3, "n/a"); }
 
 std::vector<StudyMean> MeanCells(const std::vector<StudyCell>& cells) {
   std::vector<StudyMean> means;
