@@ -16,6 +16,8 @@
 # and the denoise output's own parameters ("exported motion" of the .npz) for reference.
 # OUT_DIR/rig-export.csv has one row per clip x route; OUT_DIR/summary.md the means per rig. A
 # clip whose commands fail is reported on stderr (its log in OUT_DIR/work/TAKE/log) and skipped.
+# $MDVAE_DENOISE_FLAGS: further `mdvae denoise` flags (e.g. "--export_fit_rotation_accel_sigma 45
+# --export_fit_smoothing_sweeps 2", the smoothing a rig at another rate wants; docs/denoising.md).
 set -euo pipefail
 model=${1:?usage: measure-rig-export.sh MODEL_DIR NOISY_DIR MANIFEST OUT_DIR [PER_RIG] [MDVAE]}
 noisy=${2:?usage}
@@ -24,6 +26,7 @@ out=${4:?usage}
 per_rig=${5:-6}
 mdvae=${6:-./build/mdvae}
 threads=(--threads "${MDVAE_THREADS:-1}")
+read -r -a denoise_flags <<< "${MDVAE_DENOISE_FLAGS:-}"
 mkdir -p "$out/work"
 
 # mpjpe_of REPORT_CSV ROW: the MPJPE column of one row of an evaluate report.
@@ -48,9 +51,9 @@ np.savez(sys.argv[2], poses=z["gt_poses"], trans=z["gt_trans"], betas=z["gt_beta
 EOF
   "$mdvae" export-bvh "$w/gt.npz" -o "$w/gt-rig.bvh" --rig "$source" "${threads[@]}" 2> "$w/log" || return 1
   "$mdvae" denoise "$clip" -o "$w/denoised.npz" --model "$model" --bvh "$w/denoised-rig.bvh" \
-    --rig "$source" "${threads[@]}" 2>> "$w/log" || return 1
+    --rig "$source" "${denoise_flags[@]}" "${threads[@]}" 2>> "$w/log" || return 1
   "$mdvae" denoise "$clip" -o "$w/body.npz" --model "$model" --bvh "$w/denoised-body.bvh" \
-    "${threads[@]}" 2>> "$w/log" || return 1
+    "${denoise_flags[@]}" "${threads[@]}" 2>> "$w/log" || return 1
   "$mdvae" evaluate --gt "$clip" --pred "$w/denoised.npz" -o "$w/npz" "${threads[@]}" > /dev/null 2>> "$w/log" || return 1
   echo "$rig,$take,denoise output parameters,$(mpjpe_of "$w/npz.csv" "exported motion")" >> "$w/rows.csv"
   echo "$rig,$take,fused joints,$(mpjpe_of "$w/npz.csv" "fused joints")" >> "$w/rows.csv"
