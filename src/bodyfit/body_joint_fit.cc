@@ -208,13 +208,13 @@ std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const dou
     };
     for (size_t f = 0; f < n; ++f) solve(f, frame_cost(f));
     const int passes = temporal ? options.frame_smoothing_sweeps : 0;
+    const double w_pose = inv_pose_sigma * inv_pose_sigma;
+    const double w_smooth = inv_rot * inv_rot;
     FrameParams anchor{};
     for (int pass = 0; pass < passes; ++pass) {
       for (size_t f = 0; f < n; ++f) {
-        const double w_pose = inv_pose_sigma * inv_pose_sigma;
-        const double w_smooth = inv_rot * inv_rot;
         double weight = 0;
-        for (int i = 0; i < kPoseParams; ++i) anchor[i] = 0;
+        anchor.fill(0.0);
         SmoothnessPull(frames, f, &anchor, &weight);
         if (!(weight > 0)) continue;
         BodyJointFrameCost c = frame_cost(f);

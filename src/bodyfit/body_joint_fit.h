@@ -12,14 +12,11 @@
 //
 // Without the smoothness term (both sigmas 0, the export fit's default) the frames are solved
 // one after the other, 69 parameters each, by a dense Levenberg-Marquardt
-// (bodyfit/internal/frame_levenberg_marquardt.h) at a fraction of the clip solve's cost; there
-// a rotation step term takes the smoothness term's place for the twists joint positions leave
-// free (frame_rotation_step_sigma_rad):
-//
-//     + sum_{f>=1} sum_{j=1..21} |theta_fj - theta*_{f-1,j}|^2 / step_sigma^2        (steps)
-//
-// theta*_{f-1} the previous frame's solution (fixed when frame f is solved). Both quadratic
-// pulls on theta_fj are one: toward their precision-weighted mean with the summed precision.
+// (bodyfit/internal/frame_levenberg_marquardt.h) at a fraction of the clip solve's cost. With
+// the rotation smoothness term alone, frame_smoothing_sweeps > 0 keeps that solver: Gauss-Seidel
+// sweeps solve each frame again with its neighbours fixed, where the term's pull on theta_fj is
+// one more quadratic, folded with the plausibility term into one toward their
+// precision-weighted mean (the root's orientation and the translation are not smoothed there).
 // theta axis-angle (joint 0 the world root orientation), t metres, p_j the joints of
 // PoseSkeletonJoints (kernels/joint_chain_fk.h), theta0 the start: the warm start turned by
 // SwingBonesOntoJoints (bodyfit/internal/bone_swing_start.h) unless swing_start is off. The smoothness sigmas are
@@ -38,8 +35,9 @@
 namespace mdvae {
 
 // Levenberg-Marquardt with CGNR (Jacobi preconditioner, at most 10 CG steps), at most 1
-// iteration (per frame, followed by frame_chord_steps; pass 2 or more for the clip solve), a relative cost change of 1e-4 for convergence, one thread, no logging. The
-// frame-by-frame solve reads only max_num_iterations and function_tolerance (per frame).
+// iteration (per frame, followed by frame_chord_steps; pass 2 or more for the clip solve), a
+// relative cost change of 1e-4 for convergence, one thread, no logging. The frame-by-frame solve
+// reads only max_num_iterations and function_tolerance (per frame).
 ceres::Solver::Options DefaultBodyJointFitSolverOptions();
 
 struct BodyJointFitOptions {

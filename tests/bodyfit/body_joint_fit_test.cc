@@ -45,6 +45,16 @@ std::vector<double> ClipJoints(const BodySkeleton& s, const double* betas, const
   return out;
 }
 
+// ClipJoints with 2 cm of Gaussian noise on every coordinate (seeded).
+std::vector<double> NoisyClipJoints(const BodySkeleton& s, const double* betas, const std::vector<FrameParams>& clip,
+                                    uint32_t seed) {
+  std::vector<double> out = ClipJoints(s, betas, clip);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  for (double& v : out) v += noise(rng);
+  return out;
+}
+
 double ProbeMaxRelativeError(const ceres::CostFunction& cost, const std::vector<const double*>& blocks) {
   const ceres::NumericDiffOptions numeric;
   const ceres::GradientChecker checker(&cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
@@ -205,10 +215,7 @@ TEST(BodyJointFit, SmoothnessTermLowersTheAccelerationOfNoisyTargets) {
   const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
   const double betas[kFitBetas] = {};
   const std::vector<FrameParams> truth = SmoothBodyClip(30, 6);
-  std::vector<double> targets = ClipJoints(s, betas, truth);
-  std::mt19937 rng(8);
-  std::normal_distribution<double> noise(0.0, 0.02);
-  for (double& v : targets) v += noise(rng);
+  const std::vector<double> targets = NoisyClipJoints(s, betas, truth, 8);
   auto acceleration = [&](const std::vector<FrameParams>& clip) {
     const std::vector<double> j = ClipJoints(s, betas, clip);
     double sum = 0;
@@ -236,10 +243,7 @@ TEST(BodyJointFit, SmoothingSweepsLowerTheSmoothedObjectiveEveryTime) {
   const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
   const double betas[kFitBetas] = {0.1, -0.2};
   const std::vector<FrameParams> truth = SmoothBodyClip(12, 9);
-  std::vector<double> targets = ClipJoints(s, betas, truth);
-  std::mt19937 rng(5);
-  std::normal_distribution<double> noise(0.0, 0.02);
-  for (double& v : targets) v += noise(rng);
+  const std::vector<double> targets = NoisyClipJoints(s, betas, truth, 5);
   BodyJointFitOptions options;
   const double fps = 30.0, rotation_sigma = 45.0;
   const std::vector<FrameParams> theta0 = UnwrapAxisAngles(SwingBonesOntoJoints(s, betas, targets, {}, truth));
@@ -302,10 +306,7 @@ TEST(BodyJointFit, PerFrameSolverReachesTheClipSolversOptimum) {
   const BodySkeleton s = MakeBodySkeleton(testing::SyntheticBodyModelData());
   const double betas[kFitBetas] = {0.1, -0.2};
   const std::vector<FrameParams> truth = SmoothBodyClip(6, 5);
-  std::vector<double> targets = ClipJoints(s, betas, truth);
-  std::mt19937 rng(21);
-  std::normal_distribution<double> noise(0.0, 0.02);
-  for (double& v : targets) v += noise(rng);
+  const std::vector<double> targets = NoisyClipJoints(s, betas, truth, 21);
   std::vector<FrameParams> start = truth;
   for (FrameParams& f : start) {
     for (int i = 0; i < kFrameParams; ++i) f[i] += i < kPoseParams ? 0.1 : 0.03;

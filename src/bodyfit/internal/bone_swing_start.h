@@ -10,9 +10,9 @@
 //              Kabsch rotation of its children's bones onto theirs;
 //   one child  turned by the shortest rotation taking the bone onto the target bone;
 //   several    turned by the Kabsch rotation of the bones onto the target bones;
-// a target bone runs from the joint's target (from its placed position where it has none, a
-// zero weight) to the child's: the data's own bone direction, whatever the bones above missed.
 //   leaf       (no child among joints 0..21) its local rotation kept.
+// A target bone runs from the joint's target (from its placed position where it has none, a
+// zero weight) to the child's: the data's own bone direction, whatever the bones above missed.
 // A target bone of zero length, or of zero weight at either end, leaves its joint as it was.
 #pragma once
 
