@@ -6,9 +6,10 @@
 //  - BM_ExportFit/<sample>/<iterations>: the defaults but <iterations> per frame and no chord
 //    steps (0 = the betas and the swing start);
 //  - BM_ExportFitVarianceWeights/<sample>: the defaults with the noise-variance weights;
-//  - BM_ExportFitChord/<sample>/<steps>: 1 iteration per frame and up to <steps> chord steps.
+//  - BM_ExportFitChord/<sample>/<steps>: 1 iteration per frame and up to <steps> chord steps;
+//  - BM_ExportFitNoTwistContinuity/<sample>: the defaults without the twist re-split.
 // Counters: iterations (per frame, or Ceres's over the clip with a smoothness term), final_mm
-// (mean distance of the written joints to the fused ones).
+// (mean distance of the written joints to the fused ones), resplits (twists re-split).
 // The goal (issue: "must not undo the speed goals") is BM_ExportFitDefault <= 20% of the first.
 #include <benchmark/benchmark.h>
 
@@ -62,8 +63,9 @@ void BM_RegressionWithoutExportFit(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * obs.num_frames());
 }
 
-// iterations, chord_steps: -1 = the default.
-void ExportFitCase(benchmark::State& state, bool variance_weights, int iterations, int chord_steps) {
+// iterations, chord_steps, twist_step_limit_rad: -1 = the default.
+void ExportFitCase(benchmark::State& state, bool variance_weights, int iterations, int chord_steps,
+                   double twist_step_limit_rad = -1) {
   OneThread();
   const std::string path = SamplePath(state.range(0));
   const Observation obs = ReadObservation(path);
@@ -72,6 +74,7 @@ void ExportFitCase(benchmark::State& state, bool variance_weights, int iteration
   options.noise_variance_weights = variance_weights;
   if (iterations >= 0) options.fit.solver.max_num_iterations = iterations;
   if (chord_steps >= 0) options.fit.frame_chord_steps = chord_steps;
+  if (twist_step_limit_rad >= 0) options.fit.twist_step_limit_rad = twist_step_limit_rad;
   BodyJointFitSummary summary;
   for (auto _ : state) {
     DenoiseResult r = decoded;
@@ -83,6 +86,7 @@ void ExportFitCase(benchmark::State& state, bool variance_weights, int iteration
       summary.per_frame ? static_cast<double>(summary.frame_iterations) / std::max<int64_t>(1, summary.frames)
                         : std::max(0.0, static_cast<double>(summary.solver.iterations.size()) - 1);
   state.counters["final_mm"] = 1000 * summary.final_joint_error_m;
+  state.counters["resplits"] = static_cast<double>(summary.twist_resplits);
 }
 
 void BM_ExportFitDefault(benchmark::State& state) { ExportFitCase(state, false, -1, -1); }
@@ -90,12 +94,14 @@ void BM_ExportFit(benchmark::State& state) { ExportFitCase(state, false, static_
 void BM_ExportFitVarianceWeights(benchmark::State& state) { ExportFitCase(state, true, -1, -1); }
 // 1 iteration per frame and up to N chord steps reusing its factorisation.
 void BM_ExportFitChord(benchmark::State& state) { ExportFitCase(state, false, 1, static_cast<int>(state.range(1))); }
+void BM_ExportFitNoTwistContinuity(benchmark::State& state) { ExportFitCase(state, false, -1, -1, 0.0); }
 
 BENCHMARK(BM_RegressionWithoutExportFit)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ExportFitDefault)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ExportFit)->ArgsProduct({{0, 1}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ExportFitVarianceWeights)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ExportFitChord)->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExportFitNoTwistContinuity)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace mdvae

@@ -13,6 +13,12 @@ DEFINE_int32(threads, 0,
              "Threads for LibTorch and OpenBLAS (0: all cores; denoise --mode regression keeps LibTorch "
              "at 1 and shares these between --regression_workers pipelines and OpenBLAS)");
 DEFINE_bool(progress, true, "Show progress bars on stderr");
+DEFINE_bool(resume, false,
+            "train: continue RUN_DIR/checkpoint.npz exactly; finetune: continue MODEL_DIR/checkpoint.npz "
+            "from its last finished epoch");
+DEFINE_double(time_budget_minutes, 0.0,
+              "train: stop cleanly with a checkpoint after this wall time; finetune: stop after the epoch "
+              "that reaches it (0: no limit; --resume continues)");
 DEFINE_string(noisy, "",
               "finetune: folder(s), comma-separated, of noisy observation .npz files (docs/denoising.md); "
               "evaluate: the noisy input (file or folder) to score beside the prediction");

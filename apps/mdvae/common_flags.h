@@ -12,6 +12,8 @@ DECLARE_string(config);     // network config name or file
 DECLARE_int32(seed);        // RNG seed
 DECLARE_int32(threads);     // LibTorch + OpenBLAS threads (0: all cores)
 DECLARE_bool(progress);     // progress bars on stderr
+DECLARE_bool(resume);       // train, finetune: continue the output folder's checkpoint.npz
+DECLARE_double(time_budget_minutes);  // train, finetune: wall-time budget of this invocation
 DECLARE_string(noisy);      // noisy observations (finetune: folders; evaluate: file or folder)
 DECLARE_double(decoder_variance_cm2);  // sigma_x^2 of Eq. 11 (finetune stores, denoise overrides)
 DECLARE_double(fusion_observation_sigma_frames);  // temporal fusion widths (finetune stores, denoise overrides)

@@ -1,5 +1,7 @@
 #include "export_fit_flags.h"
 
+#include <cmath>
+
 #include "common/error.h"
 
 DEFINE_bool(export_fit, true,
@@ -21,6 +23,10 @@ DEFINE_double(export_fit_pose_sigma, 0.5,
 DEFINE_int32(export_fit_smoothing_sweeps, 0,
              "denoise --export_fit: with --export_fit_rotation_accel_sigma alone, Gauss-Seidel sweeps frame by frame "
              "instead of the clip solve (0: the clip solve)");
+DEFINE_double(export_fit_twist_step_limit_deg, 60.0,
+              "denoise --export_fit: degrees; where a joint with one child (or that child) turns by more from one "
+              "frame to the next, the twist joint positions leave free is re-split between the two so that neither "
+              "spins (0: off)");
 DEFINE_double(export_fit_rotation_accel_sigma, 0.0,
               "denoise --export_fit: rad/s^2; smoothness of the rotations' accelerations (0: none; 45 smooths)");
 DEFINE_double(export_fit_translation_accel_sigma, 0.0,
@@ -40,6 +46,7 @@ ExportFitOptions ExportFitOptionsFromFlags() {
   o.fit.frame_chord_steps = FLAGS_export_fit_chord_steps;
   o.fit.pose_sigma_rad = FLAGS_export_fit_pose_sigma;
   o.fit.frame_smoothing_sweeps = FLAGS_export_fit_smoothing_sweeps;
+  o.fit.twist_step_limit_rad = FLAGS_export_fit_twist_step_limit_deg * M_PI / 180.0;
   o.fit.rotation_acceleration_sigma = FLAGS_export_fit_rotation_accel_sigma;
   o.fit.translation_acceleration_sigma = FLAGS_export_fit_translation_accel_sigma;
   if (o.enabled) o.Validate("--export_fit");

@@ -1,7 +1,9 @@
 // mdvae finetune: unsupervised fine-tuning of the denoiser (regression mode, seed Sec. 5)
 // on noisy clips only. The prior run's decoder and latent prior stay frozen; the encoder,
 // the initial-state predictor and the noise predictor are trained on the negative ELBO.
-// Writes MODEL_DIR/{best.npz, checkpoint.npz, metrics.csv, denoiser.json}.
+// Writes MODEL_DIR/{best.npz, checkpoint.npz, metrics.csv, denoiser.json}; every finished epoch
+// updates checkpoint.npz, which --resume continues (after a --time_budget_minutes stop, a kill
+// or a crash) with the same flags.
 #include <gflags/gflags.h>
 
 #include <algorithm>
@@ -52,12 +54,16 @@ std::vector<std::string> NpzFiles(const std::string& dirs) {
 
 }  // namespace
 
-MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [--finetune_epochs 500]",
+MDVAE_COMMAND(finetune, "finetune",
+              "--prior RUN_DIR --noisy DIR -o MODEL_DIR [--finetune_epochs 500] [--resume] [--time_budget_minutes M]",
               "Fine-tune the unsupervised denoiser on noisy clips (no clean data)") {
   if (FLAGS_prior.empty()) throw Error("--prior", "a prior training run folder is required");
   if (FLAGS_noisy.empty()) throw Error("--noisy", "a folder of noisy clips is required");
   if (!(FLAGS_finetune_max_kl_weight > 0.0) || FLAGS_finetune_max_kl_weight > 1.0) {
     throw MakeError("--finetune_max_kl_weight", "must be in (0, 1], got ", FLAGS_finetune_max_kl_weight);
+  }
+  if (!(FLAGS_time_budget_minutes >= 0)) {
+    throw MakeError("--time_budget_minutes", "must be >= 0, got ", FLAGS_time_budget_minutes);
   }
   const std::string out_dir = RequireOutputFlag("finetune");
   const std::string checkpoint = FindModelCheckpoint(FLAGS_prior);
@@ -118,10 +124,16 @@ MDVAE_COMMAND(finetune, "finetune", "--prior RUN_DIR --noisy DIR -o MODEL_DIR [-
   options.seed = static_cast<uint64_t>(std::max(0, FLAGS_seed));
   options.progress = FLAGS_progress;
   options.out_dir = out_dir;
+  options.resume = FLAGS_resume;
+  options.time_budget_minutes = FLAGS_time_budget_minutes;
   const FinetuneResult r = FinetuneDenoiser(model, body, std::move(clips), options);
-  std::cout << "finetune: " << r.epochs.size() << " epochs, " << r.train_windows << " train / "
-            << r.val_windows << " val windows, best val loss " << r.best_val_loss << " (epoch "
-            << r.best_epoch + 1 << ") -> " << out_dir << "\n";
+  std::cout << "finetune: "
+            << (r.epochs.empty() ? "no epoch to run"
+                                 : "epochs " + std::to_string(r.first_epoch + 1) + "-" +
+                                       std::to_string(r.first_epoch + r.epochs.size()))
+            << " (" << r.stop_reason << "), " << r.train_windows << " train / " << r.val_windows
+            << " val windows, best val loss " << r.best_val_loss << " (epoch " << r.best_epoch + 1 << ") -> "
+            << out_dir << "\n";
   return 0;
 }
 

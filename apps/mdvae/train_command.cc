@@ -20,7 +20,6 @@
 
 DEFINE_string(data, "", "train: dataset folder (manifest.csv + one .npz per take)");
 DEFINE_string(out, "", "train: run folder (checkpoint.npz, best.npz, metrics.csv, config.json)");
-DEFINE_bool(resume, false, "train: continue RUN_DIR/checkpoint.npz exactly");
 DEFINE_int32(epochs, 0, "train: epochs (0: the config's)");
 DEFINE_int32(train_schedule_epochs, 0,
              "train: epochs the learning-rate milestones and KL annealing are scaled to (0: --epochs); "
@@ -29,8 +28,6 @@ DEFINE_int32(batch_size, 0, "train: windows per step over all ranks (0: the conf
 DEFINE_double(lr, 0.0, "train: base learning rate (0: the config's)");
 DEFINE_int32(stride, 10, "train: frames between the starts of training windows");
 DEFINE_int64(max_windows, 0, "train: use at most this many training windows (0: all)");
-DEFINE_double(time_budget_minutes, 0.0,
-              "train: stop cleanly with a checkpoint after this wall time (0: no limit)");
 DEFINE_int64(train_max_steps, 0, "train: stop after this many steps in this invocation (0: no limit)");
 DEFINE_double(train_reg_weight, 1.0, "train: weight of the SMPL regulariser (0: off)");
 DEFINE_int32(train_vertex_stride, 0,

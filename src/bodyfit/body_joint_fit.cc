@@ -11,6 +11,7 @@
 #include "bodyfit/internal/bone_swing_start.h"
 #include "bodyfit/internal/body_joint_fit_costs.h"
 #include "bodyfit/internal/frame_levenberg_marquardt.h"
+#include "bodyfit/internal/twist_continuity.h"
 
 namespace mdvae {
 namespace {
@@ -62,7 +63,8 @@ void BodyJointFitOptions::Validate(const std::string& where) const {
   for (const auto& [name, value] : {std::pair<const char*, double>{"joint_sigma_m", joint_sigma_m},
                                     {"pose_sigma_rad", pose_sigma_rad},
                                     {"rotation_acceleration_sigma", rotation_acceleration_sigma},
-                                    {"translation_acceleration_sigma", translation_acceleration_sigma}}) {
+                                    {"translation_acceleration_sigma", translation_acceleration_sigma},
+                                    {"twist_step_limit_rad", twist_step_limit_rad}}) {
     if (!(value >= 0) || !std::isfinite(value)) throw MakeError(where, name, " must be >= 0, got ", value);
   }
   if (!(joint_sigma_m > 0)) throw MakeError(where, "joint_sigma_m must be > 0, got ", joint_sigma_m);
@@ -83,6 +85,7 @@ std::string BodyJointFitSummary::OneLine() const {
     const double per_frame_count = static_cast<double>(std::max<int64_t>(frames, 1));
     s << static_cast<double>(frame_iterations) / per_frame_count << " iterations per frame";
     if (frame_chord_steps > 0) s << " (+" << static_cast<double>(frame_chord_steps) / per_frame_count << " chord steps)";
+    if (twist_resplits > 0) s << ", " << twist_resplits << " twists re-split";
     s << ", " << seconds << " s";
     return s.str();
   }
@@ -244,6 +247,11 @@ std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const dou
     ceres::Solve(options.solver, &problem, &s.solver);
     // An unusable solve (NaN, a failed factorisation) leaves the warm start.
     if (s.solver.termination_type == ceres::FAILURE || !std::isfinite(s.solver.final_cost)) frames = prior;
+  }
+  if (options.twist_step_limit_rad > 0) {
+    TwistContinuitySummary twists;
+    ContinueTwists(skeleton, betas, options.twist_step_limit_rad, &frames, &twists);
+    s.twist_resplits = twists.resplits;
   }
   s.final_joint_error_m = MeanJointError(skeleton, betas, frames, y, sqrt_w);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();

@@ -19,12 +19,14 @@
 // precision-weighted mean (the root's orientation and the translation are not smoothed there).
 // theta axis-angle (joint 0 the world root orientation), t metres, p_j the joints of
 // PoseSkeletonJoints (kernels/joint_chain_fk.h), theta0 the start: the warm start turned by
-// SwingBonesOntoJoints (bodyfit/internal/bone_swing_start.h) unless swing_start is off. The smoothness sigmas are
+// SwingBonesOntoJoints (bodyfit/internal/bone_swing_start.h) unless swing_start is off; the
+// result's free twists re-split for continuity when twist_step_limit_rad > 0. The smoothness sigmas are
 // per frame^2: the options give them per s^2 and the clip's rate converts them.
 #pragma once
 
 #include <ceres/solver.h>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -70,6 +72,14 @@ struct BodyJointFitOptions {
   int frame_chord_steps = 2;
   // Start from the warm start with every bone turned onto its target (its twist kept).
   bool swing_start = true;
+  // After the solve, where a single-child joint's local rotation (or its child's) turns by more
+  // than this from one frame to the next, the twist the joint positions leave free is re-split
+  // between the two so that they turn least (bodyfit/internal/twist_continuity.h): the joints
+  // stay where they are, the written animation stops spinning there. 0 = off. 60 degrees: the
+  // ground truth's 99th percentile of a local rotation's step is about 10 degrees at 30 Hz, and on
+  // validation 30 degrees removed no more flips than 60 while moving the mesh twice as far from
+  // the truth's (docs/results/2026-12-18_twist_continuity.md).
+  double twist_step_limit_rad = M_PI / 3;
 
   // Throws "<where>: ..." for non-positive sigmas or solver options Ceres refuses.
   void Validate(const std::string& where) const;
@@ -84,6 +94,7 @@ struct BodyJointFitSummary {
   bool per_frame = false;            // solved frame by frame (then `solver` is empty)
   int64_t frame_iterations = 0;      // per frame: iterations summed over the frames
   int64_t frame_chord_steps = 0;     // per frame: accepted chord steps summed over the frames
+  int64_t twist_resplits = 0;        // (frame, joint) twists re-split (twist_step_limit_rad)
   ceres::Solver::Summary solver;     // the clip solve, as Ceres reports it
 
   std::string OneLine() const;

@@ -14,7 +14,7 @@
 
 namespace mdvae {
 
-void SaveDenoiser(const std::string& path, MotionDenoiser& model, int64_t epoch) {
+Npz DenoiserArchive(MotionDenoiser& model, int64_t epoch) {
   Npz npz;
   npz.Set("config", NpyArray::FromString(DenoiserConfigToJson(model->config())));
   npz.Set("prior_config", NpyArray::FromString(DvaeConfigToJson(model->dvae()->config())));
@@ -25,7 +25,31 @@ void SaveDenoiser(const std::string& path, MotionDenoiser& model, int64_t epoch)
   for (const auto& item : model->named_buffers()) {
     npz.Set("model/" + item.key(), item.value().detach().contiguous());
   }
-  WriteNpz(path, npz);
+  return npz;
+}
+
+void SaveDenoiser(const std::string& path, MotionDenoiser& model, int64_t epoch) {
+  WriteNpz(path, DenoiserArchive(model, epoch));
+}
+
+void LoadDenoiserWeights(const Npz& npz, MotionDenoiser& model) {
+  const std::string& path = npz.path();
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> copies;
+  auto check = [&](const torch::OrderedDict<std::string, torch::Tensor>& named) {
+    for (const auto& item : named) {
+      const std::string key = "model/" + item.key();
+      if (!npz.Has(key)) throw MakeError(path, "missing key '", key, "'");
+      torch::Tensor t = npz.Tensor(key);
+      if (t.sizes() != item.value().sizes()) {
+        throw MakeError(path, "'", key, "' has shape ", t.sizes(), ", expected ", item.value().sizes());
+      }
+      copies.emplace_back(item.value(), std::move(t));
+    }
+  };
+  check(model->named_parameters());
+  check(model->named_buffers());
+  torch::NoGradGuard no_grad;
+  for (auto& [dst, src] : copies) dst.copy_(src);
 }
 
 namespace {
@@ -39,20 +63,7 @@ MotionDenoiser LoadDenoiserAdjusted(const std::string& path,
   DenoiserConfig config = DenoiserConfigFromJson(npz.Get("config").text, path + ": 'config'");
   if (adjust) adjust(&config);
   MotionDenoiser model(MotionDvae(prior), config);
-  torch::NoGradGuard no_grad;
-  auto load = [&](const torch::OrderedDict<std::string, torch::Tensor>& named) {
-    for (const auto& item : named) {
-      const std::string key = "model/" + item.key();
-      if (!npz.Has(key)) throw MakeError(path, "missing key '", key, "'");
-      const torch::Tensor t = npz.Tensor(key);
-      if (t.sizes() != item.value().sizes()) {
-        throw MakeError(path, "'", key, "' has shape ", t.sizes(), ", expected ", item.value().sizes());
-      }
-      item.value().copy_(t);
-    }
-  };
-  load(model->named_parameters());
-  load(model->named_buffers());
+  LoadDenoiserWeights(npz, model);
   model->eval();
   return model;
 }

@@ -3,7 +3,8 @@
 //   config                   the DenoiserConfig JSON (0-d unicode)
 //   prior_config             the MotionDvae's DvaeConfig JSON (0-d unicode)
 //   epoch                    0-d int64, the epoch that produced the weights
-// MODEL_DIR holds best.npz (lowest validation loss), checkpoint.npz (last epoch),
+// MODEL_DIR holds best.npz (lowest validation loss), checkpoint.npz (last epoch, with the
+// training state that resumes the run: denoise/finetune_checkpoint.h),
 // denoiser.json (the config) and metrics.csv.
 #pragma once
 
@@ -11,11 +12,18 @@
 
 #include "config/model_folder.h"  // FindDenoiserCheckpoint, FolderDenoiserConfig
 #include "denoise/motion_denoiser.h"
+#include "io/npz.h"
 
 namespace mdvae {
 
 // Atomic.
 void SaveDenoiser(const std::string& path, MotionDenoiser& model, int64_t epoch);
+// The archive SaveDenoiser writes, for files that add keys of their own to it
+// (denoise/finetune_checkpoint.h).
+Npz DenoiserArchive(MotionDenoiser& model, int64_t epoch);
+// Copies the archive's model/ tensors into `model`, every one checked first: a missing or
+// mis-shaped one throws "<npz path>: ..." and leaves the model as it was.
+void LoadDenoiserWeights(const Npz& npz, MotionDenoiser& model);
 // A model built from the file's own configs, in eval mode. Throws "<path>: ..." for a
 // missing or mis-shaped parameter.
 MotionDenoiser LoadDenoiser(const std::string& path);

@@ -5,12 +5,12 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
-#include <limits>
 #include <sstream>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "denoise/denoiser_checkpoint.h"
+#include "denoise/finetune_checkpoint.h"
 #include "denoise/internal/elbo_terms.h"
 #include "prior/adamax.h"
 #include "common/progress_bar.h"
@@ -98,15 +98,43 @@ FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
 
   Adamax optimizer(model->TrainableParameters(), AdamaxOptions(options.learning_rate));
   auto rng = at::make_generator<at::CPUGeneratorImpl>(options.seed);
-  std::ostringstream metrics;
-  metrics << "epoch,kl_weight,train_loss,val_loss,val_data,val_motion_kl,val_noise_kl,seconds\n";
-  if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
+  FinetuneProgress p;
+  p.train_windows = result.train_windows;
+  p.val_windows = result.val_windows;
+  p.metrics_csv = "epoch,kl_weight,train_loss,val_loss,val_data,val_motion_kl,val_noise_kl,seconds\n";
+  const std::filesystem::path dir(options.out_dir);
+  if (options.resume && options.out_dir.empty()) throw MakeError("finetune", "resume needs an output folder");
+  if (!options.out_dir.empty()) {
+    const std::string latest = (dir / "checkpoint.npz").string();
+    if (options.resume) {
+      FinetuneProgress stored;
+      LoadFinetuneCheckpoint(latest, model, &optimizer, &rng, &stored);
+      if (stored.train_windows != p.train_windows || stored.val_windows != p.val_windows) {
+        throw MakeError(latest, "was fine-tuned on ", stored.train_windows, " train / ", stored.val_windows,
+                        " validation windows, these clips give ", p.train_windows, " / ", p.val_windows,
+                        " (exact resume needs the same clips and stride)");
+      }
+      p = stored;
+    } else if (std::filesystem::exists(latest)) {
+      throw Error(latest, "exists; pass --resume to continue it or choose another -o");
+    }
+    std::filesystem::create_directories(dir);
+    // The config first: a folder of a run that is killed is already a loadable model folder.
+    WriteFileAtomically((dir / "denoiser.json").string(), DenoiserConfigToJson(model->config()));
+  }
+  result.first_epoch = p.epochs_done;
+  result.best_epoch = p.best_epoch;
+  result.best_val_loss = p.best_val_loss;
+  result.stop_reason = "max_epochs";
 
   const int64_t n = result.train_windows;
   const int64_t batches = (n + options.batch_size - 1) / options.batch_size;
-  double best = std::numeric_limits<double>::infinity();
-  int since_best = 0;
-  for (int epoch = 0; epoch < options.max_epochs; ++epoch) {
+  const auto run_start = std::chrono::steady_clock::now();
+  for (int epoch = p.epochs_done; epoch < options.max_epochs; ++epoch) {
+    if (p.since_best >= options.patience) {  // a resumed run that had already stopped
+      result.stop_reason = "patience";
+      break;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     model->train(true);
     const auto perm = torch::randperm(n, rng, torch::kLong);
@@ -137,29 +165,38 @@ FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
     e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!std::isfinite(e.val_loss)) throw MakeError("finetune", "validation loss is not finite at epoch ", epoch + 1);
     result.epochs.push_back(e);
-    metrics << epoch + 1 << ',' << Format(e.kl_weight) << ',' << Format(e.train_loss) << ','
-            << Format(e.val_loss) << ',' << Format(e.data) << ',' << Format(e.motion_kl) << ','
-            << Format(e.noise_kl) << ',' << Format(e.seconds) << '\n';
-    const bool improved = e.val_loss < best;
+    std::ostringstream row;
+    row << epoch + 1 << ',' << Format(e.kl_weight) << ',' << Format(e.train_loss) << ',' << Format(e.val_loss)
+        << ',' << Format(e.data) << ',' << Format(e.motion_kl) << ',' << Format(e.noise_kl) << ','
+        << Format(e.seconds) << '\n';
+    p.metrics_csv += row.str();
+    p.epochs_done = epoch + 1;
+    const bool improved = e.val_loss < p.best_val_loss;
     if (improved) {
-      best = e.val_loss;
-      result.best_epoch = epoch;
-      since_best = 0;
+      p.best_val_loss = e.val_loss;
+      p.best_epoch = epoch;
+      p.since_best = 0;
     } else {
-      ++since_best;
+      ++p.since_best;
     }
+    result.best_epoch = p.best_epoch;
+    result.best_val_loss = p.best_val_loss;
     if (!options.out_dir.empty()) {
-      const std::filesystem::path dir(options.out_dir);
-      SaveDenoiser((dir / "checkpoint.npz").string(), model, epoch + 1);
+      // best.npz before checkpoint.npz: a run killed between the two resumes at the epoch before,
+      // and that epoch's redo writes the same best.npz again.
       if (improved) SaveDenoiser((dir / "best.npz").string(), model, epoch + 1);
-      WriteFileAtomically((dir / "metrics.csv").string(), metrics.str());
+      SaveFinetuneCheckpoint((dir / "checkpoint.npz").string(), model, optimizer, rng, p);
+      WriteFileAtomically((dir / "metrics.csv").string(), p.metrics_csv);
     }
-    if (since_best >= options.patience) break;
-  }
-  result.best_val_loss = best;
-  if (!options.out_dir.empty()) {
-    WriteFileAtomically((std::filesystem::path(options.out_dir) / "denoiser.json").string(),
-                        DenoiserConfigToJson(model->config()));
+    if (p.since_best >= options.patience) {
+      result.stop_reason = "patience";
+      break;
+    }
+    const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count() / 60;
+    if (options.time_budget_minutes > 0 && minutes >= options.time_budget_minutes && epoch + 1 < options.max_epochs) {
+      result.stop_reason = "time budget";
+      break;
+    }
   }
   model->eval();
   return result;

@@ -4,7 +4,9 @@
 // with a stride from every clip; clips (never windows of one clip) are split into train and
 // validation deterministically: clip i of the name-sorted list is validation when
 // i % val_every == val_every - 1 (with fewer clips, the last clip; one clip: its last 20% of
-// windows). Early stopping on the validation loss (full KL weight).
+// windows). Early stopping on the validation loss (full KL weight). With out_dir set, every
+// finished epoch saves out_dir/checkpoint.npz with the run's state (denoise/finetune_checkpoint.h):
+// a run that is stopped or killed is continued from its last finished epoch with `resume`.
 #pragma once
 
 #include <string>
@@ -31,6 +33,10 @@ struct FinetuneOptions {
   uint64_t seed = 0;
   bool progress = false;
   std::string out_dir;        // empty: no files (tests)
+  // Continue out_dir/checkpoint.npz exactly (same clips and options needed); without it an
+  // out_dir that holds a checkpoint.npz is refused rather than overwritten.
+  bool resume = false;
+  double time_budget_minutes = 0;  // stop after the epoch that reaches this wall time (0: none)
 };
 
 struct FinetuneEpoch {
@@ -41,10 +47,13 @@ struct FinetuneEpoch {
 };
 
 struct FinetuneResult {
-  std::vector<FinetuneEpoch> epochs;
-  int best_epoch = -1;
+  std::vector<FinetuneEpoch> epochs;  // the epochs of this call
+  int best_epoch = -1;         // 0-based, over the whole run (a resumed one included)
   double best_val_loss = 0;
   int64_t train_windows = 0, val_windows = 0;
+  int first_epoch = 0;         // 0-based epoch `epochs` starts at (> 0: resumed)
+  // "max_epochs", "patience" or "time budget" (then `resume` continues the run).
+  std::string stop_reason;
 };
 
 // clips sorted by name by the caller or not: the split sorts by name itself.

@@ -1,13 +1,16 @@
-// Faults during `mdvae train`, the program a long run lives in: a disk that fills while a
-// checkpoint is written, and a process killed without warning. The run folder must keep its
-// last complete checkpoint, hold no temporary, and resume from it.
+// Faults during `mdvae train` and `mdvae finetune`, the programs long runs live in: a disk that
+// fills while a checkpoint is written, and a process killed without warning. The run folder must
+// keep its last complete checkpoint, hold no temporary, and resume from it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "apps/cli_runner.h"
 #include "common/atomic_file.h"
+#include "denoise/denoise_test_util.h"
+#include "denoise/observation.h"
 #include "io/npz.h"
 #include "motion/motion_sequence.h"
 #include "motion/motion_test_helpers.h"
@@ -80,6 +83,55 @@ TEST(CliTrainFaults, AKilledRunLeavesACompleteCheckpointThatResumes) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(StepOf(checkpoint), step + 3);
   EXPECT_EQ(TemporaryFilesIn(run), 0);
+}
+
+int64_t EpochOf(const std::string& checkpoint) {
+  return static_cast<int64_t>(ReadNpz(checkpoint).Get("finetune/epochs_done").ScalarAsDouble(checkpoint));
+}
+
+TEST(CliTrainFaults, AKilledFinetuneLeavesACompleteCheckpointThatResumes) {
+  // A tiny prior (one epoch) and three noisy 50-frame clips of the open body (two to train on,
+  // one to validate).
+  const std::string data = TinyDataset(), prior = TempDir() + "/prior", noisy = TempDir() + "/noisy",
+                    model = TempDir() + "/model";
+  ASSERT_EQ(RunShell(TrainLine(data, prior, "--epochs 1")).exit_code, 0);
+  const BodyModel body = BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz");
+  fs::create_directories(noisy);
+  for (int i = 0; i < 3; ++i) {
+    WriteObservation(noisy + "/clip" + std::to_string(i) + ".npz",
+                     denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(50, 30.0, 0.5 * i), body,
+                                                         0.02, 7 + i));
+  }
+  const auto line = [&](const std::string& extra) {
+    return "\"$MDVAE\" finetune --prior '" + prior + "' --noisy '" + noisy + "' -o '" + model +
+           "' --finetune_stride 2 --finetune_batch_size 4 --progress=false " + extra;
+  };
+  // Killed without warning half a second after its first checkpoint (waited for, not timed).
+  const CliResult killed = RunShell(line("--finetune_epochs 100000 --finetune_patience 100000") +
+                                    " & pid=$!; for i in $(seq 1200); do [ -f '" + model +
+                                    "/checkpoint.npz' ] && break; sleep 0.1; done; sleep 0.5; kill -9 $pid; "
+                                    "wait $pid; echo \"status $?\"");
+  EXPECT_NE(killed.out.find("status 137"), std::string::npos) << killed.out << killed.err;
+  const std::string checkpoint = model + "/checkpoint.npz";
+  ASSERT_TRUE(fs::exists(checkpoint));
+  const int64_t epochs = EpochOf(checkpoint);  // reads: the file is whole
+  EXPECT_GT(epochs, 0);
+  // Run again without --resume, it would overwrite the run: refused, the checkpoint untouched.
+  const std::string before = ReadFileToString(checkpoint);
+  ExpectOneErrorLine(RunShell(line("--finetune_epochs 100000")),
+                     {checkpoint, "exists; pass --resume to continue it or choose another -o"});
+  EXPECT_EQ(ReadFileToString(checkpoint), before);
+  // Resumed: two more epochs, then a clean stop; no temporary the kill may have left.
+  const CliResult resumed = RunShell(line("--resume --finetune_epochs " + std::to_string(epochs + 2)));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("finetune: epochs " + std::to_string(epochs + 1) + "-" + std::to_string(epochs + 2) +
+                             " (max_epochs)"),
+            std::string::npos)
+      << resumed.out;
+  EXPECT_EQ(EpochOf(checkpoint), epochs + 2);
+  EXPECT_EQ(TemporaryFilesIn(model), 0);
+  const std::string metrics = ReadFileToString(model + "/metrics.csv");
+  EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), epochs + 3);  // header + one row per epoch
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "denoise/finetune.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "common/error.h"
@@ -7,10 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "common/atomic_file.h"
 #include "denoise/denoise_test_util.h"
 #include "denoise/denoiser_checkpoint.h"
+#include "denoise/finetune_checkpoint.h"
 #include "test_support.h"
 
 namespace mdvae {
@@ -115,6 +118,93 @@ TEST(Finetune, EarlyStoppingAndErrors) {
   EXPECT_DOUBLE_EQ(c.epochs[1].kl_weight, 0.4);
   EXPECT_DOUBLE_EQ(c.epochs[3].kl_weight, 0.4);
   EXPECT_THROW(FinetuneDenoiser(model, body, {}, options), Error);
+}
+
+// Rows of metrics.csv without the seconds column (wall time differs between runs).
+std::vector<std::string> MetricsWithoutSeconds(const std::string& csv) {
+  std::vector<std::string> rows;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) rows.push_back(line.substr(0, line.rfind(',')));
+  return rows;
+}
+
+TEST(Finetune, AResumedRunContinuesExactlyWhereItStopped) {
+  // Four epochs in one go against two, a stop, and two more resumed from checkpoint.npz into a
+  // freshly built model: the same weights, the same metrics, the same best epoch. Without the
+  // restored Adamax state (its bias correction restarts) or generator (another window order and
+  // other samples) the weights would differ.
+  const BodyModel body = TinyBody();
+  const auto clips = NoisyClips(body, 3);
+  const std::string whole = testing::TempDir() + "/resume-whole", parts = testing::TempDir() + "/resume-parts";
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(parts);
+  MotionDenoiser a = TinyDenoiser(7);
+  const FinetuneResult ra = FinetuneDenoiser(a, body, clips, SmallFinetuneOptions(whole, 4));
+
+  MotionDenoiser b = TinyDenoiser(7);
+  FinetuneOptions first = SmallFinetuneOptions(parts, 4);
+  first.time_budget_minutes = 1e-9;  // reached by the first epoch
+  const FinetuneResult rb1 = FinetuneDenoiser(b, body, clips, first);
+  ASSERT_EQ(rb1.epochs.size(), 1u);
+  EXPECT_EQ(rb1.stop_reason, "time budget");
+  FinetuneOptions second = SmallFinetuneOptions(parts, 2);
+  second.resume = true;
+  MotionDenoiser c = TinyDenoiser(99);  // other initial weights: all of them come from the file
+  const FinetuneResult rc1 = FinetuneDenoiser(c, body, clips, second);
+  ASSERT_EQ(rc1.epochs.size(), 1u);
+  EXPECT_EQ(rc1.first_epoch, 1);
+  second.max_epochs = 4;
+  MotionDenoiser d = TinyDenoiser(99);
+  const FinetuneResult rd = FinetuneDenoiser(d, body, clips, second);
+  ASSERT_EQ(rd.epochs.size(), 2u);
+  EXPECT_EQ(rd.first_epoch, 2);
+  EXPECT_EQ(rd.stop_reason, "max_epochs");
+  EXPECT_EQ(rd.best_epoch, ra.best_epoch);
+  EXPECT_DOUBLE_EQ(rd.epochs.back().val_loss, ra.epochs.back().val_loss);
+
+  const auto pa = a->named_parameters(), pd = d->named_parameters();
+  for (const auto& item : pa) EXPECT_TRUE(torch::equal(item.value(), pd[item.key()])) << item.key();
+  EXPECT_EQ(MetricsWithoutSeconds(ReadFileToString(whole + "/metrics.csv")),
+            MetricsWithoutSeconds(ReadFileToString(parts + "/metrics.csv")));
+  // The checkpoint is a denoiser file as well, and best.npz is the best epoch's.
+  const MotionDenoiser loaded = LoadDenoiser(parts + "/checkpoint.npz");
+  for (const auto& item : loaded->named_parameters()) EXPECT_TRUE(torch::equal(item.value(), pd[item.key()]));
+}
+
+TEST(Finetune, ResumeRefusesWhatItCannotContinue) {
+  const BodyModel body = TinyBody();
+  const auto clips = NoisyClips(body, 3);
+  const std::string dir = testing::TempDir() + "/resume-refusals";
+  std::filesystem::remove_all(dir);
+  MotionDenoiser model = TinyDenoiser(3);
+  FinetuneOptions options = SmallFinetuneOptions(dir, 1);
+  options.resume = true;
+  EXPECT_EQ(testing::ErrorOf([&] { FinetuneDenoiser(model, body, clips, options); }),
+            dir + "/checkpoint.npz: checkpoint not found (nothing to resume)");
+  options.resume = false;
+  FinetuneDenoiser(model, body, clips, options);
+  // A second run into the same folder would overwrite the first.
+  EXPECT_EQ(testing::ErrorOf([&] { FinetuneDenoiser(model, body, clips, options); }),
+            dir + "/checkpoint.npz: exists; pass --resume to continue it or choose another -o");
+  // Other clips give another split.
+  options.resume = true;
+  options.max_epochs = 2;
+  EXPECT_THAT(testing::ErrorOf([&] { FinetuneDenoiser(model, body, NoisyClips(body, 2), options); }),
+              ::testing::HasSubstr("exact resume needs the same clips and stride"));
+  // best.npz holds weights only, and a model of other sizes is refused with nothing changed.
+  Adamax optimizer(model->TrainableParameters());
+  EXPECT_EQ(testing::ErrorOf([&] { LoadFinetuneCheckpoint(dir + "/best.npz", model, &optimizer, nullptr, nullptr); }),
+            dir + "/best.npz: holds no fine-tuning state (a best.npz, or written before runs could resume)");
+  torch::manual_seed(4);
+  DvaeConfig wider = TinyDvaeConfig();
+  wider.lstm_hidden = 24;
+  MotionDenoiser other(MotionDvae(wider), TinyDenoiserConfig());
+  const auto before = other->named_parameters()["dvae.decoder.lstm.weight_ih"].clone();
+  Adamax other_optimizer(other->TrainableParameters());
+  EXPECT_THAT(
+      testing::ErrorOf([&] { LoadFinetuneCheckpoint(dir + "/checkpoint.npz", other, &other_optimizer, nullptr, nullptr); }),
+      ::testing::HasSubstr("has shape"));
+  EXPECT_TRUE(torch::equal(other->named_parameters()["dvae.decoder.lstm.weight_ih"], before));
 }
 
 }  // namespace

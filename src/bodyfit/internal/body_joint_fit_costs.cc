@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "bodyfit/internal/axis_angle.h"
 #include "common/error.h"
 #include "kernels/joint_chain_fk.h"
 
@@ -13,12 +14,6 @@ namespace mdvae {
 namespace {
 
 using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return s;
-}
 
 // Right Jacobian of exp on SO(3): I - (1 - cos a)/a^2 [w]x + (a - sin a)/a^3 [w]x^2, a = |w|;
 // the series below 1e-4 rad, where the closed form loses its digits to cancellation.
@@ -32,7 +27,7 @@ Eigen::Matrix3d RightJacobian(const Eigen::Vector3d& w) {
     c1 = (1.0 - std::cos(a)) / a2;
     c2 = (a - std::sin(a)) / (a2 * a);
   }
-  const Eigen::Matrix3d k = Skew(w);
+  const Eigen::Matrix3d k = CrossMatrix(w);
   return Eigen::Matrix3d::Identity() - c1 * k + c2 * k * k;
 }
 
@@ -91,7 +86,7 @@ bool BodyJointFrameAnalyticCost::Evaluate(double const* const* blocks, double* r
     for (int j = 0; j < kFitJoints; ++j) {
       if (!(descendants_[k] >> j & 1u)) continue;
       const Eigen::Map<const Eigen::Vector3d> pj(joints + 3 * j);
-      jac.block<3, 3>(3 * j, 0) = -cost_.sqrt_weight[j] * Skew(pj - pk) * turn;
+      jac.block<3, 3>(3 * j, 0) = -cost_.sqrt_weight[j] * CrossMatrix(pj - pk) * turn;
     }
     if (k > 0) jac.block<3, 3>(kBodyJointResiduals + 3 * (k - 1), 0).diagonal().setConstant(cost_.inv_pose_sigma);
   }

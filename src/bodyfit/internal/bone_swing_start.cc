@@ -5,33 +5,11 @@
 
 #include <cmath>
 
+#include "bodyfit/internal/axis_angle.h"
 #include "common/error.h"
 
 namespace mdvae {
 namespace {
-
-Eigen::Matrix3d LocalRotationMatrix(const double* v) {
-  const Eigen::Vector3d a(v[0], v[1], v[2]);
-  const double angle = a.norm();
-  return angle < 1e-12 ? Eigen::Matrix3d::Identity() : Eigen::AngleAxisd(angle, a / angle).toRotationMatrix();
-}
-
-// The axis-angle of R nearest `near` among its equivalents (angle + 2 pi m about its axis).
-void WriteAxisAngle(const Eigen::Matrix3d& R, const double* near, double* out) {
-  const Eigen::AngleAxisd aa(R);
-  const Eigen::Vector3d v = aa.axis() * aa.angle();
-  double best = INFINITY;
-  for (int m = -1; m <= 1; ++m) {
-    const double angle = aa.angle() + 2 * M_PI * m;
-    if (aa.angle() < 1e-12 && m != 0) continue;
-    const Eigen::Vector3d c = aa.angle() < 1e-12 ? v : Eigen::Vector3d(aa.axis() * angle);
-    const double d = (c - Eigen::Vector3d(near[0], near[1], near[2])).squaredNorm();
-    if (d < best) {
-      best = d;
-      for (int k = 0; k < 3; ++k) out[k] = std::isfinite(c[k]) ? c[k] : 0.0;
-    }
-  }
-}
 
 // The rotation taking the weighted bones `from` onto `to` (Kabsch, no centring: the bones
 // share their joint); the shortest arc for a single bone.
@@ -77,7 +55,7 @@ std::vector<FrameParams> SwingBonesOntoJoints(const BodySkeleton& skeleton, cons
     std::vector<Eigen::Vector3d> position(kFitJoints);
     for (int j = 0; j < kFitJoints; ++j) {  // parents[j] < j: parents come first
       const int p = skeleton.parents[j];
-      const Eigen::Matrix3d local = LocalRotationMatrix(&frames[f][3 * j]);
+      const Eigen::Matrix3d local = AxisAngleMatrix(&frames[f][3 * j]);
       if (p < 0) {
         const Eigen::Vector3d trans(frames[f][kPoseParams], frames[f][kPoseParams + 1], frames[f][kPoseParams + 2]);
         position[j] = weight(j) > 0 ? target(j) : Eigen::Vector3d(rest_joint(0) + trans);
@@ -102,7 +80,7 @@ std::vector<FrameParams> SwingBonesOntoJoints(const BodySkeleton& skeleton, cons
       }
       if (!from.empty()) global[j] = TurnBonesOnto(from, to, w) * global[j];
       const Eigen::Matrix3d new_local = p < 0 ? global[j] : Eigen::Matrix3d(global[p].transpose() * global[j]);
-      WriteAxisAngle(new_local, &frames[f][3 * j], &out[f][3 * j]);
+      WriteAxisAngleNear(new_local, &frames[f][3 * j], &out[f][3 * j]);
     }
     for (int k = 0; k < 3; ++k) out[f][kPoseParams + k] = position[0][k] - rest[k];
   }
