@@ -8,10 +8,11 @@
 # validation loss), metrics.csv and train.log; CORPUS (default ../datasets/corpus) is rebuilt
 # by scripts/build-corpus.sh when absent. The recipe is $MDVAE_TRAIN_CONFIG (default
 # configs/cpu-residual.json) with $MDVAE_TRAIN_FLAGS as further `mdvae train` flags (default
-# "--train_mirror 0.5 --train_kl_max 8 --epochs 200 --train_schedule_epochs 100": the augmentation
-# the run has used since epoch 58, the KL weight it has used since epoch 100 (4 from epoch 90),
-# and epochs past the 100-epoch schedule at its final learning rate, docs/prior.md; a resumed run
-# needs the same ones to stay the same run). A new machine needs only this repository and ../shared: the
+# "--train_mirror 0.5 --train_kl_max 8 --epochs 260 --train_schedule_epochs 100 --lr 5e-4": the
+# augmentation the run has used since epoch 58, the KL weight it has used since epoch 100 (4 from
+# epoch 90), epochs past the 100-epoch schedule at its final learning rate, and that rate halved
+# once more from epoch 153 (base 5e-4 instead of the config's 1e-3: 6.25e-5 past the schedule),
+# docs/prior.md; a resumed run needs the same ones to stay the same run). A new machine needs only this repository and ../shared: the
 # corpus is rebuilt, and the run restarts from data/models/prior-run/ (the committed copy of
 # the run's checkpoint, metrics.csv and config.json) when RUN_DIR is absent and that copy was
 # trained with the same config name.
@@ -32,4 +33,4 @@ fi
 mkdir -p "$run"
 "$mdvae" train --config "$config" --data "$corpus" --out "$run" --resume \
   --time_budget_minutes "$minutes" --threads "${MDVAE_TRAIN_THREADS:-$(nproc)}" --progress=false \
-  ${MDVAE_TRAIN_FLAGS---train_mirror 0.5 --train_kl_max 8 --epochs 200 --train_schedule_epochs 100} 2>&1 | tee -a "$run/train.log"
+  ${MDVAE_TRAIN_FLAGS---train_mirror 0.5 --train_kl_max 8 --epochs 260 --train_schedule_epochs 100 --lr 5e-4} 2>&1 | tee -a "$run/train.log"
