@@ -46,6 +46,14 @@ int64_t StepOf(const std::string& checkpoint) {
   return static_cast<int64_t>(ReadNpz(checkpoint).Get("step").ScalarAsDouble(checkpoint));
 }
 
+// Runs `command` in the background and kills it without warning half a second after it has
+// saved dir/checkpoint.npz (waited for, not timed: a loaded machine may take a minute); the
+// output ends in "status 137" when the kill landed.
+CliResult KillAfterFirstCheckpoint(const std::string& command, const std::string& dir) {
+  return RunShell(command + " & pid=$!; for i in $(seq 1200); do [ -f '" + dir +
+                  "/checkpoint.npz' ] && break; sleep 0.1; done; sleep 0.5; kill -9 $pid; wait $pid; echo \"status $?\"");
+}
+
 TEST(CliTrainFaults, AFullDiskKeepsTheLastCheckpointAndTheRunResumes) {
   const std::string data = TinyDataset(), run = TempDir() + "/run";
   ASSERT_EQ(RunShell(TrainLine(data, run, "--epochs 1")).exit_code, 0);
@@ -66,11 +74,8 @@ TEST(CliTrainFaults, AFullDiskKeepsTheLastCheckpointAndTheRunResumes) {
 
 TEST(CliTrainFaults, AKilledRunLeavesACompleteCheckpointThatResumes) {
   const std::string data = TinyDataset(), run = TempDir() + "/run";
-  // Far more epochs than the test waits for, killed without warning half a second after it
-  // has saved its first checkpoint (waited for, not timed: a loaded machine may take a minute).
-  const CliResult killed = RunShell(TrainLine(data, run, "--epochs 100000") + " & pid=$!; for i in $(seq 1200); do [ -f '" +
-                                    run + "/checkpoint.npz' ] && break; sleep 0.1; done; sleep 0.5; kill -9 $pid; "
-                                    "wait $pid; echo \"status $?\"");
+  // Far more epochs than the test waits for, killed after its first checkpoint.
+  const CliResult killed = KillAfterFirstCheckpoint(TrainLine(data, run, "--epochs 100000"), run);
   EXPECT_NE(killed.out.find("status 137"), std::string::npos) << killed.out << killed.err;
   const std::string checkpoint = run + "/checkpoint.npz";
   ASSERT_TRUE(fs::exists(checkpoint));
@@ -106,11 +111,7 @@ TEST(CliTrainFaults, AKilledFinetuneLeavesACompleteCheckpointThatResumes) {
     return "\"$MDVAE\" finetune --prior '" + prior + "' --noisy '" + noisy + "' -o '" + model +
            "' --finetune_stride 2 --finetune_batch_size 4 --progress=false " + extra;
   };
-  // Killed without warning half a second after its first checkpoint (waited for, not timed).
-  const CliResult killed = RunShell(line("--finetune_epochs 100000 --finetune_patience 100000") +
-                                    " & pid=$!; for i in $(seq 1200); do [ -f '" + model +
-                                    "/checkpoint.npz' ] && break; sleep 0.1; done; sleep 0.5; kill -9 $pid; "
-                                    "wait $pid; echo \"status $?\"");
+  const CliResult killed = KillAfterFirstCheckpoint(line("--finetune_epochs 100000 --finetune_patience 100000"), model);
   EXPECT_NE(killed.out.find("status 137"), std::string::npos) << killed.out << killed.err;
   const std::string checkpoint = model + "/checkpoint.npz";
   ASSERT_TRUE(fs::exists(checkpoint));
