@@ -250,7 +250,7 @@ std::vector<FrameParams> FitBodyToJoints(const BodySkeleton& skeleton, const dou
   }
   if (options.twist_step_limit_rad > 0) {
     TwistContinuitySummary twists;
-    ContinueTwists(skeleton, betas, options.twist_step_limit_rad, &frames, &twists);
+    ContinueTwists(skeleton, rest, options.twist_step_limit_rad, &frames, &twists);
     s.twist_resplits = twists.resplits;
   }
   s.final_joint_error_m = MeanJointError(skeleton, betas, frames, y, sqrt_w);

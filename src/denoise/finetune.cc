@@ -123,8 +123,6 @@ FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
     WriteFileAtomically((dir / "denoiser.json").string(), DenoiserConfigToJson(model->config()));
   }
   result.first_epoch = p.epochs_done;
-  result.best_epoch = p.best_epoch;
-  result.best_val_loss = p.best_val_loss;
   result.stop_reason = "max_epochs";
 
   const int64_t n = result.train_windows;
@@ -179,8 +177,6 @@ FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
     } else {
       ++p.since_best;
     }
-    result.best_epoch = p.best_epoch;
-    result.best_val_loss = p.best_val_loss;
     if (!options.out_dir.empty()) {
       // best.npz before checkpoint.npz: a run killed between the two resumes at the epoch before,
       // and that epoch's redo writes the same best.npz again.
@@ -198,6 +194,8 @@ FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
       break;
     }
   }
+  result.best_epoch = p.best_epoch;
+  result.best_val_loss = p.best_val_loss;
   model->eval();
   return result;
 }

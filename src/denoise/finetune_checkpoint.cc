@@ -61,10 +61,7 @@ void LoadFinetuneCheckpoint(const std::string& path, MotionDenoiser& model, Adam
   if (rng != nullptr && (rng_state.scalar_type() != torch::kUInt8 || rng_state.numel() != rng->get_state().numel())) {
     throw Error(path, "'rng/torch' is not a CPU generator state");
   }
-  if (optimizer != nullptr) {  // checks names and shapes; a throw here leaves the model as it was
-    Adamax probe(model->TrainableParameters());
-    probe.ImportState(model->named_parameters(), optim_state, path, kOptimPrefix);
-  }
+  if (optimizer != nullptr) optimizer->CheckState(model->named_parameters(), optim_state, path, kOptimPrefix);
   LoadDenoiserWeights(npz, model);
   if (optimizer != nullptr) optimizer->ImportState(model->named_parameters(), optim_state, path, kOptimPrefix);
   if (rng != nullptr) rng->set_state(rng_state.contiguous());

@@ -97,9 +97,9 @@ std::map<std::string, torch::Tensor> Adamax::ExportState(
   return out;
 }
 
-void Adamax::ImportState(const torch::OrderedDict<std::string, torch::Tensor>& named_parameters,
-                         const std::map<std::string, torch::Tensor>& tensors,
-                         const std::string& where, const std::string& prefix) {
+void Adamax::CheckState(const torch::OrderedDict<std::string, torch::Tensor>& named_parameters,
+                        const std::map<std::string, torch::Tensor>& tensors, const std::string& where,
+                        const std::string& prefix) const {
   for (const auto& item : named_parameters) {
     const std::string key = prefix + item.key();
     const auto avg = tensors.find(key + ".exp_avg");
@@ -117,10 +117,22 @@ void Adamax::ImportState(const torch::OrderedDict<std::string, torch::Tensor>& n
                       " but the parameter is ", p.sizes());
     }
     if (step->second.numel() != 1) throw MakeError(where, "'", key, ".step' must be a scalar");
+  }
+}
+
+void Adamax::ImportState(const torch::OrderedDict<std::string, torch::Tensor>& named_parameters,
+                         const std::map<std::string, torch::Tensor>& tensors,
+                         const std::string& where, const std::string& prefix) {
+  CheckState(named_parameters, tensors, where, prefix);  // all of it first: a refusal changes nothing
+  for (const auto& item : named_parameters) {
+    const std::string key = prefix + item.key();
+    const auto avg = tensors.find(key + ".exp_avg");
+    if (avg == tensors.end()) continue;
+    const torch::Tensor& p = item.value();
     auto s = std::make_unique<AdamaxParamState>();
-    s->step(step->second.item<int64_t>());
+    s->step(tensors.at(key + ".step").item<int64_t>());
     s->exp_avg(avg->second.to(p.options()).clone());
-    s->exp_inf(inf->second.to(p.options()).clone());
+    s->exp_inf(tensors.at(key + ".exp_inf").to(p.options()).clone());
     state_[StateKey(p)] = std::move(s);
   }
 }

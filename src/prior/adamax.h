@@ -50,9 +50,14 @@ class Adamax : public torch::optim::Optimizer {
   std::map<std::string, torch::Tensor> ExportState(
       const torch::OrderedDict<std::string, torch::Tensor>& named_parameters,
       const std::string& prefix = "") const;
-  // The inverse. Parameters whose keys are absent start fresh; a key present
-  // with the wrong shape or a parameter this optimiser does not hold throws
-  // mdvae::Error("<where>: ...").
+  // The checks ImportState makes, alone: throws mdvae::Error("<where>: ...") for
+  // incomplete state, a key with the wrong shape or a parameter this optimiser does
+  // not hold, so that a loader can check everything before it changes anything.
+  void CheckState(const torch::OrderedDict<std::string, torch::Tensor>& named_parameters,
+                  const std::map<std::string, torch::Tensor>& tensors, const std::string& where,
+                  const std::string& prefix = "") const;
+  // The inverse of ExportState. Parameters whose keys are absent start fresh; what
+  // CheckState refuses throws before any state changes.
   void ImportState(const torch::OrderedDict<std::string, torch::Tensor>& named_parameters,
                    const std::map<std::string, torch::Tensor>& tensors, const std::string& where,
                    const std::string& prefix = "");

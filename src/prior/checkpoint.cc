@@ -144,6 +144,7 @@ void LoadCheckpoint(const std::string& path, MotionDvae& model, Adamax* optimize
     p.epoch_seconds = npz.Get("train/seconds").ScalarAsDouble(path + ": 'train/seconds'");
   }
 
+  if (optimizer != nullptr) optimizer->CheckState(model->named_parameters(), optim_state, path);
   {
     torch::NoGradGuard no_grad;
     for (auto& [dst, src] : copies) dst.copy_(src);

@@ -62,7 +62,7 @@ TEST(TwistContinuity, ReSplitsFlippedTwistsBackAndMovesNoJoint) {
   ASSERT_GT(RotationAngle(&flipped[9][18], &flipped[10][18]), 2.0);
 
   TwistContinuitySummary summary;
-  ContinueTwists(s, betas, 0.5, &flipped, &summary);
+  ContinueTwists(s, SkeletonRestJoints(s, betas), 0.5, &flipped, &summary);
   EXPECT_GT(summary.resplits, 0);
   for (int f = 0; f < 40; ++f) {
     EXPECT_LT(MaxJointDifference(s, betas, flipped[f], clip[f]), 1e-9) << "frame " << f;
@@ -78,7 +78,7 @@ TEST(TwistContinuity, LeavesASmoothClipAsItIs) {
   const std::vector<FrameParams> clip = SlowClip(30);
   std::vector<FrameParams> out = clip;
   TwistContinuitySummary summary;
-  ContinueTwists(s, betas, 0.2, &out, &summary);
+  ContinueTwists(s, SkeletonRestJoints(s, betas), 0.2, &out, &summary);
   EXPECT_EQ(summary.resplits, 0);
   for (int f = 0; f < 30; ++f) EXPECT_EQ(out[f], clip[f]);
 }

@@ -39,10 +39,9 @@ struct TwistSplit {
 
 }  // namespace
 
-void ContinueTwists(const BodySkeleton& skeleton, const double* betas, double max_step_rad,
+void ContinueTwists(const BodySkeleton& skeleton, const std::vector<double>& rest, double max_step_rad,
                     std::vector<FrameParams>* frames, TwistContinuitySummary* summary) {
   TwistContinuitySummary s;
-  const std::vector<double> rest = SkeletonRestJoints(skeleton, betas);
   // The only child of each joint that has one (-1 otherwise) and the bone to it; the root's
   // rotation is the world's and has three children.
   std::vector<int> only_child(kFitJoints, -1), children(kFitJoints, 0);

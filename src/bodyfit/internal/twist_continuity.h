@@ -25,8 +25,8 @@ struct TwistContinuitySummary {
   int64_t resplits = 0;  // re-splits made (a frame's link may count more than once)
 };
 
-// frames [N] pose | trans; betas [kFitBetas]; max_step_rad > 0.
-void ContinueTwists(const BodySkeleton& skeleton, const double* betas, double max_step_rad,
+// frames [N] pose | trans; rest: SkeletonRestJoints of the clip's betas; max_step_rad > 0.
+void ContinueTwists(const BodySkeleton& skeleton, const std::vector<double>& rest, double max_step_rad,
                     std::vector<FrameParams>* frames, TwistContinuitySummary* summary = nullptr);
 
 }  // namespace mdvae
