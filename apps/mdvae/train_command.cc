@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "command.h"
 #include "common/error.h"
@@ -50,8 +51,38 @@ DEFINE_double(train_mirror, 0.0,
               "train: mirror each training window left-right with this probability (0: off; "
               "docs/prior.md measures 0.5)");
 
+DEFINE_string(train_speeds, "1",
+              "train: playback speeds of the training takes, comma-separated, each in [0.5, 2] "
+              "(time warping: \"0.8,1,1.25\" adds every take played a fifth slower and a quarter "
+              "faster; validation stays as captured)");
+
+DEFINE_bool(train_resume_new_data, false,
+            "train: with --resume, continue the run on training data of another size (e.g. "
+            "--train_speeds switched on); its unfinished epoch starts again");
+
 namespace mdvae::app {
 namespace {
+
+std::vector<double> ParseSpeeds(const std::string& list) {
+  std::vector<double> out;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) continue;
+    size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size()) throw MakeError("--train_speeds", "'", item, "' is not a number");
+    if (!(v >= 0.5 && v <= 2.0)) throw MakeError("--train_speeds", "each must be in [0.5, 2], got ", v);
+    out.push_back(v);
+  }
+  if (out.empty()) throw Error("--train_speeds", "no playback speed given");
+  return out;
+}
 
 bool SplitHasTakes(const std::string& dataset_dir, const std::string& split) {
   for (const auto& row : ReadManifest((std::filesystem::path(dataset_dir) / "manifest.csv").string())) {
@@ -68,6 +99,7 @@ MDVAE_COMMAND(train, "train",
   if (FLAGS_data.empty()) throw Error("--data", "a dataset folder is required");
   if (FLAGS_out.empty()) throw Error("--out", "a run folder is required");
   if (FLAGS_stride < 1) throw MakeError("--stride", "must be >= 1, got ", FLAGS_stride);
+  const std::vector<double> train_speeds = ParseSpeeds(FLAGS_train_speeds);
   // Resuming without --config continues with the run's own config.
   const std::filesystem::path run_config = std::filesystem::path(FLAGS_out) / "config.json";
   const bool config_given = !gflags::GetCommandLineFlagInfoOrDie("config").is_default;
@@ -89,7 +121,11 @@ MDVAE_COMMAND(train, "train",
   auto load = [&](const std::string& split) {
     MotionDatasetOptions o = data_options;
     o.split = split;
-    if (split != "train") o.max_windows = 0;
+    if (split == "train") {
+      o.speeds = train_speeds;
+    } else {
+      o.max_windows = 0;
+    }
     return LoadMotionDataset(FLAGS_data, o);
   };
   MotionDataset train, val;
@@ -119,6 +155,7 @@ MDVAE_COMMAND(train, "train",
   options.learning_rate = FLAGS_lr;
   options.seed = FLAGS_seed;
   options.resume = FLAGS_resume;
+  options.resume_on_new_data = FLAGS_train_resume_new_data;
   options.progress = FLAGS_progress;
   options.time_budget_minutes = FLAGS_time_budget_minutes;
   options.max_steps = FLAGS_train_max_steps;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "bodyfit/internal/axis_angle.h"
 #include "bodyfit/internal/bone_swing_start.h"
 #include "bodyfit/internal/body_joint_fit_costs.h"
 #include "bodyfit/internal/frame_levenberg_marquardt.h"
@@ -103,24 +104,7 @@ std::string BodyJointFitSummary::OneLine() const {
 std::vector<FrameParams> UnwrapAxisAngles(const std::vector<FrameParams>& frames) {
   std::vector<FrameParams> out = frames;
   for (size_t f = 1; f < out.size(); ++f) {
-    for (int j = 0; j < kFitJoints; ++j) {
-      double* v = &out[f][3 * j];
-      const double* prev = &out[f - 1][3 * j];
-      const double angle = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-      if (angle < 1e-9) continue;  // no axis to turn about; the identity has no 2 pi twin nearby
-      double best[3] = {v[0], v[1], v[2]};
-      double best_distance = INFINITY;
-      for (int m = -1; m <= 1; ++m) {
-        const double scale = (angle + 2 * M_PI * m) / angle;
-        double d = 0;
-        for (int k = 0; k < 3; ++k) d += std::pow(scale * v[k] - prev[k], 2);
-        if (d < best_distance) {
-          best_distance = d;
-          for (int k = 0; k < 3; ++k) best[k] = scale * v[k];
-        }
-      }
-      for (int k = 0; k < 3; ++k) v[k] = best[k];
-    }
+    for (int j = 0; j < kFitJoints; ++j) WriteEquivalentNear(&out[f][3 * j], &out[f - 1][3 * j], &out[f][3 * j]);
   }
   return out;
 }

@@ -12,12 +12,6 @@ namespace {
 
 constexpr char kOptimPrefix[] = "optim/";
 
-torch::Tensor Scalar64(int64_t v) { return torch::tensor(v, torch::kInt64).reshape({}); }
-
-int64_t GetInt(const Npz& npz, const std::string& key) {
-  return static_cast<int64_t>(npz.Get(key).ScalarAsDouble(npz.path() + ": '" + key + "'"));
-}
-
 }  // namespace
 
 void SaveFinetuneCheckpoint(const std::string& path, MotionDenoiser& model, const Adamax& optimizer,
@@ -27,12 +21,12 @@ void SaveFinetuneCheckpoint(const std::string& path, MotionDenoiser& model, cons
     npz.Set(key, t.contiguous());
   }
   npz.Set("rng/torch", rng.get_state().contiguous());
-  npz.Set("finetune/epochs_done", Scalar64(progress.epochs_done));
-  npz.Set("finetune/best_epoch", Scalar64(progress.best_epoch));
-  npz.Set("finetune/since_best", Scalar64(progress.since_best));
-  npz.Set("finetune/best_val_loss", torch::tensor(progress.best_val_loss, torch::kFloat64).reshape({}));
-  npz.Set("finetune/train_windows", Scalar64(progress.train_windows));
-  npz.Set("finetune/val_windows", Scalar64(progress.val_windows));
+  npz.Set("finetune/epochs_done", ScalarTensor(int64_t{progress.epochs_done}));
+  npz.Set("finetune/best_epoch", ScalarTensor(int64_t{progress.best_epoch}));
+  npz.Set("finetune/since_best", ScalarTensor(int64_t{progress.since_best}));
+  npz.Set("finetune/best_val_loss", ScalarTensor(progress.best_val_loss));
+  npz.Set("finetune/train_windows", ScalarTensor(progress.train_windows));
+  npz.Set("finetune/val_windows", ScalarTensor(progress.val_windows));
   npz.Set("finetune/metrics", NpyArray::FromString(progress.metrics_csv));
   WriteNpz(path, npz);
 }
@@ -46,12 +40,12 @@ void LoadFinetuneCheckpoint(const std::string& path, MotionDenoiser& model, Adam
   }
   // Everything is read and checked before the model, optimizer or generator change.
   FinetuneProgress p;
-  p.epochs_done = static_cast<int>(GetInt(npz, "finetune/epochs_done"));
-  p.best_epoch = static_cast<int>(GetInt(npz, "finetune/best_epoch"));
-  p.since_best = static_cast<int>(GetInt(npz, "finetune/since_best"));
+  p.epochs_done = static_cast<int>(NpzScalarInt(npz, "finetune/epochs_done"));
+  p.best_epoch = static_cast<int>(NpzScalarInt(npz, "finetune/best_epoch"));
+  p.since_best = static_cast<int>(NpzScalarInt(npz, "finetune/since_best"));
   p.best_val_loss = npz.Get("finetune/best_val_loss").ScalarAsDouble(path + ": 'finetune/best_val_loss'");
-  p.train_windows = GetInt(npz, "finetune/train_windows");
-  p.val_windows = GetInt(npz, "finetune/val_windows");
+  p.train_windows = NpzScalarInt(npz, "finetune/train_windows");
+  p.val_windows = NpzScalarInt(npz, "finetune/val_windows");
   p.metrics_csv = npz.Get("finetune/metrics").text;
   std::map<std::string, torch::Tensor> optim_state;
   for (const auto& key : npz.Keys()) {

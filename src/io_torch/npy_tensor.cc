@@ -55,4 +55,11 @@ NpyArray NpyTensorConversion<at::Tensor>::FromTensor(const at::Tensor& tensor) {
   return a;
 }
 
+at::Tensor ScalarTensor(int64_t v) { return torch::tensor(v, torch::kInt64).reshape({}); }
+at::Tensor ScalarTensor(double v) { return torch::tensor(v, torch::kFloat64).reshape({}); }
+
+int64_t NpzScalarInt(const Npz& npz, const std::string& key) {
+  return static_cast<int64_t>(npz.Get(key).ScalarAsDouble(npz.path() + ": '" + key + "'"));
+}
+
 }  // namespace mdvae

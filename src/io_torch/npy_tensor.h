@@ -19,4 +19,11 @@ struct NpyTensorConversion<at::Tensor> {
   static NpyArray FromTensor(const at::Tensor& t);
 };
 
+// 0-d tensors, the scalars of checkpoints (progress counters, losses).
+at::Tensor ScalarTensor(int64_t v);  // int64
+at::Tensor ScalarTensor(double v);   // float64
+// npz[key] as an integer; throws mdvae::Error("<npz path>: '<key>': ...") when it is absent or
+// not a numeric scalar.
+int64_t NpzScalarInt(const Npz& npz, const std::string& key);
+
 }  // namespace mdvae

@@ -9,13 +9,6 @@
 namespace mdvae {
 namespace {
 
-torch::Tensor Scalar64(int64_t v) { return torch::tensor(v, torch::kInt64).reshape({}); }
-torch::Tensor ScalarF64(double v) { return torch::tensor(v, torch::kFloat64).reshape({}); }
-
-int64_t GetInt(const Npz& npz, const std::string& key) {
-  return static_cast<int64_t>(npz.Get(key).ScalarAsDouble(npz.path() + ": '" + key + "'"));
-}
-
 // Parameters and buffers under one namespace ("model/<name>").
 torch::OrderedDict<std::string, torch::Tensor> ModelTensors(MotionDvae& model) {
   torch::OrderedDict<std::string, torch::Tensor> all = model->named_parameters(/*recurse=*/true);
@@ -49,17 +42,17 @@ void SaveCheckpoint(const std::string& path, MotionDvae& model, const Adamax* op
     }
   }
   if (rng != nullptr) npz.Set("rng/torch", rng->get_state().contiguous());
-  npz.Set("epoch", Scalar64(progress.epoch));
-  npz.Set("batch", Scalar64(progress.batch));
-  npz.Set("step", Scalar64(progress.step));
-  npz.Set("data/seed", Scalar64(progress.seed));
-  npz.Set("data/num_windows", Scalar64(progress.num_windows));
-  npz.Set("best_val_loss", ScalarF64(progress.best_val_loss));
-  npz.Set("best_val_kl_weight", ScalarF64(progress.best_val_kl_weight));
+  npz.Set("epoch", ScalarTensor(progress.epoch));
+  npz.Set("batch", ScalarTensor(progress.batch));
+  npz.Set("step", ScalarTensor(progress.step));
+  npz.Set("data/seed", ScalarTensor(progress.seed));
+  npz.Set("data/num_windows", ScalarTensor(progress.num_windows));
+  npz.Set("best_val_loss", ScalarTensor(progress.best_val_loss));
+  npz.Set("best_val_kl_weight", ScalarTensor(progress.best_val_kl_weight));
   npz.Set("train/sums", torch::tensor(progress.epoch_sums.empty() ? std::vector<double>{}
                                                                    : progress.epoch_sums,
                                       torch::kFloat64));
-  npz.Set("train/seconds", ScalarF64(progress.epoch_seconds));
+  npz.Set("train/seconds", ScalarTensor(progress.epoch_seconds));
   // Weights are float32 noise to deflate; storing keeps saving fast.
   WriteNpz(path, npz, /*compress=*/false);
 }
@@ -130,11 +123,11 @@ void LoadCheckpoint(const std::string& path, MotionDvae& model, Adamax* optimize
   }
   TrainingProgress p;
   if (progress != nullptr) {
-    p.epoch = GetInt(npz, "epoch");
-    p.batch = GetInt(npz, "batch");
-    p.step = GetInt(npz, "step");
-    p.seed = GetInt(npz, "data/seed");
-    p.num_windows = GetInt(npz, "data/num_windows");
+    p.epoch = NpzScalarInt(npz, "epoch");
+    p.batch = NpzScalarInt(npz, "batch");
+    p.step = NpzScalarInt(npz, "step");
+    p.seed = NpzScalarInt(npz, "data/seed");
+    p.num_windows = NpzScalarInt(npz, "data/num_windows");
     p.best_val_loss = npz.Get("best_val_loss").ScalarAsDouble(path + ": 'best_val_loss'");
     if (npz.Has("best_val_kl_weight")) {
       p.best_val_kl_weight = npz.Get("best_val_kl_weight").ScalarAsDouble(path + ": 'best_val_kl_weight'");

@@ -21,7 +21,7 @@ namespace mdvae {
 namespace {
 
 // Bumped when the window preparation changes, so stale caches are rebuilt.
-constexpr const char* kCacheVersion = "mdvae-windows-v1";
+constexpr const char* kCacheVersion = "mdvae-windows-v2";
 
 // FNV-1a, 64 bit: stable across compilers and runs (std::hash is not).
 struct Fnv1a {
@@ -49,6 +49,7 @@ std::string CacheKey(const std::string& manifest_path, const std::vector<std::st
   f.Add(o.split);
   f.Add(std::to_string(o.window) + "/" + std::to_string(o.stride) + "/" +
         std::to_string(StateLayout::kDim));
+  for (const double v : o.speeds) f.Add(std::to_string(v));
   f.Add(ReadFileToString(o.body_path));
   for (const auto& p : take_paths) f.Add(p + ":" + std::to_string(std::filesystem::file_size(p)));
   return f.Hex();
@@ -87,6 +88,8 @@ bool TryReadCache(const std::string& path, const std::string& key, MotionDataset
     out->takes = SplitLines(npz.Get("takes").text);
     out->take_index = ToVector(npz.Tensor("take_index"));
     out->starts = ToVector(npz.Tensor("starts"));
+    const auto speed = npz.Tensor("speed").to(torch::kFloat64).contiguous();
+    out->speed.assign(speed.data_ptr<double>(), speed.data_ptr<double>() + speed.numel());
     out->from_cache = true;
     return true;
   } catch (const Error& e) {
@@ -102,6 +105,7 @@ void WriteCache(const std::string& path, const std::string& key, const MotionDat
   npz.Set("takes", NpyArray::FromString(JoinLines(d.takes)));
   npz.Set("take_index", FromVector(d.take_index));
   npz.Set("starts", FromVector(d.starts));
+  npz.Set("speed", torch::tensor(d.speed, torch::kFloat64));
   try {
     WriteNpz(path, npz, /*compress=*/false);
   } catch (const Error& e) {  // a read-only dataset still trains, just slower next time
@@ -150,8 +154,18 @@ std::vector<ManifestRow> ReadManifest(const std::string& manifest_path) {
   return rows;
 }
 
-std::string WindowCachePath(const std::string& dataset_dir, const std::string& split) {
-  return (std::filesystem::path(dataset_dir) / ("windows_" + split + ".npz")).string();
+std::string WindowCachePath(const std::string& dataset_dir, const std::string& split,
+                            const std::vector<double>& speeds) {
+  std::string name = "windows_" + split;
+  if (speeds != std::vector<double>{1.0}) {
+    name += "_speeds";
+    for (const double v : speeds) {
+      std::ostringstream s;
+      s << v;
+      name += "_" + s.str();
+    }
+  }
+  return (std::filesystem::path(dataset_dir) / (name + ".npz")).string();
 }
 
 MotionDataset LoadMotionDataset(const std::string& dataset_dir, const MotionDatasetOptions& options) {
@@ -169,11 +183,15 @@ MotionDataset LoadMotionDataset(const std::string& dataset_dir, const MotionData
     take_paths.push_back(p);
   }
   if (takes.empty()) throw MakeError(manifest, "no takes in split '", options.split, "'");
+  if (options.speeds.empty()) throw Error("speeds", "no playback speed given");
+  for (const double v : options.speeds) {
+    if (!(v >= 0.5 && v <= 2.0)) throw MakeError("speeds", "each must be in [0.5, 2], got ", v);
+  }
   if (!std::filesystem::exists(options.body_path)) {
     throw Error(options.body_path, "body model not found (run `mdvae make-body` or pass --body)");
   }
 
-  const std::string cache = WindowCachePath(dataset_dir, options.split);
+  const std::string cache = WindowCachePath(dataset_dir, options.split, options.speeds);
   const std::string key = CacheKey(manifest, take_paths, options);
   MotionDataset out;
   if (!(options.use_cache && TryReadCache(cache, key, &out))) {
@@ -183,14 +201,20 @@ MotionDataset LoadMotionDataset(const std::string& dataset_dir, const MotionData
     wo.stride = options.stride;
     std::vector<torch::Tensor> parts;
     for (size_t i = 0; i < take_paths.size(); ++i) {
-      MotionSequence seq = ReadAmass(take_paths[i]);
-      if (std::abs(seq.fps - kDefaultTargetFps) > 1e-6) seq = ResampleSequence(seq, kDefaultTargetFps);
-      if (seq.num_frames() < options.window + 1) continue;
-      const StateWindows w = MakeStateWindows(StateFromSequence(seq, body), wo);
-      parts.push_back(w.x.to(torch::kFloat32));
-      for (const int64_t s : w.starts) {
-        out.take_index.push_back(static_cast<int64_t>(i));
-        out.starts.push_back(s);
+      const MotionSequence captured = ReadAmass(take_paths[i]);
+      for (const double speed : options.speeds) {
+        // Played at `speed`: the same poses, their times divided by it.
+        MotionSequence seq = captured;
+        seq.fps *= speed;
+        if (std::abs(seq.fps - kDefaultTargetFps) > 1e-6) seq = ResampleSequence(seq, kDefaultTargetFps);
+        if (seq.num_frames() < options.window + 1) continue;
+        const StateWindows w = MakeStateWindows(StateFromSequence(seq, body), wo);
+        parts.push_back(w.x.to(torch::kFloat32));
+        for (const int64_t s : w.starts) {
+          out.take_index.push_back(static_cast<int64_t>(i));
+          out.starts.push_back(s);
+          out.speed.push_back(speed);
+        }
       }
     }
     if (parts.empty()) {
@@ -209,13 +233,16 @@ MotionDataset LoadMotionDataset(const std::string& dataset_dir, const MotionData
     for (int64_t i = 0; i < n; ++i) keep[i] = i * W / n;
     std::vector<int64_t> take_index(n);
     std::vector<int64_t> starts(n);
+    std::vector<double> speed(n);
     for (int64_t i = 0; i < n; ++i) {
       take_index[i] = out.take_index[keep[i]];
       starts[i] = out.starts[keep[i]];
+      speed[i] = out.speed[keep[i]];
     }
     out.windows = out.windows.index_select(0, torch::tensor(keep, torch::kInt64)).contiguous();
     out.take_index = std::move(take_index);
     out.starts = std::move(starts);
+    out.speed = std::move(speed);
   }
   return out;
 }

@@ -6,6 +6,7 @@
 // from its own first frame (motion/windows.h). The prepared windows are cached as
 // DATASET_DIR/windows_<split>.npz, keyed by a hash of the manifest, the take files'
 // sizes, the body model file and the window options, so that re-runs skip the FK.
+// Time warping (MotionDatasetOptions::speeds) adds each take again played faster or slower.
 #pragma once
 
 #include <torch/torch.h>
@@ -35,13 +36,19 @@ struct MotionDatasetOptions {
   int64_t stride = 10;
   int64_t max_windows = 0;        // > 0: keep max_windows evenly spaced ones (after caching)
   bool use_cache = true;          // read / write windows_<split>.npz
+  // Playback speeds (time warping): each take enters once per speed, resampled to 30 Hz as if
+  // it had been captured at fps * speed, so 1.25 plays it a quarter faster and 0.8 slower.
+  // People walk, turn and dance at many tempi; a corpus of a few hours holds few of them.
+  // Each must be in [0.5, 2]; {1}: the takes as captured.
+  std::vector<double> speeds = {1.0};
 };
 
 struct MotionDataset {
   torch::Tensor windows;               // [W, T+1, D] float32, each canonical
   std::vector<std::string> takes;      // takes of the split, manifest order
   std::vector<int64_t> take_index;     // [W] index into takes
-  std::vector<int64_t> starts;         // [W] first frame of the window in its take
+  std::vector<int64_t> starts;         // [W] first frame of the window in its take (at its speed)
+  std::vector<double> speed;           // [W] the playback speed the window was cut at
   bool from_cache = false;
   int64_t size() const { return windows.defined() ? windows.size(0) : 0; }
 };
@@ -51,7 +58,9 @@ struct MotionDataset {
 // shorter than T+1 frames. Takes not at 30 Hz are resampled (motion/resample.h).
 MotionDataset LoadMotionDataset(const std::string& dataset_dir, const MotionDatasetOptions& options);
 
-// The cache file of a split: DATASET_DIR/windows_<split>.npz.
-std::string WindowCachePath(const std::string& dataset_dir, const std::string& split);
+// The cache file of a split: DATASET_DIR/windows_<split>.npz, or windows_<split>_speeds_0.8_1.npz
+// for other speeds than {1} (so that a time-warped run leaves the plain cache in place).
+std::string WindowCachePath(const std::string& dataset_dir, const std::string& split,
+                            const std::vector<double>& speeds = {1.0});
 
 }  // namespace mdvae

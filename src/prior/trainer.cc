@@ -246,9 +246,19 @@ TrainingProgress Trainer::ResumeOrStart(const torch::Tensor& train) {
       throw Error(latest.string(), "exists; pass --resume to continue it or choose another --out");
     }
     LoadCheckpoint(latest.string(), model_, optimizer_.get(), &rng_, &p);
-    if (p.num_windows != W) {
+    if (p.num_windows != W && !options_.resume_on_new_data) {
       throw MakeError(latest.string(), "was trained on ", p.num_windows,
                       " windows but the data gives ", W, " (exact resume needs the same data)");
+    }
+    if (p.num_windows != W) {
+      if (is_main()) {
+        LOG(INFO) << "continuing on new data: " << p.num_windows << " -> " << W << " windows; epoch "
+                  << p.epoch << " starts again from its first batch";
+      }
+      p.num_windows = W;
+      p.batch = 0;
+      p.epoch_sums.assign(kNumSums, 0.0);
+      p.epoch_seconds = 0.0;
     }
     if (rank() != 0) {  // only rank 0's generator is saved; others restart theirs
       rng_ = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(p.seed) * 7919ull +

@@ -23,6 +23,10 @@ struct TrainerOptions {
   double learning_rate = 0.0;        // 0: config.learning_rate (base of the step schedule)
   int64_t seed = 0;                  // weights init, data order (seed + epoch), sampling
   bool resume = false;               // continue RUN_DIR/checkpoint.npz exactly
+  // With resume: continue the run (weights, Adamax state, schedule, step) on training data of
+  // another size, e.g. with time warping switched on; its unfinished epoch starts again from its
+  // first batch. Off, such a resume is refused, since an exact resume needs the same windows.
+  bool resume_on_new_data = false;
   bool progress = true;              // progress bar on stderr (rank 0)
   double time_budget_minutes = 0.0;  // > 0: stop cleanly (with a checkpoint) after this wall time
   int64_t max_steps = 0;             // > 0: stop after this many steps in this invocation

@@ -76,5 +76,18 @@ TEST(Cli, ReconstructNeedsAModelAndADatasetAndNamesTheMissingCheckpoint) {
                      {dir, "no best.npz or checkpoint.npz"});
 }
 
+TEST(Cli, TrainRefusesPlaybackSpeedsItCannotUse) {
+  const std::string dir = TempDir();
+  for (const auto& [speeds, line] : std::vector<std::pair<std::string, std::string>>{
+           {"1,3", "--train_speeds: each must be in [0.5, 2], got 3"},
+           {"1,fast", "--train_speeds: 'fast' is not a number"},
+           {"0.8x", "--train_speeds: '0.8x' is not a number"},
+           {",", "--train_speeds: no playback speed given"}}) {
+    ExpectOneErrorLine(RunMdvae({"train", "--data", dir, "--out", dir + "/run", "--train_speeds", speeds}),
+                       {line});
+    EXPECT_FALSE(fs::exists(dir + "/run")) << speeds;
+  }
+}
+
 }  // namespace
 }  // namespace mdvae::testing

@@ -124,5 +124,42 @@ TEST(MotionDatasetTest, TooShortSplitIsAnError) {
             d.dir + "/manifest.csv: split 'val' has no take of at least 41 frames");
 }
 
+TEST(MotionDatasetTest, TimeWarpingAddsEachTakePlayedAtEverySpeed) {
+  TinyDataset d;
+  MotionDatasetOptions o = d.Options();
+  o.window = 10;
+  o.stride = 5;
+  o.speeds = {1.0, 2.0};
+  const MotionDataset ds = LoadMotionDataset(d.dir, o);
+  // a (45 frames): 7 windows as captured, 23 frames at speed 2 -> starts 0, 5, 10; b (40):
+  // 6 windows, 20 frames at speed 2 -> starts 0, 5.
+  ASSERT_EQ(ds.size(), 18);
+  EXPECT_EQ(ds.take_index, (std::vector<int64_t>{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(ds.speed[6], 1.0);
+  EXPECT_EQ(ds.speed[7], 2.0);
+  EXPECT_EQ(ds.starts[9], 10);
+  EXPECT_EQ(ds.starts[17], 5);
+  // Played twice as fast, the window from frame 0 holds every other captured frame, in the
+  // same canonical frame (that of frame 0).
+  for (int64_t k = 0; k <= 5; ++k) {
+    EXPECT_TRUE(torch::allclose(ds.windows[7][k], ds.windows[0][2 * k], 1e-5, 1e-5)) << "frame " << k;
+  }
+  EXPECT_FALSE(torch::allclose(ds.windows[7][1], ds.windows[0][1], 1e-3, 1e-3));
+
+  // Its own cache, next to the plain one, and read back whole.
+  EXPECT_TRUE(std::filesystem::exists(WindowCachePath(d.dir, "train", o.speeds)));
+  EXPECT_EQ(WindowCachePath(d.dir, "train", o.speeds), d.dir + "/windows_train_speeds_1_2.npz");
+  EXPECT_FALSE(std::filesystem::exists(WindowCachePath(d.dir, "train")));
+  const MotionDataset again = LoadMotionDataset(d.dir, o);
+  EXPECT_TRUE(again.from_cache);
+  EXPECT_TRUE(torch::equal(again.windows, ds.windows));
+  EXPECT_EQ(again.speed, ds.speed);
+
+  o.speeds = {2.5};
+  EXPECT_EQ(ErrorOf([&] { LoadMotionDataset(d.dir, o); }), "speeds: each must be in [0.5, 2], got 2.5");
+  o.speeds = {};
+  EXPECT_EQ(ErrorOf([&] { LoadMotionDataset(d.dir, o); }), "speeds: no playback speed given");
+}
+
 }  // namespace
 }  // namespace mdvae

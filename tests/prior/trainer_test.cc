@@ -234,6 +234,35 @@ TEST_F(TrainerTest, WritesMetricsWithTheScaledScheduleAndCheckpoints) {
                   "needs the same data)");
 }
 
+TEST_F(TrainerTest, ResumingOnNewDataContinuesTheRunFromTheStartOfItsEpoch) {
+  const std::string dir = testing::TempDir() + "/new-data";
+  std::filesystem::remove_all(dir);
+  TrainerOptions o = Options(dir);
+  o.max_steps = 4;  // epoch 0 (3 batches) and one batch of epoch 1
+  Trainer first(Config(), o);
+  const TrainResult stopped = first.Train(Windows(20, 1), Windows(5, 2));
+  ASSERT_EQ(stopped.progress.step, 4);
+  ASSERT_EQ(stopped.progress.batch, 1);
+  // 28 windows (batches 8, 8, 8, 4): epoch 1 is run again whole on them, then epoch 2.
+  o.max_steps = 0;
+  o.resume = true;
+  o.resume_on_new_data = true;
+  Trainer more(Config(), o);
+  const TrainResult r = more.Train(Windows(28, 3), Windows(5, 2));
+  ASSERT_EQ(r.epochs.size(), 2u);
+  EXPECT_EQ(r.epochs[0].epoch, 1);
+  EXPECT_EQ(r.progress.step, 4 + 2 * 4);
+  EXPECT_EQ(r.progress.num_windows, 28);
+  // The schedule is the run's: epoch 1's rate (milestones at epochs 1, 1, 2) as in one run.
+  EXPECT_DOUBLE_EQ(r.epochs[0].lr, 2.5e-3);
+  EXPECT_DOUBLE_EQ(r.epochs[1].lr, 1.25e-3);
+  // From here on it resumes exactly on the new data, and refuses the old.
+  o.resume_on_new_data = false;
+  EXPECT_NE(ErrorOf([&] { Trainer(Config(), o).Train(Windows(20, 1), Windows(5, 2)); })
+                .find("was trained on 28 windows but the data gives 20"),
+            std::string::npos);
+}
+
 TEST_F(TrainerTest, ExtendingAFinishedRunKeepsItsScheduleAndRunsAtTheFinalRate) {
   const std::string dir = testing::TempDir() + "/extended";
   std::filesystem::remove_all(dir);

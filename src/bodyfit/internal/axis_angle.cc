@@ -16,20 +16,32 @@ Eigen::Matrix3d AxisAngleMatrix(const double* v) {
   return angle < 1e-12 ? Eigen::Matrix3d::Identity() : Eigen::AngleAxisd(angle, a / angle).toRotationMatrix();
 }
 
-void WriteAxisAngleNear(const Eigen::Matrix3d& R, const double* near, double* out) {
-  const Eigen::AngleAxisd aa(R);
-  const Eigen::Vector3d v = aa.axis() * aa.angle();
-  double best = INFINITY;
-  for (int m = -1; m <= 1; ++m) {
-    const double angle = aa.angle() + 2 * M_PI * m;
-    if (aa.angle() < 1e-12 && m != 0) continue;
-    const Eigen::Vector3d c = aa.angle() < 1e-12 ? v : Eigen::Vector3d(aa.axis() * angle);
-    const double d = (c - Eigen::Vector3d(near[0], near[1], near[2])).squaredNorm();
-    if (d < best) {
-      best = d;
-      for (int k = 0; k < 3; ++k) out[k] = std::isfinite(c[k]) ? c[k] : 0.0;
+void WriteEquivalentNear(const double* v, const double* near, double* out) {
+  const double angle = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  double best[3] = {v[0], v[1], v[2]};
+  if (angle >= 1e-9) {
+    double best_distance = INFINITY;
+    for (int m = -1; m <= 1; ++m) {
+      const double scale = (angle + 2 * M_PI * m) / angle;
+      double d = 0;
+      for (int k = 0; k < 3; ++k) d += (scale * v[k] - near[k]) * (scale * v[k] - near[k]);
+      if (d < best_distance) {
+        best_distance = d;
+        for (int k = 0; k < 3; ++k) best[k] = scale * v[k];
+      }
     }
   }
+  for (int k = 0; k < 3; ++k) out[k] = best[k];
+}
+
+void WriteAxisAngleNear(const Eigen::Matrix3d& R, const double* near, double* out) {
+  const Eigen::AngleAxisd aa(R);
+  double v[3];
+  for (int k = 0; k < 3; ++k) {
+    v[k] = aa.axis()[k] * aa.angle();
+    if (!std::isfinite(v[k])) v[k] = 0.0;
+  }
+  WriteEquivalentNear(v, near, out);
 }
 
 }  // namespace mdvae
