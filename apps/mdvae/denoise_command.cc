@@ -44,6 +44,11 @@ DEFINE_int32(network_threads, 1,
              "denoise --mode regression of ONE file: threads each forward pass is split over (every layer "
              "divided, a barrier per step; OpenBLAS at 1 thread then). Pays only on an otherwise idle "
              "machine: with another job on the cores the barriers wait for descheduled threads");
+DEFINE_double(segment_seconds, 300,
+              "denoise: joint observations longer than this are denoised in segments of this many seconds "
+              "(plus --segment_margin_seconds of context each side), so that memory does not grow with the "
+              "clip's length (0: every clip whole)");
+DEFINE_double(segment_margin_seconds, 4, "denoise: context denoised on each side of a segment and dropped");
 DEFINE_int32(opt_iterations, 100, "denoise --mode optimize: maximum solver iterations per clip");
 DEFINE_double(opt_time_budget, 0, "denoise --mode optimize: solver wall-clock seconds per clip (0: none)");
 DEFINE_string(opt_line_search, "lbfgs", "denoise --mode optimize: line search direction lbfgs|bfgs|steepest");
@@ -108,6 +113,14 @@ DenoiseOptions DenoiseOptionsFromFlags() {
   o.mode = ParseDenoiseMode(FLAGS_mode, "--mode");
   o.stride = FLAGS_denoise_stride;
   o.network_threads = FLAGS_network_threads;
+  if (!(FLAGS_segment_seconds >= 0)) throw MakeError("--segment_seconds", "must be >= 0, got ", FLAGS_segment_seconds);
+  if (!(FLAGS_segment_margin_seconds >= 0) ||
+      (FLAGS_segment_seconds > 0 && FLAGS_segment_margin_seconds > FLAGS_segment_seconds)) {
+    throw MakeError("--segment_margin_seconds", "must be in [0, --segment_seconds], got ",
+                    FLAGS_segment_margin_seconds);
+  }
+  o.segment_seconds = FLAGS_segment_seconds;
+  o.segment_margin_seconds = FLAGS_segment_margin_seconds;
   if (o.mode == DenoiseMode::kOptimize) o.latent_fit = LatentFitOptionsFromFlags();
   if (o.mode == DenoiseMode::kFinetuneClip) o.finetune_clip = ClipFinetuneOptionsFromFlags();
   o.export_fit = ExportFitOptionsFromFlags();

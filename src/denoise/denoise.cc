@@ -1,15 +1,18 @@
 #include "denoise/denoise.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "common/error.h"
 #include "common/worker_threads.h"
+#include "denoise/clip_segments.h"
 #include "denoise/internal/clip_finetune.h"
 #include "denoise/denoise_result_assembly.h"
 #include "denoise/export_fit.h"
 #include "denoise/latent_fit.h"
 #include "denoise/internal/regression_denoise.h"
 #include "motion/motion_state.h"
+#include "motion/resample.h"
 #include "smpl/body_model.h"
 
 namespace mdvae {
@@ -20,12 +23,17 @@ InferenceOptions InferenceOf(const MotionDenoiser& model, const DenoiseOptions& 
   return options.inference.value_or(InferenceOptionsOf(model->config()));
 }
 
+DenoiseSummary ModeSummary(DenoiseMode mode) {
+  DenoiseSummary s;
+  s.mode = mode;
+  return s;
+}
+
 // One prepared clip in a mode that solves clips one by one (optimize, finetune-clip).
 DenoiseResult DenoiseOneClip(const MotionDenoiser& model, const BodyModel& body, const ObservationClip& clip,
                              const DenoiseOptions& options, const InferenceOptions& inference,
                              DenoiseSummary* summary) {
-  DenoiseSummary s;
-  s.mode = options.mode;
+  DenoiseSummary s = ModeSummary(options.mode);
   DenoiseResult r;
   switch (options.mode) {
     case DenoiseMode::kRegression:
@@ -60,6 +68,74 @@ void ExportAll(const BodyModel& body, const DenoiseOptions& options, std::vector
   });
 }
 
+// Observations, each denoised whole (validated by the caller).
+std::vector<DenoiseResult> DenoiseWholeObservations(const MotionDenoiser& model, const BodyModel& body,
+                                                    const std::vector<Observation>& observations,
+                                                    const std::vector<std::string>& where,
+                                                    const DenoiseOptions& options,
+                                                    std::vector<DenoiseSummary>* summaries) {
+  const InferenceOptions inference = InferenceOf(model, options);
+  summaries->assign(observations.size(), ModeSummary(options.mode));
+  std::vector<DenoiseResult> results;
+  if (options.mode == DenoiseMode::kRegression) {
+    results = RegressionDenoiseObservations(model, body, observations, where, options, inference);
+  } else {
+    for (size_t k = 0; k < observations.size(); ++k) {
+      const ObservationClip clip =
+          ClipFromObservation(observations[k], body, where[k], options.ik, inference.canonical_sigma_frames);
+      results.push_back(FinishObservationResult(DenoiseOneClip(model, body, clip, options, inference, &(*summaries)[k]),
+                                                observations[k], where[k]));
+    }
+  }
+  ExportAll(body, options, &results, summaries);
+  return results;
+}
+
+// The segments of an observation under the options (one: denoised whole). Cores start on the
+// window grid when the stride is a whole number of input frames (30 Hz: multiples of 15).
+std::vector<ClipSegment> SegmentsOf(const Observation& obs, const DenoiseOptions& options) {
+  const double fps = obs.fps;
+  const int64_t n = obs.num_frames();
+  if (!(options.segment_seconds > 0) || options.segment_seconds * fps >= static_cast<double>(n)) {
+    return {{0, n, 0, n}};
+  }
+  const double stride_frames = static_cast<double>(options.stride) * fps / kDefaultTargetFps;
+  const int64_t align = std::abs(stride_frames - std::round(stride_frames)) < 1e-9
+                            ? std::max<int64_t>(1, std::llround(stride_frames))
+                            : 1;
+  const auto frames = [&](double seconds) { return static_cast<int64_t>(std::llround(seconds * fps)); };
+  return PlanClipSegments(n, frames(options.segment_seconds), frames(options.segment_margin_seconds), align);
+}
+
+// One long observation in segments (denoise/clip_segments.h): the shape fitted to the whole
+// clip, then each segment denoised and its core kept, before the next is started. The export
+// fit runs once, over the joined clip: its frames are solved one by one, so its memory is
+// that of its per-frame parameters, and its rotations stay continuous across the seams (a
+// segment's own fit would start its chains of 2 pi unwrapping and twist continuity afresh).
+DenoiseResult DenoiseInSegments(const MotionDenoiser& model, const BodyModel& body, const Observation& observation,
+                                const std::string& where, const DenoiseOptions& options, DenoiseSummary* summary) {
+  Observation shaped = observation;
+  shaped.betas = ClipBetas(PrepareObservation(observation, where), body);
+  DenoiseOptions segment_options = options;
+  segment_options.export_fit.enabled = false;
+  std::vector<DenoiseResult> cores;
+  DenoiseSummary total = ModeSummary(options.mode);
+  for (const ClipSegment& s : SegmentsOf(observation, options)) {
+    std::vector<DenoiseSummary> part;
+    const DenoiseResult r = std::move(DenoiseWholeObservations(
+        model, body, {SliceObservation(shaped, s.begin, s.end)}, {where}, segment_options, &part)[0]);
+    cores.push_back(SliceDenoiseResult(r, s.core_begin - s.begin, s.core_end - s.begin));
+    total.segments.push_back(std::move(part[0]));
+  }
+  DenoiseResult out = ConcatDenoiseResults(cores);
+  cores.clear();
+  // The observation's own mask (each segment's is that of its frames).
+  out.mask = PrepareObservation(observation, where).mask;
+  Export(body, options, &out, &total);
+  if (summary) *summary = std::move(total);
+  return out;
+}
+
 }  // namespace
 
 void CheckModelMatchesBody(const MotionDenoiser& model, const BodyModel& body, const std::string& where) {
@@ -78,7 +154,7 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
   options.Validate("denoise options");
   for (const auto& clip : clips) CheckModelMatchesBody(model, body, clip.name);
   const InferenceOptions inference = InferenceOf(model, options);
-  if (summaries) summaries->assign(clips.size(), DenoiseSummary{options.mode, {}, {}, {}});
+  if (summaries) summaries->assign(clips.size(), ModeSummary(options.mode));
   std::vector<DenoiseResult> results;
   if (options.mode == DenoiseMode::kRegression) {
     results = RegressionDenoiseClips(model, body, clips, options, inference);
@@ -111,22 +187,31 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
   options.Validate("denoise options");
   for (size_t k = 0; k < observations.size(); ++k) ValidateObservation(observations[k], where[k]);
   for (const auto& w : where) CheckModelMatchesBody(model, body, w);
-  const InferenceOptions inference = InferenceOf(model, options);
-  std::vector<DenoiseResult> results;
-  if (options.mode == DenoiseMode::kRegression) {
-    if (summaries) summaries->assign(observations.size(), DenoiseSummary{options.mode, {}, {}, {}});
-    results = RegressionDenoiseObservations(model, body, observations, where, options, inference);
-  } else {
-    if (summaries) summaries->assign(observations.size(), DenoiseSummary{});
-    for (size_t k = 0; k < observations.size(); ++k) {
-      const ObservationClip clip =
-          ClipFromObservation(observations[k], body, where[k], options.ik, inference.canonical_sigma_frames);
-      DenoiseSummary* s = summaries ? &(*summaries)[k] : nullptr;
-      results.push_back(FinishObservationResult(DenoiseOneClip(model, body, clip, options, inference, s),
-                                                observations[k], where[k]));
+  // Clips longer than a segment go one by one, in segments; the others together, as they are.
+  std::vector<size_t> whole, segmented;
+  for (size_t k = 0; k < observations.size(); ++k) {
+    (SegmentsOf(observations[k], options).size() > 1 ? segmented : whole).push_back(k);
+  }
+  std::vector<DenoiseResult> results(observations.size());
+  if (summaries) summaries->assign(observations.size(), ModeSummary(options.mode));
+  if (!whole.empty()) {
+    std::vector<Observation> obs;
+    std::vector<std::string> names;
+    for (size_t k : whole) {
+      obs.push_back(observations[k]);
+      names.push_back(where[k]);
+    }
+    std::vector<DenoiseSummary> s;
+    std::vector<DenoiseResult> r = DenoiseWholeObservations(model, body, obs, names, options, &s);
+    for (size_t i = 0; i < whole.size(); ++i) {
+      results[whole[i]] = std::move(r[i]);
+      if (summaries) (*summaries)[whole[i]] = std::move(s[i]);
     }
   }
-  ExportAll(body, options, &results, summaries);
+  for (size_t k : segmented) {
+    results[k] = DenoiseInSegments(model, body, observations[k], where[k], options,
+                                   summaries ? &(*summaries)[k] : nullptr);
+  }
   return results;
 }
 

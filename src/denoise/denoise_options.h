@@ -89,6 +89,12 @@ struct DenoiseOptions {
   // where there is nothing to batch. Used only where one pipeline runs (workers = 1 or one
   // clip); keep OpenBLAS at one thread then (the CLI does so for a single input file).
   int network_threads = 1;
+  // Joint observations longer than this many seconds are denoised in segments of this length,
+  // each with segment_margin_seconds of context on both sides that is dropped afterwards
+  // (denoise/clip_segments.h), so that a clip of any length runs in the working memory of one
+  // segment (5 minutes: ~220 MB in regression mode). 0: every clip whole.
+  double segment_seconds = 300.0;
+  double segment_margin_seconds = 4.0;  // > one window (1 s), so that the kept frames see all theirs
   LatentFitOptions latent_fit;         // kOptimize
   ClipFinetuneOptions finetune_clip;   // kFinetuneClip
   ExportFitOptions export_fit;         // every mode

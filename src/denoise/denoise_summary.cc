@@ -14,6 +14,18 @@ nlohmann::ordered_json TermsJson(const LatentFitTerms& t) {
   return j;
 }
 
+// "segment k/K: " + each segment's line (those that have one), joined by newlines.
+std::string SegmentLines(const std::vector<DenoiseSummary>& segments) {
+  std::string out;
+  for (size_t k = 0; k < segments.size(); ++k) {
+    const std::string l = segments[k].OneLine();
+    if (l.empty()) continue;
+    out += (out.empty() ? "" : "\n") + ("segment " + std::to_string(k + 1) + "/" + std::to_string(segments.size()) +
+                                        ": ") + l;
+  }
+  return out;
+}
+
 }  // namespace
 
 int LatentFitSummary::iterations() const {
@@ -70,6 +82,7 @@ std::string ClipFinetuneSummary::ToJson() const {
 }
 
 std::string DenoiseSummary::OneLine() const {
+  if (!segments.empty()) return SegmentLines(segments);
   switch (mode) {
     case DenoiseMode::kOptimize: return latent_fit.OneLine();
     case DenoiseMode::kFinetuneClip: return finetune_clip.OneLine();
@@ -79,6 +92,13 @@ std::string DenoiseSummary::OneLine() const {
 }
 
 std::string DenoiseSummary::ToJson() const {
+  if (!segments.empty()) {
+    nlohmann::ordered_json j;
+    j["mode"] = DenoiseModeName(mode);
+    j["segments"] = nlohmann::ordered_json::array();
+    for (const auto& s : segments) j["segments"].push_back(nlohmann::ordered_json::parse(s.ToJson()));
+    return j.dump(2) + "\n";
+  }
   switch (mode) {
     case DenoiseMode::kOptimize: return latent_fit.ToJson();
     case DenoiseMode::kFinetuneClip: return finetune_clip.ToJson();

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "denoise/denoise_options.h"
 #include "denoise/latent_fit_problem.h"
@@ -44,8 +45,14 @@ struct DenoiseSummary {
   LatentFitSummary latent_fit;        // kOptimize
   ClipFinetuneSummary finetune_clip;  // kFinetuneClip
   BodyJointFitSummary export_fit;     // every mode: the fit of the written parameters (frames 0: off)
+  // A clip denoised in segments (DenoiseOptions::segment_seconds): one summary per segment, in
+  // order (their export_fit empty), latent_fit and finetune_clip above left empty, and
+  // export_fit that of the one fit over the joined clip.
+  std::vector<DenoiseSummary> segments;
 
   // The mode's line and JSON; regression has no summary line (empty) and {"mode": "regression"}.
+  // In segments: "segment k/K: " + each segment's line, joined by newlines, and
+  // {"mode": ..., "segments": [each segment's JSON]}.
   std::string OneLine() const;
   std::string ToJson() const;
 };

@@ -40,6 +40,13 @@ torch::Tensor ObservedSomewhere(const torch::Tensor& mask) {
 
 }  // namespace
 
+torch::Tensor ClipBetas(const Observation& prepared, const BodyModel& body) {
+  if (prepared.betas.defined()) return prepared.betas;
+  // Joints alone: fit the shape once from the bone lengths (denoise/internal/shape_from_joints.h).
+  return FitBetasToBoneLengths(body, ResampleLinear(prepared.joints, prepared.fps, kDefaultTargetFps),
+                               ResampleMask(prepared.mask, prepared.fps, kDefaultTargetFps));
+}
+
 ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& body,
                                     const std::string& where, const JointIkOptions& ik,
                                     double canonical_sigma_frames) {
@@ -51,7 +58,6 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
   if (clip.joints.size(0) < 2) {
     throw MakeError(where, "clip too short: ", clip.joints.size(0), " frame(s) at 30 Hz, need >= 2");
   }
-  // Joints alone: fit the shape once from the bone lengths (denoise/internal/shape_from_joints.h).
   clip.betas = prepared.betas.defined() ? prepared.betas : FitBetasToBoneLengths(body, clip.joints, clip.mask);
   // The IK reads the filled joints (PrepareObservation) of every joint observed somewhere in
   // the clip: with the mask alone, a frame with nothing observed gets its root at the origin,

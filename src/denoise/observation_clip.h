@@ -43,6 +43,9 @@ struct ObservationClip {
 ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& body,
                                     const std::string& where, const JointIkOptions& ik = {},
                                     double canonical_sigma_frames = 0.0);
+// The body shape ClipFromObservation gives a prepared observation (PrepareObservation): its
+// own betas, else those fitted to the bone lengths of its frames at 30 Hz.
+torch::Tensor ClipBetas(const Observation& prepared, const BodyModel& body);
 // SMPL-parameter observations: states via StateFromSequence, joints = their FK, mask all 1.
 ObservationClip ClipFromSequence(const MotionSequence& seq, const BodyModel& body,
                                  const std::string& where);

@@ -54,8 +54,11 @@ Npz ReadNpz(const std::string& path) {
 }
 
 void WriteNpz(const std::string& path, const Npz& npz, bool compress) {
-  std::vector<ZipEntry> entries;
-  entries.reserve(npz.keys_.size());
+  ZipWriteOptions options;
+  options.compress = compress;
+  // Entry by entry into the temporary file: one serialised array in memory at a time.
+  AtomicFileWriter file(path);
+  ZipStreamWriter zip(file.stream(), options);
   for (const std::string& key : npz.keys_) {
     const Npz::Entry& e = npz.entries_.at(key);
     std::string data;
@@ -64,11 +67,10 @@ void WriteNpz(const std::string& path, const Npz& npz, bool compress) {
     } catch (const Error& error) {
       throw Error(path, "key '" + key + "': " + error.what());
     }
-    entries.push_back(ZipEntry{key + ".npy", std::move(data)});
+    zip.Add(key + ".npy", data);
   }
-  ZipWriteOptions options;
-  options.compress = compress;
-  WriteFileAtomically(path, BuildZipArchive(entries, options));
+  zip.Finish();
+  file.Commit();
 }
 
 }  // namespace mdvae

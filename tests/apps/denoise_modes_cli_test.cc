@@ -35,6 +35,9 @@ TEST(DenoiseModesCli, BadFlagsGiveOneLine) {
   ExpectOneErrorLine(with({"--mode", "optimize", "--opt_time_budget", "-2"}), {"--opt_time_budget: must be >= 0 seconds, got -2"});
   ExpectOneErrorLine(with({"--mode", "finetune-clip", "--finetune_clip_iterations", "-3"}), {"--finetune_clip_iterations: must be >= 0, got -3"});
   ExpectOneErrorLine(with({"--network_threads", "0"}), {"--network_threads: must be >= 1, got 0"});
+  ExpectOneErrorLine(with({"--segment_seconds", "-5"}), {"--segment_seconds: must be >= 0, got -5"});
+  ExpectOneErrorLine(with({"--segment_seconds", "10", "--segment_margin_seconds", "11"}),
+                     {"--segment_margin_seconds: must be in [0, --segment_seconds], got 11"});
   EXPECT_FALSE(fs::exists(dir + "/out.npz"));
 }
 
@@ -65,6 +68,30 @@ TEST(DenoiseModesCli, OptimizeAndFinetuneClipWriteResultAndSummary) {
     EXPECT_NE(summary.find("\"mode\": \"" + mode + "\""), std::string::npos) << summary;
     EXPECT_NE(summary.find("\"iterations\""), std::string::npos) << summary;
   }
+}
+
+// A clip longer than --segment_seconds is denoised in segments: one summary line per segment,
+// every frame written, and the joints of the whole clip's run.
+TEST(DenoiseModesCli, ALongClipIsDenoisedInSegments) {
+  const std::string dir = TempDir();
+  WriteTinyModelFolder(dir);
+  const BodyModel body = ShippedBody();
+  WriteObservation(dir + "/in.npz", denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(150), body, 0.02));
+  std::vector<torch::Tensor> joints;
+  for (const std::string seconds : {"0", "2"}) {
+    const std::string out = dir + "/out" + seconds + ".npz";
+    const auto r = RunMdvae({"denoise", "--model", dir + "/model", "--mode", "optimize", "--opt_iterations", "0",
+                             "--segment_seconds", seconds, "--segment_margin_seconds", "0.5", "--denoise_stride", "3",
+                             dir + "/in.npz", "-o", out});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    joints.push_back(ReadNpz(out).Tensor("joints"));
+    const std::string summary = ReadFileToString(out + ".summary.json");
+    // 150 frames in cores of 60: [0, 60), [60, 120), [120, 150).
+    EXPECT_EQ(r.out.find("segment 3/3: latent fit: ") != std::string::npos, seconds == "2") << r.out;
+    EXPECT_EQ(summary.find("\"segments\"") != std::string::npos, seconds == "2") << summary;
+  }
+  ASSERT_EQ(joints[1].size(0), 150);
+  EXPECT_LT((joints[0] - joints[1]).abs().max().item<double>(), 1e-5);
 }
 
 // One file's forward passes split over a thread team give the one-thread result.

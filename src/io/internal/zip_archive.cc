@@ -290,75 +290,84 @@ std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string
   return entries;
 }
 
-std::string BuildZipArchive(const std::vector<ZipEntry>& entries, const ZipWriteOptions& options) {
+ZipStreamWriter::ZipStreamWriter(std::ostream& out, const ZipWriteOptions& options) : out_(out), options_(options) {}
+
+void ZipStreamWriter::Add(const std::string& name, const std::string& data) {
+  if (finished_) throw Error("zip writer", "entry '" + name + "' added after Finish()");
   constexpr uint16_t kDosTime = 0, kDosDate = (0 << 9) | (1 << 5) | 1;  // 1980-01-01 00:00
-  std::string out, central;
-  for (const ZipEntry& e : entries) {
-    const std::string payload = options.compress ? Deflate(e.data) : e.data;
-    const uint32_t crc = Crc32(e.data);
-    const uint64_t offset = out.size();
-    const bool big_sizes = options.force_zip64 || e.data.size() >= k32Max || payload.size() >= k32Max;
-    const bool big_offset = options.force_zip64 || offset >= k32Max;
-    const uint16_t version = big_sizes || big_offset ? 45 : 20;
-    const bool ascii = std::all_of(e.name.begin(), e.name.end(), [](char c) { return (c & 0x80) == 0; });
-    const uint16_t flags = ascii ? 0 : 0x800;  // bit 11: UTF-8 name
-    const uint16_t method = options.compress ? 8 : 0;
-    // The fields the local header and the central directory record share, in the same order
-    // (version needed .. extra field length); sizes of 4 GiB and more go in the zip64 extra.
-    const auto put_entry_fields = [&](std::string& to, size_t extra_size) {
-      Put(to, version, 2);
-      Put(to, flags, 2);
-      Put(to, method, 2);
-      Put(to, kDosTime, 2);
-      Put(to, kDosDate, 2);
-      Put(to, crc, 4);
-      Put(to, big_sizes ? k32Max : payload.size(), 4);
-      Put(to, big_sizes ? k32Max : e.data.size(), 4);
-      Put(to, e.name.size(), 2);
-      Put(to, extra_size, 2);
-    };
+  const std::string deflated = options_.compress ? Deflate(data) : std::string();
+  const std::string& payload = options_.compress ? deflated : data;
+  const uint32_t crc = Crc32(data);
+  const uint64_t offset = offset_;
+  const bool big_sizes = options_.force_zip64 || data.size() >= k32Max || payload.size() >= k32Max;
+  const bool big_offset = options_.force_zip64 || offset >= k32Max;
+  const uint16_t version = big_sizes || big_offset ? 45 : 20;
+  const bool ascii = std::all_of(name.begin(), name.end(), [](char c) { return (c & 0x80) == 0; });
+  const uint16_t flags = ascii ? 0 : 0x800;  // bit 11: UTF-8 name
+  const uint16_t method = options_.compress ? 8 : 0;
+  // The fields the local header and the central directory record share, in the same order
+  // (version needed .. extra field length); sizes of 4 GiB and more go in the zip64 extra.
+  const auto put_entry_fields = [&](std::string& to, size_t extra_size) {
+    Put(to, version, 2);
+    Put(to, flags, 2);
+    Put(to, method, 2);
+    Put(to, kDosTime, 2);
+    Put(to, kDosDate, 2);
+    Put(to, crc, 4);
+    Put(to, big_sizes ? k32Max : payload.size(), 4);
+    Put(to, big_sizes ? k32Max : data.size(), 4);
+    Put(to, name.size(), 2);
+    Put(to, extra_size, 2);
+  };
 
-    std::string local_extra;
-    if (big_sizes) {
-      Put(local_extra, kZip64ExtraId, 2);
-      Put(local_extra, 16, 2);
-      Put(local_extra, e.data.size(), 8);
-      Put(local_extra, payload.size(), 8);
-    }
-    Put(out, kLocalSig, 4);
-    put_entry_fields(out, local_extra.size());
-    out += e.name;
-    out += local_extra;
-    out += payload;
-
-    std::string central_extra;
-    if (big_sizes || big_offset) {
-      std::string fields;
-      if (big_sizes) {
-        Put(fields, e.data.size(), 8);
-        Put(fields, payload.size(), 8);
-      }
-      if (big_offset) Put(fields, offset, 8);
-      Put(central_extra, kZip64ExtraId, 2);
-      Put(central_extra, fields.size(), 2);
-      central_extra += fields;
-    }
-    Put(central, kCentralSig, 4);
-    Put(central, (3 << 8) | version, 2);  // made by: Unix
-    put_entry_fields(central, central_extra.size());
-    Put(central, 0, 2);  // comment
-    Put(central, 0, 2);  // disk
-    Put(central, 0, 2);  // internal attributes
-    Put(central, uint64_t{0100644} << 16, 4);  // regular file, rw-r--r--
-    Put(central, big_offset ? k32Max : offset, 4);
-    central += e.name;
-    central += central_extra;
+  std::string local_extra;
+  if (big_sizes) {
+    Put(local_extra, kZip64ExtraId, 2);
+    Put(local_extra, 16, 2);
+    Put(local_extra, data.size(), 8);
+    Put(local_extra, payload.size(), 8);
   }
-  const uint64_t cd_offset = out.size(), cd_size = central.size(), count = entries.size();
-  out += central;
-  const bool zip64_end = options.force_zip64 || count >= k16Max || cd_offset >= k32Max || cd_size >= k32Max;
+  std::string header;
+  Put(header, kLocalSig, 4);
+  put_entry_fields(header, local_extra.size());
+  header += name;
+  header += local_extra;
+  Write(header);
+  Write(payload);
+
+  std::string central_extra;
+  if (big_sizes || big_offset) {
+    std::string fields;
+    if (big_sizes) {
+      Put(fields, data.size(), 8);
+      Put(fields, payload.size(), 8);
+    }
+    if (big_offset) Put(fields, offset, 8);
+    Put(central_extra, kZip64ExtraId, 2);
+    Put(central_extra, fields.size(), 2);
+    central_extra += fields;
+  }
+  Put(central_, kCentralSig, 4);
+  Put(central_, (3 << 8) | version, 2);  // made by: Unix
+  put_entry_fields(central_, central_extra.size());
+  Put(central_, 0, 2);  // comment
+  Put(central_, 0, 2);  // disk
+  Put(central_, 0, 2);  // internal attributes
+  Put(central_, uint64_t{0100644} << 16, 4);  // regular file, rw-r--r--
+  Put(central_, big_offset ? k32Max : offset, 4);
+  central_ += name;
+  central_ += central_extra;
+  ++count_;
+}
+
+void ZipStreamWriter::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  const uint64_t cd_offset = offset_, cd_size = central_.size(), count = count_;
+  std::string out = std::move(central_);
+  const bool zip64_end = options_.force_zip64 || count >= k16Max || cd_offset >= k32Max || cd_size >= k32Max;
   if (zip64_end) {
-    const uint64_t record = out.size();
+    const uint64_t record = cd_offset + out.size();
     Put(out, kEnd64Sig, 4);
     Put(out, 44, 8);  // size of the rest of the record
     Put(out, (3 << 8) | 45, 2);
@@ -382,7 +391,20 @@ std::string BuildZipArchive(const std::vector<ZipEntry>& entries, const ZipWrite
   Put(out, zip64_end ? k32Max : cd_size, 4);
   Put(out, zip64_end ? k32Max : cd_offset, 4);
   Put(out, 0, 2);
-  return out;
+  Write(out);
+}
+
+void ZipStreamWriter::Write(const std::string& bytes) {
+  out_.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  offset_ += bytes.size();
+}
+
+std::string BuildZipArchive(const std::vector<ZipEntry>& entries, const ZipWriteOptions& options) {
+  std::ostringstream out;
+  ZipStreamWriter writer(out, options);
+  for (const ZipEntry& e : entries) writer.Add(e.name, e.data);
+  writer.Finish();
+  return out.str();
 }
 
 }  // namespace mdvae

@@ -4,7 +4,9 @@
 // zip64 extra there that the central directory lacks).
 #pragma once
 
+#include <cstdint>
 #include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -39,8 +41,28 @@ struct ZipWriteOptions {
   bool force_zip64 = false;  // zip64 fields even for small files (for tests)
 };
 
-// A complete zip archive of `entries` (fixed 1980-01-01 timestamps, so the
-// output is deterministic). Zip64 records appear where sizes need them.
+// Writes a zip archive to a stream entry by entry (fixed 1980-01-01 timestamps, so the output
+// is deterministic; zip64 records where sizes or offsets need them), so that only the entry
+// being added is in memory: a long clip's result is written without a second copy of it.
+class ZipStreamWriter {
+ public:
+  ZipStreamWriter(std::ostream& out, const ZipWriteOptions& options);
+  // Deflates (or stores) `data` and writes its local header and bytes. Throws
+  // mdvae::Error("zip writer: ...") after Finish(). Stream errors are the caller's to check.
+  void Add(const std::string& name, const std::string& data);
+  // The central directory and end records (once; later calls do nothing).
+  void Finish();
+
+ private:
+  void Write(const std::string& bytes);
+  std::ostream& out_;
+  ZipWriteOptions options_;
+  std::string central_;  // the central directory so far
+  uint64_t offset_ = 0, count_ = 0;
+  bool finished_ = false;
+};
+
+// A complete zip archive of `entries` in memory (ZipStreamWriter into a string).
 std::string BuildZipArchive(const std::vector<ZipEntry>& entries, const ZipWriteOptions& options);
 
 }  // namespace mdvae

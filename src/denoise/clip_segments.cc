@@ -1,0 +1,104 @@
+#include "denoise/clip_segments.h"
+
+#include <algorithm>
+
+#include "common/error.h"
+
+namespace mdvae {
+namespace {
+
+torch::Tensor Frames(const torch::Tensor& t, int64_t begin, int64_t end) {
+  return t.defined() && t.dim() > 0 ? t.slice(0, begin, end).clone() : t;
+}
+
+MotionSequence SliceMotion(const MotionSequence& m, int64_t begin, int64_t end) {
+  MotionSequence out = m;
+  out.root_orient = Frames(m.root_orient, begin, end);
+  out.pose_body = Frames(m.pose_body, begin, end);
+  out.trans = Frames(m.trans, begin, end);
+  if (m.pose_hand.defined() && m.pose_hand.dim() == 2 && m.pose_hand.size(0) == m.num_frames()) {
+    out.pose_hand = Frames(m.pose_hand, begin, end);
+  }
+  return out;
+}
+
+// Concatenates field(part) over the parts, or leaves it undefined when the first has none.
+template <typename Field>
+torch::Tensor Cat(const std::vector<DenoiseResult>& parts, Field field) {
+  if (!field(parts[0]).defined()) return torch::Tensor();
+  std::vector<torch::Tensor> all;
+  for (const auto& p : parts) all.push_back(field(p));
+  return torch::cat(all);
+}
+
+MotionSequence CatMotion(const std::vector<DenoiseResult>& parts, MotionSequence DenoiseResult::*member) {
+  MotionSequence out = parts[0].*member;
+  out.root_orient = Cat(parts, [&](const DenoiseResult& r) { return (r.*member).root_orient; });
+  out.pose_body = Cat(parts, [&](const DenoiseResult& r) { return (r.*member).pose_body; });
+  out.trans = Cat(parts, [&](const DenoiseResult& r) { return (r.*member).trans; });
+  const auto& hands = (parts[0].*member).pose_hand;
+  if (hands.defined() && hands.dim() == 2 && hands.size(0) == (parts[0].*member).num_frames()) {
+    out.pose_hand = Cat(parts, [&](const DenoiseResult& r) { return (r.*member).pose_hand; });
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<ClipSegment> PlanClipSegments(int64_t num_frames, int64_t segment_frames, int64_t margin_frames,
+                                          int64_t align) {
+  if (num_frames < 1) throw MakeError("clip segments", "need >= 1 frame, got ", num_frames);
+  if (align < 1) throw MakeError("clip segments", "alignment must be >= 1 frame, got ", align);
+  if (margin_frames < 0) throw MakeError("clip segments", "margin must be >= 0 frames, got ", margin_frames);
+  const int64_t core = segment_frames / align * align;
+  const int64_t margin = (margin_frames + align - 1) / align * align;
+  if (segment_frames <= 0 || num_frames <= segment_frames || core < 1) return {{0, num_frames, 0, num_frames}};
+  std::vector<ClipSegment> out;
+  for (int64_t b = 0; b < num_frames; b += core) {
+    int64_t e = std::min(num_frames, b + core);
+    if (num_frames - e < margin) e = num_frames;  // a short remainder joins this core
+    out.push_back({std::max<int64_t>(0, b - margin), std::min(num_frames, e + margin), b, e});
+    if (e == num_frames) break;
+  }
+  return out;
+}
+
+Observation SliceObservation(const Observation& obs, int64_t begin, int64_t end) {
+  Observation out;
+  out.joints = obs.joints.slice(0, begin, end);
+  if (obs.mask.defined()) out.mask = obs.mask.slice(0, begin, end);
+  out.fps = obs.fps;
+  out.betas = obs.betas;
+  out.protocol = obs.protocol;
+  return out;
+}
+
+DenoiseResult SliceDenoiseResult(const DenoiseResult& r, int64_t begin, int64_t end) {
+  DenoiseResult out;
+  out.joints = Frames(r.joints, begin, end);
+  out.decoded_joints = Frames(r.decoded_joints, begin, end);
+  out.noise_variance = Frames(r.noise_variance, begin, end);
+  out.mask = Frames(r.mask, begin, end);
+  out.motion = SliceMotion(r.motion, begin, end);
+  out.decoded_motion = SliceMotion(r.decoded_motion, begin, end);
+  out.motion_joints = Frames(r.motion_joints, begin, end);
+  out.fps = r.fps;
+  out.runtime_s = r.runtime_s;
+  return out;
+}
+
+DenoiseResult ConcatDenoiseResults(const std::vector<DenoiseResult>& parts) {
+  if (parts.empty()) throw Error("clip segments", "no segment results to join");
+  if (parts.size() == 1) return parts[0];
+  DenoiseResult out = parts[0];
+  out.joints = Cat(parts, [](const DenoiseResult& r) { return r.joints; });
+  out.decoded_joints = Cat(parts, [](const DenoiseResult& r) { return r.decoded_joints; });
+  out.noise_variance = Cat(parts, [](const DenoiseResult& r) { return r.noise_variance; });
+  out.mask = Cat(parts, [](const DenoiseResult& r) { return r.mask; });
+  out.motion_joints = Cat(parts, [](const DenoiseResult& r) { return r.motion_joints; });
+  out.motion = CatMotion(parts, &DenoiseResult::motion);
+  out.decoded_motion = CatMotion(parts, &DenoiseResult::decoded_motion);
+  return out;
+}
+
+}  // namespace mdvae
