@@ -59,7 +59,7 @@ DEFINE_bool(opt_eigenvalue_scaling, true,
 DEFINE_string(opt_warm_start, "regression",
               "denoise --mode optimize: start from 'regression' (the denoiser's posterior means) or 'prior'");
 DEFINE_int32(finetune_clip_iterations, 50, "denoise --mode finetune-clip: Adamax iterations per clip");
-DEFINE_double(finetune_clip_lr, 1e-3, "denoise --mode finetune-clip: Adamax learning rate");
+DEFINE_double(finetune_clip_lr, 1e-4, "denoise --mode finetune-clip: Adamax learning rate");
 
 namespace mdvae::app {
 namespace {

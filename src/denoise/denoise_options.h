@@ -62,7 +62,10 @@ struct LatentFitOptions {
 // kFinetuneClip: Adamax on the clip's own windows (denoise/internal/clip_finetune.h).
 struct ClipFinetuneOptions {
   int iterations = 50;          // the seed's number on AMASS (200 on i3DB)
-  double learning_rate = 1e-3;  // one clip gives few steps, so 10x the dataset fine-tuning's
+  // 1e-4 (the dataset fine-tuning's rate is 1e-3): Adamax's first steps move every weight by
+  // about the rate, and at 1e-3 they throw the tuned copy off (15 validation clips: 57 mm after
+  // 10 iterations, 25.7 after 50, against 18.2 at 1e-4 and regression's 20.5; docs/denoising.md).
+  double learning_rate = 1e-4;
   uint64_t seed = 0;            // reparameterisation noise
 
   void Validate(const std::string& where) const;

@@ -79,7 +79,7 @@ TEST(MotionDvae, OffsetOutputIsADisplacementFromX0ScaledByTheStateStd) {
   c.decoder_output = "offset";
   MotionDvae model(c);
   const auto std = torch::rand({c.state_dim}) + 0.5;
-  model->SetStateStatistics({torch::randn({c.state_dim}), std});
+  model->SetStateStatistics({torch::randn({c.state_dim}), std, {}, {}});
   const auto x0 = torch::randn({2, c.state_dim});
   const auto z = torch::randn({2, 4, c.latent_dim});
   MakeOutputHeadConstant(model, 0.5);
@@ -89,7 +89,7 @@ TEST(MotionDvae, OffsetOutputIsADisplacementFromX0ScaledByTheStateStd) {
   // The same weights read as "absolute" give mean + 0.5 * std, independent of x0.
   c.decoder_output = "absolute";
   MotionDvae absolute(c);
-  absolute->SetStateStatistics({torch::zeros({c.state_dim}), std});
+  absolute->SetStateStatistics({torch::zeros({c.state_dim}), std, {}, {}});
   MakeOutputHeadConstant(absolute, 0.5);
   EXPECT_TRUE(torch::allclose(absolute->Decode(x0, z).mu_x, (0.5 * std).expand({2, 4, c.state_dim})));
 }
@@ -113,7 +113,7 @@ TEST(MotionDvae, VelocityOutputSumsScaledStepsFromX0) {
   }
   // Without step statistics the form cannot be set up.
   MotionDvae other(c);
-  EXPECT_THROW(other->SetStateStatistics({torch::zeros({c.state_dim}), torch::ones({c.state_dim})}), Error);
+  EXPECT_THROW(other->SetStateStatistics({torch::zeros({c.state_dim}), torch::ones({c.state_dim}), {}, {}}), Error);
   // The other forms have no step buffers, so their checkpoints keep their keys.
   c.decoder_output = "offset";
   for (const auto& b : MotionDvae(c)->named_buffers()) EXPECT_EQ(b.key().find("step_normalizer"), std::string::npos);
@@ -140,7 +140,9 @@ TEST(MotionDvae, DecoderPosteriorStateStepsTheDecoderLstm) {
   // e_lat gets no gradient in this form.
   DvaeLoss(model->Forward(window, true, at::detail::createCPUGenerator(1)), window, {}).total.backward();
   for (const auto& p : model->encoder()->named_parameters()) {
-    if (p.key().rfind("latent_lstm.", 0) == 0) EXPECT_FALSE(p.value().grad().defined() && p.value().grad().abs().sum().item<double>() > 0) << p.key();
+    if (p.key().rfind("latent_lstm.", 0) == 0) {
+      EXPECT_FALSE(p.value().grad().defined() && p.value().grad().abs().sum().item<double>() > 0) << p.key();
+    }
   }
   c.posterior_state = "sideways";
   EXPECT_THROW(c.Validate("cfg"), Error);
@@ -157,7 +159,7 @@ TEST(MotionDvae, ResidualPosteriorReadsTheDecodedMotionsError) {
     c.decoder_output = form;
     c.posterior_state = "residual";
     MotionDvae model(c);
-    StateStatistics stats{torch::rand({c.state_dim}) - 0.5, torch::rand({c.state_dim}) + 0.5};
+    StateStatistics stats{torch::rand({c.state_dim}) - 0.5, torch::rand({c.state_dim}) + 0.5, {}, {}};
     stats.step_mean = 0.1 * torch::randn({c.state_dim});
     stats.step_std = torch::rand({c.state_dim}) + 0.2;
     model->SetStateStatistics(stats);

@@ -51,7 +51,7 @@ TEST(StateNormalizer, DecoderMeanIsDenormalisedAndEncoderReadsNormalisedStates) 
   const auto window = torch::randn({2, c.window + 1, c.state_dim});
   model->eval();
   const auto before = model->Forward(window, /*sample=*/false);
-  StateStatistics s{torch::linspace(-3, 3, c.state_dim), torch::linspace(0.5, 4, c.state_dim)};
+  StateStatistics s{torch::linspace(-3, 3, c.state_dim), torch::linspace(0.5, 4, c.state_dim), {}, {}};
   model->SetStateStatistics(s);
   // Feeding the affinely mapped window through the normalised model gives the same latents
   // and the affinely mapped decoder means: the networks see exactly what they saw before.
@@ -64,7 +64,7 @@ TEST(StateNormalizer, DecoderMeanIsDenormalisedAndEncoderReadsNormalisedStates) 
 TEST(StateNormalizer, StatisticsTravelInTheCheckpoint) {
   const DvaeConfig c = prior_test::TinyConfig();
   MotionDvae a(c), b(c);
-  a->SetStateStatistics({torch::full({c.state_dim}, 2.f), torch::full({c.state_dim}, 3.f)});
+  a->SetStateStatistics({torch::full({c.state_dim}, 2.f), torch::full({c.state_dim}, 3.f), {}, {}});
   const std::string path = testing::TempDir() + "/normalizer_checkpoint.npz";
   SaveCheckpoint(path, a, nullptr, nullptr, TrainingProgress{});
   EXPECT_TRUE(ReadNpz(path).Has("model/decoder.normalizer.std"));

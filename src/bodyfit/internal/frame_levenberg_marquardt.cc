@@ -9,7 +9,8 @@
 #include "bodyfit/internal/tree_block_cholesky.h"
 
 namespace mdvae {
-namespace {
+// Named, not anonymous: FrameLevenbergMarquardt::Workspace (external linkage) holds one.
+namespace frame_lm {
 
 constexpr int kRows = kBodyJointFrameResiduals;  // 66 data + 63 plausibility
 using Hessian = Eigen::Matrix<double, kFrameParams, kFrameParams>;
@@ -98,7 +99,10 @@ class FrameNormalEquations {
   Gradient g_;
 };
 
-}  // namespace
+}  // namespace frame_lm
+
+using frame_lm::FrameNormalEquations;
+using frame_lm::Gradient;
 
 struct FrameLevenbergMarquardt::Workspace {
   explicit Workspace(const BodyJointFrameAnalyticCost& cost) : normal(cost), cholesky(*cost.parents()) {}
