@@ -19,6 +19,6 @@ for sample in data/samples/*.npz; do
     # Only the arrays the test compares, as float32 (the comparison's tolerance is far above
     # float32's rounding), deflated.
     python3 scripts/npz_subset_float32.py "$TMP/$name.$mode.npz" "$OUT/$name.$mode.npz" \
-      joints decoded_joints noise_variance trans
+      joints decoded_joints noise_variance decoded_trans
   done
 done
