@@ -14,6 +14,7 @@
 
 #include "command.h"
 #include "common/atomic_file.h"
+#include "common/csv_line.h"
 #include "common/error.h"
 #include "common_flags.h"
 #include "fitting/bvh_retargeter.h"
@@ -36,16 +37,6 @@ struct TakeRow {
   int jump_frames_dropped = 0;  // at the take's own rate (RetargetOptions::trim_jumps)
   std::string error;
 };
-
-std::vector<std::string> SplitComma(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
 
 bool IsUnder(const fs::path& file, const fs::path& dir) {
   const auto rel = file.lexically_relative(dir);
@@ -80,7 +71,7 @@ MDVAE_COMMAND(build_dataset, "build-dataset",
   if (args.empty()) throw Error("build-dataset", "expected at least one SRC_DIR");
   const fs::path out_dir = app::RequireOutputFlag("build-dataset");
   std::vector<fs::path> test_dirs;
-  for (const auto& d : SplitComma(FLAGS_test_dirs)) {
+  for (const auto& d : SplitFlagList(FLAGS_test_dirs)) {
     if (!fs::is_directory(d)) throw Error("--test_dirs", "'" + d + "' is not a folder");
     test_dirs.push_back(fs::weakly_canonical(d));
   }

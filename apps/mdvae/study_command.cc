@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "command.h"
+#include "common/csv_line.h"
 #include "common/error.h"
 #include "common_flags.h"
 #include "export_fit_flags.h"
@@ -45,10 +46,7 @@ namespace {
 
 std::vector<NoiseProtocol> ParseProtocols(const std::string& list) {
   std::vector<NoiseProtocol> out;
-  std::stringstream in(list);
-  std::string name;
-  while (std::getline(in, name, ',')) {
-    if (name.empty()) continue;
+  for (const std::string& name : SplitFlagList(list)) {
     const NoiseProtocol p = ParseNoiseProtocol(name);
     bool seen = false;
     for (NoiseProtocol q : out) seen = seen || q == p;

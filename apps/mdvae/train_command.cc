@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "command.h"
+#include "common/csv_line.h"
 #include "common/error.h"
 #include "common_flags.h"
 #include "prior/distributed.h"
@@ -65,10 +65,7 @@ namespace {
 
 std::vector<double> ParseSpeeds(const std::string& list) {
   std::vector<double> out;
-  std::stringstream in(list);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (item.empty()) continue;
+  for (const std::string& item : SplitFlagList(list)) {
     size_t used = 0;
     double v = 0;
     try {

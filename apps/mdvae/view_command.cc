@@ -8,6 +8,7 @@
 
 #include "command.h"
 #include "common/atomic_file.h"
+#include "common/csv_line.h"
 #include "common/error.h"
 #include "common_flags.h"
 #include "view/clip_from_files.h"
@@ -26,23 +27,13 @@ DEFINE_bool(view_clips, false,
 
 namespace mdvae::app {
 namespace {
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> parts;
-  if (text.empty()) return parts;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, ',')) parts.push_back(part);
-  if (text.back() == ',') parts.push_back("");
-  return parts;
-}
-
 // The input files of each clip: all arguments as one clip, or (--view_clips) one per argument.
 std::vector<std::vector<std::string>> ClipInputs(const std::vector<std::string>& args) {
   if (args.empty()) throw Error("view", "no input file given");
   if (!FLAGS_view_clips) return {args};
   std::vector<std::vector<std::string>> clips;
   for (const std::string& arg : args) {
-    clips.push_back(SplitCommas(arg));
+    clips.push_back(SplitCsvLine(arg));
     for (const std::string& file : clips.back()) {
       if (file.empty()) throw Error(arg, "a clip's list of files has an empty name");
     }
@@ -62,7 +53,7 @@ MDVAE_COMMAND(view, "view",
   }
   if (FLAGS_view_fps < 0) throw MakeError("--view_fps", "must be >= 0, got ", FLAGS_view_fps);
   ClipFromFilesOptions options;
-  options.labels = SplitCommas(FLAGS_view_labels);
+  options.labels = SplitCsvLine(FLAGS_view_labels);
   options.reference = FLAGS_view_reference;
   options.fps = FLAGS_view_fps;
   options.mesh = FLAGS_view_mesh;

@@ -16,4 +16,14 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
   return out;
 }
 
+std::vector<std::string> SplitFlagList(const std::string& value) {
+  std::vector<std::string> out;
+  for (std::string item : SplitCsvLine(value)) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
 }  // namespace mdvae

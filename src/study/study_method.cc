@@ -4,6 +4,7 @@
 #include <cctype>
 #include <sstream>
 
+#include "common/csv_line.h"
 #include "common/error.h"
 
 namespace mdvae {
@@ -56,13 +57,8 @@ std::vector<StudyMethod> ParseStudyMethods(const std::string& list, const std::s
     }
     out.push_back(std::move(m));
   };
-  std::stringstream in(list);
-  std::string token;
   std::string last_mode;  // the mode a bare number continues
-  while (std::getline(in, token, ',')) {
-    token.erase(0, token.find_first_not_of(" \t"));
-    token.erase(token.find_last_not_of(" \t") + 1);
-    if (token.empty()) continue;
+  for (const std::string& token : SplitFlagList(list)) {
     if (IsNumber(token)) {
       if (last_mode.empty()) throw MakeError(where, "budget '", token, "' follows no optimize or finetune-clip method");
       add(DenoiseMethod(ParseDenoiseMode(last_mode, where), token, where));

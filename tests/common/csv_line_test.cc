@@ -13,5 +13,12 @@ TEST(SplitCsvLine, KeepsEmptyFieldsAndDropsCarriageReturns) {
   EXPECT_TRUE(SplitCsvLine("").empty());
 }
 
+TEST(SplitFlagList, TrimsEachItemAndDropsEmptyOnes) {
+  EXPECT_EQ(SplitFlagList(" a, ,b,"), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(SplitFlagList("optimize:1,3,\t10 "), (std::vector<std::string>{"optimize:1", "3", "10"}));
+  EXPECT_TRUE(SplitFlagList(",,").empty());
+  EXPECT_TRUE(SplitFlagList("").empty());
+}
+
 }  // namespace
 }  // namespace mdvae
