@@ -11,14 +11,17 @@ torch::Tensor Frames(const torch::Tensor& t, int64_t begin, int64_t end) {
   return t.defined() && t.dim() > 0 ? t.slice(0, begin, end).clone() : t;
 }
 
+// Hands with a row per frame (not the empty or undefined ones of a joints-only result).
+bool HasHandFrames(const MotionSequence& m) {
+  return m.pose_hand.defined() && m.pose_hand.dim() == 2 && m.pose_hand.size(0) == m.num_frames();
+}
+
 MotionSequence SliceMotion(const MotionSequence& m, int64_t begin, int64_t end) {
   MotionSequence out = m;
   out.root_orient = Frames(m.root_orient, begin, end);
   out.pose_body = Frames(m.pose_body, begin, end);
   out.trans = Frames(m.trans, begin, end);
-  if (m.pose_hand.defined() && m.pose_hand.dim() == 2 && m.pose_hand.size(0) == m.num_frames()) {
-    out.pose_hand = Frames(m.pose_hand, begin, end);
-  }
+  if (HasHandFrames(m)) out.pose_hand = Frames(m.pose_hand, begin, end);
   return out;
 }
 
@@ -36,8 +39,7 @@ MotionSequence CatMotion(const std::vector<DenoiseResult>& parts, MotionSequence
   out.root_orient = Cat(parts, [&](const DenoiseResult& r) { return (r.*member).root_orient; });
   out.pose_body = Cat(parts, [&](const DenoiseResult& r) { return (r.*member).pose_body; });
   out.trans = Cat(parts, [&](const DenoiseResult& r) { return (r.*member).trans; });
-  const auto& hands = (parts[0].*member).pose_hand;
-  if (hands.defined() && hands.dim() == 2 && hands.size(0) == (parts[0].*member).num_frames()) {
+  if (HasHandFrames(parts[0].*member)) {
     out.pose_hand = Cat(parts, [&](const DenoiseResult& r) { return (r.*member).pose_hand; });
   }
   return out;

@@ -113,14 +113,20 @@ std::vector<ClipSegment> SegmentsOf(const Observation& obs, const DenoiseOptions
 // that of its per-frame parameters, and its rotations stay continuous across the seams (a
 // segment's own fit would start its chains of 2 pi unwrapping and twist continuity afresh).
 DenoiseResult DenoiseInSegments(const MotionDenoiser& model, const BodyModel& body, const Observation& observation,
-                                const std::string& where, const DenoiseOptions& options, DenoiseSummary* summary) {
+                                const std::string& where, const std::vector<ClipSegment>& segments,
+                                const DenoiseOptions& options, DenoiseSummary* summary) {
   Observation shaped = observation;
-  shaped.betas = ClipBetas(PrepareObservation(observation, where), body);
+  torch::Tensor mask;  // the observation's own (each segment's is that of its frames)
+  {
+    const Observation prepared = PrepareObservation(observation, where);
+    shaped.betas = ClipBetas(prepared, body);
+    mask = prepared.mask;
+  }
   DenoiseOptions segment_options = options;
   segment_options.export_fit.enabled = false;
   std::vector<DenoiseResult> cores;
   DenoiseSummary total = ModeSummary(options.mode);
-  for (const ClipSegment& s : SegmentsOf(observation, options)) {
+  for (const ClipSegment& s : segments) {
     std::vector<DenoiseSummary> part;
     const DenoiseResult r = std::move(DenoiseWholeObservations(
         model, body, {SliceObservation(shaped, s.begin, s.end)}, {where}, segment_options, &part)[0]);
@@ -129,8 +135,7 @@ DenoiseResult DenoiseInSegments(const MotionDenoiser& model, const BodyModel& bo
   }
   DenoiseResult out = ConcatDenoiseResults(cores);
   cores.clear();
-  // The observation's own mask (each segment's is that of its frames).
-  out.mask = PrepareObservation(observation, where).mask;
+  out.mask = mask;
   Export(body, options, &out, &total);
   if (summary) *summary = std::move(total);
   return out;
@@ -188,9 +193,11 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
   for (size_t k = 0; k < observations.size(); ++k) ValidateObservation(observations[k], where[k]);
   for (const auto& w : where) CheckModelMatchesBody(model, body, w);
   // Clips longer than a segment go one by one, in segments; the others together, as they are.
+  std::vector<std::vector<ClipSegment>> segments(observations.size());
   std::vector<size_t> whole, segmented;
   for (size_t k = 0; k < observations.size(); ++k) {
-    (SegmentsOf(observations[k], options).size() > 1 ? segmented : whole).push_back(k);
+    segments[k] = SegmentsOf(observations[k], options);
+    (segments[k].size() > 1 ? segmented : whole).push_back(k);
   }
   std::vector<DenoiseResult> results(observations.size());
   if (summaries) summaries->assign(observations.size(), ModeSummary(options.mode));
@@ -209,7 +216,7 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
     }
   }
   for (size_t k : segmented) {
-    results[k] = DenoiseInSegments(model, body, observations[k], where[k], options,
+    results[k] = DenoiseInSegments(model, body, observations[k], where[k], segments[k], options,
                                    summaries ? &(*summaries)[k] : nullptr);
   }
   return results;

@@ -58,7 +58,7 @@ ObservationClip ClipFromObservation(const Observation& obs, const BodyModel& bod
   if (clip.joints.size(0) < 2) {
     throw MakeError(where, "clip too short: ", clip.joints.size(0), " frame(s) at 30 Hz, need >= 2");
   }
-  clip.betas = prepared.betas.defined() ? prepared.betas : FitBetasToBoneLengths(body, clip.joints, clip.mask);
+  clip.betas = ClipBetas(prepared, body);
   // The IK reads the filled joints (PrepareObservation) of every joint observed somewhere in
   // the clip: with the mask alone, a frame with nothing observed gets its root at the origin,
   // and a window starting there a canonical frame and an x0 metres off.
