@@ -7,6 +7,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include <glog/logging.h>
+
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "denoise/denoiser_checkpoint.h"
@@ -117,6 +119,10 @@ FinetuneResult FinetuneDenoiser(MotionDenoiser& model, const BodyModel& body,
       p = stored;
     } else if (std::filesystem::exists(latest)) {
       throw Error(latest, "exists; pass --resume to continue it or choose another -o");
+    }
+    // What a killed run's writes left behind (its checkpoint is whole: it is renamed into place).
+    if (const int stale = RemoveStaleTemporaries(options.out_dir)) {
+      LOG(WARNING) << options.out_dir << ": removed " << stale << " temporary file(s) of a killed run";
     }
     std::filesystem::create_directories(dir);
     // The config first: a folder of a run that is killed is already a loadable model folder.
