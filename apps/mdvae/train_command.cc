@@ -51,6 +51,10 @@ DEFINE_double(train_mirror, 0.0,
               "train: mirror each training window left-right with this probability (0: off; "
               "docs/prior.md measures 0.5)");
 
+DEFINE_double(train_dropout, 0.0,
+              "train: dropout probability on the hidden activations of every MLP during training "
+              "steps, in [0, 1) (0: off; docs/prior.md measures it)");
+
 DEFINE_string(train_speeds, "1",
               "train: playback speeds of the training takes, comma-separated, each in [0.5, 2] "
               "(time warping: \"0.8,1,1.25\" adds every take played a fifth slower and a quarter "
@@ -163,6 +167,7 @@ MDVAE_COMMAND(train, "train",
   options.kl_max = FLAGS_train_kl_max;
   options.sample_latents = FLAGS_train_sample;
   options.mirror_probability = FLAGS_train_mirror;
+  options.dropout = FLAGS_train_dropout;
 
   InstallTrainingSignalHandlers();
   Trainer trainer(config, options, body, dist.get());

@@ -42,9 +42,30 @@ torch::Tensor MlpImpl::FirstLayerPart(const torch::Tensor& x, int64_t offset, bo
 
 torch::Tensor MlpImpl::FromFirstLayer(const torch::Tensor& pre_activation) {
   // GroupNorm wants [N, C, L]; a feature vector is one position (L = 1).
-  auto y = torch::relu(norm1_(pre_activation.unsqueeze(-1)).squeeze(-1));
-  y = torch::relu(norm2_(LinearRows(y, hidden2_).unsqueeze(-1)).squeeze(-1));
+  auto y = Dropped(torch::relu(norm1_(pre_activation.unsqueeze(-1)).squeeze(-1)));
+  y = Dropped(torch::relu(norm2_(LinearRows(y, hidden2_).unsqueeze(-1)).squeeze(-1)));
   return LinearRows(y, output_);
+}
+
+torch::Tensor MlpImpl::Dropped(const torch::Tensor& y) {
+  if (dropout_ <= 0 || !is_training()) return y;
+  return torch::dropout(y, dropout_, /*train=*/true);
+}
+
+int SetMlpDropout(torch::nn::Module& root, double probability) {
+  if (!(probability >= 0 && probability < 1)) {
+    throw MakeError("--train_dropout", "must be in [0, 1), got ", probability);
+  }
+  int count = 0;
+  auto visit = [&](torch::nn::Module& m) {
+    if (auto* mlp = dynamic_cast<MlpImpl*>(&m)) {
+      mlp->set_dropout(probability);
+      ++count;
+    }
+  };
+  visit(root);
+  for (const auto& child : root.modules(/*include_self=*/false)) visit(*child);
+  return count;
 }
 
 LstmInitialStateImpl::LstmInitialStateImpl(const LstmInitialStateOptions& options)

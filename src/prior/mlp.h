@@ -37,13 +37,26 @@ class MlpImpl : public torch::nn::Module {
   int64_t in_features() const { return in_; }
   int64_t out_features() const { return out_; }
 
+  // Dropout on both hidden layers' activations while the module is in training mode (inverted
+  // dropout: eval() is unchanged). A training option, not a weight: checkpoints do not hold it.
+  // Masks come from torch's global generator, which the trainer seeds per step.
+  void set_dropout(double probability) { dropout_ = probability; }
+  double dropout() const { return dropout_; }
+
  private:
+  torch::Tensor Dropped(const torch::Tensor& y);
+
   int64_t in_, out_;
+  double dropout_ = 0.0;
   // Parameter names (checkpoint keys): hidden1.*, norm1.*, hidden2.*, norm2.*, output.*
   torch::nn::Linear hidden1_{nullptr}, hidden2_{nullptr}, output_{nullptr};
   torch::nn::GroupNorm norm1_{nullptr}, norm2_{nullptr};
 };
 TORCH_MODULE(Mlp);
+
+// set_dropout(probability) on every Mlp under root (itself included); the number of them.
+// Throws mdvae::Error unless 0 <= probability < 1.
+int SetMlpDropout(torch::nn::Module& root, double probability);
 
 // An LSTM state (hidden, cell), each [B, H].
 struct LstmState {

@@ -148,6 +148,7 @@ Trainer::Trainer(const DvaeConfig& config, TrainerOptions options, StateToBody b
   }
   torch::manual_seed(static_cast<uint64_t>(options_.seed));
   model_ = MotionDvae(config_);
+  SetMlpDropout(*model_, options_.dropout);  // checks the probability too
   if (dist_) dist_->Broadcast(model_->parameters());
   optimizer_ = std::make_unique<Adamax>(
       model_->parameters(),
@@ -361,6 +362,11 @@ Trainer::EpochRun Trainer::RunEpoch(const torch::Tensor& train, RunState& run, T
     if (s1 > s0) {
       const auto window = MirrorSomeWindows(train.index_select(0, order.slice(0, b0 + s0, b0 + s1)),
                                             options_.mirror_probability, p.seed, p.step, rank());
+      // Dropout masks come from torch's global generator: seeded per step, a resumed run redraws them.
+      if (options_.dropout > 0) {
+        torch::manual_seed(static_cast<uint64_t>(p.seed) * 7919ull + 104729ull * static_cast<uint64_t>(p.step) +
+                           static_cast<uint64_t>(rank()));
+      }
       const DvaeOutput out = model_->Forward(window, options_.sample_latents, rng_);
       const DvaeLossTerms t = DvaeLoss(out, window, loss_options);
       // Each rank's loss is a mean over its shard; weigh it so that the averaged

@@ -47,6 +47,10 @@ struct TrainerOptions {
   // drawn per step from a generator seeded by (seed, step): a resumed run makes the same draws.
   // 0 (the seed's recipe): no augmentation.
   double mirror_probability = 0.0;
+  // Dropout on the hidden activations of every MLP (d_ini, d_x, d_z, e_ini, e_glob) during
+  // training steps, its masks drawn from a generator seeded by (seed, step, rank) so that a
+  // resumed run makes the same draws. 0 (the seed's recipe): none.
+  double dropout = 0.0;
 };
 
 // options with every 0 of epochs, batch_size and learning_rate replaced by the config's value

@@ -43,7 +43,10 @@ TEST(JointIk, FitsCleanJointsToWithinTwoMillimetres) {
 }
 
 TEST(JointIk, RootAloneMatchesTheFullAnalyticIk) {
-  const BodyModel body = TinyBody();
+  // A float64 body: the two paths differ only by rounding (FitJointsIk goes through cm), which in
+  // float32 reaches ~1e-6 on some CPUs; in float64 anything above 1e-9 is a real disagreement.
+  torch::manual_seed(7);
+  const BodyModel body(MakeOpenBody(), torch::kFloat64);
   const MotionSequence seq = SyntheticMotion(9);
   const auto target = SequenceJoints(seq, body).to(torch::kFloat64) + 0.01 * torch::randn({9, 22, 3}, kF64);
   auto mask = torch::ones({9, 22}, torch::kBool);
@@ -52,8 +55,8 @@ TEST(JointIk, RootAloneMatchesTheFullAnalyticIk) {
   const MotionSequence full = FitJointsIk(body, target, mask, betas, 30.0);
   const RootIk root = FitRootIk(body, target, mask, betas);
   ASSERT_EQ(root.rotation.sizes(), (std::vector<int64_t>{9, 3, 3}));
-  EXPECT_LT((root.rotation - AxisAngleToMatrix(full.root_orient)).abs().max().item<double>(), 1e-6);
-  EXPECT_LT((root.trans - full.trans).abs().max().item<double>(), 1e-6);  // FitJointsIk goes through cm
+  EXPECT_LT((root.rotation - AxisAngleToMatrix(full.root_orient)).abs().max().item<double>(), 1e-9);
+  EXPECT_LT((root.trans - full.trans).abs().max().item<double>(), 1e-9);
   EXPECT_THROW(FitRootIk(body, target.narrow(1, 0, 21), mask.narrow(1, 0, 21), betas), Error);
 }
 

@@ -104,6 +104,35 @@ TEST(Mlp, HiddenWidthMustDivideIntoGroups) {
   }
 }
 
+TEST(Mlp, DropoutActsOnlyInTrainingModeAndFollowsTheGlobalSeed) {
+  torch::manual_seed(11);
+  Mlp mlp(MlpOptions(6, 4).hidden(32));
+  const auto x = torch::randn({50, 6});
+  mlp->eval();
+  const auto plain = mlp(x);
+  mlp->train();
+  EXPECT_TRUE(torch::equal(mlp(x), plain));  // GroupNorm keeps no running statistics
+  mlp->set_dropout(0.5);
+  torch::manual_seed(3);
+  const auto dropped = mlp(x);
+  torch::manual_seed(3);
+  EXPECT_TRUE(torch::equal(mlp(x), dropped));
+  EXPECT_GT((dropped - plain).abs().max().item<double>(), 1e-3);
+  mlp->eval();
+  EXPECT_TRUE(torch::equal(mlp(x), plain));
+  // Every Mlp under a module, and bad probabilities with the flag's name.
+  LstmInitialState init(LstmInitialStateOptions(5, 7).mlp_hidden(32));
+  EXPECT_EQ(SetMlpDropout(*init, 0.2), 1);
+  EXPECT_EQ(std::dynamic_pointer_cast<MlpImpl>(init->named_children()["mlp"])->dropout(), 0.2);
+  EXPECT_EQ(SetMlpDropout(*mlp, 0.0), 1);
+  try {
+    SetMlpDropout(*mlp, 1.0);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "--train_dropout: must be in [0, 1), got 1");
+  }
+}
+
 TEST(LstmInitialState, SplitsOutputIntoHiddenAndCell) {
   torch::manual_seed(3);
   EncoderInitialState init(LstmInitialStateOptions(5, 7).mlp_hidden(32));

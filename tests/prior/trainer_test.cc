@@ -10,6 +10,7 @@
 #include "motion/mirror_state.h"
 #include "motion/motion_state.h"
 #include "motion/motion_test_helpers.h"
+#include "prior/mlp.h"
 #include "prior/prior_test_util.h"
 #include "smpl/body_model.h"
 #include "test_support.h"
@@ -164,6 +165,33 @@ TEST_F(TrainerTest, MirrorAugmentationFlipsWindowsAndResumesExactly) {
   o.mirror_probability = 0.5;
   EXPECT_NE(ErrorOf([&] { Trainer refused(prior_test::TinyConfig(12), o); }).find("state_dim 12"),
             std::string::npos);
+}
+
+TEST_F(TrainerTest, DropoutChangesTheRunAndResumesExactly) {
+  const auto train = Windows(20, 1), val = Windows(5, 2);
+  TrainerOptions o = Options(testing::TempDir());
+  o.dropout = 0.3;
+  Trainer dropped(Config(), o);
+  EXPECT_EQ(SetMlpDropout(*dropped.model(), 0.3), 5);  // d_ini, d_x, d_z, e_ini, e_glob
+  const TrainResult r = dropped.Train(train, val);
+  EXPECT_TRUE(r.finished);
+  Trainer plain(Config(), Options(testing::TempDir()));
+  plain.Train(train, val);
+  const auto weight = [](MotionDvae m) { return m->parameters().front().clone(); };
+  EXPECT_FALSE(torch::equal(weight(dropped.model()), weight(plain.model())));
+  // A stop in mid-epoch and a resume redraw the same masks: the same weights bit for bit.
+  o = Options(testing::TempDir());
+  o.dropout = 0.3;
+  o.max_steps = 4;
+  Trainer(Config(), o).Train(train, val);
+  o.max_steps = 0;
+  o.resume = true;
+  Trainer resumed(Config(), o);
+  EXPECT_TRUE(resumed.Train(train, val).finished);
+  ExpectSameWeights(dropped.model(), resumed.model());
+  o = Options(testing::TempDir());
+  o.dropout = -0.1;
+  EXPECT_NE(ErrorOf([&] { Trainer refused(Config(), o); }).find("--train_dropout"), std::string::npos);
 }
 
 TEST_F(TrainerTest, RecipeKnobsShapeTheKlWeightAndRefuseBadValues) {
