@@ -69,6 +69,13 @@ class ThreadsGuard {
   int saved_;
 };
 
+// The fixtures' tolerances. The networks run in float32 and the optimize and finetune-clip
+// modes iterate on them, so the kernels LibTorch picks for a CPU (ATEN_CPU_CAPABILITY: AVX-512,
+// AVX2 or none) move the outputs by up to ~1e-6 m and ~7e-6 relative in the noise variance
+// (measured with each); a change of the pipeline moves them by 1e-4 m or more (next test).
+constexpr double kMetres = 1e-5;
+constexpr double kRelative = 1e-4;
+
 TEST(DenoiseOutputs, EveryModeGivesTheRecordedOutputsOnTheSamples) {
   const ThreadsGuard one_thread(1);  // as the fixtures' --threads 1
   const MotionDenoiser model = LoadDenoiserFolder(kSource + "/data/models/default");
@@ -85,12 +92,12 @@ TEST(DenoiseOutputs, EveryModeGivesTheRecordedOutputsOnTheSamples) {
       const Npz expected = ReadNpz(fixture);
       const DenoiseResult r = Denoise(model, body, observation, sample, FixtureOptions(mode));
       const std::string what = sample + " " + DenoiseModeName(mode);
-      EXPECT_LT(MaxAbsDifference(r.joints, expected.Tensor("joints")), 1e-6) << what;
-      EXPECT_LT(MaxAbsDifference(r.decoded_joints, expected.Tensor("decoded_joints")), 1e-6) << what;
+      EXPECT_LT(MaxAbsDifference(r.joints, expected.Tensor("joints")), kMetres) << what;
+      EXPECT_LT(MaxAbsDifference(r.decoded_joints, expected.Tensor("decoded_joints")), kMetres) << what;
       // The decoder's translation: `decoded_trans` in outputs with the export fit, `trans` before.
       const std::string decoded_trans = expected.Has("decoded_trans") ? "decoded_trans" : "trans";
-      EXPECT_LT(MaxAbsDifference(r.decoded_motion.trans, expected.Tensor(decoded_trans)), 1e-6) << what;
-      EXPECT_LT(MaxRelativeDifference(r.noise_variance, expected.Tensor("noise_variance"), 1e-8), 1e-6) << what;
+      EXPECT_LT(MaxAbsDifference(r.decoded_motion.trans, expected.Tensor(decoded_trans)), kMetres) << what;
+      EXPECT_LT(MaxRelativeDifference(r.noise_variance, expected.Tensor("noise_variance"), 1e-8), kRelative) << what;
       ++compared;
     }
   }
@@ -102,8 +109,8 @@ TEST(DenoiseOutputs, EveryModeGivesTheRecordedOutputsOnTheSamples) {
 TEST(DenoiseOutputs, TheModesFixturesDifferBeyondTheTolerance) {
   const std::string base = kSource + "/tests/fixtures/denoise_outputs/dataset-1_bye_active_001_joints-gaussian.";
   const torch::Tensor regression = ReadNpz(base + "regression.npz").Tensor("joints");
-  EXPECT_GT(MaxAbsDifference(regression, ReadNpz(base + "optimize.npz").Tensor("joints")), 1e-3);
-  EXPECT_GT(MaxAbsDifference(regression, ReadNpz(base + "finetune-clip.npz").Tensor("joints")), 1e-4);
+  EXPECT_GT(MaxAbsDifference(regression, ReadNpz(base + "optimize.npz").Tensor("joints")), 100 * kMetres);
+  EXPECT_GT(MaxAbsDifference(regression, ReadNpz(base + "finetune-clip.npz").Tensor("joints")), 10 * kMetres);
 }
 
 }  // namespace
