@@ -11,7 +11,6 @@
 //
 // usage: mdvae-denoise --model MODEL_DIR IN.npz... -o OUT [--flags of mdvae denoise]
 #include <gflags/gflags.h>
-#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
@@ -24,6 +23,7 @@
 #include "common/atomic_file.h"
 #include "common/blas_threads.h"
 #include "common/error.h"
+#include "common/heap_pages.h"
 #include "config/inference_options.h"
 #include "export_fit_flags.h"
 #include "npz_inputs.h"
@@ -143,12 +143,9 @@ int Run(const std::vector<std::string>& args) {
 }  // namespace mdvae
 
 int main(int argc, char** argv) {
-  // Large blocks from the heap, and freed memory kept for reuse rather than handed back to the
-  // kernel: reading the model makes several ~12 MB copies of its weights in turn (file,
-  // inflated entries, float arrays, layers), and with glibc's defaults each is a fresh mmap
-  // whose every page faults in zeroed; measured here, system time was about a third of the run.
-  mallopt(M_MMAP_THRESHOLD, 512 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // Reading the model and denoising touch tens of megabytes of fresh memory once: on a heap of
+  // 2 MB pages that is ~500 times fewer page faults (measured: 0.24 -> 0.10 s a process here).
+  mdvae::PrepareHeapForLargeReads(size_t{192} << 20);
   gflags::SetUsageMessage("mdvae-denoise --model MODEL_DIR IN.npz... -o OUT (regression mode, no LibTorch)");
   gflags::ParseCommandLineFlags(&argc, &argv, /*remove_flags=*/true);
   if (FLAGS_threads > 0) mdvae::SetBlasThreads(FLAGS_threads);

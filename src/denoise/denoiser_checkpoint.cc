@@ -29,7 +29,9 @@ Npz DenoiserArchive(MotionDenoiser& model, int64_t epoch) {
 }
 
 void SaveDenoiser(const std::string& path, MotionDenoiser& model, int64_t epoch) {
-  WriteNpz(path, DenoiserArchive(model, epoch));
+  // Stored, not deflated: float32 weights deflate by only ~8 %, and inflating them was most of a
+  // fresh process's start-up (docs/denoising.md "Runtime").
+  WriteNpz(path, DenoiserArchive(model, epoch), /*compress=*/false);
 }
 
 void LoadDenoiserWeights(const Npz& npz, MotionDenoiser& model) {

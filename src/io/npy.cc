@@ -201,7 +201,7 @@ int64_t NpyArray::numel() const {
   return n;
 }
 
-NpyArray ParseNpy(const std::string& bytes, const std::string& where) {
+NpyArray ParseNpy(std::string_view bytes, const std::string& where) {
   const NpyHeader header = ParseNpyHeader(bytes, where);
   const DescrInfo info = InterpretDescr(header.descr, where);
   const std::string shape_text = ShapeRepr(header.shape);
@@ -225,7 +225,7 @@ NpyArray ParseNpy(const std::string& bytes, const std::string& where) {
                                            " (only one pickled str is supported)");
     }
     a.dtype = DType::kUnicode;
-    a.text = ExtractPickledString(bytes.substr(header.data_offset), where);
+    a.text = ExtractPickledString(std::string(bytes.substr(header.data_offset)), where);
     return a;
   }
   if (static_cast<uint64_t>(numel) > std::numeric_limits<uint64_t>::max() / (info.itemsize + 1)) {

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace at {
@@ -61,7 +62,7 @@ struct NpyArray {
 };
 
 // `where` names the source in error messages ("<path>" or "<path>: key 'k'").
-NpyArray ParseNpy(const std::string& bytes, const std::string& where);
+NpyArray ParseNpy(std::string_view bytes, const std::string& where);
 std::string SerializeNpy(const NpyArray& a);  // exact numpy v1.0 header bytes
 NpyArray ReadNpy(const std::string& path);
 void WriteNpy(const std::string& path, const NpyArray& a);  // atomic

@@ -130,7 +130,7 @@ class HeaderDictParser {
   size_t pos_ = 0;
 };
 
-uint32_t ReadLittleEndian(const std::string& bytes, size_t at, int n) {
+uint32_t ReadLittleEndian(std::string_view bytes, size_t at, int n) {
   uint32_t v = 0;
   for (int i = n - 1; i >= 0; --i) v = (v << 8) | static_cast<uint8_t>(bytes[at + i]);
   return v;
@@ -138,7 +138,7 @@ uint32_t ReadLittleEndian(const std::string& bytes, size_t at, int n) {
 
 }  // namespace
 
-NpyHeader ParseNpyHeader(const std::string& bytes, const std::string& where) {
+NpyHeader ParseNpyHeader(std::string_view bytes, const std::string& where) {
   if (bytes.size() < kNpyMagicSize || std::memcmp(bytes.data(), kNpyMagic, kNpyMagicSize) != 0) {
     throw Error(where, "not a .npy file (wrong magic, expected \\x93NUMPY)");
   }
@@ -158,7 +158,7 @@ NpyHeader ParseNpyHeader(const std::string& bytes, const std::string& where) {
                     bytes.size() - 8 - length_bytes, ")");
   }
   header.data_offset = static_cast<size_t>(offset);
-  const std::string text = bytes.substr(8 + length_bytes, header_len);
+  const std::string text(bytes.substr(8 + length_bytes, header_len));
 
   HeaderDictParser parser(text, where);
   bool have_descr = false, have_order = false, have_shape = false;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/error.h"
@@ -32,7 +33,7 @@ struct NpyHeader {
 };
 
 // Parses magic + version + header dict of `bytes`; throws Error(where, ...).
-NpyHeader ParseNpyHeader(const std::string& bytes, const std::string& where);
+NpyHeader ParseNpyHeader(std::string_view bytes, const std::string& where);
 
 // The exact bytes numpy 1.24 writes before the data (magic, version 1.0 or
 // 2.0 when the dict is too long for a 2-byte length, dict, padding, '\n').

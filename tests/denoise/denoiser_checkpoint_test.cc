@@ -6,6 +6,9 @@
 
 #include "common/atomic_file.h"
 #include "denoise/denoise_test_util.h"
+#include "io/npy.h"
+#include "io/npz.h"
+#include "io/npz_select.h"
 #include "test_support.h"
 
 namespace mdvae {
@@ -28,6 +31,24 @@ std::string ModelFolder(const std::string& json) {
 }
 
 std::string JsonOf(const DenoiserConfig& c) { return DenoiserConfigToJson(c); }
+
+TEST(SaveDenoiser, StoresTheWeightsUncompressed) {
+  const std::string dir = ModelFolder("");
+  // Stored entries hold every serialized array byte for byte (deflated float weights would
+  // take ~8 % less), and the mapped reader of the runtime reads what the whole-file one does.
+  const Npz whole = ReadNpz(dir + "/best.npz");
+  const Npz selected = ReadNpzSelected(dir + "/best.npz", {});
+  ASSERT_EQ(selected.Keys(), whole.Keys());
+  size_t serialized = 0;
+  for (const std::string& key : whole.Keys()) {
+    const std::string npy = SerializeNpy(whole.Get(key));
+    serialized += npy.size();
+    EXPECT_NE(ReadFileToString(dir + "/best.npz").find(npy), std::string::npos) << key << " is not stored";
+    EXPECT_EQ(selected.Get(key).data, whole.Get(key).data) << key;
+    EXPECT_EQ(selected.Get(key).text, whole.Get(key).text) << key;
+  }
+  EXPECT_GT(serialized, 10000u);
+}
 
 TEST(LoadDenoiserFolder, InferenceSettingsComeFromDenoiserJson) {
   DenoiserConfig c = TinyDenoiser(4)->config();

@@ -165,6 +165,33 @@ TEST(ZipArchive, ForcedZip64RoundTripAndLayout) {
   }
 }
 
+TEST(ZipArchive, StoredEntriesInPlaceViewTheArchiveAndAreStillChecked) {
+  const std::vector<ZipEntry> entries = {{"a.npy", std::string(1000, 'a')}, {"b.npy", "hello"}};
+  for (bool compress : {false, true}) {
+    ZipWriteOptions write;
+    write.compress = compress;
+    std::string zip = BuildZipArchive(entries, write);
+    ZipReadOptions read;
+    read.stored_in_place = true;
+    const auto back = ReadZipArchive(zip, "in place", read);
+    ASSERT_EQ(back.size(), 2u);
+    for (size_t k = 0; k < 2; ++k) {
+      EXPECT_EQ(back[k].bytes(), entries[k].data);
+      // Stored: a view into `zip` and no copy; deflated: inflated into data as before.
+      EXPECT_EQ(back[k].in_place.data() != nullptr, !compress);
+      if (!compress) {
+        EXPECT_GE(back[k].in_place.data(), zip.data());
+        EXPECT_LE(back[k].in_place.data() + back[k].in_place.size(), zip.data() + zip.size());
+        EXPECT_TRUE(back[k].data.empty());
+      }
+    }
+    if (compress) continue;
+    zip[zip.find("hello")] = 'j';  // the CRC still guards a stored entry read in place
+    EXPECT_NE(testing::ErrorOf([&] { ReadZipArchive(zip, "in place", read); }).find("fails its CRC-32 check"),
+              std::string::npos);
+  }
+}
+
 TEST(ZipArchive, OutputIsDeterministicAndDeflateShrinks) {
   const std::vector<ZipEntry> entries = {{"z.npy", std::string(10000, '\0')}};
   ZipWriteOptions deflate, store;

@@ -28,7 +28,7 @@ constexpr uint64_t kMaxDeflateRatio = 1032;
 // Bounds-checked little-endian reads from the archive bytes.
 class ByteReader {
  public:
-  ByteReader(const std::string& bytes, const std::string& where) : b_(bytes), where_(where) {}
+  ByteReader(std::string_view bytes, const std::string& where) : b_(bytes), where_(where) {}
   bool Has(uint64_t at, uint64_t n) const { return at <= b_.size() && n <= b_.size() - at; }
   uint64_t Get(uint64_t at, int n, const char* what) const {
     if (!Has(at, n)) throw MakeError(where_, "truncated zip archive (", what, " runs past the end of the file)");
@@ -37,10 +37,10 @@ class ByteReader {
     return v;
   }
   uint64_t size() const { return b_.size(); }
-  const std::string& bytes() const { return b_; }
+  std::string_view bytes() const { return b_; }
 
  private:
-  const std::string& b_;
+  std::string_view b_;
   const std::string& where_;
 };
 
@@ -114,7 +114,7 @@ std::string Inflate(const char* in, uint64_t in_size, uint64_t size, const std::
   return out;
 }
 
-uint32_t Crc32(const std::string& data) {
+uint32_t Crc32(std::string_view data) {
   return static_cast<uint32_t>(crc32_z(0L, reinterpret_cast<const Bytef*>(data.data()), data.size()));
 }
 
@@ -150,7 +150,7 @@ void Put(std::string& out, uint64_t v, int n) {
 
 }  // namespace
 
-std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string& where,
+std::vector<ZipEntry> ReadZipArchive(std::string_view bytes, const std::string& where,
                                      const ZipReadOptions& options) {
   ByteReader r(bytes, where);
   if (bytes.compare(0, 6, "\x93NUMPY") == 0) throw Error(where, "not a zip archive (this is a .npy file)");
@@ -213,7 +213,7 @@ std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string
                    comment_len = r.Get(p + 32, 2, "central directory");
     rec.local_offset = r.Get(p + 42, 4, "central directory");
     if (!r.Has(p + 46, name_len + extra_len + comment_len)) throw Error(where, "truncated zip central directory");
-    rec.name = bytes.substr(p + 46, name_len);
+    rec.name = std::string(bytes.substr(p + 46, name_len));
     ApplyZip64Extra(r, p + 46 + name_len, extra_len, rec, where);
     p += 46 + name_len + extra_len + comment_len;
 
@@ -255,9 +255,13 @@ std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string
       return;
     }
     const uint64_t data_at = records[k].data_at;
-    out.data = rec.method == 0 ? bytes.substr(data_at, rec.compressed)
-                               : Inflate(bytes.data() + data_at, rec.compressed, rec.uncompressed, where, rec.name);
-    const uint32_t crc = Crc32(out.data);
+    if (rec.method == 0 && options.stored_in_place) {
+      out.in_place = bytes.substr(data_at, rec.compressed);
+    } else {
+      out.data = rec.method == 0 ? std::string(bytes.substr(data_at, rec.compressed))
+                                 : Inflate(bytes.data() + data_at, rec.compressed, rec.uncompressed, where, rec.name);
+    }
+    const uint32_t crc = Crc32(out.bytes());
     if (crc != rec.crc) {
       char msg[96];
       std::snprintf(msg, sizeof msg, " fails its CRC-32 check (recorded %08x, computed %08x)", rec.crc, crc);

@@ -8,14 +8,18 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace mdvae {
 
 struct ZipEntry {
-  std::string name;      // e.g. "poses.npy"
-  std::string data;      // uncompressed bytes
-  bool skipped = false;  // not selected by ZipReadOptions::wanted: data not read
+  std::string name;           // e.g. "poses.npy"
+  std::string data;           // uncompressed bytes (empty when in_place is set)
+  std::string_view in_place;  // ZipReadOptions::stored_in_place: a stored entry's bytes in the archive
+  bool skipped = false;       // not selected by ZipReadOptions::wanted: data not read
+  // The entry's uncompressed bytes, wherever they are.
+  std::string_view bytes() const { return in_place.data() != nullptr ? in_place : std::string_view(data); }
 };
 
 struct ZipReadOptions {
@@ -26,6 +30,10 @@ struct ZipReadOptions {
   std::function<bool(const std::string& name)> wanted;
   // Entries inflated side by side on this many threads (they are independent).
   int threads = 1;
+  // Stored (method 0) entries are not copied: ZipEntry::in_place views them in the archive's
+  // bytes, which the caller keeps alive while it reads them (a mapped model file: one copy of
+  // its weights fewer, docs/denoising.md "Runtime").
+  bool stored_in_place = false;
 };
 
 // Every entry of an in-memory zip, in central-directory order. Throws
@@ -33,7 +41,7 @@ struct ZipReadOptions {
 // truncated, lies about sizes, fails a CRC or uses an unsupported method (the
 // directory's faults for every entry; data faults for the selected ones, the
 // first in directory order whatever the threads).
-std::vector<ZipEntry> ReadZipArchive(const std::string& bytes, const std::string& where,
+std::vector<ZipEntry> ReadZipArchive(std::string_view bytes, const std::string& where,
                                      const ZipReadOptions& options = {});
 
 struct ZipWriteOptions {
