@@ -46,16 +46,18 @@ mdvae_module(kernels LEAN DEPS mdvae_common)
 mdvae_module(config LEAN DEPS mdvae_common)
 # nn/ calls sgemm_/sgemv_ itself (the lean regression network).
 mdvae_module(nn LEAN DEPS mdvae_common mdvae_config BLAS::BLAS)
-# bodyfit/ fits body parameters to joint targets with Ceres (the export fit, retargeting's costs).
-mdvae_module(bodyfit LEAN DEPS mdvae_common mdvae_kernels Ceres::ceres)
+# bvh/ reads and writes BVH takes.
+mdvae_module(bvh LEAN NO_PCH DEPS mdvae_common mdvae_kernels)
+# bodyfit/ fits body parameters to joint targets with Ceres (the export fit, retargeting's costs)
+# and writes a body motion on the body's own skeleton as BVH.
+mdvae_module(bodyfit LEAN DEPS mdvae_common mdvae_kernels mdvae_bvh Ceres::ceres)
 # runtime/ is regression-mode denoising end to end without LibTorch (mdvae-denoise runs it;
 # denoise/ calls its shared stages).
-mdvae_module(runtime LEAN DEPS mdvae_common mdvae_io mdvae_kernels mdvae_config mdvae_nn mdvae_bodyfit)
+mdvae_module(runtime LEAN DEPS mdvae_common mdvae_io mdvae_kernels mdvae_config mdvae_nn mdvae_bodyfit mdvae_bvh)
 # The LibTorch side: io_torch converts npy arrays to tensors for every module below.
 mdvae_module(io_torch DEPS mdvae_io)
 mdvae_module(geometry DEPS mdvae_common mdvae_kernels)
 mdvae_module(smpl DEPS mdvae_io_torch mdvae_geometry mdvae_kernels)
-mdvae_module(bvh NO_PCH DEPS mdvae_common mdvae_geometry)
 mdvae_module(motion DEPS mdvae_io_torch mdvae_geometry mdvae_smpl mdvae_kernels)
 # fitting/ fits a body to targets (mocap retargeting, the parameter fit of an export).
 mdvae_module(fitting DEPS mdvae_bodyfit mdvae_smpl mdvae_bvh mdvae_motion Ceres::ceres)
@@ -108,7 +110,7 @@ file(GLOB MDVAE_RUNTIME_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps
 # It shares the CLI's input-list rules and export-fit flags (apps/mdvae/npz_inputs.cc and
 # export_fit_flags.cc need only common/, gflags and runtime/).
 mdvae_executable(mdvae-denoise LEAN ${MDVAE_RUNTIME_APP_SOURCES} ${PROJECT_SOURCE_DIR}/apps/mdvae/npz_inputs.cc
-                 ${PROJECT_SOURCE_DIR}/apps/mdvae/export_fit_flags.cc LIBS mdvae_runtime gflags)
+                 ${PROJECT_SOURCE_DIR}/apps/mdvae/export_fit_flags.cc LIBS mdvae_runtime mdvae_bvh gflags)
 target_include_directories(mdvae-denoise PRIVATE ${PROJECT_SOURCE_DIR}/apps/mdvae)
 set_target_properties(mdvae-denoise PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

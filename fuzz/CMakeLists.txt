@@ -26,9 +26,9 @@ set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno
 # The parsers and everything they call, one sanitised static library.
 file(GLOB parser_sources CONFIGURE_DEPENDS
   ${SRC}/common/*.cc ${SRC}/io/*.cc ${SRC}/io/internal/*.cc ${SRC}/config/*.cc
-  ${SRC}/kernels/*.cc ${SRC}/nn/*.cc ${SRC}/bodyfit/*.cc ${SRC}/bodyfit/internal/*.cc
+  ${SRC}/kernels/*.cc ${SRC}/nn/*.cc ${SRC}/bvh/*.cc ${SRC}/bodyfit/*.cc ${SRC}/bodyfit/internal/*.cc
   ${SRC}/runtime/*.cc)
-list(APPEND parser_sources ${SRC}/bvh/bvh_reader.cc ${SRC}/bvh/bvh_clip.cc ${SRC}/fitting/joint_map.cc ${SRC}/smpl/joint_names.cc)
+list(APPEND parser_sources ${SRC}/fitting/joint_map.cc)
 add_library(mdvae_parsers STATIC ${parser_sources})
 target_include_directories(mdvae_parsers PUBLIC ${SRC})
 target_compile_options(mdvae_parsers PUBLIC ${sanitizers} -fsanitize=fuzzer-no-link)

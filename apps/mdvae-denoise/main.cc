@@ -6,8 +6,9 @@
 // linker maps its 296 libraries before main runs (about a second here), so no choice made in
 // main can avoid that; a second program linked without LibTorch starts in milliseconds.
 // What needs LibTorch is refused with a line that says which command does it: the optimize
-// and finetune-clip modes, models of SMPL-parameter observations, and BVH export
-// (`mdvae export-bvh OUT.npz -o OUT.bvh` converts the result afterwards).
+// and finetune-clip modes, models of SMPL-parameter observations, and BVH on a studio's rig
+// (`--rig`; `mdvae export-bvh OUT.npz --rig TAKE.bvh -o OUT.bvh` converts the result). `--bvh`
+// on the body's own skeleton is written here (bodyfit/body_bvh.h).
 //
 // usage: mdvae-denoise --model MODEL_DIR IN.npz... -o OUT [--flags of mdvae denoise]
 #include <gflags/gflags.h>
@@ -20,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "bodyfit/body_bvh.h"
+#include "bvh/bvh_writer.h"
 #include "common/atomic_file.h"
 #include "common/blas_threads.h"
 #include "common/error.h"
@@ -46,13 +49,26 @@ DEFINE_string(mode, "regression", "denoise: only 'regression' runs here (the oth
 DEFINE_int32(denoise_stride, 15, "denoise: frames between window starts (overlaps are cross-faded)");
 DEFINE_int32(regression_workers, 0, "denoise: accepted for mdvae's command lines; the runtime runs one pipeline");
 DEFINE_int32(network_threads, 1, "denoise of ONE file: threads each forward pass is split over");
-DEFINE_string(bvh, "", "refused here: BVH export needs mdvae (mdvae export-bvh OUT.npz -o OUT.bvh)");
-DEFINE_string(rig, "", "refused here: BVH export needs mdvae");
+DEFINE_string(bvh, "", "denoise: also write the motion as BVH on the body's skeleton (a file, or a folder for "
+                       "several inputs)");
+DEFINE_string(rig, "", "refused here: BVH on a studio's rig needs mdvae (mdvae export-bvh OUT.npz --rig TAKE.bvh)");
 
 namespace mdvae {
 namespace {
 
 constexpr size_t kFilesPerBatch = 64;  // as mdvae denoise: windows of 64 files share passes
+
+// The written parameters of a result, as the BVH writer takes them.
+BodyPoseArrays PoseArraysOf(const ResultArrays& r) {
+  BodyPoseArrays p;
+  p.frames = r.frames;
+  p.fps = r.fps;
+  p.root_orient = r.motion.root_orient;
+  p.pose_body = r.motion.pose_body;
+  p.trans = r.motion.trans;
+  p.betas = r.motion.betas;
+  return p;
+}
 
 std::string BodyPath() {
   std::string path = FLAGS_body;
@@ -71,9 +87,9 @@ RuntimeDenoiseOptions OptionsFromFlags() {
     }
     throw MakeError("--mode", "unknown mode '", FLAGS_mode, "' (regression, optimize, finetune-clip)");
   }
-  if (!FLAGS_bvh.empty() || !FLAGS_rig.empty()) {
-    throw Error(FLAGS_bvh.empty() ? "--rig" : "--bvh",
-                "BVH export needs LibTorch; run mdvae export-bvh on the output, or mdvae denoise --bvh");
+  if (!FLAGS_rig.empty()) {
+    throw Error("--rig", "BVH on a studio's rig needs LibTorch; run mdvae export-bvh OUT.npz --rig " + FLAGS_rig +
+                             " -o OUT.bvh, or mdvae denoise --bvh --rig");
   }
   if (FLAGS_denoise_stride < 1) throw MakeError("--denoise_stride", "must be >= 1, got ", FLAGS_denoise_stride);
   if (FLAGS_network_threads < 1) throw MakeError("--network_threads", "must be >= 1, got ", FLAGS_network_threads);
@@ -129,9 +145,21 @@ int Run(const std::vector<std::string>& args) {
       fits.push_back(batch_fits[k]);
     }
   }
+  // BVH takes are made before anything is written too.
+  std::vector<BvhClip> takes;
+  if (!FLAGS_bvh.empty()) {
+    const BodySkeleton skeleton = body.Skeleton();
+    for (const ResultArrays& r : results) takes.push_back(BodyPoseToBvh(PoseArraysOf(r), skeleton));
+  }
   if (to_folder) std::filesystem::create_directories(out);
+  if (to_folder && !takes.empty()) std::filesystem::create_directories(FLAGS_bvh);
   for (size_t k = 0; k < results.size(); ++k) {
     WriteResultArrays(outputs[k], results[k]);
+    if (!takes.empty()) {
+      const std::string bvh = in.BvhOutputFor(inputs[k], FLAGS_bvh);
+      WriteBvh(bvh, takes[k]);
+      std::cout << "denoise: " << inputs[k] << " -> " << bvh << " (BVH on the body's skeleton)\n";
+    }
     if (options.export_fit.enabled) std::cout << fits[k].OneLine() << "\n";
     std::cout << "denoise: " << inputs[k] << " (" << results[k].frames << " frames, " << results[k].fps << " Hz) -> "
               << outputs[k] << "\n";

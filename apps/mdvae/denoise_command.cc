@@ -233,11 +233,7 @@ MDVAE_COMMAND(denoise, "denoise",
     const DenoisedFile& f = results[k];
     WriteDenoiseResult(f.output, f.result);
     if (!takes.empty()) {
-      const std::string bvh = to_folder ? (std::filesystem::path(FLAGS_bvh) /
-                                           std::filesystem::path(inputs[k]).filename().replace_extension(".bvh"))
-                                              .string()
-                                        : FLAGS_bvh;
-      CheckNotAnInput(bvh, {inputs[k]});
+      const std::string bvh = in_files.BvhOutputFor(inputs[k], FLAGS_bvh);
       WriteBvh(bvh, takes[k]);
       std::cout << "denoise: " << inputs[k] << " -> " << bvh << " (BVH on " << BvhTargetName() << ")\n";
     }

@@ -11,6 +11,9 @@ struct NpzInputs {
   bool to_folder = false;          // a folder or several files: OUT is a folder
   // OUT itself, or OUT/<input file name> when writing to a folder; refuses to name an input.
   std::string OutputFor(const std::string& input, const std::string& out) const;
+  // The --bvh file of `input`: `bvh` itself, or bvh/<input's name>.bvh when writing to a folder;
+  // refuses to name an input.
+  std::string BvhOutputFor(const std::string& input, const std::string& bvh) const;
 };
 
 // Throws "<arg>: no such file" / "<dir>: folder holds no .npz file" / "<command>: no input file given".

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "common/error.h"
-#include "geometry/axis_rotation.h"
+#include "kernels/axis_rotation.h"
 
 namespace mdvae {
 namespace {

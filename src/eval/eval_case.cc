@@ -11,7 +11,7 @@
 #include "motion/motion_sequence.h"
 #include "motion/resample.h"
 #include "smpl/body_model.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 
 namespace mdvae {
 

@@ -9,7 +9,7 @@
 #include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
 #include "smpl/body_model.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 
 namespace mdvae {
 namespace {

@@ -19,7 +19,7 @@
 #include "io_torch/npy_tensor.h"
 #include "motion/resample.h"
 #include "smpl/body_model_data.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 
 namespace mdvae {
 namespace {

@@ -11,7 +11,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "bodyfit/body_skeleton.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 
 namespace mdvae {
 namespace {

@@ -2,7 +2,7 @@
 // JSON form (a file passed with --joint_map, docs/joint_maps.md):
 //   {"name": "my_rig",
 //    "joints": {"Hips": "pelvis", "LeftKnee": {"body": "left_knee", "weight": 0.5}}}
-// Body joints are SMPL names of the 22 fitted body joints (smpl/joint_names.h).
+// Body joints are SMPL names of the 22 fitted body joints (kernels/joint_names.h).
 #pragma once
 
 #include <string>

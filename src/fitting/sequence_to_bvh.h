@@ -1,13 +1,8 @@
 // Writing a body-model motion sequence (AMASS layout: world z up, metres) back
 // as a BVH take, so that any DCC tool can show a result.
 //
-//  - SequenceToBodyBvh: the body's own 22-joint skeleton, joint names the SMPL
-//    names (so import-bvh picks the built-in "smpl" map), OFFSETs the rest
-//    joints of the sequence's shape, centimetres, Y up (BVH (x, y, z) = world
-//    (x, z, -y)), the sequence's rate. Root "pelvis": 6 channels, the others
-//    "Zrotation Yrotation Xrotation". The BVH local rotations ARE the body's
-//    (SMPL and BVH compose child-to-parent the same way), so the BVH joints are
-//    the body's joints exactly; End Sites (head, wrists, feet) are display-only.
+//  - SequenceToBodyBvh: the body's own 22-joint skeleton (bodyfit/body_bvh.h,
+//    which writes it from plain arrays for the LibTorch-free runtime too).
 //  - SequenceToRigBvh: a studio's own skeleton, taken from one of its takes
 //    (hierarchy, OFFSETs, channel orders, rate, unit, up axis); see the .cc for
 //    how rotations are transferred when rest poses differ.
@@ -15,6 +10,7 @@
 
 #include <string>
 
+#include "bodyfit/body_bvh.h"  // RotationToBvhAngles, and the LibTorch-free body BVH
 #include "bvh/bvh_clip.h"
 #include "fitting/body_skeleton.h"
 #include "motion/motion_sequence.h"
@@ -44,13 +40,5 @@ BvhClip SequenceToRigBvh(const MotionSequence& seq, const BodySkeleton& skeleton
                          const BvhClip& rig, const std::string& rig_where,
                          const RigExportOptions& options = {});
 
-// Euler angles (degrees, in `channels` order; rotation channels only, any of
-// them) whose BvhChannelRotation is `rotation`: exact for three distinct or
-// proper-Euler axes, the nearest representable rotation for fewer. Among the
-// equivalent solutions, the one nearest `previous` (pass nullptr for none), so
-// that consecutive frames do not jump by 360 degrees.
-std::vector<double> RotationToBvhAngles(const Eigen::Matrix3d& rotation,
-                                        const std::vector<BvhChannel>& channels,
-                                        const double* previous);
 
 }  // namespace mdvae

@@ -4,7 +4,7 @@
 
 #include "common/error.h"
 #include "kernels/state_layout.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 
 namespace mdvae {
 namespace {

@@ -8,7 +8,7 @@
 #include <array>
 
 #include "common/error.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 #include "smpl/internal/open_body_parts.h"
 
 namespace mdvae {

@@ -13,7 +13,7 @@
 #include "motion/motion_sequence.h"
 #include "smpl/body_model.h"
 #include "smpl/default_body.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 
 namespace mdvae {
 namespace {

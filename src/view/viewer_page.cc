@@ -7,7 +7,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 #include "view/internal/base64.h"
 #include "view/internal/viewer_assets.h"
 

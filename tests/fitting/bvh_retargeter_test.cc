@@ -11,7 +11,7 @@
 #include "common/error.h"
 #include "io_torch/npy_tensor.h"
 #include "motion/motion_sequence.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 #include "smpl/open_body.h"
 #include "test_support.h"
 #include "fitting/body_skeleton.h"

@@ -16,7 +16,7 @@
 #include "common/atomic_file.h"
 #include "fitting/joint_map.h"
 #include "bodyfit/fit_targets.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 #include "smpl/open_body.h"
 #include "test_support.h"
 #include "fitting/body_skeleton.h"

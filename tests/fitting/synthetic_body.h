@@ -6,7 +6,7 @@
 #include <torch/torch.h>
 
 #include "smpl/body_model_data.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 
 namespace mdvae::testing {
 

@@ -10,7 +10,7 @@
 
 #include "motion/motion_sequence.h"
 #include "smpl/body_model_data.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 #include "test_support.h"
 
 namespace mdvae::testing {

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "apps/cli_runner.h"
+#include "bvh/bvh_reader.h"
 #include "io_torch/npy_tensor.h"
 #include "test_support.h"
 
@@ -38,6 +39,35 @@ TEST(RuntimeCli, DenoisesTheShippedSampleAsMdvaeDoes) {
   }
 }
 
+TEST(RuntimeCli, WritesTheBodyBvhAsMdvaeDoes) {
+  const std::string dir = TempDir();
+  const CliResult lean = RunShell(Runtime() + kSample + " -o '" + dir + "/lean.npz' --bvh '" + dir + "/lean.bvh'");
+  ASSERT_EQ(lean.exit_code, 0) << lean.err;
+  EXPECT_NE(lean.out.find("-> " + dir + "/lean.bvh (BVH on the body's skeleton)"), std::string::npos) << lean.out;
+  const CliResult full = RunShell("\"$MDVAE\" denoise --model data/models/default " + kSample + " -o '" + dir +
+                                  "/full.npz' --bvh '" + dir + "/full.bvh'");
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const BvhClip a = ReadBvh(dir + "/full.bvh"), b = ReadBvh(dir + "/lean.bvh");
+  ASSERT_EQ(a.num_joints(), b.num_joints());
+  for (int j = 0; j < a.num_joints(); ++j) {
+    EXPECT_EQ(a.joints[j].name, b.joints[j].name);
+    EXPECT_EQ(a.joints[j].parent, b.joints[j].parent);
+    EXPECT_LT((a.joints[j].offset - b.joints[j].offset).norm(), 1e-5) << a.joints[j].name;  // cm
+  }
+  EXPECT_EQ(a.frame_time, b.frame_time);
+  ASSERT_EQ(a.frames.rows(), 185);
+  ASSERT_EQ(b.frames.rows(), 185);
+  // Degrees and centimetres: the two programs' written poses agree to 1e-5 rad.
+  EXPECT_LT((a.frames - b.frames).cwiseAbs().maxCoeff(), 1e-3);
+  // Several inputs: one take per input in the --bvh folder.
+  const CliResult many = RunShell(Runtime() + "data/samples -o '" + dir + "/outs' --bvh '" + dir + "/takes'");
+  ASSERT_EQ(many.exit_code, 0) << many.err;
+  for (const auto& e : fs::directory_iterator("data/samples")) {
+    if (e.path().extension() != ".npz") continue;
+    EXPECT_TRUE(fs::exists(dir + "/takes/" + e.path().stem().string() + ".bvh")) << e.path();
+  }
+}
+
 TEST(RuntimeCli, LinksNoLibTorch) {
   const CliResult r = RunShell(std::string("ldd \"") + MDVAE_DENOISE_BINARY + "\"");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -56,8 +86,8 @@ TEST(RuntimeCli, BadInputAndRequestsThatNeedLibTorchAreOneLineAndWriteNothing) {
                      {dir + "/absent.npz", "no such file"});
   ExpectOneErrorLine(RunShell(Runtime() + kSample + " -o '" + out + "' --mode optimize"),
                      {"--mode", "mdvae denoise --mode optimize"});
-  ExpectOneErrorLine(RunShell(Runtime() + kSample + " -o '" + out + "' --bvh '" + dir + "/out.bvh'"),
-                     {"--bvh", "mdvae export-bvh"});
+  ExpectOneErrorLine(RunShell(Runtime() + kSample + " -o '" + out + "' --bvh '" + dir + "/out.bvh' --rig x.bvh"),
+                     {"--rig", "mdvae export-bvh"});
   ExpectOneErrorLine(RunShell(Runtime() + kSample + " -o '" + out + "' --denoise_stride 0"), {"--denoise_stride"});
   ExpectOneErrorLine(RunShell(Runtime() + kSample + " -o '" + dir + "/truncated.npz/out.npz'"),
                      {dir + "/truncated.npz/out.npz"});

@@ -7,7 +7,7 @@
 #include "common/error.h"
 #include "io_torch/npy_tensor.h"
 #include "smpl/body_model.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 #include "test_support.h"
 #include "toy_models.h"
 

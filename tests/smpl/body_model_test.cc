@@ -7,7 +7,7 @@
 
 #include "common/error.h"
 #include "geometry/rotations.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 #include "toy_models.h"
 #include "test_support.h"
 

@@ -9,7 +9,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "smpl/body_model.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 #include "test_support.h"
 
 namespace mdvae {

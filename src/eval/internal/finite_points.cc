@@ -5,7 +5,7 @@
 
 #include "common/error.h"
 #include "geometry/shape_string.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 
 namespace mdvae {
 

@@ -6,7 +6,7 @@
 #include <functional>
 
 #include "common/error.h"
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 #include "smpl/internal/open_body_parts.h"
 
 namespace mdvae::open_body {
@@ -14,7 +14,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-using namespace smpl_joint;  // kPelvis, kLHip, ... (smpl/joint_names.h)
+using namespace smpl_joint;  // kPelvis, kLHip, ... (kernels/joint_names.h)
 
 // True if `j` is `root` or below it in SMPL's tree.
 bool InSubtree(int j, int root) {

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 #include "smpl/internal/open_body_parts.h"
 
 namespace mdvae::open_body {
@@ -13,7 +13,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-using namespace smpl_joint;  // kPelvis, kLHip, ... (smpl/joint_names.h)
+using namespace smpl_joint;  // kPelvis, kLHip, ... (kernels/joint_names.h)
 
 Vector3d Lerp(const Vector3d& a, const Vector3d& b, double t) { return a + t * (b - a); }
 

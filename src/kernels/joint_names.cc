@@ -1,4 +1,4 @@
-#include "smpl/joint_names.h"
+#include "kernels/joint_names.h"
 
 #include <algorithm>
 
