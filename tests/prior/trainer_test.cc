@@ -68,6 +68,22 @@ void ExpectSameWeights(MotionDvae a, MotionDvae b) {
   }
 }
 
+torch::Tensor FirstWeight(MotionDvae m) { return m->parameters().front().clone(); }
+
+// A run of `options` (in a fresh folder) stopped after 4 steps, in mid-epoch, and resumed
+// ends with `uninterrupted`'s weights bit for bit.
+void ExpectAStopAndResumeRepeats(TrainerOptions options, MotionDvae uninterrupted, const torch::Tensor& train,
+                                 const torch::Tensor& val) {
+  options.run_dir = testing::TempDir();
+  options.max_steps = 4;
+  Trainer(Config(), options).Train(train, val);
+  options.max_steps = 0;
+  options.resume = true;
+  Trainer resumed(Config(), options);
+  EXPECT_TRUE(resumed.Train(train, val).finished);
+  ExpectSameWeights(uninterrupted, resumed.model());
+}
+
 TEST_F(TrainerTest, KillAndResumeGivesBitIdenticalWeights) {
   const auto train = Windows(20, 1), val = Windows(5, 2);
   const std::string full_dir = testing::TempDir();
@@ -145,19 +161,10 @@ TEST_F(TrainerTest, MirrorAugmentationFlipsWindowsAndResumesExactly) {
   half.Train(train, val);
   Trainer plain(Config(), Options(testing::TempDir()));
   plain.Train(train, val);
-  const auto weight = [](MotionDvae m) { return m->parameters().front().clone(); };
-  EXPECT_FALSE(torch::equal(weight(half.model()), weight(plain.model())));
-  EXPECT_FALSE(torch::equal(weight(half.model()), weight(always.model())));
+  EXPECT_FALSE(torch::equal(FirstWeight(half.model()), FirstWeight(plain.model())));
+  EXPECT_FALSE(torch::equal(FirstWeight(half.model()), FirstWeight(always.model())));
   // ...and one that a stop and resume in mid-epoch repeats bit for bit.
-  o = Options(testing::TempDir());
-  o.mirror_probability = 0.5;
-  o.max_steps = 4;
-  Trainer(Config(), o).Train(train, val);
-  o.max_steps = 0;
-  o.resume = true;
-  Trainer resumed(Config(), o);
-  EXPECT_TRUE(resumed.Train(train, val).finished);
-  ExpectSameWeights(half.model(), resumed.model());
+  ExpectAStopAndResumeRepeats(o, half.model(), train, val);
   // Out of range, or states that are not the motion state, are refused.
   o = Options(testing::TempDir());
   o.mirror_probability = 1.5;
@@ -177,18 +184,9 @@ TEST_F(TrainerTest, DropoutChangesTheRunAndResumesExactly) {
   EXPECT_TRUE(r.finished);
   Trainer plain(Config(), Options(testing::TempDir()));
   plain.Train(train, val);
-  const auto weight = [](MotionDvae m) { return m->parameters().front().clone(); };
-  EXPECT_FALSE(torch::equal(weight(dropped.model()), weight(plain.model())));
+  EXPECT_FALSE(torch::equal(FirstWeight(dropped.model()), FirstWeight(plain.model())));
   // A stop in mid-epoch and a resume redraw the same masks: the same weights bit for bit.
-  o = Options(testing::TempDir());
-  o.dropout = 0.3;
-  o.max_steps = 4;
-  Trainer(Config(), o).Train(train, val);
-  o.max_steps = 0;
-  o.resume = true;
-  Trainer resumed(Config(), o);
-  EXPECT_TRUE(resumed.Train(train, val).finished);
-  ExpectSameWeights(dropped.model(), resumed.model());
+  ExpectAStopAndResumeRepeats(o, dropped.model(), train, val);
   o = Options(testing::TempDir());
   o.dropout = -0.1;
   EXPECT_NE(ErrorOf([&] { Trainer refused(Config(), o); }).find("--train_dropout"), std::string::npos);
