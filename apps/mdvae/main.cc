@@ -9,6 +9,7 @@
 #include "command.h"
 #include "common/blas_threads.h"
 #include "common/error.h"
+#include "common/heap_pages.h"
 #include "common_flags.h"
 
 namespace mdvae::app {
@@ -55,6 +56,9 @@ CommandRegistrar help_registrar("help", "[COMMAND]", "List the commands, or show
 
 int main(int argc, char** argv) {
   using mdvae::app::CommandRegistry;
+  // A command touches tens to hundreds of megabytes of fresh memory (LibTorch's tensors, a
+  // model's weights): on 2 MB pages that is far fewer page faults (docs/denoising.md "Runtime").
+  mdvae::PrepareHeapForLargeReads(size_t{192} << 20);
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = 0;
   if (argc < 2) {
