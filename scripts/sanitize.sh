@@ -16,7 +16,12 @@ build=${MDVAE_ASAN_BUILD_DIR:-build-asan}
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_odr_violation=0:${ASAN_OPTIONS:-}"
 export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan-suppressions.txt:print_suppressions=0:${LSAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
+# EIGEN_MALLOC_ALREADY_ALIGNED=1: under AddressSanitizer Eigen stops trusting glibc's 16-byte
+# malloc alignment and offsets its blocks by hand, while Debian's uninstrumented Ceres allocates
+# them plainly; an Eigen object made in Ceres and freed in mdvae's code (ceres::GradientChecker's
+# results) is then freed at the wrong address, a report that is the build's, not the code's.
 flags="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+flags+=" -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 MDVAE_BUILD_DIR="$build" bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" -DMDVAE_BUILD_PYTHON=OFF -DMDVAE_BUILD_BENCH=OFF
