@@ -91,7 +91,6 @@ std::vector<double> CoordinateEuler(const Eigen::Matrix3d& target, const std::ve
   return radians;
 }
 
-
 }  // namespace
 
 std::array<double, kFitBetas> FitBetasOf(const std::vector<double>& betas) {

@@ -2,7 +2,6 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <glog/logging.h>
 
 #include <algorithm>
 #include <array>
@@ -34,8 +33,6 @@ BodyPoseArrays PoseArraysOf(const MotionSequence& seq) {
   if (seq.betas.defined()) p.betas = values(seq.betas);
   return p;
 }
-
-
 
 // The rotation taking unit vector a onto unit vector b by the shortest arc.
 Eigen::Matrix3d Swing(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
