@@ -58,18 +58,6 @@ namespace {
 
 constexpr size_t kFilesPerBatch = 64;  // as mdvae denoise: windows of 64 files share passes
 
-// The written parameters of a result, as the BVH writer takes them.
-BodyPoseArrays PoseArraysOf(const ResultArrays& r) {
-  BodyPoseArrays p;
-  p.frames = r.frames;
-  p.fps = r.fps;
-  p.root_orient = r.motion.root_orient;
-  p.pose_body = r.motion.pose_body;
-  p.trans = r.motion.trans;
-  p.betas = r.motion.betas;
-  return p;
-}
-
 std::string BodyPath() {
   std::string path = FLAGS_body;
   if (path.empty()) {
@@ -149,7 +137,7 @@ int Run(const std::vector<std::string>& args) {
   std::vector<BvhClip> takes;
   if (!FLAGS_bvh.empty()) {
     const BodySkeleton skeleton = body.Skeleton();
-    for (const ResultArrays& r : results) takes.push_back(BodyPoseToBvh(PoseArraysOf(r), skeleton));
+    for (const ResultArrays& r : results) takes.push_back(BodyPoseToBvh(r.motion, r.fps, skeleton));
   }
   if (to_folder) std::filesystem::create_directories(out);
   if (to_folder && !takes.empty()) std::filesystem::create_directories(FLAGS_bvh);

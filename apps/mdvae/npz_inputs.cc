@@ -16,11 +16,7 @@ std::string NpzInputs::OutputFor(const std::string& input, const std::string& ou
 }
 
 std::string NpzInputs::BvhOutputFor(const std::string& input, const std::string& bvh) const {
-  const std::string path =
-      to_folder ? (std::filesystem::path(bvh) / std::filesystem::path(input).filename().replace_extension(".bvh")).string()
-                : bvh;
-  for (const std::string& f : files) CheckNotAnInput(path, {f});
-  return path;
+  return OutputFor(std::filesystem::path(input).replace_extension(".bvh").string(), bvh);
 }
 
 NpzInputs CollectNpzInputs(const std::vector<std::string>& args, const std::string& command) {

@@ -5,7 +5,6 @@
 #include <gflags/gflags.h>
 
 #include <iostream>
-#include <sstream>
 
 #include "command.h"
 #include "common/csv_line.h"

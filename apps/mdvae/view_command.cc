@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 #include "command.h"
 #include "common/atomic_file.h"

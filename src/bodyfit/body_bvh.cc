@@ -28,13 +28,14 @@ Eigen::Matrix3d WorldToYUp() {
       .transpose();
 }
 
-void CheckBodyPoseArrays(const BodyPoseArrays& p) {
+void CheckMotionArrays(const MotionArrays& p, double fps) {
   const std::string where = "sequence";
-  if (p.frames < 1) throw MakeError(where, "has no frames");
-  if (!(p.fps > 0) || !std::isfinite(p.fps)) throw MakeError(where, "frame rate ", p.fps, " is not positive");
+  const int64_t frames = p.frames();
+  if (frames < 1) throw MakeError(where, "has no frames");
+  if (!(fps > 0) || !std::isfinite(fps)) throw MakeError(where, "frame rate ", fps, " is not positive");
   const auto check = [&](const std::vector<double>& v, int64_t per_frame, const char* name) {
-    if (static_cast<int64_t>(v.size()) != per_frame * p.frames) {
-      throw MakeError(where, name, " has ", v.size(), " values, ", p.frames, " frames need ", per_frame * p.frames);
+    if (static_cast<int64_t>(v.size()) != per_frame * frames) {
+      throw MakeError(where, name, " has ", v.size(), " values, ", frames, " frames need ", per_frame * frames);
     }
     for (double x : v) {
       if (!std::isfinite(x)) throw MakeError(where, name, " holds a value that is not finite");
@@ -108,7 +109,7 @@ std::array<double, kFitBetas> FitBetasOf(const std::vector<double>& betas) {
   return out;
 }
 
-BodyFramePose PoseBodyFrame(const BodySkeleton& s, const std::vector<double>& rest, const BodyPoseArrays& a,
+BodyFramePose PoseBodyFrame(const BodySkeleton& s, const std::vector<double>& rest, const MotionArrays& a,
                             int64_t f) {
   BodyFramePose b;
   const double* ro = a.root_orient.data() + 3 * f;
@@ -171,9 +172,9 @@ std::vector<double> RotationToBvhAngles(const Eigen::Matrix3d& rotation,
   return best;
 }
 
-BvhClip BodyPoseToBvh(const BodyPoseArrays& pose, const BodySkeleton& skeleton) {
-  CheckBodyPoseArrays(pose);
-  const std::array<double, kFitBetas> betas = FitBetasOf(pose.betas);
+BvhClip BodyPoseToBvh(const MotionArrays& motion, double fps, const BodySkeleton& skeleton) {
+  CheckMotionArrays(motion, fps);
+  const std::array<double, kFitBetas> betas = FitBetasOf(motion.betas);
   const std::vector<double> rest = SkeletonRestJoints(skeleton, betas.data());
   const auto rest_joint = [&](int j) {
     return Eigen::Vector3d(rest[3 * j], rest[3 * j + 1], rest[3 * j + 2]);
@@ -183,7 +184,7 @@ BvhClip BodyPoseToBvh(const BodyPoseArrays& pose, const BodySkeleton& skeleton) 
   const Eigen::Matrix3d to_bvh = WorldToYUp();
 
   BvhClip clip;
-  clip.frame_time = 1.0 / pose.fps;
+  clip.frame_time = 1.0 / fps;
   std::vector<int> clip_index(kFitJoints, -1);  // body joint -> BvhClip joint
   for (int j : order) {
     BvhJoint joint;
@@ -212,11 +213,11 @@ BvhClip BodyPoseToBvh(const BodyPoseArrays& pose, const BodySkeleton& skeleton) 
     }
   }
 
-  const int64_t n = pose.frames;
+  const int64_t n = motion.frames();
   clip.frames = Eigen::MatrixXd::Zero(n, clip.num_channels());
   const std::vector<int> starts = clip.ChannelStarts();
   for (int64_t f = 0; f < n; ++f) {
-    const BodyFramePose body = PoseBodyFrame(skeleton, rest, pose, f);
+    const BodyFramePose body = PoseBodyFrame(skeleton, rest, motion, f);
     for (int j : order) {
       const int col = starts[clip_index[j]];
       const bool root = skeleton.parents[j] < 0;

@@ -16,22 +16,14 @@
 
 #include "bodyfit/body_skeleton.h"
 #include "bvh/bvh_clip.h"
+#include "kernels/motion_arrays.h"
 
 namespace mdvae {
 
-// A motion's SMPL parameters, float64, row-major per frame (AMASS layout: world z up, metres).
-struct BodyPoseArrays {
-  int64_t frames = 0;
-  double fps = 30.0;
-  std::vector<double> root_orient;  // [frames * 3] axis-angle
-  std::vector<double> pose_body;    // [frames * 63] axis-angle of joints 1..21
-  std::vector<double> trans;        // [frames * 3]
-  std::vector<double> betas;        // any length (those beyond kFitBetas must be 0 or are ignored)
-};
-
-// The body BVH of `pose` (hand poses are not part of it). Throws mdvae::Error("sequence: ...")
-// for sizes that disagree, no frames, a rate that is not positive or values that are not finite.
-BvhClip BodyPoseToBvh(const BodyPoseArrays& pose, const BodySkeleton& skeleton);
+// The body BVH of `motion` at `fps` (its frames are root_orient's; betas beyond kFitBetas must
+// be 0 or are ignored). Throws mdvae::Error("sequence: ...") for sizes that disagree, no frames,
+// a rate that is not positive or values that are not finite.
+BvhClip BodyPoseToBvh(const MotionArrays& motion, double fps, const BodySkeleton& skeleton);
 
 // The body's joints at one frame: local and world rotations and world positions (the same
 // forward kinematics as body_skeleton_fk.h, in Eigen), rest = SkeletonRestJoints of its betas.
@@ -41,7 +33,7 @@ struct BodyFramePose {
   std::array<Eigen::Vector3d, kFitJoints> position;
 };
 BodyFramePose PoseBodyFrame(const BodySkeleton& skeleton, const std::vector<double>& rest,
-                            const BodyPoseArrays& pose, int64_t frame);
+                            const MotionArrays& motion, int64_t frame);
 
 // The first kFitBetas of `betas` (zeros after). Throws for a value that is not finite; logs a
 // warning when a non-zero beta beyond them is dropped.

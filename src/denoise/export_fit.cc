@@ -35,10 +35,7 @@ void ExportDenoiseResult(const BodyModel& body, const ExportFitOptions& options,
   a.fps = r->fps;
   a.joints = Values(r->joints);
   a.noise_variance = Values(r->noise_variance);
-  a.decoded_motion.root_orient = Values(decoded.root_orient);
-  a.decoded_motion.pose_body = Values(decoded.pose_body);
-  a.decoded_motion.trans = Values(decoded.trans);
-  a.decoded_motion.betas = Values(decoded.betas.defined() ? decoded.betas.reshape({-1}) : decoded.betas);
+  a.decoded_motion = MotionArraysOf(decoded);
   ExportResultArrays(MakeRestJointBasis(body, 22),
                      MakeBodySkeleton(body.joint_template(), body.joint_shapedirs(), body.parents()), options, &a,
                      summary);

@@ -18,22 +18,6 @@
 namespace mdvae {
 namespace {
 
-// Flat float64 copies of a sequence's parameters, for the LibTorch-free writers (bodyfit/body_bvh.h).
-BodyPoseArrays PoseArraysOf(const MotionSequence& seq) {
-  const auto values = [](const torch::Tensor& t) {
-    const torch::Tensor c = t.to(torch::kFloat64).contiguous();
-    return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
-  };
-  BodyPoseArrays p;
-  p.frames = seq.num_frames();
-  p.fps = seq.fps;
-  p.root_orient = values(seq.root_orient);
-  p.pose_body = values(seq.pose_body);
-  p.trans = values(seq.trans);
-  if (seq.betas.defined()) p.betas = values(seq.betas);
-  return p;
-}
-
 // The rotation taking unit vector a onto unit vector b by the shortest arc.
 Eigen::Matrix3d Swing(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return Eigen::Quaterniond::FromTwoVectors(a, b).toRotationMatrix();
@@ -99,7 +83,7 @@ Eigen::Matrix3d DrivenRotation(const Eigen::Matrix3d& reference,
 
 BvhClip SequenceToBodyBvh(const MotionSequence& seq, const BodySkeleton& skeleton) {
   ValidateSequence(seq, "sequence");
-  return BodyPoseToBvh(PoseArraysOf(seq), skeleton);
+  return BodyPoseToBvh(MotionArraysOf(seq), seq.fps, skeleton);
 }
 
 // A studio rig's root joint (its hips, or a floor projection above them) is rarely where the
@@ -143,7 +127,7 @@ BvhClip SequenceToRigBvh(const MotionSequence& seq_in, const BodySkeleton& skele
   const double rig_fps = rig.nominal_fps();
   const MotionSequence seq =
       std::abs(rig_fps - seq_in.fps) <= 1e-6 * rig_fps ? seq_in : ResampleSequence(seq_in, rig_fps);
-  const BodyPoseArrays pose = PoseArraysOf(seq);
+  const MotionArrays pose = MotionArraysOf(seq);
   const std::array<double, kFitBetas> betas = FitBetasOf(pose.betas);
   const std::vector<double> rest = SkeletonRestJoints(skeleton, betas.data());
 

@@ -237,4 +237,18 @@ torch::Tensor BodyPose(const MotionSequence& seq, int64_t num_joints) {
   return pose;
 }
 
+MotionArrays MotionArraysOf(const MotionSequence& seq) {
+  const auto values = [](const torch::Tensor& t) {
+    if (!t.defined()) return std::vector<double>();
+    const torch::Tensor c = t.to(torch::kFloat64).contiguous();
+    return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
+  };
+  MotionArrays m;
+  m.root_orient = values(seq.root_orient);
+  m.pose_body = values(seq.pose_body);
+  m.trans = values(seq.trans);
+  m.betas = values(seq.betas);
+  return m;
+}
+
 }  // namespace mdvae

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <string>
 
+#include "kernels/motion_arrays.h"
+
 namespace mdvae {
 
 class Npz;
@@ -49,6 +51,9 @@ void WriteAmass(const std::string& path, const MotionSequence& seq, const Npz* e
 // Throws mdvae::Error("<where>: <problem>") unless every tensor has the documented shape
 // for one frame count N >= 1, all values are finite and fps > 0.
 void ValidateSequence(const MotionSequence& seq, const std::string& where);
+
+// root_orient, pose_body, trans and betas as float64 arrays (undefined tensors give empty ones).
+MotionArrays MotionArraysOf(const MotionSequence& seq);
 
 // Frames [begin, end) of `seq` (views; betas, fps, gender shared).
 MotionSequence SliceSequence(const MotionSequence& seq, int64_t begin, int64_t end);

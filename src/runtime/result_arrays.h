@@ -7,16 +7,9 @@
 #include <string>
 #include <vector>
 
-namespace mdvae {
+#include "kernels/motion_arrays.h"
 
-// SMPL parameters of N frames (root and 21 body joints, axis-angle; no hands).
-struct MotionArrays {
-  std::vector<double> root_orient;  // [N*3]
-  std::vector<double> pose_body;    // [N*63]
-  std::vector<double> trans;        // [N*3] metres
-  std::vector<double> betas;        // [K]
-  bool empty() const { return root_orient.empty(); }
-};
+namespace mdvae {
 
 struct ResultArrays {
   int64_t frames = 0;

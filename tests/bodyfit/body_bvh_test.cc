@@ -12,10 +12,10 @@
 namespace mdvae {
 namespace {
 
-BodyPoseArrays Pose(int64_t frames) {
-  BodyPoseArrays p;
-  p.frames = frames;
-  p.fps = 25.0;
+constexpr double kFps = 25.0;
+
+MotionArrays Pose(int64_t frames) {
+  MotionArrays p;
   p.root_orient.assign(3 * frames, 0.0);
   p.pose_body.assign(63 * frames, 0.0);
   p.trans.assign(3 * frames, 0.0);
@@ -32,8 +32,8 @@ BodyPoseArrays Pose(int64_t frames) {
 // Y up): the writer's rotations and offsets are the body's exactly.
 TEST(BodyPoseToBvh, ItsJointsAreTheBodysJoints) {
   const BodySkeleton skeleton = MakeBodySkeleton(testing::SyntheticBodyModelData());
-  const BodyPoseArrays pose = Pose(4);
-  const BvhClip clip = BodyPoseToBvh(pose, skeleton);
+  const MotionArrays pose = Pose(4);
+  const BvhClip clip = BodyPoseToBvh(pose, kFps, skeleton);
   EXPECT_DOUBLE_EQ(clip.frame_time, 1.0 / 25.0);
   ASSERT_EQ(clip.frames.rows(), 4);
   const std::array<double, kFitBetas> betas = FitBetasOf(pose.betas);
@@ -57,20 +57,19 @@ TEST(BodyPoseToBvh, ItsJointsAreTheBodysJoints) {
 
 TEST(BodyPoseToBvh, RefusesArraysThatDisagree) {
   const BodySkeleton skeleton = MakeBodySkeleton(testing::SyntheticBodyModelData());
-  BodyPoseArrays pose = Pose(3);
+  MotionArrays pose = Pose(3);
   pose.pose_body.pop_back();
-  EXPECT_EQ(testing::ErrorOf([&] { BodyPoseToBvh(pose, skeleton); }),
+  EXPECT_EQ(testing::ErrorOf([&] { BodyPoseToBvh(pose, kFps, skeleton); }),
             "sequence: pose_body has 188 values, 3 frames need 189");
   pose = Pose(3);
-  pose.fps = 0;
-  EXPECT_EQ(testing::ErrorOf([&] { BodyPoseToBvh(pose, skeleton); }), "sequence: frame rate 0 is not positive");
+  EXPECT_EQ(testing::ErrorOf([&] { BodyPoseToBvh(pose, 0.0, skeleton); }), "sequence: frame rate 0 is not positive");
   pose = Pose(3);
   pose.trans[4] = NAN;
-  EXPECT_EQ(testing::ErrorOf([&] { BodyPoseToBvh(pose, skeleton); }),
+  EXPECT_EQ(testing::ErrorOf([&] { BodyPoseToBvh(pose, kFps, skeleton); }),
             "sequence: trans holds a value that is not finite");
   pose = Pose(3);
   pose.betas[1] = INFINITY;
-  EXPECT_EQ(testing::ErrorOf([&] { BodyPoseToBvh(pose, skeleton); }), "sequence: betas[1] is not finite");
+  EXPECT_EQ(testing::ErrorOf([&] { BodyPoseToBvh(pose, kFps, skeleton); }), "sequence: betas[1] is not finite");
 }
 
 }  // namespace

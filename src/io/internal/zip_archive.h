@@ -16,7 +16,7 @@ namespace mdvae {
 struct ZipEntry {
   std::string name;           // e.g. "poses.npy"
   std::string data;           // uncompressed bytes (empty when in_place is set)
-  std::string_view in_place;  // ZipReadOptions::stored_in_place: a stored entry's bytes in the archive
+  std::string_view in_place = {};  // ZipReadOptions::stored_in_place: a stored entry's bytes in the archive
   bool skipped = false;       // not selected by ZipReadOptions::wanted: data not read
   // The entry's uncompressed bytes, wherever they are.
   std::string_view bytes() const { return in_place.data() != nullptr ? in_place : std::string_view(data); }
