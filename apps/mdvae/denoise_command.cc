@@ -16,6 +16,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "bvh/bvh_writer.h"
@@ -27,7 +28,9 @@
 #include "common/error.h"
 #include "common_flags.h"
 #include "export_fit_flags.h"
+#include "denoise/clip_segments.h"
 #include "denoise/denoise.h"
+#include "denoise/denoise_result_writer.h"
 #include "denoise/denoiser_checkpoint.h"
 #include "denoise/observation.h"
 #include "smpl/body_model.h"
@@ -46,8 +49,8 @@ DEFINE_int32(network_threads, 1,
              "machine: with another job on the cores the barriers wait for descheduled threads");
 DEFINE_double(segment_seconds, 300,
               "denoise: joint observations longer than this are denoised in segments of this many seconds "
-              "(plus --segment_margin_seconds of context each side), so that memory does not grow with the "
-              "clip's length (0: every clip whole)");
+              "(plus --segment_margin_seconds of context each side), each segment written to the output as "
+              "it is done, so that memory does not grow with the clip's length (0: every clip whole)");
 DEFINE_double(segment_margin_seconds, 4, "denoise: context denoised on each side of a segment and dropped");
 DEFINE_int32(opt_iterations, 100, "denoise --mode optimize: maximum solver iterations per clip");
 DEFINE_double(opt_time_budget, 0, "denoise --mode optimize: solver wall-clock seconds per clip (0: none)");
@@ -66,8 +69,14 @@ namespace {
 
 struct DenoisedFile {
   std::string output;
-  DenoiseResult result;
+  DenoiseResult result;  // a streamed file's: its written motion alone with --bvh, else nothing
   DenoiseSummary summary;
+  // A clip longer than a segment: its pieces went to the output's temporaries as they were
+  // done (denoise/denoise_result_writer.h); committed with the other files at the end.
+  std::unique_ptr<DenoiseResultWriter> streamed;
+  int64_t frames = 0;
+  double fps = 0;
+  double runtime_s = 0;
 };
 
 bool SmplInput(const MotionDenoiser& model) { return model->config().observation == "smpl"; }
@@ -148,25 +157,74 @@ void SetRegressionThreads(size_t count, DenoiseOptions* options) {
   SetBlasThreads(count == 1 ? 1 : std::max<int>(1, threads / static_cast<int>(options->workers)));
 }
 
-// Joint-observation files [first, first + count) in one Denoise call; each file's runtime_s is
-// its share (by frames) of the call's wall time (reading, IK, networks and assembly).
+// One joint observation longer than a segment, its pieces appended to the output's
+// temporaries as DenoiseInPieces hands them over; with --bvh their written motion is kept
+// (the one part of the result that grows with the clip, under 1 KB a frame).
+DenoisedFile DenoiseObservationInPieces(const MotionDenoiser& model, const BodyModel& body,
+                                        const Observation& observation, const std::string& in,
+                                        const std::string& output, bool to_folder, const DenoiseOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  DenoisedFile f;
+  f.output = output;
+  f.fps = observation.fps;
+  f.streamed = std::make_unique<DenoiseResultWriter>(output);
+  // The temporaries go beside the output: an output folder is made now, not after denoising.
+  if (to_folder) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
+  std::vector<DenoiseResult> motions;
+  DenoiseInPieces(model, body, observation, in, options,
+                  [&](DenoiseResult&& piece) {
+                    f.streamed->Append(piece);
+                    if (FLAGS_bvh.empty()) return;
+                    DenoiseResult kept;
+                    kept.motion = std::move(piece.motion);
+                    kept.fps = piece.fps;
+                    motions.push_back(std::move(kept));
+                  },
+                  &f.summary);
+  if (!motions.empty()) f.result = ConcatDenoiseResults(motions);
+  f.frames = f.streamed->frames();
+  f.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return f;
+}
+
+// Joint-observation files [first, first + count): those longer than a segment one by one in
+// pieces, the others in one Denoise call, each one's runtime_s its share (by frames) of that
+// call's wall time (reading, IK, networks and assembly).
 std::vector<DenoisedFile> DenoiseObservationFiles(const MotionDenoiser& model, const BodyModel& body,
                                                   const NpzInputs& in_files, const std::string& out, size_t first,
                                                   size_t count, DenoiseOptions options) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<std::string> names(in_files.files.begin() + first, in_files.files.begin() + first + count);
+  std::vector<std::string> names;
   std::vector<Observation> observations;
-  for (const std::string& in : names) observations.push_back(ReadObservation(in));
+  std::vector<DenoisedFile> results;
   if (options.mode == DenoiseMode::kRegression) SetRegressionThreads(count, &options);
+  for (size_t k = first; k < first + count; ++k) {
+    const std::string& in = in_files.files[k];
+    Observation o = ReadObservation(in);
+    if (SegmentCount(o, options) > 1) {
+      results.push_back(DenoiseObservationInPieces(model, body, o, in, in_files.OutputFor(in, out),
+                                                in_files.to_folder, options));
+    } else {
+      names.push_back(in);
+      observations.push_back(std::move(o));
+    }
+  }
+  if (observations.empty()) return results;
   std::vector<DenoiseSummary> summaries;
   std::vector<DenoiseResult> denoised = Denoise(model, body, observations, names, options, &summaries);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   double frames = 0;
   for (const auto& o : observations) frames += static_cast<double>(o.num_frames());
-  std::vector<DenoisedFile> results;
-  for (size_t k = 0; k < count; ++k) {
-    denoised[k].runtime_s = seconds * static_cast<double>(observations[k].num_frames()) / std::max(1.0, frames);
-    results.push_back({in_files.OutputFor(names[k], out), std::move(denoised[k]), summaries[k]});
+  for (size_t k = 0; k < names.size(); ++k) {
+    DenoisedFile f;
+    f.output = in_files.OutputFor(names[k], out);
+    f.frames = observations[k].num_frames();
+    f.fps = observations[k].fps;
+    f.runtime_s = seconds * static_cast<double>(f.frames) / std::max(1.0, frames);
+    f.result = std::move(denoised[k]);
+    f.result.runtime_s = f.runtime_s;
+    f.summary = std::move(summaries[k]);
+    results.push_back(std::move(f));
   }
   return results;
 }
@@ -177,9 +235,13 @@ DenoisedFile DenoiseSequenceFile(const MotionDenoiser& model, const BodyModel& b
   const auto start = std::chrono::steady_clock::now();
   // A regression pass split over network threads runs its products on those threads.
   if (options.mode == DenoiseMode::kRegression && options.network_threads > 1) SetBlasThreads(1);
-  DenoisedFile f{output, {}, {}};
+  DenoisedFile f;
+  f.output = output;
   f.result = Denoise(model, body, ReadAmass(in), in, options, &f.summary);
-  f.result.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  f.frames = f.result.joints.size(0);
+  f.fps = f.result.fps;
+  f.runtime_s = f.result.runtime_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return f;
 }
 
@@ -202,7 +264,8 @@ MDVAE_COMMAND(denoise, "denoise",
   const BodyModel body = BodyModel::Load(BodyPathFromFlags());
   CheckModelMatchesBody(model, body, FLAGS_model);
   options.inference = InferenceOptionsFromFlags(model);
-  // Every input is denoised before anything is written, so a bad input leaves no output.
+  // Every input is denoised before anything is written, so a bad input leaves no output (a
+  // clip longer than a segment is in its output's temporaries until then).
   std::vector<DenoisedFile> results;
   if (summary_files) {
     for (const std::string& in : inputs) CheckNotAnInput(in_files.OutputFor(in, out) + ".summary.json", {in});
@@ -230,8 +293,12 @@ MDVAE_COMMAND(denoise, "denoise",
   if (to_folder) std::filesystem::create_directories(out);
   if (to_folder && !takes.empty()) std::filesystem::create_directories(FLAGS_bvh);
   for (size_t k = 0; k < results.size(); ++k) {
-    const DenoisedFile& f = results[k];
-    WriteDenoiseResult(f.output, f.result);
+    DenoisedFile& f = results[k];
+    if (f.streamed) {
+      f.streamed->Commit(f.runtime_s);
+    } else {
+      WriteDenoiseResult(f.output, f.result);
+    }
     if (!takes.empty()) {
       const std::string bvh = in_files.BvhOutputFor(inputs[k], FLAGS_bvh);
       WriteBvh(bvh, takes[k]);
@@ -239,8 +306,9 @@ MDVAE_COMMAND(denoise, "denoise",
     }
     if (summary_files) WriteFileAtomically(f.output + ".summary.json", f.summary.ToJson());
     if (options.export_fit.enabled) std::cout << f.summary.export_fit.OneLine() << "\n";
-    std::cout << "denoise: " << inputs[k] << " (" << f.result.joints.size(0) << " frames, " << f.result.fps
-              << " Hz) -> " << f.output << "\n";
+    std::cout << "denoise: " << inputs[k] << " (" << f.frames << " frames, " << f.fps << " Hz) -> " << f.output
+              << (f.streamed ? " (written in " + std::to_string(f.summary.segments.size()) + " segments)" : "")
+              << "\n";
   }
   return 0;
 }

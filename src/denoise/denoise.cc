@@ -107,16 +107,41 @@ std::vector<ClipSegment> SegmentsOf(const Observation& obs, const DenoiseOptions
   return PlanClipSegments(n, frames(options.segment_seconds), frames(options.segment_margin_seconds), align);
 }
 
-// One long observation in segments (denoise/clip_segments.h): the shape fitted to the whole
-// clip, then each segment denoised and its core kept, before the next is started. The export
-// fit runs once, over the joined clip: its frames are solved one by one, so its memory is
-// that of its per-frame parameters, and its rotations stay continuous across the seams (a
-// segment's own fit would start its chains of 2 pi unwrapping and twist continuity afresh).
-DenoiseResult DenoiseInSegments(const MotionDenoiser& model, const BodyModel& body, const Observation& observation,
-                                const std::string& where, const std::vector<ClipSegment>& segments,
-                                const DenoiseOptions& options, DenoiseSummary* summary) {
+// The export fit's figures over the pieces of one clip (frame-weighted joint errors).
+void AddExportSummary(const BodyJointFitSummary& piece, BodyJointFitSummary* total) {
+  const double before = static_cast<double>(total->frames), n = static_cast<double>(piece.frames);
+  const auto mean = [&](double a, double b) { return before + n > 0 ? (a * before + b * n) / (before + n) : 0.0; };
+  total->initial_joint_error_m = mean(total->initial_joint_error_m, piece.initial_joint_error_m);
+  total->start_joint_error_m = mean(total->start_joint_error_m, piece.start_joint_error_m);
+  total->final_joint_error_m = mean(total->final_joint_error_m, piece.final_joint_error_m);
+  total->frames += piece.frames;
+  total->seconds += piece.seconds;
+  total->per_frame = total->per_frame || piece.per_frame;
+  total->frame_iterations += piece.frame_iterations;
+  total->frame_chord_steps += piece.frame_chord_steps;
+  total->twist_resplits += piece.twist_resplits;
+}
+
+}  // namespace
+
+// The shape fitted to the whole clip, then each segment denoised, its core kept and exported
+// (continuing the pieces before it) and handed over before the next is started.
+void DenoiseInPieces(const MotionDenoiser& model, const BodyModel& body, const Observation& observation,
+                     const std::string& where, const DenoiseOptions& options,
+                     const std::function<void(DenoiseResult&& piece)>& sink, DenoiseSummary* summary) {
+  options.Validate("denoise options");
+  ValidateObservation(observation, where);
+  CheckModelMatchesBody(model, body, where);
+  const std::vector<ClipSegment> segments = SegmentsOf(observation, options);
+  if (segments.size() == 1) {
+    std::vector<DenoiseSummary> s;
+    DenoiseResult r = std::move(DenoiseWholeObservations(model, body, {observation}, {where}, options, &s)[0]);
+    if (summary) *summary = std::move(s[0]);
+    sink(std::move(r));
+    return;
+  }
   Observation shaped = observation;
-  torch::Tensor mask;  // the observation's own (each segment's is that of its frames)
+  torch::Tensor mask;  // the observation's own, prepared whole (each segment's is that of its frames)
   {
     const Observation prepared = PrepareObservation(observation, where);
     shaped.betas = ClipBetas(prepared, body);
@@ -124,24 +149,28 @@ DenoiseResult DenoiseInSegments(const MotionDenoiser& model, const BodyModel& bo
   }
   DenoiseOptions segment_options = options;
   segment_options.export_fit.enabled = false;
-  std::vector<DenoiseResult> cores;
   DenoiseSummary total = ModeSummary(options.mode);
+  ExportContinuation continuation;
   for (const ClipSegment& s : segments) {
     std::vector<DenoiseSummary> part;
-    const DenoiseResult r = std::move(DenoiseWholeObservations(
-        model, body, {SliceObservation(shaped, s.begin, s.end)}, {where}, segment_options, &part)[0]);
-    cores.push_back(SliceDenoiseResult(r, s.core_begin - s.begin, s.core_end - s.begin));
+    DenoiseResult core = [&] {
+      const DenoiseResult r = std::move(DenoiseWholeObservations(
+          model, body, {SliceObservation(shaped, s.begin, s.end)}, {where}, segment_options, &part)[0]);
+      return SliceDenoiseResult(r, s.core_begin - s.begin, s.core_end - s.begin);
+    }();
+    core.mask = mask.slice(0, s.core_begin, s.core_end).clone();
+    BodyJointFitSummary fit;
+    ExportDenoiseResult(body, options.export_fit, &core, &fit, &continuation);
+    AddExportSummary(fit, &total.export_fit);
     total.segments.push_back(std::move(part[0]));
+    sink(std::move(core));
   }
-  DenoiseResult out = ConcatDenoiseResults(cores);
-  cores.clear();
-  out.mask = mask;
-  Export(body, options, &out, &total);
   if (summary) *summary = std::move(total);
-  return out;
 }
 
-}  // namespace
+int64_t SegmentCount(const Observation& observation, const DenoiseOptions& options) {
+  return static_cast<int64_t>(SegmentsOf(observation, options).size());
+}
 
 void CheckModelMatchesBody(const MotionDenoiser& model, const BodyModel& body, const std::string& where) {
   const int64_t d = model->dvae()->config().state_dim;
@@ -216,8 +245,11 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
     }
   }
   for (size_t k : segmented) {
-    results[k] = DenoiseInSegments(model, body, observations[k], where[k], segments[k], options,
-                                   summaries ? &(*summaries)[k] : nullptr);
+    std::vector<DenoiseResult> pieces;
+    DenoiseInPieces(model, body, observations[k], where[k], options,
+                    [&](DenoiseResult&& piece) { pieces.push_back(std::move(piece)); },
+                    summaries ? &(*summaries)[k] : nullptr);
+    results[k] = ConcatDenoiseResults(pieces);
   }
   return results;
 }

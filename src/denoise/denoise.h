@@ -16,6 +16,7 @@
 //   const DenoiseResult r = Denoise(model, body, ReadObservation(path), path, options, &summary);
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,21 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
                                    const std::vector<Observation>& observations,
                                    const std::vector<std::string>& where, const DenoiseOptions& options,
                                    std::vector<DenoiseSummary>* summaries = nullptr);
+
+// One joint observation in its segments (DenoiseOptions::segment_seconds,
+// denoise/clip_segments.h; a clip of one segment is one piece): each segment's kept frames
+// are exported and handed to `sink` in order, then freed, so memory holds one segment's
+// working set and results whatever the clip's length (on top of the observation itself), and
+// a writer can write the file as the pieces come (denoise/denoise_result_writer.h). The body
+// shape is fitted to the whole clip first; the export's betas come from the first piece's
+// fused joints, and each piece's export fit starts from the frame before it
+// (runtime/result_export.h, ExportContinuation). Denoise above joins these same pieces for a
+// clip longer than a segment. `summary` (may be null) lists the segments'.
+void DenoiseInPieces(const MotionDenoiser& model, const BodyModel& body, const Observation& observation,
+                     const std::string& where, const DenoiseOptions& options,
+                     const std::function<void(DenoiseResult&& piece)>& sink, DenoiseSummary* summary = nullptr);
+// How many segments Denoise and DenoiseInPieces split the observation into (1: whole).
+int64_t SegmentCount(const Observation& observation, const DenoiseOptions& options);
 
 // SMPL-parameter observations (AMASS .npz); hands and gender are passed through from the input.
 DenoiseResult Denoise(const MotionDenoiser& model, const BodyModel& body, const MotionSequence& sequence,

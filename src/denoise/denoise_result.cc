@@ -6,6 +6,10 @@
 namespace mdvae {
 
 void WriteDenoiseResult(const std::string& path, const DenoiseResult& r) {
+  WriteNpz(path, DenoiseResultNpz(r, path));
+}
+
+Npz DenoiseResultNpz(const DenoiseResult& r, const std::string& path) {
   Npz extra;
   extra.Set("joints", r.joints.to(torch::kFloat64).contiguous());
   if (r.motion_joints.defined()) extra.Set("motion_joints", r.motion_joints.to(torch::kFloat64).contiguous());
@@ -22,7 +26,7 @@ void WriteDenoiseResult(const std::string& path, const DenoiseResult& r) {
   extra.Set("fps", torch::tensor(r.fps, torch::kFloat64));
   // eval/eval_case.h reads it for the runtime-per-frame column.
   if (std::isfinite(r.runtime_s)) extra.Set("runtime_s", torch::tensor(r.runtime_s, torch::kFloat64));
-  WriteAmass(path, r.motion, &extra);
+  return AmassNpz(r.motion, &extra, path);
 }
 
 }  // namespace mdvae

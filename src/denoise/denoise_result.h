@@ -29,5 +29,7 @@ struct DenoiseResult {
 // `decoded_motion`), noise_variance, mask, fps (and runtime_s when set). Keys of fields not
 // set are left out. Atomic.
 void WriteDenoiseResult(const std::string& path, const DenoiseResult& result);
+// The archive WriteDenoiseResult writes, in memory; `where` names it in errors.
+Npz DenoiseResultNpz(const DenoiseResult& result, const std::string& where);
 
 }  // namespace mdvae

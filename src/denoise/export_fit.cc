@@ -27,7 +27,7 @@ torch::Tensor TensorOf(const std::vector<double>& v, std::vector<int64_t> shape)
 // The export itself is the runtime's (runtime/result_export.h), on the result's arrays; hands,
 // gender and rate pass through from the decoded sequence.
 void ExportDenoiseResult(const BodyModel& body, const ExportFitOptions& options, DenoiseResult* r,
-                         BodyJointFitSummary* summary) {
+                         BodyJointFitSummary* summary, ExportContinuation* continuation) {
   if (!r->decoded_motion.root_orient.defined()) r->decoded_motion = r->motion;
   const MotionSequence& decoded = r->decoded_motion;
   ResultArrays a;
@@ -38,7 +38,7 @@ void ExportDenoiseResult(const BodyModel& body, const ExportFitOptions& options,
   a.decoded_motion = MotionArraysOf(decoded);
   ExportResultArrays(MakeRestJointBasis(body, 22),
                      MakeBodySkeleton(body.joint_template(), body.joint_shapedirs(), body.parents()), options, &a,
-                     summary);
+                     summary, continuation);
   const int64_t n = decoded.num_frames();
   MotionSequence written = decoded;
   if (options.enabled && options.betas_from_fused_joints && a.frames > 0) {

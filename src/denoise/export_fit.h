@@ -11,6 +11,7 @@
 #include "denoise/denoise_options.h"
 #include "denoise/denoise_result.h"
 #include "bodyfit/body_joint_fit.h"
+#include "runtime/result_export.h"
 
 namespace mdvae {
 
@@ -21,8 +22,9 @@ class BodyModel;
 // r->motion_joints to their forward kinematics. Hands and gender pass through; betas too
 // unless re-estimated. A result
 // already exported (decoded_motion set) is refitted from its decoded parameters. `summary`
-// (may be null) gets the fit's summary (frames = 0 when disabled).
+// (may be null) gets the fit's summary (frames = 0 when disabled). `continuation` (may be
+// null): the pieces of one long clip, exported in order (runtime/result_export.h).
 void ExportDenoiseResult(const BodyModel& body, const ExportFitOptions& options, DenoiseResult* r,
-                         BodyJointFitSummary* summary = nullptr);
+                         BodyJointFitSummary* summary = nullptr, ExportContinuation* continuation = nullptr);
 
 }  // namespace mdvae

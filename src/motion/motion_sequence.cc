@@ -192,6 +192,10 @@ void ValidateSequence(const MotionSequence& seq, const std::string& where) {
 }
 
 void WriteAmass(const std::string& path, const MotionSequence& seq, const Npz* extra) {
+  WriteNpz(path, AmassNpz(seq, extra, path));
+}
+
+Npz AmassNpz(const MotionSequence& seq, const Npz* extra, const std::string& path) {
   ValidateSequence(seq, path);
   const int64_t n = seq.num_frames();
   const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
@@ -215,7 +219,7 @@ void WriteAmass(const std::string& path, const MotionSequence& seq, const Npz* e
       out.Set(key, extra->Get(key));
     }
   }
-  WriteNpz(path, out);
+  return out;
 }
 
 MotionSequence SliceSequence(const MotionSequence& seq, int64_t begin, int64_t end) {

@@ -47,6 +47,8 @@ MotionSequence ReadAmass(const std::string& path);
 // trans, betas, gender, mocap_framerate, plus every array of `extra` (whose keys must not
 // clash with those). Atomic (temporary file + rename). Throws if the sequence is invalid.
 void WriteAmass(const std::string& path, const MotionSequence& seq, const Npz* extra = nullptr);
+// The archive WriteAmass writes, in memory; `where` names it in errors.
+Npz AmassNpz(const MotionSequence& seq, const Npz* extra, const std::string& where);
 
 // Throws mdvae::Error("<where>: <problem>") unless every tensor has the documented shape
 // for one frame count N >= 1, all values are finite and fps > 0.

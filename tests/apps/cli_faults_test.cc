@@ -1,7 +1,7 @@
 // Faults a user's machine throws at `mdvae denoise`: a full disk, an output path that cannot be
 // a file, a file system that refuses files, a model folder missing its weights or holding
 // truncated weights or another model's settings, two processes writing one output, a process
-// killed mid-run. Each must end in one error line (or a complete result), never a partial
+// killed mid-run, and the same for a long clip written segment by segment. Each must end in one error line (or a complete result), never a partial
 // output, and never touch a previous output or an input.
 #include <gtest/gtest.h>
 
@@ -94,6 +94,35 @@ TEST(CliFaults, TwoProcessesWritingOneOutputLeaveOneCompleteResult) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Each writes its own temporary and renames it into place: the survivor is whole.
   EXPECT_TRUE(torch::equal(ReadNpz(out).Tensor("joints"), ReadNpz(reference).Tensor("joints")));
+  EXPECT_EQ(TemporaryFilesIn(dir), 0);
+}
+
+// A clip longer than a segment is written piece by piece (denoise/denoise_result_writer.h):
+// the same file as the clip denoised whole, and a full disk meets the same refusal.
+TEST(CliFaults, AClipWrittenSegmentBySegmentIsWholeOrNotWritten) {
+  const std::string dir = FolderWithModelAndClip();
+  const BodyModel body = BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz");
+  WriteObservation(dir + "/in.npz",
+                   denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(90), body, 0.01));
+  const std::string segments = "--segment_seconds 1 --segment_margin_seconds 0.5";  // 30-frame cores
+  const CliResult whole = RunShell(DenoiseLine(dir, dir + "/whole.npz", "--segment_seconds 0"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const CliResult parts = RunShell(DenoiseLine(dir, dir + "/parts.npz", segments));
+  ASSERT_EQ(parts.exit_code, 0) << parts.err;
+  EXPECT_NE(parts.out.find("(90 frames, 30 Hz) -> " + dir + "/parts.npz (written in 3 segments)"),
+            std::string::npos)
+      << parts.out;
+  const Npz a = ReadNpz(dir + "/whole.npz"), b = ReadNpz(dir + "/parts.npz");
+  EXPECT_EQ(a.Keys(), b.Keys());
+  EXPECT_LT(MaxAbsDiff(a.Tensor("joints"), b.Tensor("joints")), 1e-5);  // float32 networks
+  EXPECT_TRUE(torch::equal(a.Tensor("mask"), b.Tensor("mask")));
+  EXPECT_EQ(b.Tensor("poses").size(0), 90);
+
+  const std::string out = dir + "/out.npz";
+  WriteText(out, "previous result");
+  const CliResult full = RunShell("ulimit -f 8; trap '' XFSZ; " + DenoiseLine(dir, out, segments));
+  ExpectOneErrorLine(full, {out, "cannot write its rows (", "any previous file is unchanged"});
+  EXPECT_EQ(ReadFileToString(out), "previous result");
   EXPECT_EQ(TemporaryFilesIn(dir), 0);
 }
 

@@ -8,6 +8,7 @@
 
 #include "denoise/denoise.h"
 #include "denoise/denoise_test_util.h"
+#include "denoise/export_fit.h"
 #include "test_support.h"
 
 namespace mdvae {
@@ -88,12 +89,28 @@ TEST(ClipSegments, ALongClipInSegmentsIsTheClipDenoisedWhole) {
     EXPECT_LT(MaxDifference(parts.joints, whole.joints), 1e-5) << fps;
     EXPECT_LT(MaxDifference(parts.decoded_joints, whole.decoded_joints), 1e-5) << fps;
     EXPECT_LT(MaxDifference(parts.noise_variance, whole.noise_variance), 1e-9) << fps;
-    EXPECT_LT(MaxDifference(parts.motion_joints, whole.motion_joints), 1e-4) << fps;
-    EXPECT_LT(MaxDifference(parts.motion.pose_body, whole.motion.pose_body), 1e-3) << fps;
     EXPECT_TRUE(torch::equal(parts.mask, whole.mask)) << parts.mask.sizes() << " " << whole.mask.sizes() << " "
                                                       << parts.mask.dtype() << " " << whole.mask.dtype();
     EXPECT_FALSE(parts.mask[n / 2][4].item<bool>());
-    EXPECT_TRUE(torch::allclose(parts.motion.betas, whole.motion.betas));
+    // The export is fitted piece by piece: the first segment's frames as the whole clip's
+    // first 2 s alone would be (shape from those frames), ...
+    const int64_t core = static_cast<int64_t>(2 * fps);
+    DenoiseResult first = SliceDenoiseResult(whole, 0, core);
+    ExportDenoiseResult(body, Segmented(0, 0).export_fit, &first);
+    EXPECT_TRUE(torch::allclose(parts.motion.betas, first.motion.betas, 1e-4, 1e-4)) << fps;
+    EXPECT_LT(MaxDifference(parts.motion_joints.slice(0, 0, core), first.motion_joints), 1e-4) << fps;
+    // ... and the later ones, carried on from the frame before them with that shape, fit their
+    // fused joints as closely as one fit of the whole clip with that shape does (per-frame
+    // fits from other starts may settle in other minima, so frames are not compared one by one).
+    DenoiseResult same_shape = whole;
+    same_shape.decoded_motion.betas = parts.motion.betas;
+    ExportFitOptions given_shape = Segmented(0, 0).export_fit;
+    given_shape.betas_from_fused_joints = false;
+    ExportDenoiseResult(body, given_shape, &same_shape);
+    const auto fit_error = [](const DenoiseResult& r) {
+      return (r.motion_joints - r.joints).norm(2, -1).mean().item<double>();
+    };
+    EXPECT_LT(fit_error(parts), 1.02 * fit_error(same_shape) + 1e-4) << fps;
     EXPECT_EQ(parts.motion.num_frames(), n);
     EXPECT_EQ(parts.fps, fps);
   }
@@ -120,7 +137,7 @@ TEST(ClipSegments, OptimizeModeReportsEverySegment) {
   EXPECT_EQ(json["mode"], "optimize");
   ASSERT_EQ(json["segments"].size(), 2u);
   EXPECT_EQ(json["segments"][1]["windows"], summary.segments[1].latent_fit.windows);
-  // One export fit, over the joined clip.
+  // The export fits of the pieces, summed (the segments' own summaries hold none).
   EXPECT_EQ(summary.export_fit.frames, 100);
   EXPECT_EQ(summary.segments[0].export_fit.frames, 0);
 }

@@ -114,9 +114,7 @@ std::string Inflate(const char* in, uint64_t in_size, uint64_t size, const std::
   return out;
 }
 
-uint32_t Crc32(std::string_view data) {
-  return static_cast<uint32_t>(crc32_z(0L, reinterpret_cast<const Bytef*>(data.data()), data.size()));
-}
+uint32_t Crc32(std::string_view data) { return Crc32Extend(0, data); }
 
 std::string Deflate(const std::string& in) {
   z_stream z{};
@@ -149,6 +147,10 @@ void Put(std::string& out, uint64_t v, int n) {
 }
 
 }  // namespace
+
+uint32_t Crc32Extend(uint32_t crc, std::string_view bytes) {
+  return static_cast<uint32_t>(crc32_z(crc, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
+}
 
 std::vector<ZipEntry> ReadZipArchive(std::string_view bytes, const std::string& where,
                                      const ZipReadOptions& options) {
@@ -298,17 +300,30 @@ ZipStreamWriter::ZipStreamWriter(std::ostream& out, const ZipWriteOptions& optio
 
 void ZipStreamWriter::Add(const std::string& name, const std::string& data) {
   if (finished_) throw Error("zip writer", "entry '" + name + "' added after Finish()");
-  constexpr uint16_t kDosTime = 0, kDosDate = (0 << 9) | (1 << 5) | 1;  // 1980-01-01 00:00
   const std::string deflated = options_.compress ? Deflate(data) : std::string();
   const std::string& payload = options_.compress ? deflated : data;
-  const uint32_t crc = Crc32(data);
+  AddEntry(name, Crc32(data), data.size(), payload.size(), options_.compress ? 8 : 0,
+           [&](std::ostream&) { Write(payload); });
+}
+
+void ZipStreamWriter::AddStored(const std::string& name, uint64_t size, uint32_t crc,
+                                const std::function<void(std::ostream&)>& write_data) {
+  if (finished_) throw Error("zip writer", "entry '" + name + "' added after Finish()");
+  AddEntry(name, crc, size, size, 0, [&](std::ostream& out) {
+    write_data(out);
+    offset_ += size;
+  });
+}
+
+void ZipStreamWriter::AddEntry(const std::string& name, uint32_t crc, uint64_t size, uint64_t payload_size,
+                               uint16_t method, const std::function<void(std::ostream&)>& write_payload) {
+  constexpr uint16_t kDosTime = 0, kDosDate = (0 << 9) | (1 << 5) | 1;  // 1980-01-01 00:00
   const uint64_t offset = offset_;
-  const bool big_sizes = options_.force_zip64 || data.size() >= k32Max || payload.size() >= k32Max;
+  const bool big_sizes = options_.force_zip64 || size >= k32Max || payload_size >= k32Max;
   const bool big_offset = options_.force_zip64 || offset >= k32Max;
   const uint16_t version = big_sizes || big_offset ? 45 : 20;
   const bool ascii = std::all_of(name.begin(), name.end(), [](char c) { return (c & 0x80) == 0; });
   const uint16_t flags = ascii ? 0 : 0x800;  // bit 11: UTF-8 name
-  const uint16_t method = options_.compress ? 8 : 0;
   // The fields the local header and the central directory record share, in the same order
   // (version needed .. extra field length); sizes of 4 GiB and more go in the zip64 extra.
   const auto put_entry_fields = [&](std::string& to, size_t extra_size) {
@@ -318,8 +333,8 @@ void ZipStreamWriter::Add(const std::string& name, const std::string& data) {
     Put(to, kDosTime, 2);
     Put(to, kDosDate, 2);
     Put(to, crc, 4);
-    Put(to, big_sizes ? k32Max : payload.size(), 4);
-    Put(to, big_sizes ? k32Max : data.size(), 4);
+    Put(to, big_sizes ? k32Max : payload_size, 4);
+    Put(to, big_sizes ? k32Max : size, 4);
     Put(to, name.size(), 2);
     Put(to, extra_size, 2);
   };
@@ -328,8 +343,8 @@ void ZipStreamWriter::Add(const std::string& name, const std::string& data) {
   if (big_sizes) {
     Put(local_extra, kZip64ExtraId, 2);
     Put(local_extra, 16, 2);
-    Put(local_extra, data.size(), 8);
-    Put(local_extra, payload.size(), 8);
+    Put(local_extra, size, 8);
+    Put(local_extra, payload_size, 8);
   }
   std::string header;
   Put(header, kLocalSig, 4);
@@ -337,14 +352,14 @@ void ZipStreamWriter::Add(const std::string& name, const std::string& data) {
   header += name;
   header += local_extra;
   Write(header);
-  Write(payload);
+  write_payload(out_);
 
   std::string central_extra;
   if (big_sizes || big_offset) {
     std::string fields;
     if (big_sizes) {
-      Put(fields, data.size(), 8);
-      Put(fields, payload.size(), 8);
+      Put(fields, size, 8);
+      Put(fields, payload_size, 8);
     }
     if (big_offset) Put(fields, offset, 8);
     Put(central_extra, kZip64ExtraId, 2);

@@ -58,10 +58,18 @@ class ZipStreamWriter {
   // Deflates (or stores) `data` and writes its local header and bytes. Throws
   // mdvae::Error("zip writer: ...") after Finish(). Stream errors are the caller's to check.
   void Add(const std::string& name, const std::string& data);
+  // A stored (method 0) entry of `size` bytes with CRC-32 `crc` whose bytes write_data writes
+  // to the stream itself: an entry assembled from files on disk (io/npz_parts_writer.h), never
+  // held in memory. write_data must write exactly `size` bytes.
+  void AddStored(const std::string& name, uint64_t size, uint32_t crc,
+                 const std::function<void(std::ostream&)>& write_data);
   // The central directory and end records (once; later calls do nothing).
   void Finish();
 
  private:
+  // The local header, the payload (write_payload) and the entry's central directory record.
+  void AddEntry(const std::string& name, uint32_t crc, uint64_t size, uint64_t payload_size, uint16_t method,
+                const std::function<void(std::ostream&)>& write_payload);
   void Write(const std::string& bytes);
   std::ostream& out_;
   ZipWriteOptions options_;
@@ -69,6 +77,9 @@ class ZipStreamWriter {
   uint64_t offset_ = 0, count_ = 0;
   bool finished_ = false;
 };
+
+// The CRC-32 of the bytes so far (`crc`, 0 to start) extended by `bytes` (zlib's crc32).
+uint32_t Crc32Extend(uint32_t crc, std::string_view bytes);
 
 // A complete zip archive of `entries` in memory (ZipStreamWriter into a string).
 std::string BuildZipArchive(const std::vector<ZipEntry>& entries, const ZipWriteOptions& options);
