@@ -157,21 +157,21 @@ void SetRegressionThreads(size_t count, DenoiseOptions* options) {
   SetBlasThreads(count == 1 ? 1 : std::max<int>(1, threads / static_cast<int>(options->workers)));
 }
 
-// One joint observation longer than a segment, its pieces appended to the output's
-// temporaries as DenoiseInPieces hands them over; with --bvh their written motion is kept
+// One joint observation longer than a segment, read a segment at a time and its pieces
+// appended to the output's temporaries as DenoiseInPieces hands them over; with --bvh their written motion is kept
 // (the one part of the result that grows with the clip, under 1 KB a frame).
 DenoisedFile DenoiseObservationInPieces(const MotionDenoiser& model, const BodyModel& body,
-                                        const Observation& observation, const std::string& in,
-                                        const std::string& output, bool to_folder, const DenoiseOptions& options) {
+                                        const ObservationSource& source, const std::string& output, bool to_folder,
+                                        const DenoiseOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   DenoisedFile f;
   f.output = output;
-  f.fps = observation.fps;
+  f.fps = source.fps();
   f.streamed = std::make_unique<DenoiseResultWriter>(output);
   // The temporaries go beside the output: an output folder is made now, not after denoising.
   if (to_folder) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
   std::vector<DenoiseResult> motions;
-  DenoiseInPieces(model, body, observation, in, options,
+  DenoiseInPieces(model, body, source, options,
                   [&](DenoiseResult&& piece) {
                     f.streamed->Append(piece);
                     if (FLAGS_bvh.empty()) return;
@@ -200,13 +200,13 @@ std::vector<DenoisedFile> DenoiseObservationFiles(const MotionDenoiser& model, c
   if (options.mode == DenoiseMode::kRegression) SetRegressionThreads(count, &options);
   for (size_t k = first; k < first + count; ++k) {
     const std::string& in = in_files.files[k];
-    Observation o = ReadObservation(in);
-    if (SegmentCount(o, options) > 1) {
-      results.push_back(DenoiseObservationInPieces(model, body, o, in, in_files.OutputFor(in, out),
-                                                in_files.to_folder, options));
+    const ObservationSource source = ObservationSource::Open(in);  // its keys and sizes alone
+    if (SegmentCount(source, options) > 1) {
+      results.push_back(
+          DenoiseObservationInPieces(model, body, source, in_files.OutputFor(in, out), in_files.to_folder, options));
     } else {
       names.push_back(in);
-      observations.push_back(std::move(o));
+      observations.push_back(ReadObservation(in));
     }
   }
   if (observations.empty()) return results;

@@ -11,7 +11,7 @@
 
 namespace mdvae {
 
-MappedFile::MappedFile(const std::string& path) {
+MappedFile::MappedFile(const std::string& path, bool populate) {
 #if defined(__unix__)
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd >= 0) {
@@ -19,7 +19,7 @@ MappedFile::MappedFile(const std::string& path) {
     if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
       int flags = MAP_PRIVATE;
 #ifdef MAP_POPULATE
-      flags |= MAP_POPULATE;
+      if (populate) flags |= MAP_POPULATE;
 #endif
       void* p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, flags, fd, 0);
       if (p != MAP_FAILED) {

@@ -14,7 +14,9 @@ class MappedFile {
  public:
   // Throws mdvae::Error("<path>: cannot open for reading (missing or unreadable)") as
   // ReadFileToString does.
-  explicit MappedFile(const std::string& path);
+  // populate = false maps the pages lazily: a reader that touches a few of a large file's
+  // pages (an archive's directory, io/npz_rows.h) faults in only those.
+  explicit MappedFile(const std::string& path, bool populate = true);
   ~MappedFile();
   MappedFile(const MappedFile&) = delete;
   MappedFile& operator=(const MappedFile&) = delete;

@@ -93,9 +93,7 @@ std::vector<DenoiseResult> DenoiseWholeObservations(const MotionDenoiser& model,
 
 // The segments of an observation under the options (one: denoised whole). Cores start on the
 // window grid when the stride is a whole number of input frames (30 Hz: multiples of 15).
-std::vector<ClipSegment> SegmentsOf(const Observation& obs, const DenoiseOptions& options) {
-  const double fps = obs.fps;
-  const int64_t n = obs.num_frames();
+std::vector<ClipSegment> SegmentsOf(int64_t n, double fps, const DenoiseOptions& options) {
   if (!(options.segment_seconds > 0) || options.segment_seconds * fps >= static_cast<double>(n)) {
     return {{0, n, 0, n}};
   }
@@ -124,41 +122,40 @@ void AddExportSummary(const BodyJointFitSummary& piece, BodyJointFitSummary* tot
 
 }  // namespace
 
-// The shape fitted to the whole clip, then each segment denoised, its core kept and exported
-// (continuing the pieces before it) and handed over before the next is started.
-void DenoiseInPieces(const MotionDenoiser& model, const BodyModel& body, const Observation& observation,
-                     const std::string& where, const DenoiseOptions& options,
-                     const std::function<void(DenoiseResult&& piece)>& sink, DenoiseSummary* summary) {
+// Each segment read, denoised, its core kept and exported (continuing the pieces before it)
+// and handed over before the next is read. The shape is the observation's own betas, or
+// fitted once to the first segment's frames (enough frames at the default 300 s, and a fit
+// of the whole clip would read all of it) and kept for every segment.
+void DenoiseInPieces(const MotionDenoiser& model, const BodyModel& body, const ObservationSource& source,
+                     const DenoiseOptions& options, const std::function<void(DenoiseResult&& piece)>& sink,
+                     DenoiseSummary* summary) {
   options.Validate("denoise options");
-  ValidateObservation(observation, where);
+  const std::string& where = source.where();
   CheckModelMatchesBody(model, body, where);
-  const std::vector<ClipSegment> segments = SegmentsOf(observation, options);
+  const std::vector<ClipSegment> segments = SegmentsOf(source.num_frames(), source.fps(), options);
   if (segments.size() == 1) {
     std::vector<DenoiseSummary> s;
-    DenoiseResult r = std::move(DenoiseWholeObservations(model, body, {observation}, {where}, options, &s)[0]);
+    DenoiseResult r = std::move(
+        DenoiseWholeObservations(model, body, {source.Frames(0, source.num_frames())}, {where}, options, &s)[0]);
     if (summary) *summary = std::move(s[0]);
     sink(std::move(r));
     return;
-  }
-  Observation shaped = observation;
-  torch::Tensor mask;  // the observation's own, prepared whole (each segment's is that of its frames)
-  {
-    const Observation prepared = PrepareObservation(observation, where);
-    shaped.betas = ClipBetas(prepared, body);
-    mask = prepared.mask;
   }
   DenoiseOptions segment_options = options;
   segment_options.export_fit.enabled = false;
   DenoiseSummary total = ModeSummary(options.mode);
   ExportContinuation continuation;
+  torch::Tensor betas;
   for (const ClipSegment& s : segments) {
     std::vector<DenoiseSummary> part;
     DenoiseResult core = [&] {
-      const DenoiseResult r = std::move(DenoiseWholeObservations(
-          model, body, {SliceObservation(shaped, s.begin, s.end)}, {where}, segment_options, &part)[0]);
+      Observation segment = source.Frames(s.begin, s.end);
+      if (!betas.defined()) betas = ClipBetas(PrepareObservation(segment, where), body);
+      segment.betas = betas;
+      const DenoiseResult r =
+          std::move(DenoiseWholeObservations(model, body, {segment}, {where}, segment_options, &part)[0]);
       return SliceDenoiseResult(r, s.core_begin - s.begin, s.core_end - s.begin);
     }();
-    core.mask = mask.slice(0, s.core_begin, s.core_end).clone();
     BodyJointFitSummary fit;
     ExportDenoiseResult(body, options.export_fit, &core, &fit, &continuation);
     AddExportSummary(fit, &total.export_fit);
@@ -168,8 +165,14 @@ void DenoiseInPieces(const MotionDenoiser& model, const BodyModel& body, const O
   if (summary) *summary = std::move(total);
 }
 
-int64_t SegmentCount(const Observation& observation, const DenoiseOptions& options) {
-  return static_cast<int64_t>(SegmentsOf(observation, options).size());
+void DenoiseInPieces(const MotionDenoiser& model, const BodyModel& body, const Observation& observation,
+                     const std::string& where, const DenoiseOptions& options,
+                     const std::function<void(DenoiseResult&& piece)>& sink, DenoiseSummary* summary) {
+  DenoiseInPieces(model, body, ObservationSource(observation, where), options, sink, summary);
+}
+
+int64_t SegmentCount(const ObservationSource& source, const DenoiseOptions& options) {
+  return static_cast<int64_t>(SegmentsOf(source.num_frames(), source.fps(), options).size());
 }
 
 void CheckModelMatchesBody(const MotionDenoiser& model, const BodyModel& body, const std::string& where) {
@@ -225,7 +228,7 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
   std::vector<std::vector<ClipSegment>> segments(observations.size());
   std::vector<size_t> whole, segmented;
   for (size_t k = 0; k < observations.size(); ++k) {
-    segments[k] = SegmentsOf(observations[k], options);
+    segments[k] = SegmentsOf(observations[k].num_frames(), observations[k].fps, options);
     (segments[k].size() > 1 ? segmented : whole).push_back(k);
   }
   std::vector<DenoiseResult> results(observations.size());

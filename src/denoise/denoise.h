@@ -26,6 +26,7 @@
 #include "denoise/motion_denoiser.h"
 #include "denoise/observation.h"
 #include "denoise/observation_clip.h"
+#include "denoise/observation_source.h"
 #include "motion/motion_sequence.h"
 
 namespace mdvae {
@@ -55,19 +56,23 @@ std::vector<DenoiseResult> Denoise(const MotionDenoiser& model, const BodyModel&
                                    std::vector<DenoiseSummary>* summaries = nullptr);
 
 // One joint observation in its segments (DenoiseOptions::segment_seconds,
-// denoise/clip_segments.h; a clip of one segment is one piece): each segment's kept frames
-// are exported and handed to `sink` in order, then freed, so memory holds one segment's
-// working set and results whatever the clip's length (on top of the observation itself), and
-// a writer can write the file as the pieces come (denoise/denoise_result_writer.h). The body
-// shape is fitted to the whole clip first; the export's betas come from the first piece's
-// fused joints, and each piece's export fit starts from the frame before it
-// (runtime/result_export.h, ExportContinuation). Denoise above joins these same pieces for a
-// clip longer than a segment. `summary` (may be null) lists the segments'.
+// denoise/clip_segments.h; a clip of one segment is one piece), read a segment at a time
+// (denoise/observation_source.h): each segment's kept frames are exported and handed to `sink`
+// in order, then freed, so memory holds one segment's frames, working set and results
+// whatever the clip's length, and a writer can write the file as the pieces come
+// (denoise/denoise_result_writer.h). The body shape is the observation's betas, or fitted to
+// the first segment's frames and kept; the export's betas come from the first piece's fused
+// joints, and each piece's export fit starts from the frame before it (runtime/result_export.h,
+// ExportContinuation). Denoise above joins these same pieces for a clip longer than a
+// segment. `summary` (may be null) lists the segments'.
+void DenoiseInPieces(const MotionDenoiser& model, const BodyModel& body, const ObservationSource& source,
+                     const DenoiseOptions& options, const std::function<void(DenoiseResult&& piece)>& sink,
+                     DenoiseSummary* summary = nullptr);
 void DenoiseInPieces(const MotionDenoiser& model, const BodyModel& body, const Observation& observation,
                      const std::string& where, const DenoiseOptions& options,
                      const std::function<void(DenoiseResult&& piece)>& sink, DenoiseSummary* summary = nullptr);
 // How many segments Denoise and DenoiseInPieces split the observation into (1: whole).
-int64_t SegmentCount(const Observation& observation, const DenoiseOptions& options);
+int64_t SegmentCount(const ObservationSource& source, const DenoiseOptions& options);
 
 // SMPL-parameter observations (AMASS .npz); hands and gender are passed through from the input.
 DenoiseResult Denoise(const MotionDenoiser& model, const BodyModel& body, const MotionSequence& sequence,

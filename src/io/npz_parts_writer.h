@@ -3,8 +3,8 @@
 // temporary file of their own beside the output, and Commit() assembles the archive from
 // those files (stored entries, as np.savez writes them), so memory holds one piece of each
 // array, never the whole. Atomic like WriteNpz: nothing at `path` before Commit(), and the
-// temporaries ("<path>.part<k>.tmp.<pid>", which RemoveStaleTemporaries also clears after a
-// kill) are removed whatever happens.
+// temporaries ("<path>.part<k>.tmp.<pid>") are removed whatever happens short of a kill
+// (RemoveStaleTemporaries clears a killed writer's).
 #pragma once
 
 #include <cstdint>

@@ -7,10 +7,10 @@
 namespace mdvae {
 
 void CheckCoordinatesWithinReach(const double* values, int64_t frames, int64_t per_frame, const std::string& name,
-                                 const std::string& where) {
+                                 const std::string& where, int64_t first_frame) {
   for (int64_t i = 0; i < frames * per_frame; ++i) {
     if (std::isfinite(values[i]) && std::abs(values[i]) > kMaxCoordinateMetres) {
-      throw MakeError(where, "'", name, "' has a coordinate of ", values[i], " m at frame ", i / per_frame,
+      throw MakeError(where, "'", name, "' has a coordinate of ", values[i], " m at frame ", first_frame + i / per_frame,
                       ", beyond 1 km: not a body's motion (check the units)");
     }
   }

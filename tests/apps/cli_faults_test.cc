@@ -102,8 +102,11 @@ TEST(CliFaults, TwoProcessesWritingOneOutputLeaveOneCompleteResult) {
 TEST(CliFaults, AClipWrittenSegmentBySegmentIsWholeOrNotWritten) {
   const std::string dir = FolderWithModelAndClip();
   const BodyModel body = BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz");
-  WriteObservation(dir + "/in.npz",
-                   denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(90), body, 0.01));
+  // Stored, as np.savez writes it: the segments' frames are read from the file by rows.
+  Observation obs = denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(90), body, 0.01);
+  obs.betas = torch::zeros({10}, torch::kFloat64);  // a given shape: every stage is the whole clip's
+  WriteObservation(dir + "/in.npz", obs);
+  WriteNpz(dir + "/in.npz", ReadNpz(dir + "/in.npz"), /*compress=*/false);
   const std::string segments = "--segment_seconds 1 --segment_margin_seconds 0.5";  // 30-frame cores
   const CliResult whole = RunShell(DenoiseLine(dir, dir + "/whole.npz", "--segment_seconds 0"));
   ASSERT_EQ(whole.exit_code, 0) << whole.err;

@@ -71,12 +71,15 @@ TEST(DenoiseModesCli, OptimizeAndFinetuneClipWriteResultAndSummary) {
 }
 
 // A clip longer than --segment_seconds is denoised in segments: one summary line per segment,
-// every frame written, and the joints of the whole clip's run.
+// every frame written, and the joints of the whole clip's run (the shape given, so that the
+// segments do not fit it to the first one's frames alone).
 TEST(DenoiseModesCli, ALongClipIsDenoisedInSegments) {
   const std::string dir = TempDir();
   WriteTinyModelFolder(dir);
   const BodyModel body = ShippedBody();
-  WriteObservation(dir + "/in.npz", denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(150), body, 0.02));
+  Observation obs = denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(150), body, 0.02);
+  obs.betas = torch::zeros({10}, torch::kFloat64);
+  WriteObservation(dir + "/in.npz", obs);
   std::vector<torch::Tensor> joints;
   for (const std::string seconds : {"0", "2"}) {
     const std::string out = dir + "/out" + seconds + ".npz";

@@ -80,6 +80,9 @@ TEST(ClipSegments, ALongClipInSegmentsIsTheClipDenoisedWhole) {
     const int64_t n = static_cast<int64_t>(200 * fps / 30);
     Observation obs = NoisyJointObservation(SyntheticMotion(n, fps), body, 0.02, 7);
     obs.mask[n / 2][4] = false;
+    // Without a given shape each segment has the first segment's (below); with one, every
+    // stage is the whole clip's.
+    obs.betas = 0.1 * torch::arange(body.num_betas(), torch::kFloat64);
     const DenoiseResult whole = Denoise(model, body, obs, "long.npz", Segmented(0, 0));
     DenoiseSummary summary;
     const DenoiseResult parts = Denoise(model, body, obs, "long.npz", Segmented(2, 0.5), &summary);
@@ -113,6 +116,18 @@ TEST(ClipSegments, ALongClipInSegmentsIsTheClipDenoisedWhole) {
     EXPECT_LT(fit_error(parts), 1.02 * fit_error(same_shape) + 1e-4) << fps;
     EXPECT_EQ(parts.motion.num_frames(), n);
     EXPECT_EQ(parts.fps, fps);
+
+    // No shape given: fitted once, to the first segment's frames [0, core + margin), as
+    // that segment denoised as a clip of its own fits it.
+    obs.betas = torch::Tensor();
+    const DenoiseResult unshaped = Denoise(model, body, obs, "long.npz", Segmented(2, 0.5));
+    const int64_t margin = static_cast<int64_t>(0.5 * fps);
+    Observation head = obs;
+    head.joints = obs.joints.slice(0, 0, core + margin);
+    head.mask = obs.mask.slice(0, 0, core + margin);
+    const DenoiseResult alone = Denoise(model, body, head, "head.npz", Segmented(0, 0));
+    EXPECT_LT(MaxDifference(unshaped.joints.slice(0, 0, core), alone.joints.slice(0, 0, core)), 1e-5) << fps;
+    EXPECT_GT(MaxDifference(unshaped.joints, parts.joints), 1e-3) << fps;  // the shape mattered
   }
 }
 

@@ -252,6 +252,9 @@ std::vector<ZipEntry> ReadZipArchive(std::string_view bytes, const std::string& 
     const CentralRecord& rec = records[k].rec;
     ZipEntry& out = entries[k];
     out.name = rec.name;
+    out.method = static_cast<int>(rec.method);
+    out.data_offset = records[k].data_at;
+    out.stored_size = rec.compressed;
     if (options.wanted && !options.wanted(rec.name)) {
       out.skipped = true;
       return;

@@ -18,6 +18,12 @@ struct ZipEntry {
   std::string data;           // uncompressed bytes (empty when in_place is set)
   std::string_view in_place = {};  // ZipReadOptions::stored_in_place: a stored entry's bytes in the archive
   bool skipped = false;       // not selected by ZipReadOptions::wanted: data not read
+  // Where the entry lies in the archive (set for skipped entries too): its method (0 stored,
+  // 8 deflated), the offset of its data and its size there. A reader of a stored entry's
+  // rows reads them from the file at that offset (io/npz_rows.h).
+  int method = 0;
+  uint64_t data_offset = 0;
+  uint64_t stored_size = 0;
   // The entry's uncompressed bytes, wherever they are.
   std::string_view bytes() const { return in_place.data() != nullptr ? in_place : std::string_view(data); }
 };
