@@ -120,6 +120,8 @@ def main():
         d = load(os.path.join(root, "data/samples", name))
         cut = {k: (v[:8] if v.ndim >= 1 and v.shape[0] == d["joints"].shape[0] else v) for k, v in d.items()}
         write(out, "observation", name, npz_bytes(cut))
+        write(out, "npz_rows", name, npz_bytes(cut, compressed=False))
+        write(out, "npz_rows", "deflated-" + name, npz_bytes(cut))
         write(out, "npz", name, npz_bytes(cut, compressed=False))
     write(out, "body_model", "tiny-body.npz", npz_bytes(tiny_body(os.path.join(root, "data/body/neutral.npz"))))
     write(out, "model_folder", "tiny-model.npz", npz_bytes(tiny_model(os.path.join(root, "data/models/default/best.npz"))))

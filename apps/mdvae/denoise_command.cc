@@ -26,6 +26,7 @@
 #include "common/atomic_file.h"
 #include "common/blas_threads.h"
 #include "common/error.h"
+#include "common/heap_pages.h"
 #include "common_flags.h"
 #include "export_fit_flags.h"
 #include "denoise/clip_segments.h"
@@ -173,6 +174,7 @@ DenoisedFile DenoiseObservationInPieces(const MotionDenoiser& model, const BodyM
   std::vector<DenoiseResult> motions;
   DenoiseInPieces(model, body, source, options,
                   [&](DenoiseResult&& piece) {
+                    ReleaseFreeHeap();  // the segment's working set, freed before its piece came
                     f.streamed->Append(piece);
                     if (FLAGS_bvh.empty()) return;
                     DenoiseResult kept;

@@ -38,4 +38,10 @@ size_t PrepareHeapForLargeReads(size_t reserve_bytes) {
 #endif
 }
 
+void ReleaseFreeHeap() {
+#if defined(__linux__) && defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 }  // namespace mdvae

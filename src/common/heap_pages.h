@@ -17,4 +17,11 @@ namespace mdvae {
 // reserve_bytes plus what the heap's top already held, in whole 2 MB pages.
 size_t PrepareHeapForLargeReads(size_t reserve_bytes);
 
+// Hands the heap's free pages back to the system (glibc's malloc_trim). Why: a process that
+// frees one large working set after another (a long clip's segments, denoise/denoise.h
+// DenoiseInPieces) would otherwise, with the heap kept as above, hold the fragments they leave
+// (a 300,000-frame clip, 34 segments: peak 393 MiB without, 381 with; bench/long_clip_memory.sh).
+// Cheap next to a segment's work; a no-op elsewhere.
+void ReleaseFreeHeap();
+
 }  // namespace mdvae

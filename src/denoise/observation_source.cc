@@ -39,6 +39,7 @@ ObservationSource ObservationSource::Open(const std::string& path) {
   NpzReadOptions read;
   read.wanted = [](const std::string& key) { return key == "fps" || key == "mocap_framerate" || key == "mocap_frame_rate" ||
                                                     key == "betas" || key == "protocol"; };
+  read.map_lazily = true;
   std::vector<std::string> others;
   const Npz npz = ReadNpzSelected(path, read, &others);
   const auto has = [&](const std::string& key) { return std::find(others.begin(), others.end(), key) != others.end(); };

@@ -9,7 +9,7 @@ namespace mdvae {
 Npz ReadNpzSelected(const std::string& path, const NpzReadOptions& options, std::vector<std::string>* skipped) {
   // Mapped, and stored entries parsed where they lie: their bytes are copied once, into the
   // arrays (a model's float32 weights are stored, not deflated).
-  const MappedFile file(path);
+  const MappedFile file(path, /*populate=*/!options.map_lazily);
   // Like numpy.load, only members named *.npy are arrays.
   constexpr size_t kSuffix = 4;
   const auto is_npy = [](const std::string& name) {

@@ -15,6 +15,10 @@ namespace mdvae {
 struct NpzReadOptions {
   std::function<bool(const std::string& key)> wanted;  // unset: every key
   int threads = 1;                                      // entries inflated side by side
+  // The file mapped without populating it: only the pages of the directory and of the keys
+  // read are touched (a few small keys of a long clip's file, denoise/observation_source.h,
+  // where a populated map would hold the whole file in the resident set while it is read).
+  bool map_lazily = false;
 };
 
 // ReadNpz's checks and messages for the keys read; the others' keys go to `skipped` (may be

@@ -138,9 +138,15 @@ TEST(StudyCli, NumbersAreEvaluatesOnTheSameFiles) {
     EXPECT_EQ(Printed6g(row.at("obs_accel_err_m_s2")), by_label[twin].at("accel_err_m_s2")) << row.at("method");
     EXPECT_EQ(Printed6g(row.at("gt_accel_m_s2")), by_label["ground truth"].at("accel_m_s2"));
     EXPECT_EQ(Printed6g(row.at("gt_skate_m_s")), by_label["ground truth"].at("skate_m_s"));
-    if (row.at("method") != "noisy") EXPECT_TRUE(std::isfinite(StudyNum(row.at("wall_ms_per_frame"))));
-    if (row.at("method") == "regression") EXPECT_TRUE(std::isfinite(StudyNum(row.at("v2v_mm"))));
-    if (row.at("method") == "kalman") EXPECT_NE(row.at("params"), "");
+    if (row.at("method") != "noisy") {
+      EXPECT_TRUE(std::isfinite(StudyNum(row.at("wall_ms_per_frame"))));
+    }
+    if (row.at("method") == "regression") {
+      EXPECT_TRUE(std::isfinite(StudyNum(row.at("v2v_mm"))));
+    }
+    if (row.at("method") == "kalman") {
+      EXPECT_NE(row.at("params"), "");
+    }
   }
   EXPECT_GT(compared, 60);
   // The outputs are there, and the summary names the tuned settings.
@@ -194,7 +200,9 @@ TEST(StudyCli, ALimitedRunResumesFromItsCacheToTheSameCsv) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("study: 2 cell(s) computed, 22 reused"), std::string::npos) << r.out;
   for (const auto& row : ReadStudyCsv(part + "/study.csv")) {
-    if (row.at("protocol") == "estimator" && row.at("method") == "gaussian") EXPECT_EQ(row.at("params"), "sigma_frames=1");
+    if (row.at("protocol") == "estimator" && row.at("method") == "gaussian") {
+      EXPECT_EQ(row.at("params"), "sigma_frames=1");
+    }
   }
   // Other noisy clips would mix two studies in one folder: refused.
   ExpectOneErrorLine(study(part, {"--study_seed", "7"}), {"settings.txt", "other settings", "seed 3000"});

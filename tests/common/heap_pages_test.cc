@@ -24,9 +24,13 @@ TEST(PrepareHeapForLargeReads, AdvisesWholeHugePagesOfTheReserveAndTheHeapStillW
   const size_t advised = PrepareHeapForLargeReads(kReserve);
   EXPECT_EQ(advised % (size_t{2} << 20), 0u);
   EXPECT_LE(advised, 3 * kReserve);  // the block, the pad, and what the top already held
-#if defined(__linux__) && defined(__GLIBC__)
+#if defined(__linux__) && defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+  // (Under AddressSanitizer its allocator replaces glibc's: there is no heap top to advise,
+  // and 0 is the answer.)
   const std::string mode = ThpMode();
-  if (mode == "madvise" || mode == "always") EXPECT_GE(advised, kReserve - (size_t{4} << 20)) << mode;
+  if (mode == "madvise" || mode == "always") {
+    EXPECT_GE(advised, kReserve - (size_t{4} << 20)) << mode;
+  }
 #endif
   // Large blocks now come from the advised heap: written and read back whole.
   auto* block = static_cast<unsigned char*>(std::malloc(size_t{24} << 20));
