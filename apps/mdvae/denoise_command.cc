@@ -159,8 +159,9 @@ void SetRegressionThreads(size_t count, DenoiseOptions* options) {
 }
 
 // One joint observation longer than a segment, read a segment at a time and its pieces
-// appended to the output's temporaries as DenoiseInPieces hands them over; with --bvh their written motion is kept
-// (the one part of the result that grows with the clip, under 1 KB a frame).
+// appended to the output's temporaries as DenoiseInPieces hands them over; with --bvh their
+// written motion is kept (the one part of the result that grows with the clip, under 1 KB a
+// frame).
 DenoisedFile DenoiseObservationInPieces(const MotionDenoiser& model, const BodyModel& body,
                                         const ObservationSource& source, const std::string& output, bool to_folder,
                                         const DenoiseOptions& options) {
@@ -190,8 +191,8 @@ DenoisedFile DenoiseObservationInPieces(const MotionDenoiser& model, const BodyM
 }
 
 // Joint-observation files [first, first + count): those longer than a segment one by one in
-// pieces, the others in one Denoise call, each one's runtime_s its share (by frames) of that
-// call's wall time (reading, IK, networks and assembly).
+// pieces (each timed alone), the others in one Denoise call, each one's runtime_s its share
+// (by frames) of that call's wall time (reading, IK, networks and assembly).
 std::vector<DenoisedFile> DenoiseObservationFiles(const MotionDenoiser& model, const BodyModel& body,
                                                   const NpzInputs& in_files, const std::string& out, size_t first,
                                                   size_t count, DenoiseOptions options) {
@@ -199,6 +200,7 @@ std::vector<DenoisedFile> DenoiseObservationFiles(const MotionDenoiser& model, c
   std::vector<std::string> names;
   std::vector<Observation> observations;
   std::vector<DenoisedFile> results;
+  double streamed_seconds = 0;
   if (options.mode == DenoiseMode::kRegression) SetRegressionThreads(count, &options);
   for (size_t k = first; k < first + count; ++k) {
     const std::string& in = in_files.files[k];
@@ -206,6 +208,7 @@ std::vector<DenoisedFile> DenoiseObservationFiles(const MotionDenoiser& model, c
     if (SegmentCount(source, options) > 1) {
       results.push_back(
           DenoiseObservationInPieces(model, body, source, in_files.OutputFor(in, out), in_files.to_folder, options));
+      streamed_seconds += results.back().runtime_s;
     } else {
       names.push_back(in);
       observations.push_back(ReadObservation(in));
@@ -214,7 +217,8 @@ std::vector<DenoisedFile> DenoiseObservationFiles(const MotionDenoiser& model, c
   if (observations.empty()) return results;
   std::vector<DenoiseSummary> summaries;
   std::vector<DenoiseResult> denoised = Denoise(model, body, observations, names, options, &summaries);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - streamed_seconds;
   double frames = 0;
   for (const auto& o : observations) frames += static_cast<double>(o.num_frames());
   for (size_t k = 0; k < names.size(); ++k) {

@@ -1,5 +1,6 @@
 #include "denoise/denoise_result_writer.h"
 
+#include <cmath>
 #include <set>
 
 #include "io/npz.h"
