@@ -65,16 +65,6 @@ std::vector<ClipSegment> PlanClipSegments(int64_t num_frames, int64_t segment_fr
   return out;
 }
 
-Observation SliceObservation(const Observation& obs, int64_t begin, int64_t end) {
-  Observation out;
-  out.joints = obs.joints.slice(0, begin, end);
-  if (obs.mask.defined()) out.mask = obs.mask.slice(0, begin, end);
-  out.fps = obs.fps;
-  out.betas = obs.betas;
-  out.protocol = obs.protocol;
-  return out;
-}
-
 DenoiseResult SliceDenoiseResult(const DenoiseResult& r, int64_t begin, int64_t end) {
   DenoiseResult out;
   out.joints = Frames(r.joints, begin, end);

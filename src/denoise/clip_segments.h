@@ -36,9 +36,6 @@ struct ClipSegment {
 std::vector<ClipSegment> PlanClipSegments(int64_t num_frames, int64_t segment_frames, int64_t margin_frames,
                                           int64_t align);
 
-// Frames [begin, end) of an observation (its arrays sliced; fps, betas and protocol kept; the
-// ground-truth arrays, which the denoiser never reads, left out).
-Observation SliceObservation(const Observation& obs, int64_t begin, int64_t end);
 
 // Frames [begin, end) of every per-frame array of a result, copied (so that the rest of the
 // segment's arrays can be freed); fps, runtime, betas and gender kept.

@@ -76,7 +76,7 @@ Observation ObservationSource::Frames(int64_t begin, int64_t end) const {
     out = whole_;
     out.joints = whole_.joints.slice(0, begin, end);
     out.mask = whole_.mask.slice(0, begin, end);
-    out.gt_joints = out.gt_poses = out.gt_trans = torch::Tensor();
+    out.gt_joints = out.gt_poses = out.gt_trans = out.gt_betas = torch::Tensor();  // never read by the denoiser
     return out;
   }
   out.fps = whole_.fps;

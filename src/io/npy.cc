@@ -226,6 +226,9 @@ NpyArray ParseNpy(std::string_view bytes, const std::string& where) {
     }
     a.dtype = DType::kUnicode;
     a.text = ExtractPickledString(std::string(bytes.substr(header.data_offset)), where);
+    // Trailing NULs dropped, as numpy's fixed-width str arrays drop them: the '<U' array this
+    // text is written back as cannot hold them, and a text is the same however it was stored.
+    a.text.erase(a.text.find_last_not_of('\0') + 1);
     return a;
   }
   if (static_cast<uint64_t>(numel) > std::numeric_limits<uint64_t>::max() / (info.itemsize + 1)) {

@@ -63,7 +63,6 @@ TEST(ClipSegments, SlicedResultsJoinBackIntoTheWhole) {
   EXPECT_TRUE(torch::equal(joined.motion.trans, r.motion.trans));
   EXPECT_TRUE(torch::equal(joined.decoded_motion.root_orient, r.decoded_motion.root_orient));
   EXPECT_TRUE(torch::equal(joined.motion.betas, r.motion.betas));
-  EXPECT_EQ(SliceObservation(obs, 5, 9).joints.size(0), 4);
   EXPECT_EQ(ErrorOf([] { ConcatDenoiseResults({}); }), "clip segments: no segment results to join");
 }
 

@@ -147,6 +147,11 @@ TEST(BadNpy, PickledObjects) {
             "unsupported object array: the pickle is not a numpy array of str");
   EXPECT_EQ(NpyError(ObjectNpy(std::string("\x80\x03Nq\0h\0b.", 9))),
             "unsupported object array: the pickle is not a numpy array of str");
+  // Found by fuzz/npy_fuzzer (a round trip that changed the text): a pickled str ending in NULs
+  // reads without them, as the '<U' array it is written back as holds it.
+  const NpyArray nul = ParseNpy(ObjectNpy(std::string("\x80\x03X\x07\0\0\0ma\nle\0\0.", 15)), "x");
+  EXPECT_EQ(nul.text, "ma\nle");
+  EXPECT_EQ(ParseNpy(SerializeNpy(nul), "x").text, nul.text);
 }
 
 // A one-entry zip "x.npy" (stored unless told) of a valid 3x4 float array.
