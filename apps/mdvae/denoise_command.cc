@@ -204,14 +204,16 @@ std::vector<DenoisedFile> DenoiseObservationFiles(const MotionDenoiser& model, c
   if (options.mode == DenoiseMode::kRegression) SetRegressionThreads(count, &options);
   for (size_t k = first; k < first + count; ++k) {
     const std::string& in = in_files.files[k];
-    const ObservationSource source = ObservationSource::Open(in);  // its keys and sizes alone
+    // Its keys and sizes first: a clip longer than a segment is then read a segment at a
+    // time, any other whole, from the same source (the denoiser never reads ground truth).
+    const ObservationSource source = ObservationSource::Open(in);
     if (SegmentCount(source, options) > 1) {
       results.push_back(
           DenoiseObservationInPieces(model, body, source, in_files.OutputFor(in, out), in_files.to_folder, options));
       streamed_seconds += results.back().runtime_s;
     } else {
       names.push_back(in);
-      observations.push_back(ReadObservation(in));
+      observations.push_back(source.Frames(0, source.num_frames()));
     }
   }
   if (observations.empty()) return results;

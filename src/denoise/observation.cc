@@ -35,7 +35,7 @@ Observation ReadObservation(const std::string& path) {
   return obs;
 }
 
-void ValidateObservation(const Observation& obs, const std::string& where) {
+void ValidateObservation(const Observation& obs, const std::string& where, int64_t first_frame) {
   const torch::Tensor& joints = obs.joints;
   if (!joints.defined()) throw MakeError(where, "joints must be [N,", kObservedJoints, ",3], got none");
   if (joints.dim() != 3 || joints.size(1) != kObservedJoints || joints.size(2) != 3) {
@@ -46,7 +46,7 @@ void ValidateObservation(const Observation& obs, const std::string& where) {
   }
   const int64_t n = joints.size(0);
   if (n == 0) throw MakeError(where, "empty clip (0 frames)");
-  CheckCoordinatesWithinReach(joints, "joints", where);
+  CheckCoordinatesWithinReach(joints, "joints", where, first_frame);
   if (!obs.mask.defined()) throw MakeError(where, "mask must be [", n, ",", kObservedJoints, "], got none");
   if (obs.mask.dim() != 2 || obs.mask.size(0) != n || obs.mask.size(1) != kObservedJoints) {
     throw MakeError(where, "mask must be [", n, ",", kObservedJoints, "], got ", obs.mask.sizes());

@@ -41,8 +41,9 @@ Observation ReadObservation(const std::string& path);
 // gets the messages a file gets): throws mdvae::Error("<where>: ...") for joints not
 // [N,22,3] or not float32/float64, N = 0, a coordinate beyond reach
 // (motion/plausible_values.h), a mask not [N,22], a frame rate not finite and > 0, or
-// implausible betas.
-void ValidateObservation(const Observation& obs, const std::string& where);
+// implausible betas. first_frame: the number of obs's first frame in the clip it was read
+// from (denoise/observation_source.h), which a coordinate's message names.
+void ValidateObservation(const Observation& obs, const std::string& where, int64_t first_frame = 0);
 // Atomic; writes every defined field (mask as uint8).
 void WriteObservation(const std::string& path, const Observation& obs);
 

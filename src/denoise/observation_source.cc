@@ -7,7 +7,6 @@
 #include "io/npz_rows.h"
 #include "io/npz_select.h"
 #include "io_torch/npy_tensor.h"
-#include "kernels/plausible_values.h"
 #include "motion/plausible_values.h"
 #include "runtime/observation_arrays.h"
 
@@ -83,11 +82,9 @@ Observation ObservationSource::Frames(int64_t begin, int64_t end) const {
   out.betas = whole_.betas;
   out.protocol = whole_.protocol;
   out.joints = joints_->Read(begin, end).ToTensor().to(torch::kFloat64).contiguous();  // integer files too
-  CheckCoordinatesWithinReach(out.joints.data_ptr<double>(), end - begin, kObservedJoints * 3, "joints", where_,
-                              begin);
   out.mask = mask_ ? mask_->Read(begin, end).ToTensor().to(torch::kFloat64).ne(0)
                    : torch::ones({end - begin, kObservedJoints}, torch::kBool);
-  ValidateObservation(out, where_);
+  ValidateObservation(out, where_, begin);
   return out;
 }
 

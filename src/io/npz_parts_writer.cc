@@ -77,6 +77,10 @@ void NpzPartsWriter::Append(const std::string& key, const NpyArray& rows) {
                            "); any previous file is unchanged");
   }
   k.rows += rows.shape[0];
+  // The entry's CRC grows with its rows, so that Commit() reads each temporary once, to copy it.
+  const std::string_view written(reinterpret_cast<const char*>(rows.data.data()), rows.data.size());
+  k.crc = Crc32Extend(k.crc, written);
+  k.bytes += written.size();
 }
 
 void NpzPartsWriter::Set(const std::string& key, NpyArray array) {
@@ -109,12 +113,8 @@ void NpzPartsWriter::Commit() {
     shape.insert(shape.end(), k->row_shape.begin(), k->row_shape.end());
     const std::string header = FormatNpyHeader(DTypeName(k->dtype), false, shape);
     const std::string& part = k->part->temporary_path();
-    uint64_t size = header.size();
-    uint32_t crc = Crc32Extend(0, header);
-    ForEachChunk(part, path_, [&](std::string_view bytes) {
-      crc = Crc32Extend(crc, bytes);
-      size += bytes.size();
-    });
+    const uint64_t size = header.size() + k->bytes;
+    const uint32_t crc = Crc32Combine(Crc32Extend(0, header), k->crc, k->bytes);
     zip.AddStored(entry, size, crc, [&](std::ostream& out) {
       out.write(header.data(), static_cast<std::streamsize>(header.size()));
       ForEachChunk(part, path_, [&](std::string_view bytes) {

@@ -48,6 +48,8 @@ class NpzPartsWriter {
     DType dtype = DType::kFloat64;     // Append: the rows' dtype and their shape after axis 0
     std::vector<int64_t> row_shape;
     int64_t rows = 0;
+    uint32_t crc = 0;                  // of the rows written so far, kept as they come
+    uint64_t bytes = 0;
     std::unique_ptr<AtomicFileWriter> part;  // never committed: its temporary holds the rows
   };
   Key& KeyNamed(const std::string& name);

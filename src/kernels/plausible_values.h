@@ -17,8 +17,7 @@ inline constexpr double kMaxAbsBeta = 10.0;
 
 // values [frames * per_frame] in metres: throws mdvae::Error("<where>: '<name>' has a
 // coordinate of <v> m at frame <f>, beyond 1 km: ...") for the first finite |value| >
-// kMaxCoordinateMetres (frames counted from first_frame: a slice of a longer clip names the
-// clip's frame). Non-finite values are left to the callers' own checks (observations
+// kMaxCoordinateMetres (frames numbered from first_frame). Non-finite values are left to the callers' own checks (observations
 // treat them as missing).
 void CheckCoordinatesWithinReach(const double* values, int64_t frames, int64_t per_frame, const std::string& name,
                                  const std::string& where, int64_t first_frame = 0);

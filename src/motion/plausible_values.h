@@ -9,9 +9,10 @@
 
 namespace mdvae {
 
-// positions [N,...] in metres: CheckCoordinatesWithinReach on its frames.
+// positions [N,...] in metres: CheckCoordinatesWithinReach on its frames (numbered from
+// first_frame: a slice of a longer clip names the clip's frame).
 void CheckCoordinatesWithinReach(const torch::Tensor& positions, const std::string& name,
-                                 const std::string& where);
+                                 const std::string& where, int64_t first_frame = 0);
 
 // betas (any shape): CheckBetasPlausible on its entries.
 void CheckBetasPlausible(const torch::Tensor& betas, const std::string& name, const std::string& where);

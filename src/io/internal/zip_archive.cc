@@ -152,6 +152,10 @@ uint32_t Crc32Extend(uint32_t crc, std::string_view bytes) {
   return static_cast<uint32_t>(crc32_z(crc, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
 }
 
+uint32_t Crc32Combine(uint32_t crc_a, uint32_t crc_b, uint64_t size_b) {
+  return static_cast<uint32_t>(crc32_combine64(crc_a, crc_b, static_cast<z_off64_t>(size_b)));
+}
+
 std::vector<ZipEntry> ReadZipArchive(std::string_view bytes, const std::string& where,
                                      const ZipReadOptions& options) {
   ByteReader r(bytes, where);

@@ -86,6 +86,9 @@ class ZipStreamWriter {
 
 // The CRC-32 of the bytes so far (`crc`, 0 to start) extended by `bytes` (zlib's crc32).
 uint32_t Crc32Extend(uint32_t crc, std::string_view bytes);
+// The CRC-32 of A followed by B from crc(A), crc(B) and B's length (zlib's crc32_combine): a
+// writer that knows its data's CRC before the header that goes ahead of it.
+uint32_t Crc32Combine(uint32_t crc_a, uint32_t crc_b, uint64_t size_b);
 
 // A complete zip archive of `entries` in memory (ZipStreamWriter into a string).
 std::string BuildZipArchive(const std::vector<ZipEntry>& entries, const ZipWriteOptions& options);
