@@ -6,8 +6,9 @@
 #
 #   scripts/evaluate-stream.sh MODEL_DIR NOISY_ROOT OUT_DIR [PROTOCOL] [MDVAE_BINARY]
 #
-# PROTOCOL (default estimator) picks NOISY_ROOT/PROTOCOL/test; $LOOKAHEADS (default "0 3 10")
-# the look-aheads, $STREAM_HOP (default 1) the hop. One BLAS thread, as a live session runs.
+# PROTOCOL (default estimator) picks NOISY_ROOT/PROTOCOL/$SPLIT (SPLIT default test; val tunes);
+# $LOOKAHEADS (default "0 3 10") the look-aheads, $STREAM_HOP (default 1) the hop,
+# $STREAM_CONTEXT (default 0: the model's window) the frames each push denoises. One BLAS thread, as a live session runs.
 # Writes OUT_DIR/<row>/ (the outputs) and OUT_DIR/<row>.eval.txt (evaluate's table) and prints
 # one markdown table: MPJPE, acceleration error and magnitude, the MPJPE of the fastest tenth of
 # windows (by ground-truth joint speed), and the streams' ms per frame.
@@ -17,7 +18,7 @@ noisy=${2:?usage}
 out=${3:?usage}
 protocol=${4:-estimator}
 mdvae=${5:-./build/mdvae}
-test_in="$noisy/$protocol/test"
+test_in="$noisy/$protocol/${SPLIT:-test}"
 [[ -d "$test_in" ]] || { echo "evaluate-stream: $test_in: not found (scripts/make-noisy-corpus.sh writes it)" >&2; exit 1; }
 mkdir -p "$out"
 
@@ -49,6 +50,7 @@ line "ground truth" "$out/offline.eval.txt" "ground truth"
 for l in ${LOOKAHEADS:-0 3 10}; do
   name="stream_L$l"
   ms=$("$mdvae" stream --model "$model" --threads 1 --stream_lookahead "$l" --stream_hop "${STREAM_HOP:-1}" \
+         --stream_context "${STREAM_CONTEXT:-0}" \
          "$test_in" -o "$out/$name" | sed -nE 's/.*: ([0-9.]+) ms per frame.*/\1/p' | tail -1 | xargs printf '%.1f')
   score "$name"
   line "stream, L = $l" "$out/$name.eval.txt" "fused joints" "$ms"

@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,9 @@
 #include "common/heap_pages.h"
 #include "config/inference_options.h"
 #include "export_fit_flags.h"
+#include "io/npz.h"
 #include "npz_inputs.h"
+#include "runtime/result_parts_writer.h"
 #include "runtime/runtime_denoise.h"
 
 // The flags of `mdvae denoise` (apps/mdvae/denoise_command.cc, common_flags.cc), so that a
@@ -51,6 +54,11 @@ DEFINE_int32(regression_workers, 0, "denoise: accepted for mdvae's command lines
 DEFINE_int32(network_threads, 1, "denoise of ONE file: threads each forward pass is split over");
 DEFINE_string(bvh, "", "denoise: also write the motion as BVH on the body's skeleton (a file, or a folder for "
                        "several inputs)");
+DEFINE_double(segment_seconds, 300,
+              "denoise: joint observations longer than this many seconds are read and denoised in segments of "
+              "this length (plus --segment_margin_seconds of context each side), each segment written to the "
+              "output as it is done, so that memory does not grow with the clip (0: every clip whole)");
+DEFINE_double(segment_margin_seconds, 4, "denoise: context denoised on each side of a segment and dropped");
 DEFINE_string(rig, "", "refused here: BVH on a studio's rig needs mdvae (mdvae export-bvh OUT.npz --rig TAKE.bvh)");
 
 namespace mdvae {
@@ -82,7 +90,15 @@ RuntimeDenoiseOptions OptionsFromFlags() {
   if (FLAGS_denoise_stride < 1) throw MakeError("--denoise_stride", "must be >= 1, got ", FLAGS_denoise_stride);
   if (FLAGS_network_threads < 1) throw MakeError("--network_threads", "must be >= 1, got ", FLAGS_network_threads);
   if (FLAGS_regression_workers < 0) throw Error("--regression_workers", "must be >= 0");
+  if (!(FLAGS_segment_seconds >= 0)) throw MakeError("--segment_seconds", "must be >= 0, got ", FLAGS_segment_seconds);
+  if (!(FLAGS_segment_margin_seconds >= 0) ||
+      (FLAGS_segment_seconds > 0 && FLAGS_segment_margin_seconds > FLAGS_segment_seconds)) {
+    throw MakeError("--segment_margin_seconds", "must be in [0, --segment_seconds], got ",
+                    FLAGS_segment_margin_seconds);
+  }
   RuntimeDenoiseOptions o;
+  o.segment_seconds = FLAGS_segment_seconds;
+  o.segment_margin_seconds = FLAGS_segment_margin_seconds;
   o.stride = FLAGS_denoise_stride;
   o.network_threads = FLAGS_network_threads;
   o.export_fit = app::ExportFitOptionsFromFlags();
@@ -92,6 +108,100 @@ RuntimeDenoiseOptions OptionsFromFlags() {
 InferenceOptions InferenceFromFlags(const RuntimeModel& model) {
   return WithInferenceOverrides(InferenceOptionsOf(model.config), FLAGS_decoder_variance_cm2, FLAGS_canonical_sigma_frames,
                                 FLAGS_fusion_observation_sigma_frames, FLAGS_fusion_decoder_sigma_frames);
+}
+
+// One input's denoised result: whole in memory, or (a clip longer than a segment) already in
+// its output's temporaries, with the written motion kept for --bvh.
+struct DenoisedFile {
+  std::string output;
+  int64_t frames = 0;
+  double fps = 0;
+  double runtime_s = 0;
+  BodyJointFitSummary fit;
+  ResultArrays result;                         // whole
+  std::unique_ptr<ResultPartsWriter> streamed;  // in segments
+  int64_t segments = 1;
+  MotionArrays streamed_motion;                // in segments, with --bvh
+
+  const MotionArrays& motion() const { return streamed ? streamed_motion : result.motion; }
+};
+
+// One observation longer than a segment, read a segment at a time and its pieces appended to
+// the output's temporaries as they come; with --bvh their written motion is kept (the one
+// part of the result that grows with the clip, under 1 KB a frame).
+DenoisedFile DenoiseInPieces(const RuntimeModel& model, const BodyArrays& body, const ObservationRows& source,
+                             const std::string& output, bool to_folder, const RuntimeDenoiseOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  DenoisedFile f;
+  f.output = output;
+  f.fps = source.fps();
+  f.segments = RuntimeSegmentCount(source, options);
+  f.streamed = std::make_unique<ResultPartsWriter>(output);
+  // The temporaries go beside the output: an output folder is made now, not after denoising.
+  if (to_folder) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
+  RuntimeDenoiseInPieces(model, body, source, options,
+                         [&](ResultArrays&& piece) {
+                           ReleaseFreeHeap();  // the segment's working set, freed before its piece came
+                           f.streamed->Append(ResultArraysNpz(piece, output), piece.frames);
+                           if (FLAGS_bvh.empty()) return;
+                           MotionArrays& m = f.streamed_motion;
+                           const auto append = [](std::vector<double>& to, const std::vector<double>& from) {
+                             to.insert(to.end(), from.begin(), from.end());
+                           };
+                           append(m.root_orient, piece.motion.root_orient);
+                           append(m.pose_body, piece.motion.pose_body);
+                           append(m.trans, piece.motion.trans);
+                           if (m.betas.empty()) m.betas = piece.motion.betas;
+                         },
+                         &f.fit);
+  f.frames = f.streamed->frames();
+  f.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return f;
+}
+
+// Files [first, first + count): those longer than a segment one by one in pieces (each timed
+// alone), the others in one RuntimeDenoise call (their windows share forward passes), each
+// one's runtime_s its share (by frames) of that call's wall time.
+std::vector<DenoisedFile> DenoiseFiles(const RuntimeModel& model, const BodyArrays& body, const app::NpzInputs& in,
+                                       const std::string& out, size_t first, size_t count,
+                                       const RuntimeDenoiseOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<DenoisedFile> files;
+  std::vector<std::string> names;
+  std::vector<ObservationArrays> observations;
+  double streamed_seconds = 0;
+  for (size_t k = first; k < first + count; ++k) {
+    const std::string& name = in.files[k];
+    // Its keys and sizes first: a clip longer than a segment is then read a segment at a
+    // time, any other whole, from the same source (the denoiser never reads ground truth).
+    const ObservationRows source = ObservationRows::Open(name);
+    if (RuntimeSegmentCount(source, options) > 1) {
+      files.push_back(DenoiseInPieces(model, body, source, in.OutputFor(name, out), in.to_folder, options));
+      streamed_seconds += files.back().runtime_s;
+    } else {
+      names.push_back(name);
+      observations.push_back(source.Frames(0, source.num_frames()));
+    }
+  }
+  if (observations.empty()) return files;
+  std::vector<BodyJointFitSummary> fits;
+  std::vector<ResultArrays> denoised = RuntimeDenoise(model, body, observations, names, options, &fits);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - streamed_seconds;
+  double frames = 0;
+  for (const auto& o : observations) frames += static_cast<double>(o.frames);
+  for (size_t k = 0; k < names.size(); ++k) {
+    DenoisedFile f;
+    f.output = in.OutputFor(names[k], out);
+    f.frames = observations[k].frames;
+    f.fps = observations[k].fps;
+    f.runtime_s = seconds * static_cast<double>(f.frames) / std::max(1.0, frames);
+    f.result = std::move(denoised[k]);
+    f.result.runtime_s = f.runtime_s;
+    f.fit = fits[k];
+    files.push_back(std::move(f));
+  }
+  return files;
 }
 
 int Run(const std::vector<std::string>& args) {
@@ -110,47 +220,36 @@ int Run(const std::vector<std::string>& args) {
   // One file: its small products gain nothing from OpenBLAS's own threads (as mdvae sets it).
   SetBlasThreads(inputs.size() == 1 ? 1 : (FLAGS_threads > 0 ? FLAGS_threads : 1));
   if (inputs.size() > 1) options.network_threads = 1;
-  // Every input is denoised before anything is written, so a bad input leaves no output.
-  std::vector<std::string> outputs;
-  std::vector<ResultArrays> results;
-  std::vector<BodyJointFitSummary> fits;
+  // Every input is denoised before anything is written, so a bad input leaves no output (a
+  // clip longer than a segment is in its output's temporaries until then).
+  std::vector<DenoisedFile> files;
   for (size_t first = 0; first < inputs.size(); first += kFilesPerBatch) {
     const size_t count = std::min(kFilesPerBatch, inputs.size() - first);
-    const auto start = std::chrono::steady_clock::now();
-    const std::vector<std::string> names(inputs.begin() + first, inputs.begin() + first + count);
-    std::vector<ObservationArrays> observations;
-    for (const std::string& in : names) observations.push_back(ReadObservationArrays(in));
-    std::vector<BodyJointFitSummary> batch_fits;
-    std::vector<ResultArrays> denoised = RuntimeDenoise(model, body, observations, names, options, &batch_fits);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    double frames = 0;
-    for (const auto& o : observations) frames += static_cast<double>(o.frames);
-    for (size_t k = 0; k < count; ++k) {
-      // Each file's runtime_s is its share (by frames) of the batch's wall time.
-      denoised[k].runtime_s = seconds * static_cast<double>(observations[k].frames) / std::max(1.0, frames);
-      outputs.push_back(in.OutputFor(names[k], out));
-      results.push_back(std::move(denoised[k]));
-      fits.push_back(batch_fits[k]);
-    }
+    for (DenoisedFile& f : DenoiseFiles(model, body, in, out, first, count, options)) files.push_back(std::move(f));
   }
   // BVH takes are made before anything is written too.
   std::vector<BvhClip> takes;
   if (!FLAGS_bvh.empty()) {
     const BodySkeleton skeleton = body.Skeleton();
-    for (const ResultArrays& r : results) takes.push_back(BodyPoseToBvh(r.motion, r.fps, skeleton));
+    for (const DenoisedFile& f : files) takes.push_back(BodyPoseToBvh(f.motion(), f.fps, skeleton));
   }
   if (to_folder) std::filesystem::create_directories(out);
   if (to_folder && !takes.empty()) std::filesystem::create_directories(FLAGS_bvh);
-  for (size_t k = 0; k < results.size(); ++k) {
-    WriteResultArrays(outputs[k], results[k]);
+  for (size_t k = 0; k < files.size(); ++k) {
+    DenoisedFile& f = files[k];
+    if (f.streamed) {
+      f.streamed->Commit(f.runtime_s);
+    } else {
+      WriteResultArrays(f.output, f.result);
+    }
     if (!takes.empty()) {
       const std::string bvh = in.BvhOutputFor(inputs[k], FLAGS_bvh);
       WriteBvh(bvh, takes[k]);
       std::cout << "denoise: " << inputs[k] << " -> " << bvh << " (BVH on the body's skeleton)\n";
     }
-    if (options.export_fit.enabled) std::cout << fits[k].OneLine() << "\n";
-    std::cout << "denoise: " << inputs[k] << " (" << results[k].frames << " frames, " << results[k].fps << " Hz) -> "
-              << outputs[k] << "\n";
+    if (options.export_fit.enabled) std::cout << f.fit.OneLine() << "\n";
+    std::cout << "denoise: " << inputs[k] << " (" << f.frames << " frames, " << f.fps << " Hz) -> " << f.output
+              << (f.streamed ? " (written in " + std::to_string(f.segments) + " segments)" : "") << "\n";
   }
   return 0;
 }

@@ -77,6 +77,20 @@ void BodyJointFitOptions::Validate(const std::string& where) const {
   }
 }
 
+void BodyJointFitSummary::Add(const BodyJointFitSummary& piece) {
+  const double before = static_cast<double>(frames), n = static_cast<double>(piece.frames);
+  const auto mean = [&](double a, double b) { return before + n > 0 ? (a * before + b * n) / (before + n) : 0.0; };
+  initial_joint_error_m = mean(initial_joint_error_m, piece.initial_joint_error_m);
+  start_joint_error_m = mean(start_joint_error_m, piece.start_joint_error_m);
+  final_joint_error_m = mean(final_joint_error_m, piece.final_joint_error_m);
+  frames += piece.frames;
+  seconds += piece.seconds;
+  per_frame = per_frame || piece.per_frame;
+  frame_iterations += piece.frame_iterations;
+  frame_chord_steps += piece.frame_chord_steps;
+  twist_resplits += piece.twist_resplits;
+}
+
 std::string BodyJointFitSummary::OneLine() const {
   std::ostringstream s;
   s.precision(3);

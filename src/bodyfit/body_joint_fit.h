@@ -98,6 +98,9 @@ struct BodyJointFitSummary {
   ceres::Solver::Summary solver;     // the clip solve, as Ceres reports it
 
   std::string OneLine() const;
+  // Adds the fit of the next piece of the same clip (a long clip in segments): frames, times
+  // and counts summed, the joint errors averaged by frames, `solver` left as it is.
+  void Add(const BodyJointFitSummary& piece);
 };
 
 // targets: [N*kFitJoints*3] world metres (z up); weights: [N*kFitJoints] >= 0, or empty for

@@ -47,24 +47,6 @@ MotionSequence CatMotion(const std::vector<DenoiseResult>& parts, MotionSequence
 
 }  // namespace
 
-std::vector<ClipSegment> PlanClipSegments(int64_t num_frames, int64_t segment_frames, int64_t margin_frames,
-                                          int64_t align) {
-  if (num_frames < 1) throw MakeError("clip segments", "need >= 1 frame, got ", num_frames);
-  if (align < 1) throw MakeError("clip segments", "alignment must be >= 1 frame, got ", align);
-  if (margin_frames < 0) throw MakeError("clip segments", "margin must be >= 0 frames, got ", margin_frames);
-  const int64_t core = segment_frames / align * align;
-  const int64_t margin = (margin_frames + align - 1) / align * align;
-  if (segment_frames <= 0 || num_frames <= segment_frames || core < 1) return {{0, num_frames, 0, num_frames}};
-  std::vector<ClipSegment> out;
-  for (int64_t b = 0; b < num_frames; b += core) {
-    int64_t e = std::min(num_frames, b + core);
-    if (num_frames - e < margin) e = num_frames;  // a short remainder joins this core
-    out.push_back({std::max<int64_t>(0, b - margin), std::min(num_frames, e + margin), b, e});
-    if (e == num_frames) break;
-  }
-  return out;
-}
-
 DenoiseResult SliceDenoiseResult(const DenoiseResult& r, int64_t begin, int64_t end) {
   DenoiseResult out;
   out.joints = Frames(r.joints, begin, end);

@@ -19,23 +19,9 @@
 
 #include "denoise/denoise_result.h"
 #include "denoise/observation.h"
+#include "runtime/segment_plan.h"  // ClipSegment, PlanClipSegments
 
 namespace mdvae {
-
-struct ClipSegment {
-  int64_t begin = 0, end = 0;            // the input frames denoised together
-  int64_t core_begin = 0, core_end = 0;  // those of them kept
-};
-
-// Cores of segment_frames frames (the last takes the rest; one of under `margin_frames` joins
-// the core before it), each widened by margin_frames on both sides within [0, num_frames). Core
-// bounds and margins are multiples of `align` (segment_frames rounded down, margin_frames up),
-// so every segment starts on the whole clip's window grid. One segment when num_frames <=
-// segment_frames or segment_frames <= 0. Throws mdvae::Error("clip segments: ...") for
-// num_frames < 1, align < 1 or margin_frames < 0.
-std::vector<ClipSegment> PlanClipSegments(int64_t num_frames, int64_t segment_frames, int64_t margin_frames,
-                                          int64_t align);
-
 
 // Frames [begin, end) of every per-frame array of a result, copied (so that the rest of the
 // segment's arrays can be freed); fps, runtime, betas and gender kept.

@@ -91,33 +91,9 @@ std::vector<DenoiseResult> DenoiseWholeObservations(const MotionDenoiser& model,
   return results;
 }
 
-// The segments of an observation under the options (one: denoised whole). Cores start on the
-// window grid when the stride is a whole number of input frames (30 Hz: multiples of 15).
+// The segments of an observation under the options (one: denoised whole).
 std::vector<ClipSegment> SegmentsOf(int64_t n, double fps, const DenoiseOptions& options) {
-  if (!(options.segment_seconds > 0) || options.segment_seconds * fps >= static_cast<double>(n)) {
-    return {{0, n, 0, n}};
-  }
-  const double stride_frames = static_cast<double>(options.stride) * fps / kDefaultTargetFps;
-  const int64_t align = std::abs(stride_frames - std::round(stride_frames)) < 1e-9
-                            ? std::max<int64_t>(1, std::llround(stride_frames))
-                            : 1;
-  const auto frames = [&](double seconds) { return static_cast<int64_t>(std::llround(seconds * fps)); };
-  return PlanClipSegments(n, frames(options.segment_seconds), frames(options.segment_margin_seconds), align);
-}
-
-// The export fit's figures over the pieces of one clip (frame-weighted joint errors).
-void AddExportSummary(const BodyJointFitSummary& piece, BodyJointFitSummary* total) {
-  const double before = static_cast<double>(total->frames), n = static_cast<double>(piece.frames);
-  const auto mean = [&](double a, double b) { return before + n > 0 ? (a * before + b * n) / (before + n) : 0.0; };
-  total->initial_joint_error_m = mean(total->initial_joint_error_m, piece.initial_joint_error_m);
-  total->start_joint_error_m = mean(total->start_joint_error_m, piece.start_joint_error_m);
-  total->final_joint_error_m = mean(total->final_joint_error_m, piece.final_joint_error_m);
-  total->frames += piece.frames;
-  total->seconds += piece.seconds;
-  total->per_frame = total->per_frame || piece.per_frame;
-  total->frame_iterations += piece.frame_iterations;
-  total->frame_chord_steps += piece.frame_chord_steps;
-  total->twist_resplits += piece.twist_resplits;
+  return PlanDenoiseSegments(n, fps, options.segment_seconds, options.segment_margin_seconds, options.stride);
 }
 
 }  // namespace
@@ -158,7 +134,7 @@ void DenoiseInPieces(const MotionDenoiser& model, const BodyModel& body, const O
     }();
     BodyJointFitSummary fit;
     ExportDenoiseResult(body, options.export_fit, &core, &fit, &continuation);
-    AddExportSummary(fit, &total.export_fit);
+    total.export_fit.Add(fit);
     total.segments.push_back(std::move(part[0]));
     sink(std::move(core));
   }

@@ -97,7 +97,7 @@ struct DenoiseOptions {
   // (denoise/clip_segments.h), so that a clip of any length runs in the working memory of one
   // segment (5 minutes: ~220 MB in regression mode). 0: every clip whole.
   double segment_seconds = 300.0;
-  double segment_margin_seconds = 4.0;  // > one window (1 s), so that the kept frames see all theirs
+  double segment_margin_seconds = 4.0;  // > what a kept frame reads (~2.2 s: docs/denoising.md "Long clips")
   LatentFitOptions latent_fit;         // kOptimize
   ClipFinetuneOptions finetune_clip;   // kFinetuneClip
   ExportFitOptions export_fit;         // every mode

@@ -1,34 +1,32 @@
 // A denoised clip written piece by piece: a long clip's segments as Denoise hands them over
-// (denoise/denoise.h, DenoiseInPieces), so that the file is written without the whole result
-// in memory. Each piece's per-frame arrays are appended to the file's arrays
-// (io/npz_parts_writer.h); the clip-wide ones (betas, gender, rates) come from the first
-// piece. Commit() writes the archive WriteDenoiseResult writes for the joined result, with
+// (denoise/denoise.h, DenoiseInPieces), each piece's WriteDenoiseResult arrays appended by
+// runtime/result_parts_writer.h, so that the file is written without the whole result in
+// memory. Commit() writes the archive WriteDenoiseResult writes for the joined result, with
 // the same keys, arrays and order, stored instead of deflated (as np.savez writes).
 #pragma once
 
 #include <string>
 
 #include "denoise/denoise_result.h"
-#include "io/npz_parts_writer.h"
+#include "runtime/result_parts_writer.h"
 
 namespace mdvae {
 
 class DenoiseResultWriter {
  public:
-  explicit DenoiseResultWriter(const std::string& path);
+  explicit DenoiseResultWriter(const std::string& path) : path_(path), parts_(path) {}
 
   // Throws mdvae::Error("<path>: ...") for a piece whose arrays do not continue the earlier
   // pieces' (other widths or dtypes), or a failed write.
-  void Append(const DenoiseResult& piece);
-  int64_t frames() const { return frames_; }
+  void Append(const DenoiseResult& piece) { parts_.Append(DenoiseResultNpz(piece, path_), piece.joints.size(0)); }
+  int64_t frames() const { return parts_.frames(); }
   // runtime_s: the clip's wall seconds (key 'runtime_s' when finite). Throws as
   // NpzPartsWriter::Commit does; nothing is at the path before it returns.
-  void Commit(double runtime_s);
+  void Commit(double runtime_s) { parts_.Commit(runtime_s); }
 
  private:
   std::string path_;
-  NpzPartsWriter parts_;
-  int64_t frames_ = 0;
+  ResultPartsWriter parts_;
 };
 
 }  // namespace mdvae

@@ -1,10 +1,8 @@
 // A joint observation read a range of frames at a time: what DenoiseInPieces
 // (denoise/denoise.h) reads a long clip with, so that memory does not grow with its length.
-// From memory it slices a whole Observation; from a file (the .npz schema of
-// denoise/observation.h) it reads the clip-wide keys (fps, betas, protocol) once and the
-// joints and mask rows of each range as they are asked for (io/npz_rows.h: entries stored as
-// np.savez writes them are read from the file by rows; deflated ones, np.savez_compressed,
-// are read whole). Ground-truth keys are not read: the denoiser never reads them.
+// From memory it slices a whole Observation; a file is read by runtime/observation_rows.h (the
+// clip-wide keys once, the joints and mask rows of each range as they are asked for, ground
+// truth never), whose arrays become the Observation's tensors.
 #pragma once
 
 #include <memory>
@@ -14,7 +12,7 @@
 
 namespace mdvae {
 
-class NpzRows;
+class ObservationRows;
 
 class ObservationSource {
  public:
@@ -41,8 +39,8 @@ class ObservationSource {
   std::string where_;
   int64_t frames_ = 0;
   double fps_ = 0;
-  Observation whole_;  // from memory: the observation; from a file: its clip-wide fields
-  std::unique_ptr<NpzRows> joints_, mask_;
+  Observation whole_;                     // from memory
+  std::unique_ptr<ObservationRows> rows_;  // from a file
 };
 
 }  // namespace mdvae

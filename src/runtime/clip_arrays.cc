@@ -25,11 +25,8 @@ std::vector<int64_t> Starts(int64_t n, int64_t frames, int64_t stride) {
   return starts;
 }
 
-}  // namespace
-
-ClipArrays ClipFromObservationArrays(const ObservationArrays& obs, const BodyArrays& body, const std::string& where,
-                                     double canonical_sigma_frames) {
-  const ObservationArrays prepared = PrepareObservationArrays(obs, where);
+// The prepared observation at 30 Hz: joints, mask and the input-rate mask; betas not set.
+ClipArrays ClipFramesAt30Hz(const ObservationArrays& prepared, const std::string& where) {
   ClipArrays clip;
   clip.name = where;
   clip.input_mask = prepared.mask;
@@ -47,16 +44,32 @@ ClipArrays ClipFromObservationArrays(const ObservationArrays& obs, const BodyArr
     clip.mask.resize(blended.size());
     for (size_t i = 0; i < blended.size(); ++i) clip.mask[i] = blended[i] >= 1.0 - 1e-9;
   }
+  if (clip.frames < 2) throw MakeError(where, "clip too short: ", clip.frames, " frame(s) at 30 Hz, need >= 2");
+  return clip;
+}
+
+// The observation's betas, else the shape fitted once from the bone lengths
+// (kernels/shape_from_joints.h).
+std::vector<double> BetasOf(const ObservationArrays& prepared, const ClipArrays& clip, const RestJointBasis& basis) {
+  if (!prepared.betas.empty()) return prepared.betas;
+  std::vector<char> m(clip.mask);
+  return FitBetasToBoneLengthsFrames(basis, clip.joints.data(), reinterpret_cast<const bool*>(m.data()), clip.frames);
+}
+
+}  // namespace
+
+std::vector<double> ClipBetasArrays(const ObservationArrays& obs, const BodyArrays& body, const std::string& where) {
+  const ObservationArrays prepared = PrepareObservationArrays(obs, where);
+  return BetasOf(prepared, ClipFramesAt30Hz(prepared, where), body.Basis(kClipJoints));
+}
+
+ClipArrays ClipFromObservationArrays(const ObservationArrays& obs, const BodyArrays& body, const std::string& where,
+                                     double canonical_sigma_frames) {
+  const ObservationArrays prepared = PrepareObservationArrays(obs, where);
+  ClipArrays clip = ClipFramesAt30Hz(prepared, where);
   const int64_t n = clip.frames;
-  if (n < 2) throw MakeError(where, "clip too short: ", n, " frame(s) at 30 Hz, need >= 2");
   const RestJointBasis basis = body.Basis(kClipJoints);
-  if (!prepared.betas.empty()) {
-    clip.betas = prepared.betas;
-  } else {
-    // Joints alone: the shape fitted once from the bone lengths (kernels/shape_from_joints.h).
-    std::vector<char> m(clip.mask);
-    clip.betas = FitBetasToBoneLengthsFrames(basis, clip.joints.data(), reinterpret_cast<const bool*>(m.data()), n);
-  }
+  clip.betas = BetasOf(prepared, clip, basis);
   // The IK reads the filled joints of every joint observed somewhere in the clip.
   std::vector<char> any(kClipJoints, 0);
   for (int64_t i = 0; i < n * kClipJoints; ++i) any[i % kClipJoints] |= clip.mask[i];

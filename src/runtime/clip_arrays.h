@@ -31,6 +31,11 @@ struct ClipArrays {
 ClipArrays ClipFromObservationArrays(const ObservationArrays& obs, const BodyArrays& body, const std::string& where,
                                      double canonical_sigma_frames);
 
+// The betas ClipFromObservationArrays denoises `obs` with: its own, else fitted to the bone
+// lengths of its prepared frames at 30 Hz (what a long clip's first segment fixes for every
+// segment, runtime/runtime_denoise.h). Throws as ClipFromObservationArrays does.
+std::vector<double> ClipBetasArrays(const ObservationArrays& obs, const BodyArrays& body, const std::string& where);
+
 struct WindowArrays {
   int64_t count = 0, length = 0, betas = 1;    // W windows of L frames, K betas per window
   std::vector<int64_t> starts;                 // [W]

@@ -1,6 +1,7 @@
 #include "runtime/result_arrays.h"
 
 #include <algorithm>
+#include <type_traits>
 
 #include "common/error.h"
 #include "io/npz.h"
@@ -24,7 +25,39 @@ NpyArray Poses(const MotionArrays& m, int64_t n) {
 
 }  // namespace
 
-void WriteResultArrays(const std::string& path, const ResultArrays& r) {
+ResultArrays SliceResultArrays(const ResultArrays& r, int64_t begin, int64_t end) {
+  if (begin < 0 || end < begin || end > r.frames) {
+    throw MakeError("result", "frames [", begin, ", ", end, ") outside its ", r.frames, " frames");
+  }
+  // Per-frame arrays of `width` values a frame; an empty one (a field not set) stays empty.
+  const auto rows = [&](const auto& v, int64_t width) {
+    using V = std::decay_t<decltype(v)>;
+    return v.empty() ? V{} : V(v.begin() + begin * width, v.begin() + end * width);
+  };
+  const auto motion = [&](const MotionArrays& m) {
+    MotionArrays out = m;
+    out.root_orient = rows(m.root_orient, 3);
+    out.pose_body = rows(m.pose_body, 63);
+    out.trans = rows(m.trans, 3);
+    return out;
+  };
+  ResultArrays out;
+  out.frames = end - begin;
+  out.fps = r.fps;
+  out.joints = rows(r.joints, 66);
+  out.decoded_joints = rows(r.decoded_joints, 66);
+  out.noise_variance = rows(r.noise_variance, 22);
+  out.mask = rows(r.mask, 22);
+  out.motion = motion(r.motion);
+  out.decoded_motion = motion(r.decoded_motion);
+  out.motion_joints = rows(r.motion_joints, 66);
+  out.runtime_s = r.runtime_s;
+  return out;
+}
+
+void WriteResultArrays(const std::string& path, const ResultArrays& r) { WriteNpz(path, ResultArraysNpz(r, path)); }
+
+Npz ResultArraysNpz(const ResultArrays& r, const std::string& path) {
   const int64_t n = r.frames;
   // A result without body parameters (a live stream's joints) writes no parameter keys.
   if ((!r.motion.empty() && static_cast<int64_t>(r.motion.root_orient.size()) != 3 * n) ||
@@ -54,7 +87,7 @@ void WriteResultArrays(const std::string& path, const ResultArrays& r) {
   npz.Set("mask", NpyArray::FromBytes(DType::kUInt8, {n, 22}, mask.data()));
   npz.Set("fps", Scalar(r.fps));
   if (std::isfinite(r.runtime_s)) npz.Set("runtime_s", Scalar(r.runtime_s));
-  WriteNpz(path, npz);
+  return npz;
 }
 
 }  // namespace mdvae

@@ -24,10 +24,18 @@ struct ResultArrays {
   double runtime_s = NAN;              // wall seconds (key 'runtime_s' when set)
 };
 
+class Npz;
+
+// Frames [begin, end) of every per-frame array of a result (a segment's core); fps, betas and
+// runtime kept. Throws mdvae::Error("result: ...") for a range outside its frames.
+ResultArrays SliceResultArrays(const ResultArrays& r, int64_t begin, int64_t end);
+
 // WriteDenoiseResult's .npz (docs/denoising.md): poses (N x 156, hands zero) / trans / betas /
 // gender / mocap_framerate of `motion` (none when `motion` is empty), then joints, motion_joints, decoded_joints,
 // decoded_poses / decoded_trans / decoded_betas, noise_variance, mask, fps, runtime_s; keys of
-// fields not set are left out. Atomic (io/npz.h).
+// fields not set are left out. Atomic (io/npz.h). ResultArraysNpz builds it (throws
+// "<where>: result of N frames has ..." for arrays of other lengths).
 void WriteResultArrays(const std::string& path, const ResultArrays& result);
+Npz ResultArraysNpz(const ResultArrays& result, const std::string& where);
 
 }  // namespace mdvae

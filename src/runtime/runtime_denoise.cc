@@ -11,6 +11,7 @@
 #include "runtime/clip_arrays.h"
 #include "runtime/result_assembly.h"
 #include "runtime/result_export.h"
+#include "runtime/segment_plan.h"
 #include "runtime/window_estimates.h"
 
 namespace mdvae {
@@ -113,6 +114,13 @@ void RuntimeDenoiseOptions::Validate(const std::string& where) const {
   if (network_threads < 1) throw MakeError(where, "network threads must be >= 1, got ", network_threads);
   if (inference) inference->Validate(where);
   if (export_fit.enabled) export_fit.Validate(where);
+  if (!(segment_seconds >= 0 && std::isfinite(segment_seconds))) {
+    throw MakeError(where, "segment length must be >= 0 seconds (0: whole clips), got ", segment_seconds);
+  }
+  if (!(segment_margin_seconds >= 0) || (segment_seconds > 0 && segment_margin_seconds > segment_seconds)) {
+    throw MakeError(where, "segment margin must be in [0, ", segment_seconds, "] seconds, got ",
+                    segment_margin_seconds);
+  }
 }
 
 void CheckRuntimeModelMatchesBody(const RuntimeModel& model, const BodyArrays& body, const std::string& where) {
@@ -180,6 +188,56 @@ ResultArrays RuntimeDenoise(const RuntimeModel& model, const BodyArrays& body, c
                                             std::vector<std::string>{where}, options, &fits)[0]);
   if (fit) *fit = fits[0];
   return r;
+}
+
+namespace {
+
+std::vector<ClipSegment> SegmentsOf(const ObservationRows& source, const RuntimeDenoiseOptions& options) {
+  return PlanDenoiseSegments(source.num_frames(), source.fps(), options.segment_seconds,
+                             options.segment_margin_seconds, options.stride);
+}
+
+}  // namespace
+
+void RuntimeDenoiseInPieces(const RuntimeModel& model, const BodyArrays& body, const ObservationRows& source,
+                            const RuntimeDenoiseOptions& options, const std::function<void(ResultArrays&& piece)>& sink,
+                            BodyJointFitSummary* fit) {
+  options.Validate("denoise options");
+  const std::string& where = source.where();
+  const std::vector<ClipSegment> segments = SegmentsOf(source, options);
+  if (segments.size() == 1) {
+    BodyJointFitSummary whole;
+    ResultArrays r = RuntimeDenoise(model, body, source.Frames(0, source.num_frames()), where, options, &whole);
+    if (fit) *fit = whole;
+    sink(std::move(r));
+    return;
+  }
+  CheckRuntimeModelMatchesBody(model, body, where);
+  RuntimeDenoiseOptions segment_options = options;
+  segment_options.export_fit.enabled = false;
+  const RestJointBasis basis = body.Basis(kRuntimeJoints);
+  const BodySkeleton skeleton = body.Skeleton();
+  BodyJointFitSummary total;
+  ExportContinuation continuation;
+  std::vector<double> betas;
+  for (const ClipSegment& s : segments) {
+    ResultArrays core = [&] {
+      ObservationArrays segment = source.Frames(s.begin, s.end);
+      if (betas.empty()) betas = ClipBetasArrays(segment, body, where);
+      segment.betas = betas;
+      const ResultArrays r = RuntimeDenoise(model, body, segment, where, segment_options);
+      return SliceResultArrays(r, s.core_begin - s.begin, s.core_end - s.begin);
+    }();
+    BodyJointFitSummary piece;
+    ExportResultArrays(basis, skeleton, options.export_fit, &core, &piece, &continuation);
+    total.Add(piece);
+    sink(std::move(core));
+  }
+  if (fit) *fit = total;
+}
+
+int64_t RuntimeSegmentCount(const ObservationRows& source, const RuntimeDenoiseOptions& options) {
+  return static_cast<int64_t>(SegmentsOf(source, options).size());
 }
 
 }  // namespace mdvae

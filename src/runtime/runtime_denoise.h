@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "runtime/body_arrays.h"
 #include "runtime/export_fit_options.h"
 #include "runtime/observation_arrays.h"
+#include "runtime/observation_rows.h"
 #include "runtime/result_arrays.h"
 #include "runtime/runtime_model.h"
 
@@ -33,6 +35,10 @@ struct RuntimeDenoiseOptions {
   int64_t batch_size = 64;
   int network_threads = 1;
   ExportFitOptions export_fit;
+  // Observations longer than this are denoised in segments with segment_margin_seconds of
+  // context each side (RuntimeDenoiseInPieces; DenoiseOptions has why). 0: every clip whole.
+  double segment_seconds = 300.0;
+  double segment_margin_seconds = 4.0;  // > what a kept frame reads (~2.2 s: docs/denoising.md "Long clips")
 
   // DenoiseOptions::Validate's checks and messages.
   void Validate(const std::string& where) const;
@@ -49,6 +55,18 @@ std::vector<ResultArrays> RuntimeDenoise(const RuntimeModel& model, const BodyAr
 ResultArrays RuntimeDenoise(const RuntimeModel& model, const BodyArrays& body, const ObservationArrays& observation,
                             const std::string& where, const RuntimeDenoiseOptions& options,
                             BodyJointFitSummary* fit = nullptr);
+
+// DenoiseInPieces (denoise/denoise.h) on arrays: an observation longer than
+// options.segment_seconds read a segment at a time, each denoised, its core kept and exported
+// (continuing the pieces before it, runtime/result_export.h) and handed to `sink` before the
+// next is read; one piece, the whole clip, when it is not longer. The shape is the
+// observation's own betas, or fitted once to the first segment's frames and kept for every
+// segment. `fit` (may be null) gets the export fits' summary over the pieces.
+void RuntimeDenoiseInPieces(const RuntimeModel& model, const BodyArrays& body, const ObservationRows& source,
+                            const RuntimeDenoiseOptions& options, const std::function<void(ResultArrays&& piece)>& sink,
+                            BodyJointFitSummary* fit = nullptr);
+// How many segments RuntimeDenoiseInPieces splits the observation into (1: whole).
+int64_t RuntimeSegmentCount(const ObservationRows& source, const RuntimeDenoiseOptions& options);
 
 // CheckModelMatchesBody's checks: "<where>: model state_dim D does not match ..." and
 // "<where>: body model has J joints, the denoiser needs >= 22".

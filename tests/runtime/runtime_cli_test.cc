@@ -39,6 +39,33 @@ TEST(RuntimeCli, DenoisesTheShippedSampleAsMdvaeDoes) {
   }
 }
 
+// A clip longer than --segment_seconds is read, denoised and written a segment at a time by
+// both programs: the same file, and the same BVH from the pieces' motion.
+TEST(RuntimeCli, DenoisesALongClipInSegmentsAsMdvaeDoes) {
+  const std::string dir = TempDir();
+  const std::string segments = " --segment_seconds 2 --segment_margin_seconds 1 ";
+  const CliResult lean = RunShell(Runtime() + kSample + segments + " -o '" + dir + "/lean.npz' --bvh '" + dir +
+                                  "/lean.bvh'");
+  ASSERT_EQ(lean.exit_code, 0) << lean.err;
+  EXPECT_NE(lean.out.find("(185 frames, 30 Hz) -> " + dir + "/lean.npz (written in 3 segments)"), std::string::npos)
+      << lean.out;
+  const CliResult full = RunShell("\"$MDVAE\" denoise --model data/models/default " + kSample + segments + " -o '" +
+                                  dir + "/full.npz' --bvh '" + dir + "/full.bvh'");
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  EXPECT_NE(full.out.find("(written in 3 segments)"), std::string::npos) << full.out;
+  const Npz a = ReadNpz(dir + "/full.npz"), b = ReadNpz(dir + "/lean.npz");
+  ASSERT_EQ(a.Keys(), b.Keys());
+  for (const std::string& key : a.Keys()) {
+    if (key == "runtime_s" || a.Get(key).dtype == DType::kUnicode) continue;
+    EXPECT_LT(MaxAbsDiff(a.Tensor(key), b.Tensor(key)), 5e-5) << key;  // fitted rotations: see runtime_equivalence_test
+  }
+  EXPECT_EQ(b.Get("joints").shape[0], 185);
+  const BvhClip x = ReadBvh(dir + "/full.bvh"), y = ReadBvh(dir + "/lean.bvh");
+  ASSERT_EQ(y.frames.rows(), 185);
+  EXPECT_LT((x.frames - y.frames).cwiseAbs().maxCoeff(), 1e-2);  // degrees and centimetres
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos);
+}
+
 TEST(RuntimeCli, WritesTheBodyBvhAsMdvaeDoes) {
   const std::string dir = TempDir();
   const CliResult lean = RunShell(Runtime() + kSample + " -o '" + dir + "/lean.npz' --bvh '" + dir + "/lean.bvh'");

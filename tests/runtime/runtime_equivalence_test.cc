@@ -15,6 +15,7 @@
 
 #include "denoise/denoise.h"
 #include "denoise/denoiser_checkpoint.h"
+#include "denoise/observation_source.h"
 #include "io_torch/npy_tensor.h"
 #include "runtime/runtime_denoise.h"
 #include "smpl/body_model.h"
@@ -173,6 +174,57 @@ TEST(RuntimeEquivalence, OtherRatesAndAClipShorterThanAWindowMatch) {
         RuntimeDenoise(m.runtime_model, m.runtime_body, arrays, path, RuntimeOptions(std::nullopt));
     ExpectSameResult(want, got, path + " at " + std::to_string(c.fps) + " Hz, " + std::to_string(c.frames) + " frames");
   }
+}
+
+// A long clip in segments (here the 185-frame sample in cores of 2 s: [0, 60), [60, 120),
+// [120, 185)), read from its file a segment at a time: each piece equals the LibTorch path's
+// piece, the shape fitted to the first segment in both.
+TEST(RuntimeEquivalence, ALongClipInSegmentsMatchesTheLibTorchPathsPieces) {
+  const Models& m = SharedModels();
+  const std::string path = Samples()[1];
+  DenoiseOptions torch_options = TorchOptions(std::nullopt);
+  RuntimeDenoiseOptions runtime_options = RuntimeOptions(std::nullopt);
+  torch_options.segment_seconds = runtime_options.segment_seconds = 2.0;
+  torch_options.segment_margin_seconds = runtime_options.segment_margin_seconds = 1.0;
+  std::vector<DenoiseResult> want;
+  DenoiseInPieces(m.torch_model, m.torch_body, ObservationSource::Open(path), torch_options,
+                  [&](DenoiseResult&& piece) { want.push_back(std::move(piece)); });
+  const ObservationRows source = ObservationRows::Open(path);
+  EXPECT_EQ(RuntimeSegmentCount(source, runtime_options), 3);
+  std::vector<ResultArrays> got;
+  RuntimeDenoiseInPieces(m.runtime_model, m.runtime_body, source, runtime_options,
+                         [&](ResultArrays&& piece) { got.push_back(std::move(piece)); });
+  ASSERT_EQ(want.size(), 3u);
+  ASSERT_EQ(got.size(), 3u);
+  for (size_t k = 0; k < got.size(); ++k) ExpectSameResult(want[k], got[k], path + " piece " + std::to_string(k));
+  EXPECT_EQ(got[0].frames + got[1].frames + got[2].frames, 185);
+}
+
+// With the shape given, the segments' fused joints are the whole clip's (every stage after the
+// shape is local in time, denoise/clip_segments.h), here from memory. The margin must cover a
+// window and the temporal fusion's reach (~2.2 s at the shipped widths; at 1.5 s the seams'
+// frames differ by 3.5e-5 m).
+TEST(RuntimeEquivalence, SegmentsWithTheShapeGivenJoinToTheWholeClipsJoints) {
+  const Models& m = SharedModels();
+  const std::string path = Samples()[0];
+  ObservationArrays obs = ReadObservationArrays(path);
+  obs.betas.assign(10, 0.0);
+  RuntimeDenoiseOptions options = RuntimeOptions(std::nullopt);
+  const ResultArrays whole = RuntimeDenoise(m.runtime_model, m.runtime_body, obs, path, options);
+  options.segment_seconds = 3.0;
+  options.segment_margin_seconds = 2.5;
+  std::vector<double> joined;
+  int64_t pieces = 0;
+  RuntimeDenoiseInPieces(m.runtime_model, m.runtime_body, ObservationRows(obs, path), options,
+                         [&](ResultArrays&& piece) {
+                           joined.insert(joined.end(), piece.joints.begin(), piece.joints.end());
+                           ++pieces;
+                         });
+  EXPECT_EQ(pieces, 2);  // cores [0, 90), [90, 185)
+  ASSERT_EQ(joined.size(), whole.joints.size());
+  double worst = 0;
+  for (size_t i = 0; i < joined.size(); ++i) worst = std::max(worst, std::abs(joined[i] - whole.joints[i]));
+  EXPECT_LT(worst, 1e-5);
 }
 
 TEST(RuntimeEquivalence, TheWrittenFilesHoldTheSameKeysAndValues) {

@@ -6,6 +6,7 @@
 #include "denoise/observation.h"
 #include "io_torch/npy_tensor.h"
 #include "runtime/observation_arrays.h"
+#include "runtime/observation_rows.h"
 #include "test_support.h"
 
 namespace mdvae {
@@ -68,6 +69,43 @@ TEST(RuntimeObservation, PreparationMatchesWithGapsAndAJointNeverSeen) {
   for (int64_t i = 0; i < 9 * 22; ++i) EXPECT_EQ(want.mask.reshape({-1})[i].item<bool>(), got.mask[i] != 0) << i;
   arrays.mask.assign(arrays.mask.size(), 0);
   EXPECT_EQ(ErrorOf([&] { PrepareObservationArrays(arrays, "clip"); }), "clip: no observed joint in 9 frames");
+}
+
+// A file read by ranges of frames gives the rows of the whole file's arrays; a coordinate
+// beyond reach is named by its frame in the whole clip, as ReadObservationArrays names it.
+TEST(RuntimeObservation, RowsOfAFileAreTheWholeFilesRows) {
+  torch::manual_seed(5);
+  Npz npz;
+  npz.Set("joints", torch::randn({50, 22, 3}, torch::kFloat64));
+  npz.Set("mask", (torch::rand({50, 22}) > 0.2).to(torch::kBool));
+  npz.Set("fps", torch::tensor(60.0, torch::kFloat64));
+  npz.Set("betas", torch::full({4}, 0.5, torch::kFloat64));
+  npz.Set("protocol", NpyArray::FromString("estimator"));
+  const std::string path = testing::TempDir() + "/rows.npz";
+  WriteNpz(path, npz, /*compress=*/false);
+  const ObservationArrays whole = ReadObservationArrays(path);
+  const ObservationRows file = ObservationRows::Open(path);
+  const ObservationRows memory(whole, "in memory");
+  EXPECT_EQ(file.num_frames(), 50);
+  EXPECT_EQ(file.fps(), 60.0);
+  EXPECT_EQ(file.protocol(), "estimator");
+  EXPECT_EQ(file.betas(), whole.betas);
+  for (const ObservationRows* source : {&file, &memory}) {
+    const ObservationArrays part = source->Frames(10, 23);
+    EXPECT_EQ(part.frames, 13);
+    EXPECT_EQ(part.joints, std::vector<double>(whole.joints.begin() + 10 * 66, whole.joints.begin() + 23 * 66));
+    EXPECT_EQ(part.mask, std::vector<char>(whole.mask.begin() + 10 * 22, whole.mask.begin() + 23 * 22));
+    EXPECT_EQ(part.fps, 60.0);
+    EXPECT_EQ(part.betas, whole.betas);
+  }
+  EXPECT_EQ(ErrorOf([&] { memory.Frames(40, 51); }), "in memory: frames [40, 51) outside its 50 frames");
+  torch::Tensor far = npz.Tensor("joints");
+  far[40][3][1] = 5000.0;
+  npz.Set("joints", far);
+  WriteNpz(path, npz, /*compress=*/false);
+  const ObservationRows late = ObservationRows::Open(path);
+  EXPECT_NO_THROW(late.Frames(0, 40));
+  EXPECT_EQ(ErrorOf([&] { late.Frames(30, 50); }), ErrorOf([&] { ReadObservationArrays(path); }));
 }
 
 }  // namespace

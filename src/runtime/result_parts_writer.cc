@@ -1,15 +1,14 @@
-#include "denoise/denoise_result_writer.h"
+#include "runtime/result_parts_writer.h"
 
 #include <cmath>
 #include <set>
 
 #include "io/npz.h"
-#include "io_torch/npy_tensor.h"
 
 namespace mdvae {
 namespace {
 
-// The keys of DenoiseResultNpz that hold the clip, not its frames.
+// The keys of a result .npz that hold the clip, not its frames.
 bool ClipWide(const std::string& key) {
   static const std::set<std::string> keys = {"betas", "gender", "mocap_framerate", "decoded_betas", "fps",
                                              "runtime_s"};
@@ -18,21 +17,20 @@ bool ClipWide(const std::string& key) {
 
 }  // namespace
 
-DenoiseResultWriter::DenoiseResultWriter(const std::string& path) : path_(path), parts_(path) {}
+ResultPartsWriter::ResultPartsWriter(const std::string& path) : parts_(path) {}
 
-void DenoiseResultWriter::Append(const DenoiseResult& piece) {
-  const Npz npz = DenoiseResultNpz(piece, path_);
-  for (const std::string& key : npz.Keys()) {
+void ResultPartsWriter::Append(const Npz& piece, int64_t frames) {
+  for (const std::string& key : piece.Keys()) {
     if (!ClipWide(key)) {
-      parts_.Append(key, npz.Get(key));
+      parts_.Append(key, piece.Get(key));
     } else if (frames_ == 0 && key != "runtime_s") {
-      parts_.Set(key, npz.Get(key));
+      parts_.Set(key, piece.Get(key));
     }
   }
-  frames_ += piece.joints.size(0);
+  frames_ += frames;
 }
 
-void DenoiseResultWriter::Commit(double runtime_s) {
+void ResultPartsWriter::Commit(double runtime_s) {
   if (std::isfinite(runtime_s)) parts_.Set("runtime_s", NpyArray::FromDoubles({}, {runtime_s}));
   parts_.Commit();
 }
