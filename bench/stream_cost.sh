@@ -6,7 +6,8 @@
 #
 #   bash bench/stream_cost.sh [RUNS] [SAMPLE.npz] [MODEL_DIR]     (after scripts/build.sh)
 #
-# Configurations: $CONFIGS, pairs L:HOP (default "0:1 3:1 10:1 3:2 3:4").
+# Configurations: $CONFIGS, pairs L:HOP (default "0:1 3:1 10:1 3:2 3:4"); $STREAM_FLAGS, further
+# `mdvae stream` flags for every run (e.g. "--stream_half_precision --stream_context 21").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-5}
@@ -22,7 +23,7 @@ for cfg in ${CONFIGS:-0:1 3:1 10:1 3:2 3:4}; do
   IFS=: read -r lookahead hop <<< "$cfg"
   for ((i = 0; i < runs; ++i)); do
     # "stream: ... hop H: X ms per frame (slowest push Y ms) -> OUT"
-    "$build/mdvae" stream --model "$model" --threads 1 --stream_lookahead "$lookahead" --stream_hop "$hop" \
+    "$build/mdvae" stream --model "$model" --threads 1 --stream_lookahead "$lookahead" --stream_hop "$hop" ${STREAM_FLAGS:-} \
         "$sample" -o "$out/s.npz" | sed -E 's/.*: ([0-9.]+) ms per frame \(slowest push ([0-9.]+) ms\).*/\1 \2/'
   done > "$out/runs"
   sort -n "$out/runs" | awk -v l="$lookahead" -v h="$hop" '{ v[NR] = $1; if ($2 > s) s = $2 }

@@ -33,6 +33,9 @@ DEFINE_int32(stream_lookahead, 3, "stream: frames of look-ahead L (frame t leave
 DEFINE_int32(stream_hop, 1, "stream: frames denoised per segment (cost per frame ~ 1/hop, latency + hop - 1)");
 DEFINE_int32(stream_context, 0, "stream: frames at 30 Hz each segment spans (0: the model's window)");
 DEFINE_double(stream_fps, 30.0, "stream: the frame rate of the lines on stdin");
+DEFINE_bool(stream_half_precision, true,
+            "stream: the networks' per-step products on half-precision weights (a third less per frame; "
+            "false: float32, as offline)");
 DEFINE_bool(stream_local_linear, false,
             "stream: the fusion fits a line, not a constant, to the residuals near each frame");
 
@@ -49,6 +52,7 @@ StreamingDenoiserOptions OptionsFromFlags(const RuntimeModel& model, double fps)
   o.context = FLAGS_stream_context;
   o.fps = fps;
   o.local_linear_fusion = FLAGS_stream_local_linear;
+  o.half_precision_weights = FLAGS_stream_half_precision;
   o.inference = WithInferenceOverrides(InferenceOptionsOf(model.config), FLAGS_decoder_variance_cm2,
                                        FLAGS_canonical_sigma_frames, FLAGS_fusion_observation_sigma_frames,
                                        FLAGS_fusion_decoder_sigma_frames);

@@ -65,6 +65,10 @@ void InferenceLinear::ApplyOutputs(const float* x, int64_t rows, int64_t ldx, fl
   const float one = 1.0f;
   const float* w = weight_.data() + begin * in_;
   const int in = static_cast<int>(in_), out = static_cast<int>(width), inc = 1;
+  if (rows == 1 && !half_.empty()) {
+    HalfGemvAccumulate(half_.data() + begin * in_, width, in_, x, y);
+    return;
+  }
   if (rows == 1) {
     // One row: the matrix-vector routine (sgemm packs the whole weight on every call).
     sgemv_("T", &in, &out, &one, w, &in, x, &inc, &one, y, &inc);
@@ -72,6 +76,10 @@ void InferenceLinear::ApplyOutputs(const float* x, int64_t rows, int64_t ldx, fl
   }
   const int n = static_cast<int>(rows), lx = static_cast<int>(ldx), ly = static_cast<int>(ldy);
   sgemm_("T", "N", &out, &n, &in, &one, w, &in, x, &lx, &one, y, &ly);
+}
+
+void InferenceLinear::UseHalfPrecisionForOneRow() {
+  half_ = HalfFromFloats(weight_.data(), static_cast<int64_t>(weight_.size()));
 }
 
 InferenceGroupNormRelu::InferenceGroupNormRelu(const WeightArray& weight, const WeightArray& bias,
@@ -119,6 +127,12 @@ InferenceLinear InferenceMlp::FirstLayerPart(int64_t first, int64_t width, bool 
   return InferenceLinear(first_weight_, with_bias ? first_bias_ : WeightArray(), first, width);
 }
 
+void InferenceMlp::UseHalfPrecisionForOneRow() {
+  hidden1_.UseHalfPrecisionForOneRow();
+  hidden2_.UseHalfPrecisionForOneRow();
+  output_.UseHalfPrecisionForOneRow();
+}
+
 void InferenceMlp::Forward(const float* x, int64_t rows, float* y, float* first, float* second,
                            const WorkShare& share) const {
   const auto [begin, end] = HiddenRange(share);
@@ -153,6 +167,11 @@ InferenceLstm::InferenceLstm(const WeightArray& weight_ih, const WeightArray& we
                                       : !bias_ih.empty()                    ? bias_ih
                                                                             : bias_hh);
   recurrent_ = InferenceLinear(weight_hh, WeightArray());
+}
+
+void InferenceLstm::UseHalfPrecisionForOneRow() {
+  input_.UseHalfPrecisionForOneRow();
+  recurrent_.UseHalfPrecisionForOneRow();
 }
 
 void InferenceLstm::InputGates(const float* x, int64_t rows, int64_t ldx, float* gates, const WorkShare& share) const {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/thread_team.h"
+#include "nn/half_gemv.h"
 #include "nn/weight_array.h"
 
 namespace mdvae {
@@ -54,6 +55,11 @@ class InferenceLinear {
   void ApplyOutputs(const float* x, int64_t rows, int64_t ldx, float* y, int64_t ldy, bool accumulate,
                     int64_t begin, int64_t end) const;
 
+  // One-row products (a clip's recurrent steps) from then on read a half-precision copy of the
+  // weights (nn/half_gemv.h: half the bytes to stream, each weight rounded by up to 2^-11
+  // relative); products of many rows keep the float32 weights.
+  void UseHalfPrecisionForOneRow();
+
   int64_t in() const { return in_; }
   int64_t out() const { return out_; }
 
@@ -61,6 +67,7 @@ class InferenceLinear {
   int64_t in_ = 0, out_ = 0;
   std::vector<float> weight_;  // [out, in] row-major
   std::vector<float> bias_;    // [out] or empty
+  std::vector<uint16_t> half_;  // weight_ in binary16, when UseHalfPrecisionForOneRow was called
 };
 
 // GroupNorm(groups) with its affine weight and bias, then ReLU, in place on [rows, channels].
@@ -98,6 +105,8 @@ class InferenceMlp {
   // Columns [first, first + width) of the first layer (with its bias when with_bias), for an
   // input that is a concatenation (prior/mlp.h FirstLayerPart).
   InferenceLinear FirstLayerPart(int64_t first, int64_t width, bool with_bias) const;
+  // InferenceLinear::UseHalfPrecisionForOneRow for each of its layers.
+  void UseHalfPrecisionForOneRow();
 
   int64_t in() const { return hidden1_.in(); }
   int64_t hidden() const { return hidden1_.out(); }
@@ -127,6 +136,9 @@ class InferenceLstm {
   // own units; returns after the share's barrier. h may alias h_prev only on one thread.
   void Step(const float* h_prev, const float* c_prev, float* gates, int64_t batch, float* h, float* c,
             const WorkShare& share = {}, const float* x_t = nullptr, int64_t ldx = 0) const;
+
+  // InferenceLinear::UseHalfPrecisionForOneRow for both products: a batch of one clip's steps.
+  void UseHalfPrecisionForOneRow();
 
   int64_t in() const { return input_.in(); }
   int64_t hidden() const { return hidden_; }

@@ -128,6 +128,16 @@ RegressionNetwork::RegressionNetwork(const NamedWeights& t, const RegressionNetw
   }
 }
 
+void RegressionNetwork::UseHalfPrecisionForOneRow() {
+  for (InferenceLstm* l : {&initial_lstm_, &data_lstm_, &latent_lstm_, &decoder_lstm_}) l->UseHalfPrecisionForOneRow();
+  for (InferenceMlp* m : {&initial_head_, &encoder_initial_, &posterior_, &decoder_initial_, &decoder_output_, &noise_head_}) {
+    m->UseHalfPrecisionForOneRow();
+  }
+  posterior_latent_part_.UseHalfPrecisionForOneRow();
+  posterior_data_part_.UseHalfPrecisionForOneRow();
+  if (reads_residual_) posterior_residual_part_.UseHalfPrecisionForOneRow();
+}
+
 // Every buffer of one Forward, time-major (row t * B + b), allocated before the team starts.
 struct RegressionNetwork::Buffers {
   int64_t B, L, T;

@@ -59,6 +59,12 @@ class RegressionNetwork {
   RegressionOutputs Forward(const float* states, const float* y, const float* mask, int64_t batch, int64_t length,
                             int threads = 1) const;
 
+  // Every layer's one-row products on half-precision weights from then on
+  // (InferenceLinear::UseHalfPrecisionForOneRow): what a forward pass of one window (batch 1,
+  // a streamed frame) spends its time on, since each of its ~120 recurrent steps reads a whole
+  // weight matrix. Batches of more windows are unchanged.
+  void UseHalfPrecisionForOneRow();
+
   const RegressionNetworkConfig& config() const { return config_; }
 
  private:

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "common/error.h"
 #include "kernels/resample_grid.h"
 #include "kernels/shape_from_joints.h"
+#include "nn/half_gemv.h"
 #include "runtime/observation_arrays.h"
 #include "runtime/runtime_denoise.h"
 
@@ -51,6 +53,12 @@ StreamingDenoiser::StreamingDenoiser(const RuntimeModel& model, const BodyArrays
     }
     betas_ = options_.betas;
     shape_frozen_ = true;
+  }
+  if (options_.half_precision_weights && HalfGemvIsVectorised()) {
+    half_model_ = model_;
+    auto network = std::make_shared<RegressionNetwork>(*model_.network);
+    network->UseHalfPrecisionForOneRow();
+    half_model_.network = std::move(network);
   }
 }
 
@@ -154,7 +162,7 @@ std::vector<StreamedFrame> StreamingDenoiser::Emit(int64_t last) {
     run.inference = inference;
     run.network_threads = options_.network_threads;
     run.export_fit.enabled = false;
-    ResultArrays r = RuntimeDenoise(model_, body_, segment, "stream", run);
+    ResultArrays r = RuntimeDenoise(Model(), body_, segment, "stream", run);
     joints = std::move(r.joints);
     decoded = std::move(r.decoded_joints);
     variance = std::move(r.noise_variance);

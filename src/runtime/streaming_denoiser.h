@@ -49,6 +49,12 @@ struct StreamingDenoiserOptions {
   // of a segment has only past neighbours). Off: measured worse on the validation split at
   // L = 0 and 3 (docs/denoising.md, "Streaming"), the line's noise outweighing the lag it removes.
   bool local_linear_fusion = false;
+  // The networks' one-row products (each push runs one window, ~120 recurrent steps) on
+  // half-precision weights (RegressionNetwork::UseHalfPrecisionForOneRow, nn/half_gemv.h): a
+  // third less per push, the frames moved by hundredths of a millimetre (docs/denoising.md
+  // "Streaming"). Where the CPU has no vector half-precision kernel (HalfGemvIsVectorised)
+  // the float32 weights run instead, since the portable loop would be slower.
+  bool half_precision_weights = true;
   int network_threads = 1;
 
   // Throws "<where>: ..." for values out of range.
@@ -86,7 +92,12 @@ class StreamingDenoiser {
   std::vector<StreamedFrame> Emit(int64_t last);
   void UpdateShape();
 
+  // The model whose network each push runs: the caller's, or its copy on half-precision
+  // weights (options.half_precision_weights).
+  const RuntimeModel& Model() const { return half_model_.network ? half_model_ : model_; }
+
   const RuntimeModel& model_;
+  RuntimeModel half_model_;
   const BodyArrays& body_;
   StreamingDenoiserOptions options_;
   RestJointBasis basis_;  // the body's first 22 joints, for the shape fit

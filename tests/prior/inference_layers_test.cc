@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <iostream>
+
 #include "common/error.h"
+#include "nn/half_gemv.h"
 #include "prior/inference_weights.h"
 #include "prior/mlp.h"
 
@@ -47,6 +51,64 @@ TEST(InferenceLinear, ColumnSlicesOutputRangesAndAccumulationMatchTorch) {
     auto want = torch::full({rows, 12}, 2.0f);
     want.narrow(1, 5, 4).add_(torch::linear(x, w.narrow(1, 3, 4), b).narrow(1, 5, 4));
     EXPECT_LT((FromBuffer(y, {rows, 12}) - want).abs().max().item<double>(), 1e-5) << rows;
+  }
+}
+
+TEST(HalfGemv, ConvertsAsIeeeBinary16RoundsToNearestEven) {
+  const std::vector<float> v = {1.0f, -2.0f, 65504.0f, 65520.0f, 1e-8f, std::ldexp(1.0f, -24), std::ldexp(1.0f, -25),
+                                1.0f + std::ldexp(1.0f, -11), 1.0f + 3 * std::ldexp(1.0f, -11), 0.1f, INFINITY};
+  const std::vector<uint16_t> want = {0x3c00, 0xc000, 0x7bff, 0x7c00, 0x0000, 0x0001, 0x0000,
+                                      0x3c00, 0x3c02, 0x2e66, 0x7c00};
+  EXPECT_EQ(HalfFromFloats(v.data(), static_cast<int64_t>(v.size())), want);
+  // Every finite half converts to float and back to itself.
+  for (uint32_t h = 0; h < 0x10000; ++h) {
+    if ((h & 0x7c00) == 0x7c00) continue;  // inf, NaN
+    const float f = HalfToFloat(static_cast<uint16_t>(h));
+    ASSERT_EQ(HalfFromFloats(&f, 1)[0], h) << h;
+  }
+  EXPECT_EQ(HalfToFloat(0x3555), 0.333251953125f);
+}
+
+TEST(HalfGemv, AccumulatesTheProductOfTheHalfWeights) {
+  torch::manual_seed(7);
+  // 7 rows (4 + a remainder of 3) of 37 inputs (two 16-lane blocks + a tail of 5).
+  const std::vector<float> w = ToBuffer(torch::randn({7, 37})), x = ToBuffer(torch::randn({37}));
+  const std::vector<uint16_t> h = HalfFromFloats(w.data(), 7 * 37);
+  std::vector<float> y(7, 1.5f);
+  HalfGemvAccumulate(h.data(), 7, 37, x.data(), y.data());
+  std::cout << "[ half     ] kernel: " << HalfGemvKernelName() << "\n";
+  for (int r = 0; r < 7; ++r) {
+    double want = 1.5, scale = 0;
+    for (int i = 0; i < 37; ++i) {
+      want += static_cast<double>(HalfToFloat(h[r * 37 + i])) * x[i];
+      scale += std::abs(w[r * 37 + i] * x[i]);
+    }
+    EXPECT_NEAR(y[r], want, 1e-6 * scale + 1e-6) << r;
+  }
+}
+
+TEST(InferenceLinear, HalfPrecisionServesOneRowWithinItsRounding) {
+  torch::manual_seed(8);
+  const auto w = torch::randn({40, 24}), b = torch::randn({40});
+  InferenceLinear full(WeightArrayOf(w), WeightArrayOf(b));
+  InferenceLinear half = full;
+  half.UseHalfPrecisionForOneRow();
+  for (int64_t rows : {1, 3}) {
+    const std::vector<float> x = ToBuffer(torch::randn({rows, 24}));
+    std::vector<float> a(static_cast<size_t>(rows * 40)), c(a.size());
+    full.Apply(x.data(), rows, a.data());
+    half.Apply(x.data(), rows, c.data());
+    double worst = 0, bound = 0;
+    for (size_t i = 0; i < a.size(); ++i) worst = std::max<double>(worst, std::abs(a[i] - c[i]));
+    // Each weight off by at most 2^-11 of itself: |sum w x| moves by at most 2^-11 sum |w x|.
+    const auto wx = torch::matmul(torch::from_blob(const_cast<float*>(x.data()), {rows, 24}).abs(), w.abs().t());
+    bound = wx.max().item<double>() * std::ldexp(1.0, -11);
+    if (rows == 1) {
+      EXPECT_GT(worst, 0.0);
+      EXPECT_LT(worst, bound);
+    } else {
+      EXPECT_EQ(worst, 0.0);  // many rows keep the float32 product
+    }
   }
 }
 

@@ -12,6 +12,7 @@
 #include "common/blas_threads.h"
 #include "common/error.h"
 #include "io/npz.h"
+#include "nn/half_gemv.h"
 #include "runtime/observation_arrays.h"
 #include "runtime/runtime_denoise.h"
 #include "runtime/streaming_denoiser.h"
@@ -78,6 +79,7 @@ TEST(StreamingDenoiser, ASegmentHoldingTheWholeClipIsTheOfflineResult) {
   o.lookahead = 30;  // the first frame leaves when the 31st arrives: one segment, the whole clip
   o.context = 31;
   o.betas = {0.5, -0.3};  // given, so both runs read the same shape
+  o.half_precision_weights = false;  // the offline run's float32 weights
   ObservationArrays with_betas = clip;
   with_betas.betas = o.betas;
   const ResultArrays want_b = RuntimeDenoise(S().model, S().body, with_betas, "clip", offline);
@@ -166,6 +168,37 @@ TEST(StreamingDenoiser, BeatsTheNoisyInputAndSurvivesDroppedFramesAndMissingJoin
   EXPECT_LT(streamed, 0.75 * input);
   // The dropped frames are filled from their neighbours, not left at the origin.
   EXPECT_LT(Mpjpe(std::vector<double>(out), 80, 85), input);
+}
+
+// Half-precision weights move the streamed joints by a small fraction of their error, and the
+// caller's model is left on float32 weights.
+TEST(StreamingDenoiser, HalfPrecisionWeightsChangeTheFramesLittle) {
+  const ObservationArrays obs = FirstFrames(S().sample, 90);
+  StreamingDenoiserOptions o;
+  o.lookahead = 3;
+  o.half_precision_weights = false;
+  StreamingDenoiser full(S().model, S().body, o);
+  o.half_precision_weights = true;
+  StreamingDenoiser half(S().model, S().body, o);
+  if (!HalfGemvIsVectorised()) GTEST_SKIP() << "no vector half-precision kernel here: float32 runs";
+  const std::vector<StreamedFrame> a = StreamAll(&full, obs), b = StreamAll(&half, obs);
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0;
+  std::vector<double> ja, jb;
+  for (size_t k = 0; k < a.size(); ++k) {
+    ja.insert(ja.end(), a[k].joints.begin(), a[k].joints.end());
+    jb.insert(jb.end(), b[k].joints.begin(), b[k].joints.end());
+    for (size_t i = 0; i < a[k].joints.size(); ++i) worst = std::max(worst, std::abs(a[k].joints[i] - b[k].joints[i]));
+  }
+  std::cout << "[ stream   ] half-precision weights: largest change " << 1e3 * worst << " mm, MPJPE "
+            << Mpjpe(ja, 0, 90) << " -> " << Mpjpe(jb, 0, 90) << " mm\n";
+  EXPECT_GT(worst, 0.0);     // the half copy is what ran
+  EXPECT_LT(worst, 2e-3);    // metres
+  EXPECT_LT(std::abs(Mpjpe(ja, 0, 90) - Mpjpe(jb, 0, 90)), 0.2);
+  o.half_precision_weights = false;
+  StreamingDenoiser again(S().model, S().body, o);
+  const std::vector<StreamedFrame> c = StreamAll(&again, obs);
+  EXPECT_EQ(c[40].joints, StreamAll(&full, obs)[40].joints);  // the shared model is unchanged
 }
 
 TEST(StreamingDenoiser, RefusesSettingsThatCannotWork) {
