@@ -13,9 +13,9 @@
 # epoch 90), epochs past the 100-epoch schedule at its final learning rate, and that rate halved
 # once more from epoch 153 (base 5e-4 instead of the config's 1e-3: 6.25e-5 past the schedule),
 # docs/prior.md; a resumed run needs the same ones to stay the same run). A new machine needs only this repository and ../shared: the
-# corpus is rebuilt, and the run restarts from data/models/prior-run/ (the committed copy of
-# the run's checkpoint, metrics.csv and config.json) when RUN_DIR is absent and that copy was
-# trained with the same config name.
+# corpus is rebuilt, and the run restarts from the committed copy of its checkpoint,
+# metrics.csv and config.json (data/models/prior-run/ for cpu-residual, data/models/prior-wide/
+# for wide-residual: the folder whose config.json has the config's name) when RUN_DIR is absent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 minutes=${1:-120}
@@ -25,10 +25,16 @@ mdvae=${MDVAE_BINARY:-./build/mdvae}
 config=${MDVAE_TRAIN_CONFIG:-configs/cpu-residual.json}
 config_name() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["name"])' "$1"; }
 [[ -f "$corpus/manifest.csv" ]] || bash scripts/build-corpus.sh "$(dirname "$corpus")" "$mdvae"
-if [[ ! -f "$run/checkpoint.npz" && -f data/models/prior-run/checkpoint.npz &&
-      "$(config_name data/models/prior-run/config.json)" == "$(config_name "$config")" ]]; then
+# The committed copy of this config's run (data/models/*/ holding checkpoint.npz and a
+# config.json of the same name), when RUN_DIR has none.
+committed=""
+for d in data/models/*/; do
+  [[ -f "$d/checkpoint.npz" && -f "$d/config.json" ]] || continue
+  [[ "$(config_name "$d/config.json")" == "$(config_name "$config")" ]] && committed=${d%/}
+done
+if [[ ! -f "$run/checkpoint.npz" && -n "$committed" ]]; then
   mkdir -p "$run"
-  cp data/models/prior-run/{checkpoint.npz,metrics.csv,config.json} "$run/"
+  cp "$committed"/{checkpoint.npz,metrics.csv,config.json} "$run/"
 fi
 mkdir -p "$run"
 "$mdvae" train --config "$config" --data "$corpus" --out "$run" --resume \

@@ -31,7 +31,7 @@
 
 DEFINE_int32(stream_lookahead, 3, "stream: frames of look-ahead L (frame t leaves once frame t+L has arrived)");
 DEFINE_int32(stream_hop, 1, "stream: frames denoised per segment (cost per frame ~ 1/hop, latency + hop - 1)");
-DEFINE_int32(stream_context, 0, "stream: frames at 30 Hz each segment spans (0: the model's window)");
+DEFINE_int32(stream_context, 21, "stream: frames at 30 Hz each segment spans (0: the model's window)");
 DEFINE_double(stream_fps, 30.0, "stream: the frame rate of the lines on stdin");
 DEFINE_bool(stream_half_precision, true,
             "stream: the networks' per-step products on half-precision weights (a third less per frame; "

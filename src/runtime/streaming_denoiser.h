@@ -1,6 +1,6 @@
 // Live denoising: push one observed frame, get the denoised frame L frames later (L = the
 // look-ahead). Each denoised frame comes from regression mode run on the last few frames only
-// (a segment of `context` frames at 30 Hz ending at the newest frame, one window of the model),
+// (a segment of `context` frames at 30 Hz ending at the newest frame, in the model's windows),
 // with the offline pipeline's own stages (RuntimeDenoise: preparation and gap filling, IK,
 // canonical frame, the networks, Eq. 11 and the temporal fusion); a frame's estimate therefore
 // sees L frames of the future where the offline run sees the whole clip, and L trades latency
@@ -37,8 +37,12 @@ struct StreamingDenoiserOptions {
   // the per-frame cost falls as 1/hop, the latency of the earliest of them grows by hop - 1.
   int64_t hop = 1;
   // Frames of each segment at 30 Hz; 0: the model's window (T + 1). Must hold the look-ahead
-  // and the hop: (lookahead + hop) input frames at most.
-  int64_t context = 0;
+  // and the hop: (lookahead + hop) input frames at most. 21 (two thirds of the shipped
+  // model's window) was the most accurate of 11, 16, 21 and 31 on the validation split with
+  // both noise protocols at L = 3, and costs two thirds of a whole window (docs/denoising.md
+  // "Streaming"): the frames a push returns sit at the end of its segment, where the anti-causal
+  // encoder has seen only the look-ahead, so a longer past adds cost and little else.
+  int64_t context = 21;
   double fps = 30.0;  // the capture's rate; segments are resampled to 30 Hz and back
   // The performer's betas; empty: fitted to the bone lengths of the frames seen so far, then
   // frozen once shape_frames frames have been seen (the shape does not change within a take).

@@ -214,6 +214,8 @@ TEST(StreamingDenoiser, RefusesSettingsThatCannotWork) {
   StreamingDenoiserOptions o;
   o.lookahead = 30;
   o.hop = 2;
+  refuse(o, "look-ahead 30 + hop 2 frames must fit the segment of 21 input frames (context 21 at 30 Hz)");
+  o.context = 0;  // the model's window
   refuse(o, "look-ahead 30 + hop 2 frames must fit the segment of 31 input frames");
   o = {};
   o.lookahead = -1;
@@ -229,7 +231,7 @@ TEST(StreamingDenoiser, RefusesSettingsThatCannotWork) {
   o.fps = 120;
   o.lookahead = 30;
   StreamingDenoiser s(S().model, S().body, o);
-  EXPECT_EQ(s.segment_frames(), 121);
+  EXPECT_EQ(s.segment_frames(), 81);  // 21 frames at 30 Hz: (21 - 1) * 4 + 1
 }
 
 }  // namespace
