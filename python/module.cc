@@ -47,4 +47,5 @@ PYBIND11_MODULE(mdvae, m) {
   mdvae::python::BindDenoiser(m);
   mdvae::python::BindBodyModel(m);
   mdvae::python::BindMetrics(m);
+  mdvae::python::BindStreamingDenoiser(m);
 }
