@@ -3,10 +3,15 @@
 #include <cmath>
 #include <cstring>
 
+#include "common/error.h"
+
 #if defined(__x86_64__) || defined(__i386__)
+#if defined(__GNUC__) && !defined(__clang__)
 // GCC 12's own AVX-512 conversion intrinsics start from _mm512_undefined_ps and warn about it
 // (a known false positive of its headers), once per call site.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+#include <cpuid.h>
 #include <immintrin.h>
 #define MDVAE_HALF_X86 1
 #endif
@@ -107,19 +112,24 @@ struct Choice {
   const char* name;
 };
 
-Choice Choose() {
+// The kernels this CPU runs, fastest first.
+std::vector<Choice> Available() {
+  std::vector<Choice> out;
 #ifdef MDVAE_HALF_X86
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return {Avx512Gemv, "avx512f"};
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("f16c")) {
-    return {Avx2Gemv, "avx2"};
-  }
+  if (__builtin_cpu_supports("avx512f")) out.push_back({Avx512Gemv, "avx512f"});
+  // F16C by CPUID leaf 1 (ECX bit 29): clang's __builtin_cpu_supports does not know it. The
+  // AVX2 check also covers the OS saving the AVX state, which F16C needs too.
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  const bool f16c = __get_cpuid(1, &eax, &ebx, &ecx, &edx) && (ecx & (1u << 29)) != 0;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && f16c) out.push_back({Avx2Gemv, "avx2"});
 #endif
-  return {PortableGemv, "portable"};
+  out.push_back({PortableGemv, "portable"});
+  return out;
 }
 
 const Choice& Chosen() {
-  static const Choice chosen = Choose();
+  static const Choice chosen = Available().front();
   return chosen;
 }
 
@@ -157,5 +167,22 @@ void HalfGemvAccumulate(const uint16_t* w, int64_t rows, int64_t in, const float
 const char* HalfGemvKernelName() { return Chosen().name; }
 
 bool HalfGemvIsVectorised() { return Chosen().kernel != PortableGemv; }
+
+std::vector<std::string> HalfGemvKernelsHere() {
+  std::vector<std::string> names;
+  for (const Choice& c : Available()) names.push_back(c.name);
+  return names;
+}
+
+void HalfGemvAccumulateOn(const std::string& kernel, const uint16_t* w, int64_t rows, int64_t in, const float* x,
+                          float* y) {
+  for (const Choice& c : Available()) {
+    if (kernel == c.name) {
+      if (rows > 0 && in > 0) c.kernel(w, rows, in, x, y);
+      return;
+    }
+  }
+  throw Error("half gemv", "no kernel '" + kernel + "' on this CPU");
+}
 
 }  // namespace mdvae

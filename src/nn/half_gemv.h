@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace mdvae {
@@ -27,5 +28,12 @@ void HalfGemvAccumulate(const uint16_t* w, int64_t rows, int64_t in, const float
 // half precision for speed ask HalfGemvIsVectorised first.
 const char* HalfGemvKernelName();
 bool HalfGemvIsVectorised();
+
+// The kernels this CPU can run ("avx512f", "avx2", "portable": the chosen one first), and
+// HalfGemvAccumulate on a given one of them, so that a test can hold each to the others.
+// Throws mdvae::Error("half gemv: ...") for a kernel this CPU cannot run.
+std::vector<std::string> HalfGemvKernelsHere();
+void HalfGemvAccumulateOn(const std::string& kernel, const uint16_t* w, int64_t rows, int64_t in, const float* x,
+                          float* y);
 
 }  // namespace mdvae

@@ -9,6 +9,7 @@
 #include "nn/half_gemv.h"
 #include "prior/inference_weights.h"
 #include "prior/mlp.h"
+#include "test_support.h"
 
 namespace mdvae {
 namespace {
@@ -74,17 +75,31 @@ TEST(HalfGemv, AccumulatesTheProductOfTheHalfWeights) {
   // 7 rows (4 + a remainder of 3) of 37 inputs (two 16-lane blocks + a tail of 5).
   const std::vector<float> w = ToBuffer(torch::randn({7, 37})), x = ToBuffer(torch::randn({37}));
   const std::vector<uint16_t> h = HalfFromFloats(w.data(), 7 * 37);
-  std::vector<float> y(7, 1.5f);
-  HalfGemvAccumulate(h.data(), 7, 37, x.data(), y.data());
-  std::cout << "[ half     ] kernel: " << HalfGemvKernelName() << "\n";
-  for (int r = 0; r < 7; ++r) {
-    double want = 1.5, scale = 0;
-    for (int i = 0; i < 37; ++i) {
-      want += static_cast<double>(HalfToFloat(h[r * 37 + i])) * x[i];
-      scale += std::abs(w[r * 37 + i] * x[i]);
+  std::vector<std::string> kernels = HalfGemvKernelsHere();
+  EXPECT_EQ(kernels.front(), HalfGemvKernelName());
+  EXPECT_EQ(kernels.back(), "portable");
+  std::cout << "[ half     ] kernels here: " << ::testing::PrintToString(kernels) << "\n";
+  kernels.push_back("");  // the chosen one, through HalfGemvAccumulate
+  for (const std::string& kernel : kernels) {
+    SCOPED_TRACE(kernel);
+    std::vector<float> y(7, 1.5f);
+    if (kernel.empty()) {
+      HalfGemvAccumulate(h.data(), 7, 37, x.data(), y.data());
+    } else {
+      HalfGemvAccumulateOn(kernel, h.data(), 7, 37, x.data(), y.data());
     }
-    EXPECT_NEAR(y[r], want, 1e-6 * scale + 1e-6) << r;
+    for (int r = 0; r < 7; ++r) {
+      double want = 1.5, scale = 0;
+      for (int i = 0; i < 37; ++i) {
+        want += static_cast<double>(HalfToFloat(h[r * 37 + i])) * x[i];
+        scale += std::abs(w[r * 37 + i] * x[i]);
+      }
+      EXPECT_NEAR(y[r], want, 1e-6 * scale + 1e-6) << r;
+    }
   }
+  std::vector<float> y(7);
+  EXPECT_EQ(mdvae::testing::ErrorOf([&] { HalfGemvAccumulateOn("sse1", h.data(), 7, 37, x.data(), y.data()); }),
+            "half gemv: no kernel 'sse1' on this CPU");
 }
 
 TEST(InferenceLinear, HalfPrecisionServesOneRowWithinItsRounding) {
