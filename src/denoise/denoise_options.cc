@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "runtime/segment_plan.h"
 
 namespace mdvae {
 
@@ -76,13 +77,7 @@ void DenoiseOptions::Validate(const std::string& where) const {
   if (batch_size < 1) throw MakeError(where, "batch size must be >= 1, got ", batch_size);
   if (workers < 1) throw MakeError(where, "workers must be >= 1, got ", workers);
   if (network_threads < 1) throw MakeError(where, "network threads must be >= 1, got ", network_threads);
-  if (!(segment_seconds >= 0 && std::isfinite(segment_seconds))) {
-    throw MakeError(where, "segment length must be >= 0 seconds (0: whole clips), got ", segment_seconds);
-  }
-  if (!(segment_margin_seconds >= 0) || (segment_seconds > 0 && segment_margin_seconds > segment_seconds)) {
-    throw MakeError(where, "segment margin must be in [0, ", segment_seconds, "] seconds, got ",
-                    segment_margin_seconds);
-  }
+  CheckSegmentSettings(segment_seconds, segment_margin_seconds, where);
   if (inference) inference->Validate(where);
   if (mode == DenoiseMode::kOptimize) latent_fit.Validate(where);
   if (mode == DenoiseMode::kFinetuneClip) finetune_clip.Validate(where);

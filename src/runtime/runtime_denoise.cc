@@ -114,13 +114,7 @@ void RuntimeDenoiseOptions::Validate(const std::string& where) const {
   if (network_threads < 1) throw MakeError(where, "network threads must be >= 1, got ", network_threads);
   if (inference) inference->Validate(where);
   if (export_fit.enabled) export_fit.Validate(where);
-  if (!(segment_seconds >= 0 && std::isfinite(segment_seconds))) {
-    throw MakeError(where, "segment length must be >= 0 seconds (0: whole clips), got ", segment_seconds);
-  }
-  if (!(segment_margin_seconds >= 0) || (segment_seconds > 0 && segment_margin_seconds > segment_seconds)) {
-    throw MakeError(where, "segment margin must be in [0, ", segment_seconds, "] seconds, got ",
-                    segment_margin_seconds);
-  }
+  CheckSegmentSettings(segment_seconds, segment_margin_seconds, where);
 }
 
 void CheckRuntimeModelMatchesBody(const RuntimeModel& model, const BodyArrays& body, const std::string& where) {

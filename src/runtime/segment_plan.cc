@@ -41,4 +41,14 @@ std::vector<ClipSegment> PlanDenoiseSegments(int64_t n, double fps, double segme
   return PlanClipSegments(n, frames(segment_seconds), frames(segment_margin_seconds), align);
 }
 
+void CheckSegmentSettings(double segment_seconds, double segment_margin_seconds, const std::string& where) {
+  if (!(segment_seconds >= 0 && std::isfinite(segment_seconds))) {
+    throw MakeError(where, "segment length must be >= 0 seconds (0: whole clips), got ", segment_seconds);
+  }
+  if (!(segment_margin_seconds >= 0) || (segment_seconds > 0 && segment_margin_seconds > segment_seconds)) {
+    throw MakeError(where, "segment margin must be in [0, ", segment_seconds, "] seconds, got ",
+                    segment_margin_seconds);
+  }
+}
+
 }  // namespace mdvae

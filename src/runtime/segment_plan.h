@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace mdvae {
@@ -29,5 +30,10 @@ std::vector<ClipSegment> PlanClipSegments(int64_t num_frames, int64_t segment_fr
 // when segment_seconds is 0 or the clip is no longer.
 std::vector<ClipSegment> PlanDenoiseSegments(int64_t num_frames, double fps, double segment_seconds,
                                              double segment_margin_seconds, int64_t stride);
+
+// Throws "<where>: segment length must be >= 0 seconds (0: whole clips), got S" and "<where>:
+// segment margin must be in [0, S] seconds, got M" (DenoiseOptions' and RuntimeDenoiseOptions'
+// Validate).
+void CheckSegmentSettings(double segment_seconds, double segment_margin_seconds, const std::string& where);
 
 }  // namespace mdvae
