@@ -8,7 +8,9 @@
 // What needs LibTorch is refused with a line that says which command does it: the optimize
 // and finetune-clip modes, models of SMPL-parameter observations, and BVH on a studio's rig
 // (`--rig`; `mdvae export-bvh OUT.npz --rig TAKE.bvh -o OUT.bvh` converts the result). `--bvh`
-// on the body's own skeleton is written here (bodyfit/body_bvh.h).
+// on the body's own skeleton is written here (bodyfit/body_bvh.h). A clip longer than
+// --segment_seconds is read, denoised and written a segment at a time, as mdvae does
+// (runtime/runtime_denoise.h RuntimeDenoiseInPieces), so memory does not grow with it.
 //
 // usage: mdvae-denoise --model MODEL_DIR IN.npz... -o OUT [--flags of mdvae denoise]
 #include <gflags/gflags.h>
@@ -129,7 +131,7 @@ struct DenoisedFile {
 // One observation longer than a segment, read a segment at a time and its pieces appended to
 // the output's temporaries as they come; with --bvh their written motion is kept (the one
 // part of the result that grows with the clip, under 1 KB a frame).
-DenoisedFile DenoiseInPieces(const RuntimeModel& model, const BodyArrays& body, const ObservationRows& source,
+DenoisedFile DenoiseFileInPieces(const RuntimeModel& model, const BodyArrays& body, const ObservationRows& source,
                              const std::string& output, bool to_folder, const RuntimeDenoiseOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   DenoisedFile f;
@@ -176,7 +178,7 @@ std::vector<DenoisedFile> DenoiseFiles(const RuntimeModel& model, const BodyArra
     // time, any other whole, from the same source (the denoiser never reads ground truth).
     const ObservationRows source = ObservationRows::Open(name);
     if (RuntimeSegmentCount(source, options) > 1) {
-      files.push_back(DenoiseInPieces(model, body, source, in.OutputFor(name, out), in.to_folder, options));
+      files.push_back(DenoiseFileInPieces(model, body, source, in.OutputFor(name, out), in.to_folder, options));
       streamed_seconds += files.back().runtime_s;
     } else {
       names.push_back(name);
