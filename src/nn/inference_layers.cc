@@ -61,14 +61,14 @@ void InferenceLinear::ApplyOutputs(const float* x, int64_t rows, int64_t ldx, fl
     if (!accumulate) row.setZero();
     if (!bias_.empty()) row += Eigen::Map<const Eigen::ArrayXf>(bias_.data() + begin, width);
   }
-  // Row-major [out, in] is column-major [in, out]: y^T = W x^T is op(A) = A^T.
-  const float one = 1.0f;
-  const float* w = weight_.data() + begin * in_;
-  const int in = static_cast<int>(in_), out = static_cast<int>(width), inc = 1;
   if (rows == 1 && !half_.empty()) {
     HalfGemvAccumulate(half_.data() + begin * in_, width, in_, x, y);
     return;
   }
+  // Row-major [out, in] is column-major [in, out]: y^T = W x^T is op(A) = A^T.
+  const float one = 1.0f;
+  const float* w = weight_.data() + begin * in_;
+  const int in = static_cast<int>(in_), out = static_cast<int>(width), inc = 1;
   if (rows == 1) {
     // One row: the matrix-vector routine (sgemm packs the whole weight on every call).
     sgemv_("T", &in, &out, &one, w, &in, x, &inc, &one, y, &inc);
