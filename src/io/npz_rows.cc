@@ -66,6 +66,10 @@ NpzRows::NpzRows(const std::string& path, const std::string& key)
         }
         data_offset_ = found->data_offset + header.data_offset;
         by_rows_ = true;
+        entry_ = entry;
+        recorded_crc_ = found->crc;
+        crc_ = Crc32Extend(0, data.substr(0, header.data_offset));
+        if (rows == 0 && crc_ != recorded_crc_) throw CrcMismatchError(path_, entry_, recorded_crc_, crc_);
       }
     }
   }
@@ -96,6 +100,12 @@ NpyArray NpzRows::Read(int64_t begin, int64_t end) const {
   if (!in || static_cast<size_t>(in.gcount()) != data.size()) {
     throw MakeError(where_, "cannot read rows [", begin, ", ", end, ") (",
                     errno != 0 ? std::strerror(errno) : "the file is shorter than it was", ")");
+  }
+  if (begin <= crc_rows_ && crc_rows_ < end) {
+    // Only the rows beyond those already counted: segments overlap by their margins.
+    crc_ = Crc32Extend(crc_, std::string_view(data).substr(static_cast<size_t>(crc_rows_ - begin) * row_bytes_));
+    crc_rows_ = end;
+    if (crc_rows_ == rows() && crc_ != recorded_crc_) throw CrcMismatchError(path_, entry_, recorded_crc_, crc_);
   }
   return ParseRows(descr_, shape, data, where_);
 }

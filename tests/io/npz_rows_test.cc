@@ -1,6 +1,6 @@
 // NpzRows: ranges of rows read from a stored entry equal the same rows of the whole array
-// (and a deflated entry's, sliced), and a lying header, a missing key, a 0-d array and a file
-// shortened after opening are refused by name.
+// (and a deflated entry's, sliced), and a lying header, a missing key, a 0-d array, a file
+// shortened after opening and a damaged byte (by the CRC-32, at the last row) are refused by name.
 #include "io/npz_rows.h"
 
 #include <gtest/gtest.h>
@@ -80,6 +80,33 @@ TEST(NpzRows, LyingHeadersMissingKeysAndShortenedFilesAreRefusedByName) {
   std::filesystem::resize_file(good, 200);  // another program rewrote it meanwhile
   EXPECT_EQ(testing::ErrorOf([&] { rows.Read(0, 100); }),
             good + ": key 'joints': cannot read rows [0, 100) (the file is shorter than it was)");
+}
+
+// One flipped bit in the last row: a value off by one unit in the last place, which no value
+// check sees; the read that completes the rows from row 0 on refuses it in ReadNpz's words.
+TEST(NpzRows, ADamagedEntryIsRefusedByTheReadThatReachesItsLastRowAsReadNpzRefusesIt) {
+  const std::string path = testing::TempDir() + "/damaged.npz";
+  const NpyArray joints = RampRows({100, 3});
+  Npz npz;
+  npz.Set("joints", joints);
+  WriteNpz(path, npz, /*compress=*/false);
+  {
+    const NpzRows intact(path, "joints");
+    EXPECT_NO_THROW(intact.Read(0, 40));
+    EXPECT_NO_THROW(intact.Read(30, 80));
+    EXPECT_NO_THROW(intact.Read(70, 100));
+  }
+  ASSERT_TRUE(testing::DamageLastElement(path, joints));
+  const std::string whole = testing::ErrorOf([&] { ReadNpz(path); });
+  EXPECT_NE(whole.find(path + ": entry 'joints.npy' fails its CRC-32 check (recorded "), std::string::npos) << whole;
+
+  const NpzRows rows(path, "joints");
+  const double last = rows.Read(99, 100).ToDoubles("last")[2];  // out of order: no check yet
+  EXPECT_NE(last, joints.ToDoubles("joints")[299]);
+  EXPECT_NEAR(last, joints.ToDoubles("joints")[299], 1e-12);
+  EXPECT_NO_THROW(rows.Read(0, 40));
+  EXPECT_NO_THROW(rows.Read(30, 80));
+  EXPECT_EQ(testing::ErrorOf([&] { rows.Read(70, 100); }), whole);
 }
 
 }  // namespace

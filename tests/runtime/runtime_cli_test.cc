@@ -9,6 +9,7 @@
 
 #include "apps/cli_runner.h"
 #include "bvh/bvh_reader.h"
+#include "io/io_test_helpers.h"
 #include "io_torch/npy_tensor.h"
 #include "test_support.h"
 
@@ -64,6 +65,23 @@ TEST(RuntimeCli, DenoisesALongClipInSegmentsAsMdvaeDoes) {
   ASSERT_EQ(y.frames.rows(), 185);
   EXPECT_LT((x.frames - y.frames).cwiseAbs().maxCoeff(), 1e-2);  // degrees and centimetres
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos);
+}
+
+// A long clip read a segment at a time whose file is damaged in its last frame (one bit, by
+// the CRC-32 alone) is refused by both programs at the last segment, and nothing is written.
+TEST(RuntimeCli, ADamagedLongClipIsRefusedAtItsLastSegmentAndNothingIsWritten) {
+  const std::string dir = TempDir();
+  const std::string damaged = dir + "/damaged.npz";
+  const Npz sample = ReadNpz(kSample);
+  WriteNpz(damaged, sample, /*compress=*/false);
+  ASSERT_TRUE(DamageLastElement(damaged, sample.Get("joints")));
+  const std::string segments = " --segment_seconds 2 --segment_margin_seconds 1 ";
+  for (const std::string& program : {Runtime(), std::string("\"$MDVAE\" denoise --model data/models/default ")}) {
+    ExpectOneErrorLine(RunShell(program + "'" + damaged + "'" + segments + " -o '" + dir + "/out.npz' --bvh '" + dir +
+                                "/out.bvh'"),
+                       {damaged, "entry 'joints.npy' fails its CRC-32 check"});
+  }
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string(), "damaged.npz");
 }
 
 TEST(RuntimeCli, WritesTheBodyBvhAsMdvaeDoes) {

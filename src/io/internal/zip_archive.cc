@@ -156,6 +156,12 @@ uint32_t Crc32Combine(uint32_t crc_a, uint32_t crc_b, uint64_t size_b) {
   return static_cast<uint32_t>(crc32_combine64(crc_a, crc_b, static_cast<z_off64_t>(size_b)));
 }
 
+Error CrcMismatchError(const std::string& where, const std::string& name, uint32_t recorded, uint32_t computed) {
+  char msg[96];
+  std::snprintf(msg, sizeof msg, " fails its CRC-32 check (recorded %08x, computed %08x)", recorded, computed);
+  return Error(where, "entry '" + name + "'" + msg);
+}
+
 std::vector<ZipEntry> ReadZipArchive(std::string_view bytes, const std::string& where,
                                      const ZipReadOptions& options) {
   ByteReader r(bytes, where);
@@ -257,6 +263,7 @@ std::vector<ZipEntry> ReadZipArchive(std::string_view bytes, const std::string& 
     ZipEntry& out = entries[k];
     out.name = rec.name;
     out.method = static_cast<int>(rec.method);
+    out.crc = rec.crc;
     out.data_offset = records[k].data_at;
     out.stored_size = rec.compressed;
     if (options.wanted && !options.wanted(rec.name)) {
@@ -271,11 +278,7 @@ std::vector<ZipEntry> ReadZipArchive(std::string_view bytes, const std::string& 
                                  : Inflate(bytes.data() + data_at, rec.compressed, rec.uncompressed, where, rec.name);
     }
     const uint32_t crc = Crc32(out.bytes());
-    if (crc != rec.crc) {
-      char msg[96];
-      std::snprintf(msg, sizeof msg, " fails its CRC-32 check (recorded %08x, computed %08x)", rec.crc, crc);
-      throw Error(where, "entry '" + rec.name + "'" + msg);
-    }
+    if (crc != rec.crc) throw CrcMismatchError(where, rec.name, rec.crc, crc);
   };
   const int threads = static_cast<int>(std::min<size_t>(std::max(1, options.threads), records.size()));
   const auto run = [&](int member) {

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/error.h"
+
 namespace mdvae {
 
 struct ZipEntry {
@@ -24,6 +26,7 @@ struct ZipEntry {
   int method = 0;
   uint64_t data_offset = 0;
   uint64_t stored_size = 0;
+  uint32_t crc = 0;           // the CRC-32 the directory records for the uncompressed bytes
   // The entry's uncompressed bytes, wherever they are.
   std::string_view bytes() const { return in_place.data() != nullptr ? in_place : std::string_view(data); }
 };
@@ -89,6 +92,9 @@ uint32_t Crc32Extend(uint32_t crc, std::string_view bytes);
 // The CRC-32 of A followed by B from crc(A), crc(B) and B's length (zlib's crc32_combine): a
 // writer that knows its data's CRC before the header that goes ahead of it.
 uint32_t Crc32Combine(uint32_t crc_a, uint32_t crc_b, uint64_t size_b);
+// mdvae::Error("<where>: entry '<name>' fails its CRC-32 check (recorded ..., computed ...)"),
+// the one wording of a damaged entry whether it was read whole or by rows (io/npz_rows.h).
+Error CrcMismatchError(const std::string& where, const std::string& name, uint32_t recorded, uint32_t computed);
 
 // A complete zip archive of `entries` in memory (ZipStreamWriter into a string).
 std::string BuildZipArchive(const std::vector<ZipEntry>& entries, const ZipWriteOptions& options);
