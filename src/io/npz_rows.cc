@@ -27,6 +27,12 @@ NpyArray ParseRows(const std::string& descr, const std::vector<int64_t>& shape, 
   return ParseNpy(FormatNpyHeader(descr, false, shape) + data, where);
 }
 
+// The check of an entry once all its rows are counted (at open for one of 0 rows, else at the
+// read that reaches the last row).
+void CheckEntryCrc(const std::string& path, const std::string& entry, uint32_t recorded, uint32_t computed) {
+  if (computed != recorded) throw CrcMismatchError(path, entry, recorded, computed);
+}
+
 }  // namespace
 
 NpzRows::NpzRows(const std::string& path, const std::string& key)
@@ -69,7 +75,7 @@ NpzRows::NpzRows(const std::string& path, const std::string& key)
         entry_ = entry;
         recorded_crc_ = found->crc;
         crc_ = Crc32Extend(0, data.substr(0, header.data_offset));
-        if (rows == 0 && crc_ != recorded_crc_) throw CrcMismatchError(path_, entry_, recorded_crc_, crc_);
+        if (rows == 0) CheckEntryCrc(path_, entry_, recorded_crc_, crc_);
       }
     }
   }
@@ -105,7 +111,7 @@ NpyArray NpzRows::Read(int64_t begin, int64_t end) const {
     // Only the rows beyond those already counted: segments overlap by their margins.
     crc_ = Crc32Extend(crc_, std::string_view(data).substr(static_cast<size_t>(crc_rows_ - begin) * row_bytes_));
     crc_rows_ = end;
-    if (crc_rows_ == rows() && crc_ != recorded_crc_) throw CrcMismatchError(path_, entry_, recorded_crc_, crc_);
+    if (crc_rows_ == rows()) CheckEntryCrc(path_, entry_, recorded_crc_, crc_);
   }
   return ParseRows(descr_, shape, data, where_);
 }
