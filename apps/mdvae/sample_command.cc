@@ -7,7 +7,7 @@
 #include <gflags/gflags.h>
 
 #include <cmath>
-
+#include <iomanip>
 #include <iostream>
 
 #include "bvh/bvh_writer.h"
@@ -18,15 +18,18 @@
 #include "common_flags.h"
 #include "eval/rollout_health.h"
 #include "io_torch/npy_tensor.h"
-#include "motion/canonical_frame.h"
 #include "motion/motion_sequence.h"
 #include "motion/motion_state.h"
 #include "motion/resample.h"
 #include "prior/checkpoint.h"
+#include "prior/prior_motion_sampler.h"
 #include "smpl/body_model.h"
 
 DEFINE_string(x0, "", "sample: AMASS .npz whose first frame starts the rollout");
 DEFINE_int32(frames, 90, "sample: frames to write, x0 included (30 Hz)");
+DEFINE_int32(sample_candidates, 8,
+             "sample: prior draws per 1-s window; the one whose lowest foot stays closest to the first "
+             "frame's floor is kept (1: the plain draw)");
 
 namespace mdvae::app {
 
@@ -35,6 +38,9 @@ MDVAE_COMMAND(sample, "sample", "--model RUN_DIR --x0 SEQ.npz -o OUT.npz [--fram
   if (FLAGS_model.empty()) throw Error("--model", "a training run folder is required");
   if (FLAGS_x0.empty()) throw Error("--x0", "a sequence .npz is required");
   if (FLAGS_frames < 2) throw MakeError("--frames", "must be >= 2, got ", FLAGS_frames);
+  if (FLAGS_sample_candidates < 1) {
+    throw MakeError("--sample_candidates", "must be >= 1, got ", FLAGS_sample_candidates);
+  }
   const std::string out_path = RequireOutputFlag("sample");
   if (!FLAGS_bvh.empty()) CheckBvhExportFlags("sample");
   CheckNotAnInput(out_path, {FLAGS_x0});
@@ -45,20 +51,13 @@ MDVAE_COMMAND(sample, "sample", "--model RUN_DIR --x0 SEQ.npz -o OUT.npz [--fram
   MotionSequence seq = ReadAmass(FLAGS_x0);
   if (std::abs(seq.fps - kDefaultTargetFps) > 1e-6) seq = ResampleSequence(seq, kDefaultTargetFps);
 
-  torch::NoGradGuard no_grad;
   auto rng = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(FLAGS_seed));
-  const int64_t T = model->config().window;
-  // World states, frame 0 = the sequence's first frame.
-  std::vector<torch::Tensor> world{StateFromSequence(SliceSequence(seq, 0, 1), body)};
-  int64_t have = 1;
-  while (have < FLAGS_frames) {
-    const CanonicalState c = CanonicalizeState(world.back().narrow(0, world.back().size(0) - 1, 1));
-    const int64_t steps = std::min<int64_t>(T, FLAGS_frames - have);
-    const PriorRollout roll = model->SamplePrior(c.x, steps, rng);   // [1,steps,D], canonical
-    world.push_back(TransformState(c.transform.Inverse(), roll.decoded.mu_x[0]));
-    have += steps;
-  }
-  const torch::Tensor x = torch::cat(world, 0).to(torch::kFloat64);  // [frames, D]
+  PriorMotionSamplerOptions options;
+  options.frames = FLAGS_frames;
+  options.candidates = FLAGS_sample_candidates;
+  PriorMotionSamplerSummary summary;
+  const torch::Tensor x0 = StateFromSequence(SliceSequence(seq, 0, 1), body);  // [1,D] world
+  const torch::Tensor x = SampleMotionFromPrior(model, x0, options, rng, &summary).to(torch::kFloat64);
   const UnpackedState u = UnpackState(x);
 
   MotionSequence out;
@@ -79,6 +78,13 @@ MDVAE_COMMAND(sample, "sample", "--model RUN_DIR --x0 SEQ.npz -o OUT.npz [--fram
   std::cout << "sample: " << FLAGS_frames << " frames from " << checkpoint << " -> " << out_path << "\n";
   // Does the drawn motion stay alive and on the ground? One row per second.
   std::cout << RolloutHealthTable(RolloutHealthPerSecond(u.joints, kDefaultTargetFps));
+  double kept = 0.0, mean = 0.0;
+  for (int64_t w = 0; w < summary.windows; ++w) {
+    kept += summary.kept_floor_distance_m[w] / summary.windows;
+    mean += summary.mean_floor_distance_m[w] / summary.windows;
+  }
+  std::cout << std::fixed << std::setprecision(3) << "sample: lowest foot from the floor, mean of " << summary.windows << " window(s): " << kept
+            << " m kept, " << mean << " m a single draw's (" << FLAGS_sample_candidates << " draw(s) per window)\n";
   if (!FLAGS_bvh.empty()) {
     WriteBvh(FLAGS_bvh, take);
     std::cout << "sample: BVH on " << BvhTargetName() << " -> " << FLAGS_bvh << "\n";

@@ -12,12 +12,11 @@
 
 #include <torch/torch.h>
 
-#include <array>
 #include <cstdint>
 
-namespace mdvae {
+#include "motion/motion_state.h"  // kFootJoints
 
-constexpr std::array<int64_t, 4> kFootJoints = {7, 8, 10, 11};
+namespace mdvae {
 
 struct FootContactOptions {
   double height_margin = 0.05;       // metres above the joint's lowest height

@@ -4,6 +4,7 @@
 
 #include <torch/torch.h>
 
+#include <array>
 #include <cstdint>
 
 #include "motion/motion_sequence.h"
@@ -12,6 +13,10 @@
 namespace mdvae {
 
 class BodyModel;
+
+// The foot joints of the 22 joint slots (SMPL order): 7 left_ankle, 8 right_ankle,
+// 10 left_foot, 11 right_foot (foot skating, floor contact).
+constexpr std::array<int64_t, 4> kFootJoints = {7, 8, 10, 11};
 
 // The state split back into its parts (leading shape [...] of the input).
 struct UnpackedState {

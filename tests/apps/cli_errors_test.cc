@@ -76,6 +76,14 @@ TEST(Cli, ReconstructNeedsAModelAndADatasetAndNamesTheMissingCheckpoint) {
                      {dir, "no best.npz or checkpoint.npz"});
 }
 
+TEST(Cli, SampleRefusesNoCandidatesAndWritesNothing) {
+  const std::string dir = TempDir();
+  const auto r = RunMdvae({"sample", "--model", dir, "--x0", dir + "/x0.npz", "-o", dir + "/out.npz",
+                           "--sample_candidates", "0"});
+  ExpectOneErrorLine(r, {"--sample_candidates: must be >= 1, got 0"});
+  EXPECT_FALSE(fs::exists(dir + "/out.npz"));
+}
+
 TEST(Cli, TrainRefusesPlaybackSpeedsItCannotUse) {
   const std::string dir = TempDir();
   for (const auto& [speeds, line] : std::vector<std::pair<std::string, std::string>>{
