@@ -23,18 +23,22 @@ void CheckJoints(const torch::Tensor& joints, int64_t dims, const char* what) {
   }
 }
 
+// FloorDistance of each candidate of joints [K,F,22,3] -> [K].
+torch::Tensor CandidateFloorDistances(const torch::Tensor& joints, double floor_z) {
+  return (LowestFootHeight(joints.to(torch::kFloat64)) - floor_z).abs().mean(-1);
+}
+
 }  // namespace
 
 double FloorDistance(const torch::Tensor& joints, double floor_z) {
   CheckJoints(joints, 3, "joints");
-  return (LowestFootHeight(joints.to(torch::kFloat64)) - floor_z).abs().mean().item<double>();
+  return CandidateFloorDistances(joints.unsqueeze(0), floor_z)[0].item<double>();
 }
 
 int64_t ClosestToFloor(const torch::Tensor& joints, double floor_z) {
   CheckJoints(joints, 4, "candidate joints");
   if (joints.size(0) < 1) throw MakeError("prior sampler", "no candidates");
-  const auto distance = (LowestFootHeight(joints.to(torch::kFloat64)) - floor_z).abs().mean(-1);  // [K]
-  return distance.argmin().item<int64_t>();  // the first of equal minima
+  return CandidateFloorDistances(joints, floor_z).argmin().item<int64_t>();  // the first of equal minima
 }
 
 torch::Tensor SampleMotionFromPrior(MotionDvae& model, const torch::Tensor& x0,
@@ -64,7 +68,7 @@ torch::Tensor SampleMotionFromPrior(MotionDvae& model, const torch::Tensor& x0,
       const torch::Tensor joints = UnpackState(drawn.to(torch::kFloat64)).joints;  // [K,steps,22,3]
       keep = ClosestToFloor(joints, floor_z);
       if (summary != nullptr) {
-        const auto distance = (LowestFootHeight(joints) - floor_z).abs().mean(-1);  // [K]
+        const auto distance = CandidateFloorDistances(joints, floor_z);
         summary->kept_floor_distance_m.push_back(distance[keep].item<double>());
         summary->mean_floor_distance_m.push_back(distance.mean().item<double>());
       }
