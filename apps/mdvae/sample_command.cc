@@ -83,8 +83,10 @@ MDVAE_COMMAND(sample, "sample", "--model RUN_DIR --x0 SEQ.npz -o OUT.npz [--fram
     kept += summary.kept_floor_distance_m[w] / summary.windows;
     mean += summary.mean_floor_distance_m[w] / summary.windows;
   }
-  std::cout << std::fixed << std::setprecision(3) << "sample: lowest foot from the floor, mean of " << summary.windows << " window(s): " << kept
-            << " m kept, " << mean << " m a single draw's (" << FLAGS_sample_candidates << " draw(s) per window)\n";
+  // What the choice of draws bought: the kept windows' floor distance against one draw's.
+  std::cout << std::fixed << std::setprecision(3) << "sample: lowest foot from the floor, mean of "
+            << summary.windows << " window(s): " << kept << " m kept, " << mean << " m a single draw's ("
+            << FLAGS_sample_candidates << " draw(s) per window)\n";
   if (!FLAGS_bvh.empty()) {
     WriteBvh(FLAGS_bvh, take);
     std::cout << "sample: BVH on " << BvhTargetName() << " -> " << FLAGS_bvh << "\n";

@@ -1,7 +1,6 @@
 #include "prior/prior_motion_sampler.h"
 
 #include <algorithm>
-#include <cmath>
 
 #include "common/error.h"
 #include "motion/canonical_frame.h"
