@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "common/error.h"
-#include "eval/foot_skating.h"
+#include "motion/motion_state.h"
 
 namespace mdvae {
 
@@ -17,8 +17,7 @@ std::vector<RolloutSecond> RolloutHealthPerSecond(const torch::Tensor& joints, d
   const auto j = joints.to(torch::kFloat64).contiguous();
   const int64_t frames = j.size(0);
   const auto speed = (j.slice(0, 1) - j.slice(0, 0, -1)).norm(2, -1).mean(-1) * fps;  // [F-1]
-  std::vector<int64_t> feet(kFootJoints.begin(), kFootJoints.end());
-  const auto foot_z = j.index_select(1, torch::tensor(feet)).select(2, 2).amin(1);  // [F]
+  const auto foot_z = LowestFootHeights(j);  // [F]
   const double floor = foot_z[0].item<double>();
   const auto per_second = std::max<int64_t>(1, static_cast<int64_t>(std::llround(fps)));
   std::vector<RolloutSecond> rows;

@@ -101,4 +101,9 @@ torch::Tensor StateFromSequence(const MotionSequence& seq, const BodyModel& body
   return PackState(seq.root_orient, seq.pose_body, seq.trans, joints).to(dtype);
 }
 
+torch::Tensor LowestFootHeights(const torch::Tensor& joints) {
+  const std::vector<int64_t> feet(kFootJoints.begin(), kFootJoints.end());
+  return joints.index_select(-2, torch::tensor(feet)).select(-1, 2).amin(-1);
+}
+
 }  // namespace mdvae

@@ -18,6 +18,9 @@ class BodyModel;
 // 10 left_foot, 11 right_foot (foot skating, floor contact).
 constexpr std::array<int64_t, 4> kFootJoints = {7, 8, 10, 11};
 
+// The lowest of the kFootJoints heights (z, up) per frame of joints [...,22,3] -> [...].
+torch::Tensor LowestFootHeights(const torch::Tensor& joints);
+
 // The state split back into its parts (leading shape [...] of the input).
 struct UnpackedState {
   torch::Tensor trans;            // [...,3] metres

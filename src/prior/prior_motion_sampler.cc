@@ -9,12 +9,6 @@
 namespace mdvae {
 namespace {
 
-// Lowest foot joint height per frame of joints [...,F,22,3] -> [...,F].
-torch::Tensor LowestFootHeight(const torch::Tensor& joints) {
-  std::vector<int64_t> feet(kFootJoints.begin(), kFootJoints.end());
-  return joints.index_select(-2, torch::tensor(feet)).select(-1, 2).amin(-1);
-}
-
 void CheckJoints(const torch::Tensor& joints, int64_t dims, const char* what) {
   if (joints.dim() != dims || joints.size(-2) != 22 || joints.size(-1) != 3 || joints.size(-3) < 1) {
     throw MakeError("prior sampler", what, " must be ", dims == 3 ? "[F,22,3]" : "[K,F,22,3]", ", got ",
@@ -24,7 +18,7 @@ void CheckJoints(const torch::Tensor& joints, int64_t dims, const char* what) {
 
 // FloorDistance of each candidate of joints [K,F,22,3] -> [K].
 torch::Tensor CandidateFloorDistances(const torch::Tensor& joints, double floor_z) {
-  return (LowestFootHeight(joints.to(torch::kFloat64)) - floor_z).abs().mean(-1);
+  return (LowestFootHeights(joints.to(torch::kFloat64)) - floor_z).abs().mean(-1);
 }
 
 }  // namespace
@@ -52,7 +46,7 @@ torch::Tensor SampleMotionFromPrior(MotionDvae& model, const torch::Tensor& x0,
   }
   torch::NoGradGuard no_grad;
   const int64_t T = model->config().window;
-  const double floor_z = LowestFootHeight(UnpackState(x0.to(torch::kFloat64)).joints)[0].item<double>();
+  const double floor_z = LowestFootHeights(UnpackState(x0.to(torch::kFloat64)).joints)[0].item<double>();
   if (summary != nullptr) *summary = PriorMotionSamplerSummary{};
   std::vector<torch::Tensor> world{x0};
   int64_t have = 1;
@@ -64,10 +58,10 @@ torch::Tensor SampleMotionFromPrior(MotionDvae& model, const torch::Tensor& x0,
     const torch::Tensor drawn = TransformState(c.transform.Inverse(), roll.decoded.mu_x);  // world
     int64_t keep = 0;
     if (options.candidates > 1 || summary != nullptr) {
-      const torch::Tensor joints = UnpackState(drawn.to(torch::kFloat64)).joints;  // [K,steps,22,3]
-      keep = ClosestToFloor(joints, floor_z);
+      // ClosestToFloor's choice, from the distances the summary reports too.
+      const auto distance = CandidateFloorDistances(UnpackState(drawn).joints, floor_z);  // [K]
+      keep = distance.argmin().item<int64_t>();
       if (summary != nullptr) {
-        const auto distance = CandidateFloorDistances(joints, floor_z);
         summary->kept_floor_distance_m.push_back(distance[keep].item<double>());
         summary->mean_floor_distance_m.push_back(distance.mean().item<double>());
       }
