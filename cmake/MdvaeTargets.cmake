@@ -133,4 +133,7 @@ function(mdvae_test_program)
                    ${PROJECT_SOURCE_DIR})
   add_test(NAME module_boundaries_rules
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/tools/check_module_boundaries_test.py)
+  # The rule scripts/evaluate-corpus.sh tunes inference settings by (MPJPE under an accel limit).
+  add_test(NAME pick_tuned_setting_rules
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/tools/pick_tuned_setting_test.py)
 endfunction()

@@ -17,7 +17,10 @@
 # regression MPJPE of the fused joints) and used for every mode on test; unset: the model's.
 # $FUSION_GRID (e.g. "0:0 3:3 4:3"): pairs OBS:DEC of --fusion_observation_sigma_frames and
 # --fusion_decoder_sigma_frames (temporal fusion, docs/denoising.md), tuned on val jointly with
-# $DECODER_VARIANCES the same way; unset: the model's.
+# $DECODER_VARIANCES the same way; unset: the model's. $TUNE_ACCEL_LIMIT: "smoother" (the tuned
+# smoother's val accel err) or a number (m/s^2): that tuning keeps the lowest MPJPE among the
+# settings whose val accel err is at most the limit (scripts/pick_tuned_setting.py); unset: the
+# lowest MPJPE alone.
 set -euo pipefail
 model=${1:?usage: evaluate-corpus.sh MODEL_DIR NOISY_ROOT OUT_DIR [MDVAE] [MODES]}
 noisy=${2:?usage}
@@ -131,7 +134,8 @@ for p in ${PROTOCOLS:-joints-gaussian estimator}; do
   add_observed_row "$dir/smoother" "$p" "Gaussian smoother" "fused joints"
   variance_flag="" variance_note=""
   if [[ -n "$variances" || -n "${FUSION_GRID:-}" ]]; then
-    best_flags="" best="" best_note=""
+    declare -A flags_of=() note_of=()
+    : > "$dir/val_tuning.tsv"
     for v in ${variances:-model}; do
       for g in ${FUSION_GRID:-model}; do
         flags="" note="" tag="v${v}_f${g/:/-}"
@@ -148,13 +152,22 @@ for p in ${PROTOCOLS:-joints-gaussian estimator}; do
         m=$(mean_of "$dir/val_regression_$tag" mpjpe_mm)
         a=$(mean_of "$dir/val_regression_$tag" accel_err_m_s2)
         echo "evaluate-corpus: $p $note: val regression fused MPJPE $m mm, accel err $a m/s^2"
-        if [[ -z "$best" ]] || awk -v a="$m" -v b="$best" 'BEGIN { exit !(a < b) }'; then
-          best=$m; best_flags=$flags; best_note=$note
-        fi
+        flags_of[$tag]=$flags note_of[$tag]=$note
+        printf '%s\t%s\t%s\n' "$tag" "$m" "$a" >> "$dir/val_tuning.tsv"
       done
     done
-    variance_flag="$best_flags"
-    variance_note=", $best_note tuned on val"
+    limit_flag="" limit_note=""
+    case "${TUNE_ACCEL_LIMIT:-}" in
+      "") ;;
+      smoother) limit_flag="--accel_limit $(mean_of "$dir/val_smooth_$best_sigma" accel_err_m_s2)" ;;
+      *) limit_flag="--accel_limit $TUNE_ACCEL_LIMIT" ;;
+    esac
+    if [[ -n "$limit_flag" ]]; then limit_note=", val accel err at most ${limit_flag#--accel_limit } m/s^2"; fi
+    # shellcheck disable=SC2086
+    chosen=$(python3 "$(dirname "$0")/pick_tuned_setting.py" $limit_flag < "$dir/val_tuning.tsv")
+    echo "evaluate-corpus: $p chose ${note_of[$chosen]}$limit_note"
+    variance_flag="${flags_of[$chosen]}"
+    variance_note=", ${note_of[$chosen]} tuned on val$limit_note"
   fi
   for entry in $modes; do
     mode=${entry%%:*} budget_flag="" name=$entry
