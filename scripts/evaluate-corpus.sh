@@ -190,10 +190,12 @@ for p in ${PROTOCOLS:-joints-gaussian estimator}; do
     echo "| $p | $entry, exported motion (${secs} s wall$variance_note) | $(row_of "$dir/$name" "exported motion") |" >> "$summary.tmp"
     echo "| $p | $entry, fused joints | $(row_of "$dir/$name" "fused joints") |" >> "$summary.tmp"
     echo "| $p | $entry, decoded params | $(row_of "$dir/$name" "decoded params") |" >> "$summary.tmp"
+    echo "| $p | $entry, decoded joints | $(row_of "$dir/$name" "decoded joints") |" >> "$summary.tmp"
     add_observed_row "$dir/$name" "$p" "$entry, exported motion" "exported motion"
     add_observed_row "$dir/$name" "$p" "$entry, fused joints" "fused joints"
     add_observed_row "$dir/$name" "$p" "$entry, decoded params" "decoded params"
-    for label in "exported motion" "fused joints" "decoded params"; do
+    add_observed_row "$dir/$name" "$p" "$entry, decoded joints" "decoded joints"
+    for label in "exported motion" "fused joints" "decoded params" "decoded joints"; do
       add_breakdowns "$dir/$name" "$p" "$entry, $label" "$label"
     done
   done

@@ -1,7 +1,7 @@
 // mdvae evaluate: scores denoised motions against ground truth (metrics in
 // docs/evaluation.md): rows "ground truth", "exported motion", "fused joints", "decoded params",
-// "noisy input" and "exported vs fused joints"; a markdown table on stdout, -o REPORT writes
-// REPORT.csv + REPORT.md.
+// "decoded joints", "noisy input" and "exported vs fused joints"; a markdown table on stdout,
+// -o REPORT writes REPORT.csv + REPORT.md.
 #include <ATen/Parallel.h>
 #include <gflags/gflags.h>
 

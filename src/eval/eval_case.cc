@@ -19,6 +19,7 @@ const char* const kRowGroundTruth = "ground truth";
 const char* const kRowExportedMotion = "exported motion";
 const char* const kRowFusedJoints = "fused joints";
 const char* const kRowDecodedParams = "decoded params";
+const char* const kRowDecodedJoints = "decoded joints";
 const char* const kRowNoisyInput = "noisy input";
 const char* const kRowExportedVsFused = "exported vs fused joints";
 const char* const kObservedEntriesSuffix = " (observed entries)";
@@ -94,8 +95,9 @@ EvalCase LoadEvalCase(const std::string& gt_path, const std::string& pred_path,
     if (!decoded.params.betas.numel() && exported.params.defined()) decoded.params.betas = exported.params.betas;
     decoded.joints = PosedJoints(decoded.params, body());
     pred_rows.push_back({kRowDecodedParams, decoded});
-  } else if (!exported.params.defined() && pred.Has("decoded_joints")) {
-    pred_rows.push_back({kRowDecodedParams, {ReadJoints(pred, "decoded_joints", false), {}}});
+  }
+  if (pred.Has("decoded_joints")) {
+    pred_rows.push_back({kRowDecodedJoints, {ReadJoints(pred, "decoded_joints", false), {}}});
   }
   if (pred_rows.empty()) {
     throw Error(pred_path, "no prediction (expected 'joints', 'decoded_joints' or poses/trans)");

@@ -22,7 +22,10 @@ class BodyModel;
 extern const char* const kRowGroundTruth;     // "ground truth" (reference Accel / skating)
 extern const char* const kRowExportedMotion;  // "exported motion": the file's poses/trans (what users take away)
 extern const char* const kRowFusedJoints;     // "fused joints"
-extern const char* const kRowDecodedParams;   // "decoded params"
+extern const char* const kRowDecodedParams;   // "decoded params": M_beta of the decoder's rotations
+// "decoded joints": the decoder's own joint positions (the state's joint slots), the decoded
+// motion before any fusion; they and the rotations' forward kinematics disagree.
+extern const char* const kRowDecodedJoints;
 extern const char* const kRowNoisyInput;      // "noisy input"
 // The exported motion's joints scored against the fused joints instead of the ground truth:
 // how far what is written is from what is reported (MPJPE, PA-MPJPE and acceleration error
@@ -53,8 +56,8 @@ using BodyProvider = std::function<const BodyModel&()>;
 // prediction's frame rate when that differs); `joints`. Prediction, in this row order:
 // `poses`|`root_orient`+`pose_body` with `trans` -> "exported motion" (joints = M_beta of
 // the parameters); `joints` -> "fused joints"; `decoded_poses` + `decoded_trans` (+
-// `decoded_betas`, else the file's `betas`; denoise outputs) -> "decoded params", else, for a
-// file without parameters, `decoded_joints` -> "decoded params"; then the noisy input.
+// `decoded_betas`, else the file's `betas`; denoise outputs) -> "decoded params";
+// `decoded_joints` -> "decoded joints"; then the noisy input.
 // Noisy input: `noisy_path`'s `joints` (mask applied), or the ground-truth file's own
 // `joints` when it is an observation and `noisy_path` is empty. When the noisy input
 // misses entries (mask 0 or NaN), every prediction row gets a twin "<label> (observed

@@ -39,7 +39,7 @@ TEST(EvalCase, ScoresExportedFusedDecodedAndNoisyRowsOfAnObservation) {
   const std::string gt_path = f.dir + "/take.obs.npz", pred_path = f.dir + "/take.npz";
   WriteNpz(gt_path, ObservationNpz(obs));
   // A denoise output: the clean parameters exported, fused joints 1 cm off in x, the decoded
-  // parameters 2 cm off in y.
+  // parameters 2 cm off in y, the decoder's joint slots 3 cm off in z.
   Npz pred;
   pred.Set("joints", obs.gt_joints + torch::tensor({0.01, 0.0, 0.0}, torch::kFloat64));
   pred.Set("poses", obs.gt.poses);
@@ -47,20 +47,25 @@ TEST(EvalCase, ScoresExportedFusedDecodedAndNoisyRowsOfAnObservation) {
   pred.Set("betas", obs.gt.betas);
   pred.Set("decoded_poses", obs.gt.poses);
   pred.Set("decoded_trans", obs.gt.trans + torch::tensor({0.0, 0.02, 0.0}, torch::kFloat64));
+  pred.Set("decoded_joints", (obs.gt_joints + torch::tensor({0.0, 0.0, 0.03}, torch::kFloat64)).to(torch::kFloat32));
   pred.Set("runtime_s", torch::tensor(2.5, torch::kFloat64));
   WriteNpz(pred_path, pred);
 
   const EvalCase c = LoadEvalCase(gt_path, pred_path, "", f.provider);
-  ASSERT_EQ(c.rows.size(), 4u);
+  ASSERT_EQ(c.rows.size(), 5u);
   EXPECT_EQ(c.rows[0].first, "exported motion");
   EXPECT_EQ(c.rows[1].first, "fused joints");
   EXPECT_EQ(c.rows[2].first, "decoded params");
-  EXPECT_EQ(c.rows[3].first, "noisy input");
+  EXPECT_EQ(c.rows[3].first, "decoded joints");
+  EXPECT_EQ(c.rows[4].first, "noisy input");
   const std::vector<ReportRow> rows = ScoreEvalCase(c, f.provider, {});
-  ASSERT_EQ(rows.size(), 6u);
+  ASSERT_EQ(rows.size(), 7u);
   EXPECT_EQ(rows[0].label, "ground truth");
   EXPECT_EQ(rows[1].label, "exported motion");
-  EXPECT_EQ(rows[5].label, "exported vs fused joints");
+  EXPECT_EQ(rows[6].label, "exported vs fused joints");
+  EXPECT_NEAR(Row(rows, "decoded joints").mpjpe_mm, 30.0, 1e-4);  // float32 storage
+  EXPECT_NEAR(Row(rows, "decoded joints").accel_error_m_s2, 0.0, 1e-3);
+  EXPECT_TRUE(std::isnan(Row(rows, "decoded joints").v2v_mm));
   EXPECT_NEAR(Row(rows, "noisy input").mpjpe_mm, 129.0, 0.02 * 129.0);
   EXPECT_GT(Row(rows, "noisy input").v2v_mm, 0.0);  // pose-params observations carry parameters
   EXPECT_NEAR(Row(rows, "fused joints").mpjpe_mm, 10.0, 1e-9);
@@ -142,6 +147,13 @@ TEST(EvalCase, MismatchesAreOneClearLine) {
   WriteNpz(bad_path, empty);
   EXPECT_EQ(ErrorOf([&] { LoadEvalCase(gt_path, bad_path, "", f.provider); }),
             bad_path + ": no prediction (expected 'joints', 'decoded_joints' or poses/trans)");
+  // Decoded joints alone are a prediction of their own row.
+  Npz decoded_only;
+  decoded_only.Set("decoded_joints", torch::zeros({10, 22, 3}, torch::kFloat64));
+  WriteNpz(bad_path, decoded_only);
+  const EvalCase c = LoadEvalCase(gt_path, bad_path, "", f.provider);
+  ASSERT_EQ(c.rows.size(), 1u);  // a plain-joints ground truth has no noisy input
+  EXPECT_EQ(c.rows[0].first, "decoded joints");
 }
 
 TEST(EvalCase, FolderFilesAreMatchedByName) {
