@@ -140,7 +140,7 @@ DenoisedFile DenoiseFileInPieces(const RuntimeModel& model, const BodyArrays& bo
   f.segments = RuntimeSegmentCount(source, options);
   f.streamed = std::make_unique<ResultPartsWriter>(output);
   // The temporaries go beside the output: an output folder is made now, not after denoising.
-  if (to_folder) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
+  if (to_folder) app::CreateOutputFolder(std::filesystem::path(output).parent_path().string());
   RuntimeDenoiseInPieces(model, body, source, options,
                          [&](ResultArrays&& piece) {
                            ReleaseFreeHeap();  // the segment's working set, freed before its piece came
@@ -235,8 +235,8 @@ int Run(const std::vector<std::string>& args) {
     const BodySkeleton skeleton = body.Skeleton();
     for (const DenoisedFile& f : files) takes.push_back(BodyPoseToBvh(f.motion(), f.fps, skeleton));
   }
-  if (to_folder) std::filesystem::create_directories(out);
-  if (to_folder && !takes.empty()) std::filesystem::create_directories(FLAGS_bvh);
+  if (to_folder) app::CreateOutputFolder(out);
+  if (to_folder && !takes.empty()) app::CreateOutputFolder(FLAGS_bvh);
   for (size_t k = 0; k < files.size(); ++k) {
     DenoisedFile& f = files[k];
     if (f.streamed) {

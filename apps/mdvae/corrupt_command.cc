@@ -94,7 +94,7 @@ MDVAE_COMMAND(corrupt, "corrupt", "CLEAN.npz... -o NOISY.npz|DIR [--protocol P] 
     if (protocol == NoiseProtocol::kPoseParams) log << " (pose sigma " << obs.pose_sigma << " rad)";
     log << " -> " << out_path << "\n";
   }
-  if (inputs.to_folder) std::filesystem::create_directories(out);
+  if (inputs.to_folder) CreateOutputFolder(out);
   for (const auto& [path, npz] : results) WriteNpz(path, npz);
   std::cout << log.str();
   return 0;

@@ -171,7 +171,7 @@ DenoisedFile DenoiseObservationInPieces(const MotionDenoiser& model, const BodyM
   f.fps = source.fps();
   f.streamed = std::make_unique<DenoiseResultWriter>(output);
   // The temporaries go beside the output: an output folder is made now, not after denoising.
-  if (to_folder) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
+  if (to_folder) CreateOutputFolder(std::filesystem::path(output).parent_path().string());
   std::vector<DenoiseResult> motions;
   DenoiseInPieces(model, body, source, options,
                   [&](DenoiseResult&& piece) {
@@ -298,8 +298,8 @@ MDVAE_COMMAND(denoise, "denoise",
   if (!FLAGS_bvh.empty()) {
     for (const auto& r : results) takes.push_back(SequenceToBvhFromFlags(r.result.motion, BodyPathFromFlags()));
   }
-  if (to_folder) std::filesystem::create_directories(out);
-  if (to_folder && !takes.empty()) std::filesystem::create_directories(FLAGS_bvh);
+  if (to_folder) CreateOutputFolder(out);
+  if (to_folder && !takes.empty()) CreateOutputFolder(FLAGS_bvh);
   for (size_t k = 0; k < results.size(); ++k) {
     DenoisedFile& f = results[k];
     if (f.streamed) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -13,6 +14,13 @@ std::string NpzInputs::OutputFor(const std::string& input, const std::string& ou
       to_folder ? (std::filesystem::path(out) / std::filesystem::path(input).filename()).string() : out;
   for (const std::string& f : files) CheckNotAnInput(path, {f});
   return path;
+}
+
+void CreateOutputFolder(const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  if (const int stale = RemoveStaleTemporaries(dir)) {
+    std::cerr << dir << ": removed " << stale << " temporary file(s) of a killed run\n";
+  }
 }
 
 std::string NpzInputs::BvhOutputFor(const std::string& input, const std::string& bvh) const {

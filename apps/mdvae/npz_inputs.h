@@ -16,6 +16,12 @@ struct NpzInputs {
   std::string BvhOutputFor(const std::string& input, const std::string& bvh) const;
 };
 
+// Makes the output folder `dir` (and its parents) and removes the temporaries a killed earlier
+// run left in it ("<name>.tmp.<pid>" of a process that no longer runs; RemoveStaleTemporaries),
+// saying so in one line on stderr. Why: a SIGKILLed denoise leaves its half-written file's
+// temporary, and the next run into the same folder is where a user would find it.
+void CreateOutputFolder(const std::string& dir);
+
 // Throws "<arg>: no such file" / "<dir>: folder holds no .npz file" / "<command>: no input file given".
 NpzInputs CollectNpzInputs(const std::vector<std::string>& args, const std::string& command);
 

@@ -41,7 +41,7 @@ MDVAE_COMMAND(smooth, "smooth", "NOISY.npz... -o OUT [--smooth_sigma_frames 2]",
     npz.Set("runtime_s", torch::tensor(seconds, torch::kFloat64));
     results.emplace_back(inputs.OutputFor(in, out), std::move(npz));
   }
-  if (inputs.to_folder) std::filesystem::create_directories(out);
+  if (inputs.to_folder) CreateOutputFolder(out);
   for (const auto& [path, npz] : results) WriteNpz(path, npz);
   std::cout << "smooth: " << results.size() << " file(s), sigma " << options.sigma_frames
             << " frames -> " << out << "\n";

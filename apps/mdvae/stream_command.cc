@@ -172,7 +172,7 @@ MDVAE_COMMAND(stream, "stream", "--model DIR < FRAMES.txt | --model DIR IN.npz..
     frames += r.frames;
     results.emplace_back(inputs.OutputFor(in, out), std::move(r));
   }
-  if (inputs.to_folder) std::filesystem::create_directories(out);
+  if (inputs.to_folder) CreateOutputFolder(out);
   for (const auto& [path, r] : results) WriteResultArrays(path, r);
   std::cout << "stream: " << results.size() << " file(s), " << frames << " frames, look-ahead "
             << FLAGS_stream_lookahead << ", hop " << FLAGS_stream_hop << ": " << 1e3 * seconds / std::max<int64_t>(1, frames)

@@ -1,9 +1,12 @@
 // Faults a user's machine throws at `mdvae denoise`: a full disk, an output path that cannot be
 // a file, a file system that refuses files, a model folder missing its weights or holding
 // truncated weights or another model's settings, two processes writing one output, a process
-// killed mid-run, and the same for a long clip written segment by segment. Each must end in one error line (or a complete result), never a partial
-// output, and never touch a previous output or an input.
+// killed mid-run (and the temporary it leaves, cleared by the next run), and the same for a long
+// clip written segment by segment. Each must end in one error line (or a complete result), never
+// a partial output, and never touch a previous output or an input.
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -138,6 +141,26 @@ TEST(CliFaults, AKilledDenoiseLeavesNoOutput) {
   EXPECT_NE(r.out.find("status 137"), std::string::npos) << r.out << r.err;  // it was still running
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(TemporaryFilesIn(dir), 0);
+}
+
+// What a SIGKILL cannot clean up, the next run into the same folder does: the temporary of a
+// writer that no longer runs goes, one of a live process stays.
+TEST(CliFaults, ARunIntoAFolderRemovesAKilledRunsTemporaries) {
+  const std::string dir = FolderWithModelAndClip();
+  fs::create_directories(dir + "/clips");
+  fs::copy_file(dir + "/in.npz", dir + "/clips/in.npz");
+  fs::create_directories(dir + "/out");
+  const std::string stale = dir + "/out/in.npz.tmp.999999999";  // above any pid_max: no such process
+  const std::string live = dir + "/out/other.npz.tmp." + std::to_string(::getpid());
+  WriteText(stale, "half a file");
+  WriteText(live, "being written");
+  const CliResult r = RunShell("\"$MDVAE\" denoise --model '" + dir + "/model' '" + dir + "/clips' -o '" + dir +
+                               "/out' --progress=false --denoise_stride 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(dir + "/out: removed 1 temporary file(s) of a killed run"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(dir + "/out/in.npz"));
 }
 
 }  // namespace
