@@ -139,8 +139,9 @@ DenoisedFile DenoiseFileInPieces(const RuntimeModel& model, const BodyArrays& bo
   f.fps = source.fps();
   f.segments = RuntimeSegmentCount(source, options);
   f.streamed = std::make_unique<ResultPartsWriter>(output);
-  // The temporaries go beside the output: an output folder is made now, not after denoising.
-  if (to_folder) app::CreateOutputFolder(std::filesystem::path(output).parent_path().string());
+  // The temporaries go beside the output: an output folder is made now, not after denoising
+  // (a killed earlier run's are cleared once, by CreateOutputFolder after all files are done).
+  if (to_folder) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
   RuntimeDenoiseInPieces(model, body, source, options,
                          [&](ResultArrays&& piece) {
                            ReleaseFreeHeap();  // the segment's working set, freed before its piece came

@@ -170,8 +170,9 @@ DenoisedFile DenoiseObservationInPieces(const MotionDenoiser& model, const BodyM
   f.output = output;
   f.fps = source.fps();
   f.streamed = std::make_unique<DenoiseResultWriter>(output);
-  // The temporaries go beside the output: an output folder is made now, not after denoising.
-  if (to_folder) CreateOutputFolder(std::filesystem::path(output).parent_path().string());
+  // The temporaries go beside the output: an output folder is made now, not after denoising
+  // (a killed earlier run's are cleared once, by CreateOutputFolder after all files are done).
+  if (to_folder) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
   std::vector<DenoiseResult> motions;
   DenoiseInPieces(model, body, source, options,
                   [&](DenoiseResult&& piece) {
