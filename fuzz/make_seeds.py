@@ -44,9 +44,19 @@ def load(path):
 
 
 def tiny_model(checkpoint):
-    """The shipped denoiser's checkpoint with every width cut 16-fold (same keys and structure)."""
-    width = {256: 16, 512: 32, 1024: 64, 48: 4, 96: 8, 388: 148}
+    """The shipped denoiser's checkpoint cut to widths 16 and latent 4 (same keys and structure).
+
+    The widths come from its prior's config, so that the cut follows whichever model ships: the
+    hidden width H (LSTM and MLPs), the LSTM's initial state (2H) and gates (4H), the latent L and
+    its mean and log-variance (2L), and the two layers that concatenate a hidden state with the
+    state (2H + state, the posterior) or with the observation's two features (H + 2 obs, q_gamma).
+    """
     d = load(checkpoint)
+    p = json.loads(str(d["prior_config"]))
+    c = json.loads(str(d["config"]))
+    h, latent, state, obs2 = p["lstm_hidden"], p["latent_dim"], p["state_dim"], 2 * c["observation_dim"]
+    width = {p["mlp_hidden"]: 16, h: 16, 2 * h: 32, 4 * h: 64, latent: 4, 2 * latent: 8,
+             2 * h + state: 32 + state, h + obs2: 16 + obs2}
     out = {}
     rng = np.random.default_rng(0)
     for k, a in d.items():

@@ -61,10 +61,11 @@ double MaxAbs(const torch::Tensor& want, const std::vector<double>& got, const s
 double ExpectSameResult(const DenoiseResult& want, const ResultArrays& got, const std::string& name) {
   SCOPED_TRACE(name);
   constexpr double kTolerance = 1e-5;
-  // The export fit's rotations: the two paths' fused joints differ by ~1e-6 m (float32
-  // networks), and the Levenberg-Marquardt and chord steps per frame carry that into the
-  // fitted rotations about ten times larger (1.4e-5 rad on the 4-cm sample with per-frame fusion).
-  constexpr double kRotationTolerance = 5e-5;
+  // The export fit's unknowns (rotations, and the shape coefficients fitted with them): the two
+  // paths' fused joints differ by ~1e-6 m (float32 networks), and the Levenberg-Marquardt and
+  // chord steps carry that into the fitted values about ten times larger (1.4e-5 rad on the 4-cm
+  // sample with per-frame fusion; 1.0e-5 in betas on the estimator sample).
+  constexpr double kFittedTolerance = 5e-5;
   EXPECT_EQ(want.joints.size(0), got.frames);
   EXPECT_EQ(want.fps, got.fps);
   const torch::Tensor mask = want.mask.to(torch::kFloat64);
@@ -86,8 +87,9 @@ double ExpectSameResult(const DenoiseResult& want, const ResultArrays& got, cons
       {"decoded.betas", MaxAbs(want.decoded_motion.betas, got.decoded_motion.betas, "d.betas")},
   };
   for (const auto& [field, diff] : fields) {
-    const bool fitted_rotation = std::string(field) == "motion.root_orient" || std::string(field) == "motion.pose_body";
-    EXPECT_LT(diff, fitted_rotation ? kRotationTolerance : kTolerance) << field;
+    const std::string f = field;
+    const bool fitted = f == "motion.root_orient" || f == "motion.pose_body" || f == "motion.betas";
+    EXPECT_LT(diff, fitted ? kFittedTolerance : kTolerance) << field;
     worst = std::max(worst, diff);
   }
   std::cout << "[ runtime  ] " << name << ": max |runtime - LibTorch| = " << worst << "\n";
