@@ -5,7 +5,10 @@
 # not counted (the page cache holds the binaries and files, as it does for a farm), printed as
 # min / median / max in milliseconds. Also counts the shared libraries each loads (ldd).
 #
-#   bash bench/runtime_startup.sh [RUNS] [SAMPLE.npz]      (after scripts/build.sh)
+#   bash bench/runtime_startup.sh [RUNS] [SAMPLE.npz] [MODEL_DIR]     (after scripts/build.sh)
+#
+# MODEL_DIR defaults to the shipped data/models/default; data/models/denoiser-cpu is the
+# smaller denoiser for per-file latency.
 #
 # OPENBLAS_NUM_THREADS=1 and one job on the machine give the steadiest figures; the script
 # leaves the environment as it is and prints what it ran with.
@@ -13,6 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-10}
 sample=${2:-data/samples/dataset-1_bye_active_001_joints-gaussian.npz}
+model=${3:-data/models/default}
 build=${MDVAE_BUILD_DIR:-build}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -36,16 +40,16 @@ summary() {  # min / median / max of column $1 of stdin
                                printf "%d / %g / %d", v[1], m, v[NR] }'
 }
 
-echo "sample: $sample, $runs runs each after one warm-up; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "sample: $sample, model: $model, $runs runs each after one warm-up; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-unset} OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-unset}"
 printf '| program | shared libraries | wall ms min / median / max | CPU ms (user + sys) min / median / max |\n|---|---|---|---|\n'
 for prog in lean full; do
   if [[ $prog == lean ]]; then
-    cmd=("$build/mdvae-denoise" --model data/models/default "$sample" -o "$out/lean.npz")
+    cmd=("$build/mdvae-denoise" --model "$model" "$sample" -o "$out/lean.npz")
     bin="$build/mdvae-denoise"
     name='`mdvae-denoise`'
   else
-    cmd=("$build/mdvae" denoise --model data/models/default --mode regression "$sample" -o "$out/full.npz")
+    cmd=("$build/mdvae" denoise --model "$model" --mode regression "$sample" -o "$out/full.npz")
     bin="$build/mdvae"
     name='`mdvae denoise --mode regression`'
   fi

@@ -5,12 +5,16 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "io/npz.h"
 
 namespace mdvae {
+
+class MappedFile;
 
 struct NpzReadOptions {
   std::function<bool(const std::string& key)> wanted;  // unset: every key
@@ -26,5 +30,24 @@ struct NpzReadOptions {
 // dtype that is read throws its "unsupported ..." error here.
 Npz ReadNpzSelected(const std::string& path, const NpzReadOptions& options,
                     std::vector<std::string>* skipped = nullptr);
+
+// A stored float32 array ('<f4', C order) of a mapped .npz, where it lies in the mapping: not
+// copied, so the pages a reader touches are the page cache's, not fresh memory to be faulted
+// in and cleared (a fresh process reading the 42 MB shipped denoiser spent most of its start
+// doing that; docs/denoising.md "Runtime"). `data` is unaligned in general (a zip entry's data
+// starts anywhere): read it with memcpy or hand it to BLAS.
+struct NpzFloatView {
+  std::vector<int64_t> shape;
+  const float* data = nullptr;
+};
+
+struct NpzSelectedViews {
+  std::shared_ptr<const MappedFile> file;      // keeps every view valid
+  std::map<std::string, NpzFloatView> float32;  // the selected keys viewable in place
+  Npz arrays;  // the other selected keys (text, other dtypes, Fortran order, deflated), parsed
+};
+
+// ReadNpzSelected's checks (CRC, header, sizes) and messages, with the viewable entries viewed.
+NpzSelectedViews ReadNpzSelectedViews(const std::string& path, const NpzReadOptions& options);
 
 }  // namespace mdvae

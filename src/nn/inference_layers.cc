@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "common/error.h"
 
@@ -41,13 +42,23 @@ InferenceLinear::InferenceLinear(const WeightArray& weight, const WeightArray& b
   }
   out_ = weight.size(0);
   in_ = width;
-  weight_.resize(static_cast<size_t>(out_ * in_));
-  for (int64_t r = 0; r < out_; ++r) {
-    std::copy_n(weight.values.data() + r * cols + first_column, in_, weight_.data() + r * in_);
+  if (weight.view != nullptr) {
+    // A viewed weight stays where it is: BLAS reads a part of its columns with lda = cols.
+    weight_ = weight.view + first_column;
+    ldw_ = cols;
+    keep_ = weight.keep;
+  } else {
+    auto own = std::make_shared<std::vector<float>>(static_cast<size_t>(out_ * in_));
+    for (int64_t r = 0; r < out_; ++r) {
+      std::copy_n(weight.values.data() + r * cols + first_column, in_, own->data() + r * in_);
+    }
+    weight_ = own->data();
+    ldw_ = in_;
+    keep_ = std::move(own);
   }
   if (!bias.empty()) {
     if (bias.numel() != out_) throw MakeError("InferenceLinear", "bias has ", bias.numel(), " entries, not ", out_);
-    bias_ = bias.values;
+    bias_ = bias.ToVector();
   }
 }
 
@@ -67,25 +78,30 @@ void InferenceLinear::ApplyOutputs(const float* x, int64_t rows, int64_t ldx, fl
   }
   // Row-major [out, in] is column-major [in, out]: y^T = W x^T is op(A) = A^T.
   const float one = 1.0f;
-  const float* w = weight_.data() + begin * in_;
-  const int in = static_cast<int>(in_), out = static_cast<int>(width), inc = 1;
+  const float* w = weight_ + begin * ldw_;
+  const int in = static_cast<int>(in_), out = static_cast<int>(width), inc = 1, lw = static_cast<int>(ldw_);
   if (rows == 1) {
     // One row: the matrix-vector routine (sgemm packs the whole weight on every call).
-    sgemv_("T", &in, &out, &one, w, &in, x, &inc, &one, y, &inc);
+    sgemv_("T", &in, &out, &one, w, &lw, x, &inc, &one, y, &inc);
     return;
   }
   const int n = static_cast<int>(rows), lx = static_cast<int>(ldx), ly = static_cast<int>(ldy);
-  sgemm_("T", "N", &out, &n, &in, &one, w, &in, x, &lx, &one, y, &ly);
+  sgemm_("T", "N", &out, &n, &in, &one, w, &lw, x, &lx, &one, y, &ly);
 }
 
 void InferenceLinear::UseHalfPrecisionForOneRow() {
-  half_ = HalfFromFloats(weight_.data(), static_cast<int64_t>(weight_.size()));
+  // Rows gathered with memcpy: a viewed weight may be unaligned and strided.
+  std::vector<float> rows(static_cast<size_t>(out_ * in_));
+  for (int64_t r = 0; r < out_; ++r) {
+    std::memcpy(rows.data() + r * in_, weight_ + r * ldw_, static_cast<size_t>(in_) * sizeof(float));
+  }
+  half_ = HalfFromFloats(rows.data(), static_cast<int64_t>(rows.size()));
 }
 
 InferenceGroupNormRelu::InferenceGroupNormRelu(const WeightArray& weight, const WeightArray& bias,
                                                int64_t groups, double eps)
-    : groups_(groups), channels_(weight.numel()), eps_(static_cast<float>(eps)), weight_(weight.values),
-      bias_(bias.values) {
+    : groups_(groups), channels_(weight.numel()), eps_(static_cast<float>(eps)), weight_(weight.ToVector()),
+      bias_(bias.ToVector()) {
   if (groups <= 0 || channels_ % groups != 0 || bias.numel() != channels_) {
     throw MakeError("InferenceGroupNormRelu", channels_, " channels in ", groups, " groups with ", bias.numel(),
                     " biases");

@@ -10,6 +10,7 @@
 // runtime reads from a checkpoint.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -65,7 +66,12 @@ class InferenceLinear {
 
  private:
   int64_t in_ = 0, out_ = 0;
-  std::vector<float> weight_;  // [out, in] row-major
+  // [out, in] row-major, rows ldw_ apart: a view of a checkpoint's mapped weight (ldw_ the whole
+  // matrix's width, for a part of its columns) or a copy of its own (ldw_ = in_); keep_ holds
+  // either, so copies of the layer share them.
+  const float* weight_ = nullptr;
+  int64_t ldw_ = 0;
+  std::shared_ptr<const void> keep_;
   std::vector<float> bias_;    // [out] or empty
   std::vector<uint16_t> half_;  // weight_ in binary16, when UseHalfPrecisionForOneRow was called
 };

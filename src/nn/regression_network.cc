@@ -50,7 +50,7 @@ InferenceLstm LstmNamed(const NamedWeights& t, const std::string& prefix, const 
                        WeightNamed(t, prefix + "bias_ih" + suffix), WeightNamed(t, prefix + "bias_hh" + suffix));
 }
 
-Buffer FloatVector(const WeightArray& a) { return a.values; }
+Buffer FloatVector(const WeightArray& a) { return a.ToVector(); }
 
 }  // namespace
 

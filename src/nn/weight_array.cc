@@ -1,10 +1,25 @@
 #include "nn/weight_array.h"
 
+#include <cstring>
 #include <sstream>
 
 #include "common/error.h"
 
 namespace mdvae {
+
+int64_t WeightArray::numel() const {
+  if (view == nullptr) return static_cast<int64_t>(values.size());
+  int64_t n = 1;
+  for (const int64_t d : shape) n *= d;
+  return n;
+}
+
+std::vector<float> WeightArray::ToVector() const {
+  if (view == nullptr) return values;
+  std::vector<float> out(static_cast<size_t>(numel()));
+  if (!out.empty()) std::memcpy(out.data(), view, out.size() * sizeof(float));
+  return out;
+}
 
 std::string WeightArray::ShapeText() const {
   std::ostringstream s;
@@ -22,8 +37,11 @@ const WeightArray& WeightNamed(const NamedWeights& weights, const std::string& n
 
 WeightArray SumOf(const WeightArray& a, const WeightArray& b) {
   if (a.shape != b.shape) throw MakeError("inference network", "cannot add ", a.ShapeText(), " and ", b.ShapeText());
-  WeightArray out = a;
-  for (size_t i = 0; i < out.values.size(); ++i) out.values[i] += b.values[i];
+  WeightArray out;
+  out.shape = a.shape;
+  out.values = a.ToVector();
+  const std::vector<float> add = b.ToVector();
+  for (size_t i = 0; i < out.values.size(); ++i) out.values[i] += add[i];
   return out;
 }
 

@@ -24,18 +24,32 @@ RuntimeModel LoadRuntimeModel(const std::string& model_dir) {
            (key.rfind(kModelPrefix, 0) == 0 && key.rfind("model/dvae.prior.", 0) != 0);
   };
   read.threads = 2;
-  const Npz npz = ReadNpzSelected(path, read);
-  m.prior = DvaeConfigFromJson(npz.Get("prior_config").text, path + ": 'prior_config'");
-  m.config = FolderDenoiserConfig(model_dir, DenoiserConfigFromJson(npz.Get("config").text, path + ": 'config'"));
+  // The stored float32 weights are viewed in the mapped file, not copied: the network's layers
+  // keep the mapping alive and read them there (nn/weight_array.h). Others (a deflated file of
+  // before 0.17.0, another dtype) are parsed and converted.
+  const NpzSelectedViews npz = ReadNpzSelectedViews(path, read);
+  m.prior = DvaeConfigFromJson(npz.arrays.Get("prior_config").text, path + ": 'prior_config'");
+  m.config = FolderDenoiserConfig(model_dir, DenoiserConfigFromJson(npz.arrays.Get("config").text, path + ": 'config'"));
   if (m.config.observation != "joints3d") {
     throw MakeError(model_dir, "observation '", m.config.observation,
                     "': the runtime denoises joint observations; use mdvae denoise for this model");
   }
   NamedWeights weights;
   const std::string prefix = kModelPrefix;
-  for (const std::string& key : npz.Keys()) {
-    if (key.compare(0, prefix.size(), prefix) != 0 || key.rfind("model/dvae.prior.", 0) == 0) continue;
-    const NpyArray& a = npz.Numeric(key);
+  const auto is_weight = [&](const std::string& key) {
+    return key.compare(0, prefix.size(), prefix) == 0 && key.rfind("model/dvae.prior.", 0) != 0;
+  };
+  for (const auto& [key, view] : npz.float32) {
+    if (!is_weight(key)) continue;
+    WeightArray w;
+    w.shape = view.shape;
+    w.view = view.data;
+    w.keep = npz.file;
+    weights.emplace(key.substr(prefix.size()), std::move(w));
+  }
+  for (const std::string& key : npz.arrays.Keys()) {
+    if (!is_weight(key)) continue;
+    const NpyArray& a = npz.arrays.Numeric(key);
     WeightArray w;
     w.shape = a.shape;
     w.values = a.ToFloats(path + ": key '" + key + "'");

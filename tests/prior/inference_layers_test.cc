@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <iostream>
 
 #include "common/error.h"
@@ -52,6 +54,40 @@ TEST(InferenceLinear, ColumnSlicesOutputRangesAndAccumulationMatchTorch) {
     auto want = torch::full({rows, 12}, 2.0f);
     want.narrow(1, 5, 4).add_(torch::linear(x, w.narrow(1, 3, 4), b).narrow(1, 5, 4));
     EXPECT_LT((FromBuffer(y, {rows, 12}) - want).abs().max().item<double>(), 1e-5) << rows;
+  }
+}
+
+// A weight viewed where it lies (the runtime's mapped checkpoint: unaligned, and a part of its
+// columns read with the whole matrix's row stride) computes what a copy of it does, in the
+// one-row, many-row and half-precision products.
+TEST(InferenceLinear, AViewedUnalignedWeightMatchesACopiedOne) {
+  torch::manual_seed(2);
+  const auto w = torch::randn({12, 10}), b = torch::randn({12});
+  const std::vector<float> values = ToBuffer(w);
+  auto bytes = std::make_shared<std::vector<char>>(values.size() * sizeof(float) + 1);
+  std::memcpy(bytes->data() + 1, values.data(), values.size() * sizeof(float));  // off by one byte
+  WeightArray viewed;
+  viewed.shape = {12, 10};
+  viewed.view = reinterpret_cast<const float*>(bytes->data() + 1);
+  viewed.keep = bytes;
+  EXPECT_EQ(viewed.numel(), 120);
+  EXPECT_EQ(viewed.ToVector(), values);
+  InferenceLinear from_view(viewed, WeightArrayOf(b), 3, 4);
+  InferenceLinear from_copy(WeightArrayOf(w), WeightArrayOf(b), 3, 4);
+  for (bool half : {false, true}) {
+    if (half) {
+      from_view.UseHalfPrecisionForOneRow();
+      from_copy.UseHalfPrecisionForOneRow();
+    }
+    for (int64_t rows : {1, 5}) {
+      const std::vector<float> x = ToBuffer(torch::randn({rows, 4}));
+      std::vector<float> got(static_cast<size_t>(rows * 12)), want(got.size());
+      from_view.Apply(x.data(), rows, got.data());
+      from_copy.Apply(x.data(), rows, want.data());
+      EXPECT_EQ(got, want) << rows << " rows, half " << half;
+      const auto exact = torch::linear(FromBuffer(x, {rows, 4}), w.narrow(1, 3, 4), b);
+      EXPECT_LT((FromBuffer(got, {rows, 12}) - exact).abs().max().item<double>(), half ? 1e-2 : 1e-5);
+    }
   }
 }
 

@@ -120,6 +120,22 @@ TEST(RuntimeEquivalence, EverySampleAndProtocolMatchesTheLibTorchPathWithTheShip
   }
 }
 
+// The smaller shipped denoiser (data/models/denoiser-cpu: widths 256, the seed's absolute
+// decoder output and posterior), which latency-bound users pick: another network form through
+// both paths.
+TEST(RuntimeEquivalence, TheCpuSizeDenoiserMatchesTheLibTorchPathToo) {
+  const std::string dir = std::string(MDVAE_SOURCE_DIR) + "/data/models/denoiser-cpu";
+  const Models& m = SharedModels();
+  const MotionDenoiser torch_model = LoadDenoiserFolder(dir);
+  const RuntimeModel runtime_model = LoadRuntimeModel(dir);
+  EXPECT_EQ(runtime_model.prior.lstm_hidden, 256);
+  const std::string path = Samples()[0];
+  const DenoiseResult want = Denoise(torch_model, m.torch_body, ReadObservation(path), path, TorchOptions(std::nullopt));
+  const ResultArrays got =
+      RuntimeDenoise(runtime_model, m.runtime_body, ReadObservationArrays(path), path, RuntimeOptions(std::nullopt));
+  ExpectSameResult(want, got, path + " (denoiser-cpu)");
+}
+
 TEST(RuntimeEquivalence, PerFrameFusionAndRawCanonicalFramesMatchToo) {
   const Models& m = SharedModels();
   InferenceOptions inference = InferenceOptionsOf(m.torch_model->config());
