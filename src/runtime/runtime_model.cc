@@ -9,6 +9,12 @@ namespace {
 
 constexpr const char* kModelPrefix = "model/";
 
+// A weight the regression network reads: the latent prior d_z (dvae.prior.*) is not evaluated
+// in regression (nn/regression_network.h).
+bool IsRegressionWeight(const std::string& key) {
+  return key.rfind(kModelPrefix, 0) == 0 && key.rfind("model/dvae.prior.", 0) != 0;
+}
+
 }  // namespace
 
 RuntimeModel LoadRuntimeModel(const std::string& model_dir) {
@@ -16,12 +22,10 @@ RuntimeModel LoadRuntimeModel(const std::string& model_dir) {
   m.dir = model_dir;
   m.checkpoint = FindDenoiserCheckpoint(model_dir);
   const std::string& path = m.checkpoint;
-  // The weights the regression network reads, inflated on two threads: the latent prior d_z
-  // (dvae.prior.*) is not evaluated in regression (nn/regression_network.h).
+  // The configs and the weights the regression network reads, inflated on two threads.
   NpzReadOptions read;
   read.wanted = [](const std::string& key) {
-    return key == "config" || key == "prior_config" ||
-           (key.rfind(kModelPrefix, 0) == 0 && key.rfind("model/dvae.prior.", 0) != 0);
+    return key == "config" || key == "prior_config" || IsRegressionWeight(key);
   };
   read.threads = 2;
   // The stored float32 weights are viewed in the mapped file, not copied: the network's layers
@@ -35,25 +39,22 @@ RuntimeModel LoadRuntimeModel(const std::string& model_dir) {
                     "': the runtime denoises joint observations; use mdvae denoise for this model");
   }
   NamedWeights weights;
-  const std::string prefix = kModelPrefix;
-  const auto is_weight = [&](const std::string& key) {
-    return key.compare(0, prefix.size(), prefix) == 0 && key.rfind("model/dvae.prior.", 0) != 0;
-  };
+  const size_t prefix = std::string(kModelPrefix).size();
   for (const auto& [key, view] : npz.float32) {
-    if (!is_weight(key)) continue;
+    if (!IsRegressionWeight(key)) continue;
     WeightArray w;
     w.shape = view.shape;
     w.view = view.data;
     w.keep = npz.file;
-    weights.emplace(key.substr(prefix.size()), std::move(w));
+    weights.emplace(key.substr(prefix), std::move(w));
   }
   for (const std::string& key : npz.arrays.Keys()) {
-    if (!is_weight(key)) continue;
+    if (!IsRegressionWeight(key)) continue;
     const NpyArray& a = npz.arrays.Numeric(key);
     WeightArray w;
     w.shape = a.shape;
     w.values = a.ToFloats(path + ": key '" + key + "'");
-    weights.emplace(key.substr(prefix.size()), std::move(w));
+    weights.emplace(key.substr(prefix), std::move(w));
   }
   try {
     m.network = std::make_shared<const RegressionNetwork>(weights, RegressionNetworkConfigOf(m.prior, m.config));
