@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <map>
+#include <utility>
 
 #include "command.h"
 #include "prior/dvae_loss.h"
@@ -18,6 +20,7 @@
 #include "common_flags.h"
 #include "denoise/observation_clip.h"
 #include "denoise/state_joints.h"
+#include "fitting/take_split.h"
 #include "geometry/rotations.h"
 #include "motion/motion_state.h"
 #include "prior/checkpoint.h"
@@ -86,6 +89,34 @@ void ReportIkRoute(MotionDvae& model, const BodyModel& body, const std::vector<M
   const std::string tag = with_betas ? "IK with the take's betas" : "IK with betas fitted to the joints";
   std::cout << "| " << tag << ": M_beta(IK states) vs the joints (mm, per take) | " << avg(floor_mm) << " |\n";
   std::cout << "| " << tag << ": M_beta(mu_x) vs the joints (mm, per take) | " << avg(rec_mm) << " |\n";
+}
+
+// The errors again by source folder (TakeFolderLabel of the manifest's source column, the BVH
+// each take was imported from): a mean over all windows hides a studio or rig that the prior
+// fits badly. columns: a name and one value per window [W] each. Printed when the split holds
+// takes of more than one folder.
+void ReportBySourceFolder(const std::string& dataset_dir, const MotionDataset& data,
+                          const std::vector<std::pair<std::string, torch::Tensor>>& columns) {
+  std::map<std::string, std::string> folder_of_take;
+  for (const ManifestRow& r : ReadManifest((std::filesystem::path(dataset_dir) / "manifest.csv").string())) {
+    folder_of_take[r.take] = TakeFolderLabel(r.source);
+  }
+  std::map<std::string, std::vector<int64_t>> windows_of_folder;
+  for (int64_t w = 0; w < data.size(); ++w) {
+    windows_of_folder[folder_of_take[data.takes[data.take_index[w]]]].push_back(w);
+  }
+  if (windows_of_folder.size() < 2) return;
+  std::cout << "\n| source folder | windows |";
+  for (const auto& c : columns) std::cout << " " << c.first << " |";
+  std::cout << "\n|---|---|";
+  for (size_t i = 0; i < columns.size(); ++i) std::cout << "---|";
+  std::cout << "\n";
+  for (const auto& [folder, windows] : windows_of_folder) {
+    const auto index = torch::tensor(windows, torch::kInt64);
+    std::cout << "| " << folder << " | " << windows.size() << " |";
+    for (const auto& c : columns) std::cout << " " << c.second.index_select(0, index).mean().item<double>() << " |";
+    std::cout << "\n";
+  }
 }
 
 }  // namespace
@@ -184,6 +215,11 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
     for (int64_t i = 0; i < std::min<int64_t>(8, sorted.numel()); ++i) std::cout << " " << sorted[i].item<double>();
     std::cout << " |\n";
   }
+  ReportBySourceFolder(FLAGS_data, data,
+                       {{"joint slots (mm)", torch::cat(slot)},
+                        {"frame 1 (mm)", torch::cat(first)},
+                        {"M_beta (mm)", torch::cat(mbeta)},
+                        {"prior rollout (mm)", torch::cat(prior_slot)}});
   if (FLAGS_reconstruct_ik) {
     ReportIkRoute(model, body, takes, paths, true);
     ReportIkRoute(model, body, takes, paths, false);

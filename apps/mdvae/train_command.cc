@@ -6,7 +6,10 @@
 
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "command.h"
 #include "common/csv_line.h"
@@ -17,6 +20,8 @@
 #include "prior/motion_dataset.h"
 #include "prior/body_regulariser.h"
 #include "prior/trainer.h"
+#include "prior/window_sampling.h"
+#include "fitting/take_split.h"
 #include "smpl/body_model_data.h"
 
 DEFINE_string(data, "", "train: dataset folder (manifest.csv + one .npz per take)");
@@ -55,6 +60,11 @@ DEFINE_double(train_dropout, 0.0,
               "train: dropout probability on the hidden activations of every MLP during training "
               "steps, in [0, 1) (0: off; docs/prior.md measures it)");
 
+DEFINE_double(train_source_balance, 0.0,
+              "train: draw each training window with a probability proportional to n^-B, n the "
+              "windows of its source folder (the folder of the file it was imported from, the "
+              "manifest's source column), with replacement: 1 gives every folder the same share "
+              "of an epoch, 0 (the seed's recipe) visits every window once");
 DEFINE_string(train_speeds, "1",
               "train: playback speeds of the training takes, comma-separated, each in [0.5, 2] "
               "(time warping: \"0.8,1,1.25\" adds every take played a fifth slower and a quarter "
@@ -101,6 +111,7 @@ MDVAE_COMMAND(train, "train",
   if (FLAGS_out.empty()) throw Error("--out", "a run folder is required");
   if (FLAGS_stride < 1) throw MakeError("--stride", "must be >= 1, got ", FLAGS_stride);
   const std::vector<double> train_speeds = ParseSpeeds(FLAGS_train_speeds);
+  CheckSourceBalance(FLAGS_train_source_balance);
   // Resuming without --config continues with the run's own config.
   const std::filesystem::path run_config = std::filesystem::path(FLAGS_out) / "config.json";
   const bool config_given = !gflags::GetCommandLineFlagInfoOrDie("config").is_default;
@@ -168,6 +179,22 @@ MDVAE_COMMAND(train, "train",
   options.sample_latents = FLAGS_train_sample;
   options.mirror_probability = FLAGS_train_mirror;
   options.dropout = FLAGS_train_dropout;
+  if (FLAGS_train_source_balance != 0.0) {
+    std::vector<std::string> folders;
+    for (const int64_t t : train.take_index) folders.push_back(TakeFolderLabel(train.take_sources[t]));
+    options.window_weights = SourceBalanceWeights(folders, FLAGS_train_source_balance);
+    if (main_rank) {
+      std::map<std::string, std::pair<int64_t, double>> share;  // folder -> windows, expected draws
+      for (size_t i = 0; i < folders.size(); ++i) {
+        share[folders[i]].first += 1;
+        share[folders[i]].second += options.window_weights[i];
+      }
+      for (const auto& [folder, s] : share) {
+        LOG(INFO) << "source balance " << FLAGS_train_source_balance << ": " << folder << ", " << s.first
+                  << " windows, " << 100.0 * s.second / folders.size() << " % of the draws";
+      }
+    }
+  }
 
   InstallTrainingSignalHandlers();
   Trainer trainer(config, options, body, dist.get());

@@ -45,6 +45,13 @@ std::string TakeGroup(const std::string& path) {
   return (parent.empty() ? std::string() : parent + "/") + StripTrailingNumber(stem);
 }
 
+std::string TakeFolderLabel(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  const std::filesystem::path above = parent.parent_path().filename();
+  const std::string label = above.empty() ? parent.filename().string() : (above / parent.filename()).string();
+  return label.empty() ? "." : label;
+}
+
 uint64_t Fnv1a64(const std::string& text) {
   uint64_t h = 14695981039346656037ull;
   for (unsigned char c : text) {

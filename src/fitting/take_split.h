@@ -17,6 +17,11 @@ const char* DatasetSplitName(DatasetSplit split);  // "train", "val", "test"
 // (".../cmu/131_02.bvh" -> "cmu/131").
 std::string TakeGroup(const std::string& path);
 
+// The folder a take was imported from, as a short label for reports: the last two names of
+// its parent folder ("/d/cmu-daz/atelier/05_01.bvh" -> "cmu-daz/atelier"; "x.bvh" -> ".").
+// Takes of one folder share a studio and a rig, the unit a prior may generalise badly to.
+std::string TakeFolderLabel(const std::string& path);
+
 // 64-bit FNV-1a of the bytes.
 uint64_t Fnv1a64(const std::string& text);
 

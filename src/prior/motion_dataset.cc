@@ -225,6 +225,10 @@ MotionDataset LoadMotionDataset(const std::string& dataset_dir, const MotionData
     out.takes = takes;
     if (options.use_cache) WriteCache(cache, key, out);
   }
+  std::map<std::string, std::string> source_of_take;
+  for (const auto& r : rows) source_of_take[r.take] = r.source;
+  out.take_sources.clear();
+  for (const std::string& t : out.takes) out.take_sources.push_back(source_of_take[t]);
   if (options.max_windows > 0 && out.size() > options.max_windows) {
     // Evenly spaced over the whole set, so that a capped run (an ablation) still sees every
     // source and style rather than the first takes in manifest order.

@@ -46,6 +46,7 @@ struct MotionDatasetOptions {
 struct MotionDataset {
   torch::Tensor windows;               // [W, T+1, D] float32, each canonical
   std::vector<std::string> takes;      // takes of the split, manifest order
+  std::vector<std::string> take_sources;  // the manifest's source of each take (the imported file)
   std::vector<int64_t> take_index;     // [W] index into takes
   std::vector<int64_t> starts;         // [W] first frame of the window in its take (at its speed)
   std::vector<double> speed;           // [W] the playback speed the window was cut at

@@ -16,6 +16,7 @@
 #include "common/error.h"
 #include "geometry/rotations.h"
 #include "motion/mirror_state.h"
+#include "prior/window_sampling.h"
 #include "motion/motion_state.h"
 #include "kernels/state_units.h"
 #include "common/progress_bar.h"
@@ -345,8 +346,7 @@ Trainer::EpochRun Trainer::RunEpoch(const torch::Tensor& train, RunState& run, T
   EpochRun epoch;
   epoch.lr = run.schedule.LearningRate(e);
   SetLearningRate(*optimizer_, epoch.lr);
-  auto order_rng = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(p.seed + e));
-  const auto order = torch::randperm(W, order_rng, torch::kInt64);
+  const auto order = EpochWindowOrder(W, options_.window_weights, p.seed, e);
   run.progress->StartEpoch(e, options_.epochs, num_batches);
   epoch.start = std::chrono::steady_clock::now();
   epoch.seconds_before = p.epoch_seconds;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "config/dvae_config.h"
 
@@ -51,6 +52,10 @@ struct TrainerOptions {
   // training steps, its masks drawn from a generator seeded by (seed, step, rank) so that a
   // resumed run makes the same draws. 0 (the seed's recipe): none.
   double dropout = 0.0;
+  // One sampling weight per training window (prior/window_sampling.h, e.g. the source balance
+  // of `mdvae train --train_source_balance`): an epoch draws W windows with replacement by
+  // these weights. Empty (the seed's recipe): every window once per epoch, in random order.
+  std::vector<double> window_weights;
 };
 
 // options with every 0 of epochs, batch_size and learning_rate replaced by the config's value

@@ -84,6 +84,16 @@ TEST(Cli, SampleRefusesNoCandidatesAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir + "/out.npz"));
 }
 
+TEST(Cli, TrainRefusesASourceBalanceOutsideZeroToOne) {
+  const std::string dir = TempDir();
+  for (const std::string balance : {"-0.5", "1.5", "nan"}) {
+    ExpectOneErrorLine(
+        RunMdvae({"train", "--data", dir, "--out", dir + "/run", "--train_source_balance", balance}),
+        {"--train_source_balance: must be in [0, 1], got"});
+    EXPECT_FALSE(fs::exists(dir + "/run")) << balance;
+  }
+}
+
 TEST(Cli, TrainRefusesPlaybackSpeedsItCannotUse) {
   const std::string dir = TempDir();
   for (const auto& [speeds, line] : std::vector<std::pair<std::string, std::string>>{

@@ -24,6 +24,16 @@ TEST(TakeSplit, GroupsOtherTakesByFolderAndStem) {
   EXPECT_EQ(TakeGroup("/m/dataset-x_walk_01.bvh"), "m/dataset-x_walk");  // not Bandai's pattern
 }
 
+TEST(TakeSplit, LabelsATakeByTheLastTwoNamesOfItsFolder) {
+  EXPECT_EQ(TakeFolderLabel("/d/cmu-daz/atelier/05_01.bvh"), "cmu-daz/atelier");
+  EXPECT_EQ(TakeFolderLabel("rel/bandai/data/dataset-1_bow_angry_001.bvh"), "bandai/data");
+  EXPECT_EQ(TakeFolderLabel("/data/x.bvh"), "data");
+  EXPECT_EQ(TakeFolderLabel("data/x.bvh"), "data");
+  EXPECT_EQ(TakeFolderLabel("x.bvh"), ".");
+  EXPECT_EQ(TakeFolderLabel("/x.bvh"), ".");
+  EXPECT_EQ(TakeFolderLabel(""), ".");
+}
+
 TEST(TakeSplit, Fnv1aMatchesTheReferenceValues) {
   // Published FNV-1a 64 test vectors.
   EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ull);

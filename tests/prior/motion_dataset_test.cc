@@ -55,6 +55,7 @@ TEST(MotionDatasetTest, CutsCanonicalWindowsOfEveryTakeOfTheSplit) {
   EXPECT_EQ(ds.takes, (std::vector<std::string>{"a", "b"}));
   EXPECT_EQ(ds.take_index, (std::vector<int64_t>{0, 0, 1}));
   EXPECT_EQ(ds.starts, (std::vector<int64_t>{0, 10, 0}));
+  EXPECT_EQ(ds.take_sources, (std::vector<std::string>{"x/a.bvh", "x/b.bvh"}));
   EXPECT_FALSE(ds.from_cache);
 
   // Same as cutting the states by hand (the file round trip is float64 -> float64).
@@ -74,6 +75,7 @@ TEST(MotionDatasetTest, ReusesTheCacheUntilTheOptionsChange) {
   const MotionDataset again = LoadMotionDataset(d.dir, d.Options());
   EXPECT_TRUE(again.from_cache);
   EXPECT_TRUE(torch::equal(first.windows, again.windows));
+  EXPECT_EQ(again.take_sources, first.take_sources);  // from the manifest, cached or not
   EXPECT_EQ(again.starts, first.starts);
 
   MotionDatasetOptions o = d.Options();
