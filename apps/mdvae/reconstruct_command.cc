@@ -22,6 +22,7 @@
 #include "denoise/state_joints.h"
 #include "fitting/take_split.h"
 #include "geometry/rotations.h"
+#include "kernels/joint_names.h"
 #include "motion/motion_state.h"
 #include "prior/checkpoint.h"
 #include "prior/motion_dataset.h"
@@ -33,6 +34,9 @@ DEFINE_string(reconstruct_split, "val", "reconstruct: dataset split to score (tr
 DEFINE_bool(reconstruct_ik, false,
             "reconstruct: also score windows whose states come from the denoiser's joint IK of the "
             "clean FK joints (what a joint observation gives the encoder), with the take's betas and with betas fitted to the joints (denoise/internal/shape_from_joints.h)");
+
+DEFINE_bool(reconstruct_joints, false,
+            "reconstruct: also print the joint-slot error of each joint, over all windows and per source folder");
 
 namespace mdvae::app {
 namespace {
@@ -91,30 +95,53 @@ void ReportIkRoute(MotionDvae& model, const BodyModel& body, const std::vector<M
   std::cout << "| " << tag << ": M_beta(mu_x) vs the joints (mm, per take) | " << avg(rec_mm) << " |\n";
 }
 
-// The errors again by source folder (TakeFolderLabel of the manifest's source column, the BVH
-// each take was imported from): a mean over all windows hides a studio or rig that the prior
-// fits badly. columns: a name and one value per window [W] each. Printed when the split holds
-// takes of more than one folder.
-void ReportBySourceFolder(const std::string& dataset_dir, const MotionDataset& data,
-                          const std::vector<std::pair<std::string, torch::Tensor>>& columns) {
+// The windows of each source folder (TakeFolderLabel of the manifest's source column, the BVH
+// each take was imported from), folders in name order.
+std::map<std::string, torch::Tensor> WindowsBySourceFolder(const std::string& dataset_dir,
+                                                           const MotionDataset& data) {
   std::map<std::string, std::string> folder_of_take;
   for (const ManifestRow& r : ReadManifest((std::filesystem::path(dataset_dir) / "manifest.csv").string())) {
     folder_of_take[r.take] = TakeFolderLabel(r.source);
   }
-  std::map<std::string, std::vector<int64_t>> windows_of_folder;
-  for (int64_t w = 0; w < data.size(); ++w) {
-    windows_of_folder[folder_of_take[data.takes[data.take_index[w]]]].push_back(w);
-  }
-  if (windows_of_folder.size() < 2) return;
+  std::map<std::string, std::vector<int64_t>> windows;
+  for (int64_t w = 0; w < data.size(); ++w) windows[folder_of_take[data.takes[data.take_index[w]]]].push_back(w);
+  std::map<std::string, torch::Tensor> out;
+  for (const auto& [folder, list] : windows) out[folder] = torch::tensor(list, torch::kInt64);
+  return out;
+}
+
+// The errors again by source folder: a mean over all windows hides a studio or rig that the
+// prior fits badly. columns: a name and one value per window [W] each. Printed when the split
+// holds takes of more than one folder.
+void ReportBySourceFolder(const std::map<std::string, torch::Tensor>& folders,
+                          const std::vector<std::pair<std::string, torch::Tensor>>& columns) {
+  if (folders.size() < 2) return;
   std::cout << "\n| source folder | windows |";
   for (const auto& c : columns) std::cout << " " << c.first << " |";
   std::cout << "\n|---|---|";
   for (size_t i = 0; i < columns.size(); ++i) std::cout << "---|";
   std::cout << "\n";
-  for (const auto& [folder, windows] : windows_of_folder) {
-    const auto index = torch::tensor(windows, torch::kInt64);
-    std::cout << "| " << folder << " | " << windows.size() << " |";
+  for (const auto& [folder, index] : folders) {
+    std::cout << "| " << folder << " | " << index.numel() << " |";
     for (const auto& c : columns) std::cout << " " << c.second.index_select(0, index).mean().item<double>() << " |";
+    std::cout << "\n";
+  }
+}
+
+// --reconstruct_joints: the joint-slot error of each of the 22 joints (mm, mean over frames and
+// windows [W,22]), over all windows and per source folder, to tell a joint (or a rig's mapping of
+// it) that the prior cannot follow from an error spread over the body.
+void ReportPerJoint(const std::map<std::string, torch::Tensor>& folders, const torch::Tensor& per_joint) {
+  std::cout << "\n| joint slot error (mm) | all |";
+  for (const auto& f : folders) std::cout << " " << f.first << " |";
+  std::cout << "\n|---|---|";
+  for (size_t i = 0; i < folders.size(); ++i) std::cout << "---|";
+  std::cout << "\n";
+  const auto& names = SmplJointNames();
+  for (int64_t j = 0; j < per_joint.size(1); ++j) {
+    const auto column = per_joint.select(1, j);
+    std::cout << "| " << names[j] << " | " << column.mean().item<double>() << " |";
+    for (const auto& f : folders) std::cout << " " << column.index_select(0, f.second).mean().item<double>() << " |";
     std::cout << "\n";
   }
 }
@@ -159,7 +186,7 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
 
   torch::NoGradGuard no_grad;
   auto rng = at::make_generator<at::CPUGeneratorImpl>(static_cast<uint64_t>(FLAGS_seed));
-  std::vector<torch::Tensor> mbeta_sq, slot, mbeta, gt_mbeta, rot, trans, first, last, prior_slot;
+  std::vector<torch::Tensor> mbeta_sq, slot, per_joint, mbeta, gt_mbeta, rot, trans, first, last, prior_slot;
   std::vector<torch::Tensor> posterior_means, kl_per_dim;  // [n*T, Z] each
   const int64_t B = 256;
   for (int64_t s = 0; s < W; s += B) {
@@ -170,6 +197,8 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
     const DvaeOutput out = model->Forward(x, /*sample=*/false);
     const auto gt_joints = StateLayout::kJoints.Of(gt);
     slot.push_back(JointErrorMm(StateLayout::kJoints.Of(out.mu_x), gt_joints));
+    per_joint.push_back((StateLayout::kJoints.Of(out.mu_x) - gt_joints)
+                            .reshape({n, gt.size(1), -1, 3}).square().sum(-1).sqrt().mean(1) * 10.0);
     const auto decoded_joints = StateJointsCm(body, out.mu_x, b);
     mbeta.push_back(JointErrorMm(decoded_joints, gt_joints));
     mbeta_sq.push_back((decoded_joints - gt_joints).square().mean({1, 2}));
@@ -215,11 +244,13 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
     for (int64_t i = 0; i < std::min<int64_t>(8, sorted.numel()); ++i) std::cout << " " << sorted[i].item<double>();
     std::cout << " |\n";
   }
-  ReportBySourceFolder(FLAGS_data, data,
+  const auto folders = WindowsBySourceFolder(FLAGS_data, data);
+  ReportBySourceFolder(folders,
                        {{"joint slots (mm)", torch::cat(slot)},
                         {"frame 1 (mm)", torch::cat(first)},
                         {"M_beta (mm)", torch::cat(mbeta)},
                         {"prior rollout (mm)", torch::cat(prior_slot)}});
+  if (FLAGS_reconstruct_joints) ReportPerJoint(folders, torch::cat(per_joint));
   if (FLAGS_reconstruct_ik) {
     ReportIkRoute(model, body, takes, paths, true);
     ReportIkRoute(model, body, takes, paths, false);

@@ -25,7 +25,7 @@ double RowValue(const std::string& out, const std::string& label, int column) {
   return it == std::sregex_iterator() ? -1.0 : std::stod(it->str());
 }
 
-TEST(ReconstructCli, BreaksTheErrorsDownBySourceFolderAndTheFoldersAverageToTheWhole) {
+TEST(ReconstructCli, BreaksTheErrorsDownBySourceFolderAndJointAndThePartsAverageToTheWhole) {
   const std::string dir = TempDir();
   // Two takes from folder studio-a (61 frames: two 31-frame windows at stride 30; 40 frames:
   // one) and one from rig-b (61 frames: two).
@@ -47,7 +47,7 @@ TEST(ReconstructCli, BreaksTheErrorsDownBySourceFolderAndTheFoldersAverageToTheW
     manifest << t.take << "," << t.source << "," << t.frames << ",30,val\n";
   }
   manifest.close();
-  const auto r = RunMdvae({"reconstruct", "--model", "data/models/prior-cpu", "--data", dir});
+  const auto r = RunMdvae({"reconstruct", "--model", "data/models/prior-cpu", "--data", dir, "--reconstruct_joints"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("| source folder | windows | joint slots (mm) | frame 1 (mm) |"), std::string::npos) << r.out;
   ASSERT_EQ(RowValue(r.out, "x/studio-a", 0), 3.0) << r.out;
@@ -60,6 +60,20 @@ TEST(ReconstructCli, BreaksTheErrorsDownBySourceFolderAndTheFoldersAverageToTheW
     ASSERT_GT(all, 0.0) << label << "\n" << r.out;
     EXPECT_NEAR(all, (3.0 * a + 2.0 * b) / 5.0, 0.01) << label << "\n" << r.out;
   }
+  // The 22 joints' errors average to the whole (each is a mean over the same frames), and each
+  // row's folders average to its "all" column.
+  EXPECT_NE(r.out.find("| joint slot error (mm) | all | x/studio-a | y/rig-b |"), std::string::npos) << r.out;
+  double sum = 0.0;
+  for (const char* joint : {"pelvis", "left_hip", "right_hip", "spine1", "left_knee", "right_knee", "spine2",
+                            "left_ankle", "right_ankle", "spine3", "left_foot", "right_foot", "neck",
+                            "left_collar", "right_collar", "head", "left_shoulder", "right_shoulder",
+                            "left_elbow", "right_elbow", "left_wrist", "right_wrist"}) {
+    const double all = RowValue(r.out, joint, 0);
+    ASSERT_GE(all, 0.0) << joint << "\n" << r.out;
+    EXPECT_NEAR(all, (3.0 * RowValue(r.out, joint, 1) + 2.0 * RowValue(r.out, joint, 2)) / 5.0, 0.01) << joint;
+    sum += all;
+  }
+  EXPECT_NEAR(sum / 22.0, RowValue(r.out, "joint slots, posterior mean \\(mm\\)", 0), 0.01) << r.out;
 }
 
 }  // namespace
