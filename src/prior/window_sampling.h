@@ -1,8 +1,9 @@
 // The order in which an epoch visits the training windows, and the source balance that can
 // weight it. A corpus assembled from several studios and rigs is dominated by its largest
 // source: with the shipped corpus, two Bandai folders give 72 % of the training windows and
-// the prior reconstructs the smaller folders (Bandai dataset-1, the CMU takes) two to three
-// times worse than those, on training takes as on held-out ones (docs/prior.md, "By source").
+// the prior reconstructs the smaller folders (Bandai dataset-1, the CMU takes) two to three and
+// a half times worse than those, on training takes as on held-out ones (docs/prior.md, "By
+// source folder").
 // Drawing each window with a probability that falls with the size of its source folder gives
 // the small sources more of the steps without changing the windows themselves.
 #pragma once
