@@ -41,10 +41,13 @@ DEFINE_bool(reconstruct_joints, false,
 namespace mdvae::app {
 namespace {
 
-// Mean over frames and joints of |a - b| for joint blocks [W,T,66] in cm -> [W] in mm.
-torch::Tensor JointErrorMm(const torch::Tensor& a, const torch::Tensor& b) {
-  return (a - b).reshape({a.size(0), a.size(1), -1, 3}).square().sum(-1).sqrt().mean({1, 2}) * 10.0;
+// Mean over frames of |a - b| per joint for joint blocks [W,T,66] in cm -> [W,22] in mm.
+torch::Tensor PerJointErrorMm(const torch::Tensor& a, const torch::Tensor& b) {
+  return (a - b).reshape({a.size(0), a.size(1), -1, 3}).square().sum(-1).sqrt().mean(1) * 10.0;
 }
+
+// Mean over frames and joints of |a - b| for joint blocks [W,T,66] in cm -> [W] in mm.
+torch::Tensor JointErrorMm(const torch::Tensor& a, const torch::Tensor& b) { return PerJointErrorMm(a, b).mean(1); }
 
 // Geodesic angle (degrees) between the 6D rotation blocks of two states [W,T,D], averaged
 // over frames and the 22 rotations (root + body) -> [W].
@@ -97,17 +100,23 @@ void ReportIkRoute(MotionDvae& model, const BodyModel& body, const std::vector<M
 
 // The windows of each source folder (TakeFolderLabel of the manifest's source column, the BVH
 // each take was imported from), folders in name order.
-std::map<std::string, torch::Tensor> WindowsBySourceFolder(const std::string& dataset_dir,
-                                                           const MotionDataset& data) {
-  std::map<std::string, std::string> folder_of_take;
-  for (const ManifestRow& r : ReadManifest((std::filesystem::path(dataset_dir) / "manifest.csv").string())) {
-    folder_of_take[r.take] = TakeFolderLabel(r.source);
-  }
+std::map<std::string, torch::Tensor> WindowsBySourceFolder(const MotionDataset& data) {
   std::map<std::string, std::vector<int64_t>> windows;
-  for (int64_t w = 0; w < data.size(); ++w) windows[folder_of_take[data.takes[data.take_index[w]]]].push_back(w);
+  for (int64_t w = 0; w < data.size(); ++w) {
+    windows[TakeFolderLabel(data.take_sources[data.take_index[w]])].push_back(w);
+  }
   std::map<std::string, torch::Tensor> out;
   for (const auto& [folder, list] : windows) out[folder] = torch::tensor(list, torch::kInt64);
   return out;
+}
+
+// "| first | name... |" and its separator row, to start a table of 1 + names.size() columns.
+void PrintTableHeader(const std::string& first, const std::vector<std::string>& names) {
+  std::cout << "\n| " << first << " |";
+  for (const auto& n : names) std::cout << " " << n << " |";
+  std::cout << "\n|---|";
+  for (size_t i = 0; i < names.size(); ++i) std::cout << "---|";
+  std::cout << "\n";
 }
 
 // The errors again by source folder: a mean over all windows hides a studio or rig that the
@@ -116,11 +125,9 @@ std::map<std::string, torch::Tensor> WindowsBySourceFolder(const std::string& da
 void ReportBySourceFolder(const std::map<std::string, torch::Tensor>& folders,
                           const std::vector<std::pair<std::string, torch::Tensor>>& columns) {
   if (folders.size() < 2) return;
-  std::cout << "\n| source folder | windows |";
-  for (const auto& c : columns) std::cout << " " << c.first << " |";
-  std::cout << "\n|---|---|";
-  for (size_t i = 0; i < columns.size(); ++i) std::cout << "---|";
-  std::cout << "\n";
+  std::vector<std::string> names = {"windows"};
+  for (const auto& col : columns) names.push_back(col.first);
+  PrintTableHeader("source folder", names);
   for (const auto& [folder, index] : folders) {
     std::cout << "| " << folder << " | " << index.numel() << " |";
     for (const auto& c : columns) std::cout << " " << c.second.index_select(0, index).mean().item<double>() << " |";
@@ -132,11 +139,9 @@ void ReportBySourceFolder(const std::map<std::string, torch::Tensor>& folders,
 // windows [W,22]), over all windows and per source folder, to tell a joint (or a rig's mapping of
 // it) that the prior cannot follow from an error spread over the body.
 void ReportPerJoint(const std::map<std::string, torch::Tensor>& folders, const torch::Tensor& per_joint) {
-  std::cout << "\n| joint slot error (mm) | all |";
-  for (const auto& f : folders) std::cout << " " << f.first << " |";
-  std::cout << "\n|---|---|";
-  for (size_t i = 0; i < folders.size(); ++i) std::cout << "---|";
-  std::cout << "\n";
+  std::vector<std::string> columns = {"all"};
+  for (const auto& f : folders) columns.push_back(f.first);
+  PrintTableHeader("joint slot error (mm)", columns);
   const auto& names = SmplJointNames();
   for (int64_t j = 0; j < per_joint.size(1); ++j) {
     const auto column = per_joint.select(1, j);
@@ -196,9 +201,8 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
     const auto b = betas.narrow(0, s, n);
     const DvaeOutput out = model->Forward(x, /*sample=*/false);
     const auto gt_joints = StateLayout::kJoints.Of(gt);
-    slot.push_back(JointErrorMm(StateLayout::kJoints.Of(out.mu_x), gt_joints));
-    per_joint.push_back((StateLayout::kJoints.Of(out.mu_x) - gt_joints)
-                            .reshape({n, gt.size(1), -1, 3}).square().sum(-1).sqrt().mean(1) * 10.0);
+    per_joint.push_back(PerJointErrorMm(StateLayout::kJoints.Of(out.mu_x), gt_joints));
+    slot.push_back(per_joint.back().mean(1));
     const auto decoded_joints = StateJointsCm(body, out.mu_x, b);
     mbeta.push_back(JointErrorMm(decoded_joints, gt_joints));
     mbeta_sq.push_back((decoded_joints - gt_joints).square().mean({1, 2}));
@@ -244,7 +248,7 @@ MDVAE_COMMAND(reconstruct, "reconstruct",
     for (int64_t i = 0; i < std::min<int64_t>(8, sorted.numel()); ++i) std::cout << " " << sorted[i].item<double>();
     std::cout << " |\n";
   }
-  const auto folders = WindowsBySourceFolder(FLAGS_data, data);
+  const auto folders = WindowsBySourceFolder(data);
   ReportBySourceFolder(folders,
                        {{"joint slots (mm)", torch::cat(slot)},
                         {"frame 1 (mm)", torch::cat(first)},
