@@ -3,7 +3,8 @@
 // the initial-state predictor and the noise predictor are trained on the negative ELBO.
 // Writes MODEL_DIR/{best.npz, checkpoint.npz, metrics.csv, denoiser.json}; every finished epoch
 // updates checkpoint.npz, which --resume continues (after a --time_budget_minutes stop, a kill
-// or a crash) with the same flags.
+// or a crash) with the same flags. --finetune_init starts the trained parts from an earlier
+// denoiser (a prior trained further keeps its latent space close enough to pay).
 #include <gflags/gflags.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "common/error.h"
 #include "common_flags.h"
 #include "npz_inputs.h"
+#include "denoise/denoiser_checkpoint.h"
 #include "denoise/finetune.h"
 #include "denoise/observation.h"
 #include "denoise/observation_clip.h"
@@ -31,7 +33,11 @@ DEFINE_double(finetune_lr, 1e-3, "finetune: Adamax learning rate (HuMoR's 1e-4 n
 DEFINE_int32(finetune_stride, 10, "finetune: frames between window starts");
 DEFINE_double(finetune_max_kl_weight, 1.0,
               "finetune: motion-KL weight the annealing ends at (1: the ELBO; validation always uses 1)");
-DEFINE_int32(finetune_anneal_epochs, 5, "finetune: motion-KL annealing epochs (0: none)");
+DEFINE_int32(finetune_anneal_epochs, 5,
+             "finetune: motion-KL annealing epochs (0: none; with --finetune_init the default is 0)");
+DEFINE_string(finetune_init, "",
+              "finetune: start the encoder and both predictors from this fine-tuned denoiser (MODEL_DIR) "
+              "instead of the prior's encoder and new predictors, e.g. for a prior trained further");
 DEFINE_int32(finetune_val_every, 10, "finetune: every Nth clip (by name) validates");
 DEFINE_double(noise_prior_lambda, 4.0, "finetune: noise prior IG(lambda/2, lambda/2 s^2)");
 DEFINE_double(noise_prior_scale_cm, 3.0, "finetune: noise prior scale s in cm");
@@ -92,6 +98,16 @@ MDVAE_COMMAND(finetune, "finetune",
   config.Validate("finetune flags");
   if (FLAGS_seed >= 0) torch::manual_seed(FLAGS_seed);
   MotionDenoiser model(dvae, config);
+  // A warm start is already past the annealing: starting the KL weight at 0 again would first
+  // pull the encoder away from the prior it has learnt to match.
+  int anneal_epochs = FLAGS_finetune_anneal_epochs;
+  if (!FLAGS_finetune_init.empty()) {
+    const std::string init = FindDenoiserCheckpoint(FLAGS_finetune_init);
+    LoadFineTunedWeights(ReadNpz(init), model);
+    if (gflags::GetCommandLineFlagInfoOrDie("finetune_anneal_epochs").is_default) anneal_epochs = 0;
+    std::cerr << "finetune: encoder and predictors from " << init << ", KL annealing over " << anneal_epochs
+              << " epochs\n";
+  }
 
   std::vector<ObservationClip> clips;
   std::vector<std::string> too_short;
@@ -117,7 +133,7 @@ MDVAE_COMMAND(finetune, "finetune",
   options.patience = FLAGS_finetune_patience;
   options.batch_size = FLAGS_finetune_batch_size > 0 ? FLAGS_finetune_batch_size : dvae->config().batch_size;
   options.learning_rate = FLAGS_finetune_lr;
-  options.anneal_epochs = FLAGS_finetune_anneal_epochs;
+  options.anneal_epochs = anneal_epochs;
   options.max_kl_weight = FLAGS_finetune_max_kl_weight;
   options.stride = FLAGS_finetune_stride;
   options.val_every = FLAGS_finetune_val_every;

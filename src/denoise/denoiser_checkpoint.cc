@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -34,11 +35,17 @@ void SaveDenoiser(const std::string& path, MotionDenoiser& model, int64_t epoch)
   WriteNpz(path, DenoiserArchive(model, epoch), /*compress=*/false);
 }
 
-void LoadDenoiserWeights(const Npz& npz, MotionDenoiser& model) {
+namespace {
+
+// Copies the archive's model/<name> tensor into each named tensor `wanted` accepts, after
+// checking every one of them: a missing or mis-shaped key throws before anything is copied.
+void CopyNamedTensors(const Npz& npz, const std::vector<torch::OrderedDict<std::string, torch::Tensor>>& groups,
+                      const std::function<bool(const torch::Tensor&)>& wanted) {
   const std::string& path = npz.path();
   std::vector<std::pair<torch::Tensor, torch::Tensor>> copies;
-  auto check = [&](const torch::OrderedDict<std::string, torch::Tensor>& named) {
+  for (const auto& named : groups) {
     for (const auto& item : named) {
+      if (!wanted(item.value())) continue;
       const std::string key = "model/" + item.key();
       if (!npz.Has(key)) throw MakeError(path, "missing key '", key, "'");
       torch::Tensor t = npz.Tensor(key);
@@ -47,11 +54,35 @@ void LoadDenoiserWeights(const Npz& npz, MotionDenoiser& model) {
       }
       copies.emplace_back(item.value(), std::move(t));
     }
-  };
-  check(model->named_parameters());
-  check(model->named_buffers());
+  }
   torch::NoGradGuard no_grad;
   for (auto& [dst, src] : copies) dst.copy_(src);
+}
+
+}  // namespace
+
+void LoadDenoiserWeights(const Npz& npz, MotionDenoiser& model) {
+  CopyNamedTensors(npz, {model->named_parameters(), model->named_buffers()},
+                   [](const torch::Tensor&) { return true; });
+}
+
+void LoadFineTunedWeights(const Npz& npz, MotionDenoiser& model) {
+  // A prior's checkpoint has a config too (its DvaeConfig); only a denoiser's has both.
+  if (!npz.Has("prior_config") || !npz.Has("config")) {
+    throw MakeError(npz.path(), "holds no denoiser config (a prior's checkpoint, not a fine-tuned denoiser?)");
+  }
+  const DenoiserConfig source = DenoiserConfigFromJson(npz.Get("config").text, npz.path() + ": 'config'");
+  if (source.observation != model->config().observation) {
+    throw MakeError(npz.path(), "was fine-tuned on '", source.observation, "' observations, this model reads '",
+                    model->config().observation, "'");
+  }
+  // The parameters fine-tuning optimises, by identity: their names are those of the whole model.
+  // Buffers stay the new prior's: the normalisers' statistics come from the prior's training data
+  // and fine-tuning never changes them.
+  std::set<const void*> trainable;
+  for (const torch::Tensor& p : model->TrainableParameters()) trainable.insert(p.unsafeGetTensorImpl());
+  CopyNamedTensors(npz, {model->named_parameters()},
+                   [&](const torch::Tensor& t) { return trainable.count(t.unsafeGetTensorImpl()) > 0; });
 }
 
 namespace {

@@ -24,6 +24,12 @@ Npz DenoiserArchive(MotionDenoiser& model, int64_t epoch);
 // Copies the archive's model/ tensors into `model`, every one checked first: a missing or
 // mis-shaped one throws "<npz path>: ..." and leaves the model as it was.
 void LoadDenoiserWeights(const Npz& npz, MotionDenoiser& model);
+// Copies only the fine-tuned parts (the encoder, the initial-state and noise predictors) from
+// the archive of another denoiser into `model`, whose frozen decoder and prior stay its own:
+// fine-tuning for a prior trained further then starts from the last denoiser's weights instead of
+// the prior's encoder and fresh predictors. Every tensor is checked first, as by LoadDenoiserWeights,
+// and so is the observation the archive was fine-tuned on ("<npz path>: ..." on a mismatch).
+void LoadFineTunedWeights(const Npz& npz, MotionDenoiser& model);
 // A model built from the file's own configs, in eval mode. Throws "<path>: ..." for a
 // missing or mis-shaped parameter.
 MotionDenoiser LoadDenoiser(const std::string& path);

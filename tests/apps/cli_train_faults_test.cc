@@ -5,42 +5,17 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 
 #include "apps/cli_runner.h"
+#include "apps/tiny_training_inputs.h"
 #include "common/atomic_file.h"
-#include "denoise/denoise_test_util.h"
-#include "denoise/observation.h"
 #include "io/npz.h"
-#include "motion/motion_sequence.h"
-#include "motion/motion_test_helpers.h"
 #include "test_support.h"
 
 namespace mdvae::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A dataset folder of four 70-frame random takes (three to train on, one to validate).
-std::string TinyDataset() {
-  const std::string dir = TempDir() + "/data";
-  fs::create_directories(dir);
-  std::ofstream manifest(dir + "/manifest.csv");
-  manifest << "take,source,frames,fps,split\n";
-  for (int i = 0; i < 4; ++i) {
-    const std::string take = "take" + std::to_string(i);
-    MotionSequence s = RandomSequence(70, 30.0, 0, 100 + i, 10);
-    s.pose_body *= 0.2;  // a body in reach of a walk, not a contortion
-    WriteAmass(dir + "/" + take + ".npz", s);
-    manifest << take << ",synthetic,70,30," << (i < 3 ? "train" : "val") << "\n";
-  }
-  return dir;
-}
-
-std::string TrainLine(const std::string& data, const std::string& run, const std::string& extra) {
-  return "\"$MDVAE\" train --config tiny --data '" + data + "' --out '" + run +
-         "' --stride 2 --progress=false " + extra;
-}
 
 int64_t StepOf(const std::string& checkpoint) {
   return static_cast<int64_t>(ReadNpz(checkpoint).Get("step").ScalarAsDouble(checkpoint));
@@ -95,22 +70,12 @@ int64_t EpochOf(const std::string& checkpoint) {
 }
 
 TEST(CliTrainFaults, AKilledFinetuneLeavesACompleteCheckpointThatResumes) {
-  // A tiny prior (one epoch) and three noisy 50-frame clips of the open body (two to train on,
-  // one to validate).
+  // A tiny prior (one epoch) and three noisy clips.
   const std::string data = TinyDataset(), prior = TempDir() + "/prior", noisy = TempDir() + "/noisy",
                     model = TempDir() + "/model";
   ASSERT_EQ(RunShell(TrainLine(data, prior, "--epochs 1")).exit_code, 0);
-  const BodyModel body = BodyModel::Load(std::string(MDVAE_SOURCE_DIR) + "/data/body/neutral.npz");
-  fs::create_directories(noisy);
-  for (int i = 0; i < 3; ++i) {
-    WriteObservation(noisy + "/clip" + std::to_string(i) + ".npz",
-                     denoise_test::NoisyJointObservation(denoise_test::SyntheticMotion(50, 30.0, 0.5 * i), body,
-                                                         0.02, 7 + i));
-  }
-  const auto line = [&](const std::string& extra) {
-    return "\"$MDVAE\" finetune --prior '" + prior + "' --noisy '" + noisy + "' -o '" + model +
-           "' --finetune_stride 2 --finetune_batch_size 4 --progress=false " + extra;
-  };
+  WriteTinyNoisyClips(noisy);
+  const auto line = [&](const std::string& extra) { return FinetuneLine(prior, noisy, model, extra); };
   const CliResult killed = KillAfterFirstCheckpoint(line("--finetune_epochs 100000 --finetune_patience 100000"), model);
   EXPECT_NE(killed.out.find("status 137"), std::string::npos) << killed.out << killed.err;
   const std::string checkpoint = model + "/checkpoint.npz";

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <set>
 #include <string>
 
 #include "common/atomic_file.h"
@@ -78,6 +80,82 @@ TEST(LoadDenoiserFolder, RefusesTheJsonOfAnotherModel) {
   const std::string bad_width = ModelFolder("{\"fusion_decoder_sigma_frames\": -1}");
   EXPECT_EQ(ErrorOf([&] { LoadDenoiserFolder(bad_width); }),
             bad_width + "/denoiser.json: fusion kernel widths must be >= 0, got -1");
+}
+
+// Every parameter of `model`, cloned, by name.
+std::map<std::string, torch::Tensor> ParametersOf(MotionDenoiser& model) {
+  std::map<std::string, torch::Tensor> out;
+  for (const auto& item : model->named_parameters()) out[item.key()] = item.value().detach().clone();
+  return out;
+}
+
+TEST(LoadFineTunedWeights, TakesTheEncoderAndPredictorsAndKeepsTheDecoderAndPrior) {
+  MotionDenoiser source = TinyDenoiser(1), target = TinyDenoiser(2);
+  const std::string path = testing::TempDir() + "/source.npz";
+  SaveDenoiser(path, source, 3);
+  const auto from = ParametersOf(source), before = ParametersOf(target);
+  std::set<const void*> trainable;
+  for (const torch::Tensor& p : target->TrainableParameters()) trainable.insert(p.unsafeGetTensorImpl());
+  LoadFineTunedWeights(ReadNpz(path), target);
+  // Tensors the two seeds drew differently (GroupNorm's unit weights are alike in both).
+  int copied = 0, kept = 0;
+  for (const auto& item : target->named_parameters()) {
+    const torch::Tensor& now = item.value();
+    const bool differ = !torch::equal(from.at(item.key()), before.at(item.key()));
+    if (trainable.count(now.unsafeGetTensorImpl())) {
+      EXPECT_TRUE(torch::equal(now, from.at(item.key()))) << item.key() << " not taken";
+      copied += differ;
+    } else {
+      EXPECT_TRUE(torch::equal(now, before.at(item.key()))) << item.key() << " of the frozen prior changed";
+      kept += differ;
+    }
+  }
+  EXPECT_GT(copied, 10);
+  EXPECT_GT(kept, 10);
+  // The encoder's part of it, by name: e.g. its data LSTM, and nothing of the decoder.
+  EXPECT_TRUE(from.count("dvae.encoder.data_lstm.weight_ih_l0"));
+  EXPECT_TRUE(torch::equal(target->named_parameters()["dvae.encoder.data_lstm.weight_ih_l0"],
+                           from.at("dvae.encoder.data_lstm.weight_ih_l0")));
+}
+
+TEST(LoadFineTunedWeights, RefusesAnotherShapeObservationOrAPriorAndLeavesTheModelAsItWas) {
+  MotionDenoiser target = TinyDenoiser(2);
+  const auto before = ParametersOf(target);
+  const auto unchanged = [&] {
+    for (const auto& item : target->named_parameters()) {
+      if (!torch::equal(item.value(), before.at(item.key()))) return false;
+    }
+    return true;
+  };
+  // A denoiser of a prior with another latent size.
+  DvaeConfig wider = TinyDvaeConfig();
+  wider.latent_dim = 5;
+  MotionDenoiser other(MotionDvae(wider), TinyDenoiserConfig());
+  const std::string shaped = testing::TempDir() + "/latent5.npz";
+  SaveDenoiser(shaped, other, 1);
+  const std::string error = ErrorOf([&] { LoadFineTunedWeights(ReadNpz(shaped), target); });
+  EXPECT_EQ(error.rfind(shaped + ": 'model/dvae.encoder.", 0), 0u) << error;
+  EXPECT_NE(error.find("has shape"), std::string::npos) << error;
+  EXPECT_TRUE(unchanged());
+  // One fine-tuned on SMPL parameters.
+  DenoiserConfig smpl = TinyDenoiserConfig();
+  smpl.observation = "smpl";
+  MotionDenoiser smpl_model(MotionDvae(TinyDvaeConfig()), smpl);
+  const std::string smpl_path = testing::TempDir() + "/smpl.npz";
+  SaveDenoiser(smpl_path, smpl_model, 1);
+  EXPECT_EQ(ErrorOf([&] { LoadFineTunedWeights(ReadNpz(smpl_path), target); }),
+            smpl_path + ": was fine-tuned on 'smpl' observations, this model reads 'joints3d'");
+  // A prior's archive (a config, but no prior_config beside it).
+  const Npz archive = DenoiserArchive(target, 1);
+  Npz prior;
+  for (const std::string& key : archive.Keys()) {
+    if (key != "prior_config") prior.Set(key, archive.Get(key));
+  }
+  const std::string prior_path = testing::TempDir() + "/prior.npz";
+  WriteNpz(prior_path, prior);
+  EXPECT_EQ(ErrorOf([&] { LoadFineTunedWeights(ReadNpz(prior_path), target); }),
+            prior_path + ": holds no denoiser config (a prior's checkpoint, not a fine-tuned denoiser?)");
+  EXPECT_TRUE(unchanged());
 }
 
 }  // namespace
