@@ -4,7 +4,7 @@
 // Writes MODEL_DIR/{best.npz, checkpoint.npz, metrics.csv, denoiser.json}; every finished epoch
 // updates checkpoint.npz, which --resume continues (after a --time_budget_minutes stop, a kill
 // or a crash) with the same flags. --finetune_init starts the trained parts from an earlier
-// denoiser (a prior trained further keeps its latent space close enough to pay).
+// denoiser, for a prior trained further (docs/denoising.md has the measurement).
 #include <gflags/gflags.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Inputs of a minutes-free `mdvae train` / `mdvae finetune` run for CLI tests: a dataset folder
+// Inputs of a `mdvae train` / `mdvae finetune` run of a few seconds, for CLI tests: a dataset folder
 // of random takes and a folder of noisy joint clips of the open body.
 #pragma once
 
