@@ -6,6 +6,7 @@
 #include <string>
 
 #include "apps/cli_runner.h"
+#include "kernels/joint_names.h"
 #include "motion/motion_sequence.h"
 #include "motion/motion_test_helpers.h"
 #include "test_support.h"
@@ -64,10 +65,9 @@ TEST(ReconstructCli, BreaksTheErrorsDownBySourceFolderAndJointAndThePartsAverage
   // row's folders average to its "all" column.
   EXPECT_NE(r.out.find("| joint slot error (mm) | all | x/studio-a | y/rig-b |"), std::string::npos) << r.out;
   double sum = 0.0;
-  for (const char* joint : {"pelvis", "left_hip", "right_hip", "spine1", "left_knee", "right_knee", "spine2",
-                            "left_ankle", "right_ankle", "spine3", "left_foot", "right_foot", "neck",
-                            "left_collar", "right_collar", "head", "left_shoulder", "right_shoulder",
-                            "left_elbow", "right_elbow", "left_wrist", "right_wrist"}) {
+  // The 22 body joints of the state: SMPL's 24 without the hands.
+  for (int j = 0; j < 22; ++j) {
+    const std::string& joint = SmplJointNames()[j];
     const double all = RowValue(r.out, joint, 0);
     ASSERT_GE(all, 0.0) << joint << "\n" << r.out;
     EXPECT_NEAR(all, (3.0 * RowValue(r.out, joint, 1) + 2.0 * RowValue(r.out, joint, 2)) / 5.0, 0.01) << joint;
