@@ -123,6 +123,7 @@ class Denoiser {
     d["canonical_sigma_frames"] = o.canonical_sigma_frames;
     d["fusion_observation_sigma_frames"] = o.fusion_observation_sigma_frames;
     d["fusion_decoder_sigma_frames"] = o.fusion_decoder_sigma_frames;
+    d["fusion_decoder_sharp_speed_m_s"] = o.fusion_decoder_sharp_speed_m_s;
     return d;
   }
 

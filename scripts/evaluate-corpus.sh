@@ -15,8 +15,9 @@
 # "joints-gaussian estimator") picks the protocols. $DECODER_VARIANCES (e.g.
 # "4 9 16 36 64"): sigma_x^2 of Eq. 11 is tuned on val like the smoother's width (lowest
 # regression MPJPE of the fused joints) and used for every mode on test; unset: the model's.
-# $FUSION_GRID (e.g. "0:0 3:3 4:3"): pairs OBS:DEC of --fusion_observation_sigma_frames and
-# --fusion_decoder_sigma_frames (temporal fusion, docs/denoising.md), tuned on val jointly with
+# $FUSION_GRID (e.g. "0:0 3:3 4:3 3:2:1.5"): pairs OBS:DEC of --fusion_observation_sigma_frames and
+# --fusion_decoder_sigma_frames, or triples OBS:DEC:SHARP with --fusion_decoder_sharp_speed_m_s
+# (temporal fusion, docs/denoising.md), tuned on val jointly with
 # $DECODER_VARIANCES the same way; unset: the model's. $TUNE_ACCEL_LIMIT: "smoother" (the tuned
 # smoother's val accel err) or a number (m/s^2): that tuning keeps the lowest MPJPE among the
 # settings whose val accel err is at most the limit (scripts/pick_tuned_setting.py); unset: the
@@ -138,17 +139,24 @@ for p in ${PROTOCOLS:-joints-gaussian estimator}; do
     : > "$dir/val_tuning.tsv"
     for v in ${variances:-model}; do
       for g in ${FUSION_GRID:-model}; do
-        flags="" note="" tag="v${v}_f${g/:/-}"
+        flags="" note="" tag="v${v}_f${g//:/-}"
         if [[ "$v" != model ]]; then flags="--decoder_variance_cm2 $v"; note="sigma_x^2 $v cm^2"; fi
         if [[ "$g" != model ]]; then
-          flags="$flags --fusion_observation_sigma_frames ${g%%:*} --fusion_decoder_sigma_frames ${g#*:}"
-          note="${note:+$note, }fusion widths ${g%%:*}/${g#*:} frames"
+          IFS=: read -r g_obs g_dec g_sharp <<< "$g"
+          flags="$flags --fusion_observation_sigma_frames $g_obs --fusion_decoder_sigma_frames $g_dec"
+          note="${note:+$note, }fusion widths $g_obs/$g_dec frames"
+          if [[ -n "$g_sharp" ]]; then
+            flags="$flags --fusion_decoder_sharp_speed_m_s $g_sharp"
+            note="$note, sharp speed $g_sharp m/s"
+          fi
         fi
         rm -rf "$dir/val_regression_$tag"
         # shellcheck disable=SC2086
         "$mdvae" denoise --model "$model" "$noisy/$p/val" -o "$dir/val_regression_$tag" $flags \
           ${DENOISE_FLAGS:-} > /dev/null
-        "$mdvae" evaluate --gt "$noisy/$p/val" --pred "$dir/val_regression_$tag" -o "$dir/val_regression_$tag" > /dev/null
+        # shellcheck disable=SC2086
+        "$mdvae" evaluate --gt "$noisy/$p/val" --pred "$dir/val_regression_$tag" -o "$dir/val_regression_$tag" \
+          $fast_flag > /dev/null
         m=$(mean_of "$dir/val_regression_$tag" mpjpe_mm)
         a=$(mean_of "$dir/val_regression_$tag" accel_err_m_s2)
         echo "evaluate-corpus: $p $note: val regression fused MPJPE $m mm, accel err $a m/s^2"

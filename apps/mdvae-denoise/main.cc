@@ -50,6 +50,8 @@ DEFINE_double(decoder_variance_cm2, 0.0, "denoise: override the model's sigma_x^
 DEFINE_double(canonical_sigma_frames, -1.0, "denoise: override the model's canonical-frame smoothing (-1: the model's)");
 DEFINE_double(fusion_observation_sigma_frames, -1.0, "denoise: override the temporal fusion's observation width (-1: the model's)");
 DEFINE_double(fusion_decoder_sigma_frames, -1.0, "denoise: override the temporal fusion's decoder width (-1: the model's)");
+DEFINE_double(fusion_decoder_sharp_speed_m_s, -1.0,
+              "denoise: override the joint speed (m/s) at which the fusion's decoder smoothing is half undone (-1: the model's)");
 DEFINE_string(mode, "regression", "denoise: only 'regression' runs here (the other modes need mdvae denoise)");
 DEFINE_int32(denoise_stride, 15, "denoise: frames between window starts (overlaps are cross-faded)");
 DEFINE_int32(regression_workers, 0, "denoise: accepted for mdvae's command lines; the runtime runs one pipeline");
@@ -108,8 +110,13 @@ RuntimeDenoiseOptions OptionsFromFlags() {
 }
 
 InferenceOptions InferenceFromFlags(const RuntimeModel& model) {
-  return WithInferenceOverrides(InferenceOptionsOf(model.config), FLAGS_decoder_variance_cm2, FLAGS_canonical_sigma_frames,
-                                FLAGS_fusion_observation_sigma_frames, FLAGS_fusion_decoder_sigma_frames);
+  InferenceOverrides o;
+  o.decoder_variance_cm2 = FLAGS_decoder_variance_cm2;
+  o.canonical_sigma_frames = FLAGS_canonical_sigma_frames;
+  o.fusion_observation_sigma_frames = FLAGS_fusion_observation_sigma_frames;
+  o.fusion_decoder_sigma_frames = FLAGS_fusion_decoder_sigma_frames;
+  o.fusion_decoder_sharp_speed_m_s = FLAGS_fusion_decoder_sharp_speed_m_s;
+  return WithInferenceOverrides(InferenceOptionsOf(model.config), o);
 }
 
 // One input's denoised result: whole in memory, or (a clip longer than a segment) already in

@@ -38,10 +38,24 @@ DEFINE_double(fusion_observation_sigma_frames, -1.0,
 DEFINE_double(fusion_decoder_sigma_frames, -1.0,
               "Temporal fusion: Gaussian sigma (frames at 30 Hz) of the decoded motion's smoothing before "
               "fusion. finetune stores it (-1: 3); denoise overrides the model's (-1: keep)");
+DEFINE_double(fusion_decoder_sharp_speed_m_s, -1.0,
+              "Temporal fusion: joint speed (m/s) at which the decoded motion's smoothing is half undone, "
+              "so that fast limbs keep the decoder's acceleration (0: smooth everywhere). finetune stores "
+              "it (-1: 0); denoise overrides the model's (-1: keep)");
 
 namespace mdvae::app {
 
 std::string BodyPathFromFlags() { return ResolveBodyPath(FLAGS_body); }
+
+InferenceOverrides InferenceOverridesFromFlags() {
+  InferenceOverrides o;
+  o.decoder_variance_cm2 = FLAGS_decoder_variance_cm2;
+  o.canonical_sigma_frames = FLAGS_canonical_sigma_frames;
+  o.fusion_observation_sigma_frames = FLAGS_fusion_observation_sigma_frames;
+  o.fusion_decoder_sigma_frames = FLAGS_fusion_decoder_sigma_frames;
+  o.fusion_decoder_sharp_speed_m_s = FLAGS_fusion_decoder_sharp_speed_m_s;
+  return o;
+}
 
 std::string RequireOutputFlag(const std::string& command) {
   if (FLAGS_o.empty()) throw Error(command, "-o OUTPUT is required");

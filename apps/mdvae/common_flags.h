@@ -4,6 +4,8 @@
 
 #include <gflags/gflags.h>
 
+#include "config/inference_options.h"
+
 DECLARE_string(o);          // output file or folder
 DECLARE_string(body);       // SMPL-family body model .npz (default data/body/neutral.npz)
 DECLARE_string(joint_map);  // JSON joint map for BVH rigs
@@ -18,9 +20,12 @@ DECLARE_string(noisy);      // noisy observations (finetune: folders; evaluate: 
 DECLARE_double(decoder_variance_cm2);  // sigma_x^2 of Eq. 11 (finetune stores, denoise overrides)
 DECLARE_double(fusion_observation_sigma_frames);  // temporal fusion widths (finetune stores, denoise overrides)
 DECLARE_double(fusion_decoder_sigma_frames);
+DECLARE_double(fusion_decoder_sharp_speed_m_s);
 DECLARE_double(canonical_sigma_frames);  // canonical-frame smoothing (finetune stores, denoise overrides)
 
 namespace mdvae::app {
+// The flags above that override a model's denoiser.json (denoise, stream).
+InferenceOverrides InferenceOverridesFromFlags();
 // FLAGS_body, or smpl/default_body.h's DefaultBodyPath(); checks it exists.
 std::string BodyPathFromFlags();
 // Requires FLAGS_o to be set; names the command in the error.

@@ -139,9 +139,7 @@ DenoiseOptions DenoiseOptionsFromFlags() {
 
 // The model's inference settings (denoiser.json) with the flags that override them.
 InferenceOptions InferenceOptionsFromFlags(const MotionDenoiser& model) {
-  return WithInferenceOverrides(InferenceOptionsOf(model->config()), FLAGS_decoder_variance_cm2,
-                                FLAGS_canonical_sigma_frames, FLAGS_fusion_observation_sigma_frames,
-                                FLAGS_fusion_decoder_sigma_frames);
+  return WithInferenceOverrides(InferenceOptionsOf(model->config()), app::InferenceOverridesFromFlags());
 }
 
 // Regression's threads for `count` files. The intra-op pool's threads spin beside OpenBLAS's

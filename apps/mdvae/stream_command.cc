@@ -53,9 +53,7 @@ StreamingDenoiserOptions OptionsFromFlags(const RuntimeModel& model, double fps)
   o.fps = fps;
   o.local_linear_fusion = FLAGS_stream_local_linear;
   o.half_precision_weights = FLAGS_stream_half_precision;
-  o.inference = WithInferenceOverrides(InferenceOptionsOf(model.config), FLAGS_decoder_variance_cm2,
-                                       FLAGS_canonical_sigma_frames, FLAGS_fusion_observation_sigma_frames,
-                                       FLAGS_fusion_decoder_sigma_frames);
+  o.inference = WithInferenceOverrides(InferenceOptionsOf(model.config), app::InferenceOverridesFromFlags());
   if (FLAGS_stream_lookahead < 0) throw MakeError("--stream_lookahead", "must be >= 0, got ", FLAGS_stream_lookahead);
   if (FLAGS_stream_hop < 1) throw MakeError("--stream_hop", "must be >= 1, got ", FLAGS_stream_hop);
   return o;

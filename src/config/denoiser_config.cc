@@ -33,6 +33,7 @@ std::string DenoiserConfigToJson(const DenoiserConfig& c) {
   j["canonical_sigma_frames"] = c.canonical_sigma_frames;
   j["fusion_observation_sigma_frames"] = c.fusion_observation_sigma_frames;
   j["fusion_decoder_sigma_frames"] = c.fusion_decoder_sigma_frames;
+  j["fusion_decoder_sharp_speed_m_s"] = c.fusion_decoder_sharp_speed_m_s;
   j["full_elbo"] = c.full_elbo;
   j["alpha_floor"] = c.alpha_floor;
   j["window"] = c.window;
@@ -57,6 +58,7 @@ DenoiserConfig DenoiserConfigFromJson(const std::string& text, const std::string
       else if (key == "canonical_sigma_frames") c.canonical_sigma_frames = value.get<double>();
       else if (key == "fusion_observation_sigma_frames") c.fusion_observation_sigma_frames = value.get<double>();
       else if (key == "fusion_decoder_sigma_frames") c.fusion_decoder_sigma_frames = value.get<double>();
+      else if (key == "fusion_decoder_sharp_speed_m_s") c.fusion_decoder_sharp_speed_m_s = value.get<double>();
       else if (key == "alpha_floor") c.alpha_floor = value.get<double>();
       else if (key == "window") c.window = value.get<int>();
       else if (key == "stride") c.stride = value.get<int>();

@@ -17,6 +17,9 @@ void InferenceOptions::Validate(const std::string& where) const {
   for (double w : {fusion_observation_sigma_frames, fusion_decoder_sigma_frames}) {
     if (!(w >= 0) || !std::isfinite(w)) throw MakeError(where, "fusion kernel widths must be >= 0, got ", w);
   }
+  if (!(fusion_decoder_sharp_speed_m_s >= 0) || !std::isfinite(fusion_decoder_sharp_speed_m_s)) {
+    throw MakeError(where, "fusion_decoder_sharp_speed_m_s must be >= 0, got ", fusion_decoder_sharp_speed_m_s);
+  }
 }
 
 InferenceOptions InferenceOptionsOf(const DenoiserConfig& config) {
@@ -25,6 +28,7 @@ InferenceOptions InferenceOptionsOf(const DenoiserConfig& config) {
   o.canonical_sigma_frames = config.canonical_sigma_frames;
   o.fusion_observation_sigma_frames = config.fusion_observation_sigma_frames;
   o.fusion_decoder_sigma_frames = config.fusion_decoder_sigma_frames;
+  o.fusion_decoder_sharp_speed_m_s = config.fusion_decoder_sharp_speed_m_s;
   return o;
 }
 
@@ -33,35 +37,33 @@ void SetInferenceOptions(const InferenceOptions& options, DenoiserConfig* config
   config->canonical_sigma_frames = options.canonical_sigma_frames;
   config->fusion_observation_sigma_frames = options.fusion_observation_sigma_frames;
   config->fusion_decoder_sigma_frames = options.fusion_decoder_sigma_frames;
+  config->fusion_decoder_sharp_speed_m_s = options.fusion_decoder_sharp_speed_m_s;
 }
 
 TemporalFusionOptions FusionOptionsOf(const InferenceOptions& options) {
   TemporalFusionOptions o;
   o.observation_sigma_frames = options.fusion_observation_sigma_frames;
   o.decoder_sigma_frames = options.fusion_decoder_sigma_frames;
+  o.decoder_sharp_speed = options.fusion_decoder_sharp_speed_m_s / kInferenceFramesPerSecond;  // metres per frame
   o.local_linear = options.fusion_local_linear;
   o.decoder_variance = options.decoder_variance_cm2 / (kStateUnitsPerMetre * kStateUnitsPerMetre);
   return o;
 }
 
-InferenceOptions WithInferenceOverrides(InferenceOptions base, double decoder_variance_cm2,
-                                        double canonical_sigma_frames, double fusion_observation_sigma_frames,
-                                        double fusion_decoder_sigma_frames) {
-  auto set = [&base](double InferenceOptions::*field, double value, const char* flag) {
+InferenceOptions WithInferenceOverrides(InferenceOptions base, const InferenceOverrides& overrides) {
+  auto set = [&base](double InferenceOptions::*field, double value, double keep, const char* flag) {
+    if (value == keep) return;
     base.*field = value;
     base.Validate(flag);
   };
-  if (decoder_variance_cm2 != 0.0) set(&InferenceOptions::decoder_variance_cm2, decoder_variance_cm2, "--decoder_variance_cm2");
-  if (canonical_sigma_frames != -1.0) {
-    set(&InferenceOptions::canonical_sigma_frames, canonical_sigma_frames, "--canonical_sigma_frames");
-  }
-  if (fusion_observation_sigma_frames != -1.0) {
-    set(&InferenceOptions::fusion_observation_sigma_frames, fusion_observation_sigma_frames,
-        "--fusion_observation_sigma_frames");
-  }
-  if (fusion_decoder_sigma_frames != -1.0) {
-    set(&InferenceOptions::fusion_decoder_sigma_frames, fusion_decoder_sigma_frames, "--fusion_decoder_sigma_frames");
-  }
+  set(&InferenceOptions::decoder_variance_cm2, overrides.decoder_variance_cm2, 0.0, "--decoder_variance_cm2");
+  set(&InferenceOptions::canonical_sigma_frames, overrides.canonical_sigma_frames, -1.0, "--canonical_sigma_frames");
+  set(&InferenceOptions::fusion_observation_sigma_frames, overrides.fusion_observation_sigma_frames, -1.0,
+      "--fusion_observation_sigma_frames");
+  set(&InferenceOptions::fusion_decoder_sigma_frames, overrides.fusion_decoder_sigma_frames, -1.0,
+      "--fusion_decoder_sigma_frames");
+  set(&InferenceOptions::fusion_decoder_sharp_speed_m_s, overrides.fusion_decoder_sharp_speed_m_s, -1.0,
+      "--fusion_decoder_sharp_speed_m_s");
   return base;
 }
 

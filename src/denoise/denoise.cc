@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "common/worker_threads.h"
+#include "config/inference_options.h"
 #include "denoise/clip_segments.h"
 #include "denoise/internal/clip_finetune.h"
 #include "denoise/denoise_result_assembly.h"
@@ -16,6 +17,8 @@
 #include "smpl/body_model.h"
 
 namespace mdvae {
+
+static_assert(kInferenceFramesPerSecond == kDefaultTargetFps, "the inference settings' speeds assume the pipeline's rate");
 namespace {
 
 // The call's inference settings: the options' own, else the model's (denoiser.json).

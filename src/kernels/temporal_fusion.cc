@@ -109,6 +109,26 @@ std::vector<double> LocalDecoderVariance(const Residuals& r, const double* pv, i
   return out;
 }
 
+// base <- base + a (decoded - base) per joint and frame, a = s^2 / (s^2 + s_h^2) with s the speed
+// of the joint in `base` (central differences, one-sided at the clip's ends).
+void KeepFastDecodedMotion(const double* decoded, int64_t n, int64_t joints, double sharp_speed, double* base) {
+  if (n < 2) return;
+  const int64_t c = joints * 3;
+  std::vector<double> blend(static_cast<size_t>(n * joints));
+  for (int64_t t = 0; t < n; ++t) {
+    const int64_t lo = std::max<int64_t>(0, t - 1), hi = std::min<int64_t>(n - 1, t + 1);
+    for (int64_t j = 0; j < joints; ++j) {
+      double s2 = 0.0;
+      for (int64_t k = 0; k < 3; ++k) {
+        const double v = (base[hi * c + 3 * j + k] - base[lo * c + 3 * j + k]) / static_cast<double>(hi - lo);
+        s2 += v * v;
+      }
+      blend[t * joints + j] = s2 / (s2 + sharp_speed * sharp_speed);
+    }
+  }
+  for (int64_t i = 0; i < n * c; ++i) base[i] += blend[i / 3] * (decoded[i] - base[i]);
+}
+
 }  // namespace
 
 void CheckTemporalFusionOptions(const TemporalFusionOptions& o) {
@@ -116,6 +136,9 @@ void CheckTemporalFusionOptions(const TemporalFusionOptions& o) {
   if (!ok(o.observation_sigma_frames) || !ok(o.decoder_sigma_frames)) {
     throw MakeError(kWhere, "kernel widths must be finite and >= 0, got ", o.observation_sigma_frames, " and ",
                     o.decoder_sigma_frames);
+  }
+  if (!ok(o.decoder_sharp_speed)) {
+    throw MakeError(kWhere, "decoder_sharp_speed must be finite and >= 0, got ", o.decoder_sharp_speed);
   }
   if (!(o.decoder_variance > 0) || !std::isfinite(o.decoder_variance) || !(o.truncate > 0)) {
     throw MakeError(kWhere, "decoder_variance and truncate must be finite and > 0, got ", o.decoder_variance,
@@ -132,6 +155,7 @@ void TemporalFusionFrames(const double* decoded, const double* observed, const d
   std::vector<double> base(decoded, decoded + n * c);
   if (options.decoder_sigma_frames > 0) {
     GaussianSmoothRows(decoded, n, c, options.decoder_sigma_frames, options.truncate, base.data());
+    if (options.decoder_sharp_speed > 0) KeepFastDecodedMotion(decoded, n, joints, options.decoder_sharp_speed, base.data());
   }
   const Residuals r = MakeResiduals(observed, mask, noise_variance, n, joints, base, options.bridge_gaps);
   const double adapt_sigma = 2.0 * options.observation_sigma_frames;

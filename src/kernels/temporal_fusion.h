@@ -25,6 +25,11 @@
 //    about t the slope drops out and a is the constant fit; where they are not, at the newest
 //    frames of a stream, the constant fit of a one-sided window lags a moving residual by about
 //    sigma_o frames' worth of its trend, and the line does not.
+//  - decoder_sharp_speed s_h: where a joint moves fast, the smoothed decoded motion gives way to
+//    the raw one, S_d(d) + a (d - S_d(d)) with a = s^2 / (s^2 + s_h^2) and s the smoothed joint's
+//    speed (units per frame). The smoothing is there for the decoder's jitter on slow joints; on
+//    a fast limb it takes the true acceleration too (sigma_d = 2 frames keeps ~45% of a 3 Hz
+//    swing's), and the decoded motion alone has about the ground truth's there.
 // With sigma_o = sigma_d = 0 and no refinement this is Eq. 11 exactly. S_d is a Gaussian
 // smoother of sigma_d frames (0 = off) that removes the decoded motion's own jitter. Both widths
 // are in frames of the clip (30 Hz in the pipeline) and tuned on a validation split
@@ -40,6 +45,7 @@ struct TemporalFusionOptions {
   double decoder_sigma_frames = 0.0;      // sigma_d; 0 = the decoded motion as it is
   double decoder_variance = 1.0;          // sigma_x^2, in the squared units of the joints
   double truncate = 3.0;                  // kernel half-width in sigmas
+  double decoder_sharp_speed = 0.0;       // s_h (units per frame); 0 = S_d everywhere
   bool adapt_decoder_variance = true;     // s_t^2 from the local residual power (>= decoder_variance)
   bool bridge_gaps = true;                // interpolate the residual across unobserved frames
   bool local_linear = false;              // fit a line, not a constant, to the residuals near t

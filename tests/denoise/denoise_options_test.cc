@@ -77,16 +77,20 @@ TEST(InferenceOptions, TheConfigsSettingsRoundTripAndBadValuesAreRefused) {
   c.canonical_sigma_frames = 2.0;
   c.fusion_observation_sigma_frames = 1.5;
   c.fusion_decoder_sigma_frames = 0.5;
+  c.fusion_decoder_sharp_speed_m_s = 1.5;
   const InferenceOptions o = InferenceOptionsOf(c);
   EXPECT_DOUBLE_EQ(o.decoder_variance_cm2, 9.0);
   EXPECT_DOUBLE_EQ(o.canonical_sigma_frames, 2.0);
   EXPECT_DOUBLE_EQ(o.fusion_observation_sigma_frames, 1.5);
   EXPECT_DOUBLE_EQ(o.fusion_decoder_sigma_frames, 0.5);
+  EXPECT_DOUBLE_EQ(o.fusion_decoder_sharp_speed_m_s, 1.5);
   DenoiserConfig back = TinyDenoiserConfig();
   SetInferenceOptions(o, &back);
   EXPECT_EQ(DenoiserConfigToJson(back), DenoiserConfigToJson(c));
   // Metres for the fusion, which works on DenoiseResult's joints.
   EXPECT_DOUBLE_EQ(FusionOptionsOf(o).decoder_variance, 9.0 / 1e4);
+  EXPECT_DOUBLE_EQ(FusionOptionsOf(o).decoder_sharp_speed, 1.5 / 30.0);  // metres per frame at 30 Hz
+  EXPECT_EQ(DenoiserConfigFromJson(DenoiserConfigToJson(c), "j").fusion_decoder_sharp_speed_m_s, 1.5);
   InferenceOptions bad = o;
   bad.decoder_variance_cm2 = -1;
   EXPECT_EQ(ErrorOf([&] { bad.Validate("--decoder_variance_cm2"); }),
@@ -97,6 +101,17 @@ TEST(InferenceOptions, TheConfigsSettingsRoundTripAndBadValuesAreRefused) {
   bad = o;
   bad.fusion_decoder_sigma_frames = -3;
   EXPECT_EQ(ErrorOf([&] { bad.Validate("x"); }), "x: fusion kernel widths must be >= 0, got -3");
+  InferenceOverrides sharp;
+  sharp.fusion_decoder_sharp_speed_m_s = -2;
+  EXPECT_EQ(ErrorOf([&] { WithInferenceOverrides(o, sharp); }),
+            "--fusion_decoder_sharp_speed_m_s: fusion_decoder_sharp_speed_m_s must be >= 0, got -2");
+  sharp.fusion_decoder_sharp_speed_m_s = 0.0;
+  sharp.fusion_observation_sigma_frames = 4.0;
+  const InferenceOptions overridden = WithInferenceOverrides(o, sharp);
+  EXPECT_EQ(overridden.fusion_decoder_sharp_speed_m_s, 0.0);
+  EXPECT_EQ(overridden.fusion_observation_sigma_frames, 4.0);
+  EXPECT_EQ(overridden.fusion_decoder_sigma_frames, 0.5);  // -1: the model's
+  EXPECT_EQ(overridden.decoder_variance_cm2, 9.0);         // 0: the model's
   DenoiseOptions options;
   options.inference = bad;
   EXPECT_EQ(ErrorOf([&] { options.Validate("denoise options"); }),

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "denoise/variance_fusion.h"
@@ -180,6 +181,49 @@ TEST(TemporalFusion, UnobservedEntriesAreNeverReadAndGapsAreBridged) {
   const auto c = TemporalFusion(decoded, truth, mask, v, o);
   EXPECT_LT((c.narrow(0, 11, 8).select(1, 0) - decoded.narrow(0, 11, 8).select(1, 0)).abs().max().item<double>(),
             1e-12);
+}
+
+TEST(TemporalFusion, SharpSpeedGivesFastJointsBackTheirRawDecodedMotion) {
+  // Nothing observed, so the estimate is the base itself: S_d(d) + a (d - S_d(d)) with
+  // a = s^2 / (s^2 + s_h^2), s the speed of S_d(d). Joint 0 jitters about a fixed point, joint 1
+  // runs at 1 unit per frame with the same jitter.
+  const int64_t n = 24;
+  auto d = torch::zeros({n, 2, 3}, kF64);
+  for (int64_t t = 0; t < n; ++t) {
+    const double jitter = t % 2 == 0 ? 0.01 : -0.01;
+    d[t][0][1] = jitter;
+    d[t][1][0] = static_cast<double>(t);
+    d[t][1][1] = jitter;
+  }
+  const auto y = torch::full({n, 2, 3}, NAN, kF64);
+  const auto mask = torch::zeros({n, 2}, torch::kBool);
+  const auto v = torch::ones({n, 2}, kF64);
+  TemporalFusionOptions o;
+  o.observation_sigma_frames = 3.0;
+  o.decoder_sigma_frames = 2.0;
+  const auto smoothed = TemporalFusion(d, y, mask, v, o);
+  o.decoder_sharp_speed = 0.05;
+  const auto sharp = TemporalFusion(d, y, mask, v, o);
+  for (int64_t t = 0; t < n; ++t) {
+    const int64_t lo = std::max<int64_t>(0, t - 1), hi = std::min<int64_t>(n - 1, t + 1);
+    for (int64_t j = 0; j < 2; ++j) {
+      const auto velocity = (smoothed[hi][j] - smoothed[lo][j]) / static_cast<double>(hi - lo);
+      const double s2 = velocity.pow(2).sum().item<double>();
+      const double a = s2 / (s2 + 0.05 * 0.05);
+      const auto want = smoothed[t][j] + a * (d[t][j] - smoothed[t][j]);
+      EXPECT_LT((sharp[t][j] - want).abs().max().item<double>(), 1e-12) << "frame " << t << " joint " << j;
+    }
+  }
+  // The resting joint keeps its smoothing (its jitter stays removed), the running one its jitter.
+  const auto jitter = [](const torch::Tensor& x, int64_t j) {
+    return (x.narrow(0, 6, 12).select(1, j).select(1, 1) - 0.0).abs().max().item<double>();
+  };
+  EXPECT_LT(jitter(sharp, 0), 1e-3);
+  EXPECT_GT(jitter(sharp, 1), 0.0099);
+  EXPECT_LT(jitter(smoothed, 1), 1e-3);
+  o.decoder_sharp_speed = NAN;
+  EXPECT_EQ(ErrorOf([&] { TemporalFusion(d, y, mask, v, o); }),
+            "TemporalFusion: decoder_sharp_speed must be finite and >= 0, got nan");
 }
 
 TEST(TemporalFusion, RejectsBadInput) {
