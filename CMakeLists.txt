@@ -107,10 +107,12 @@ set_target_properties(mdvae PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY
 # mdvae-denoise: `mdvae denoise --mode regression` in a process that never loads LibTorch
 # (docs/denoising.md "Runtime"); LEAN, so it cannot link a LibTorch module by mistake.
 file(GLOB MDVAE_RUNTIME_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/mdvae-denoise/*.cc)
-# It shares the CLI's input-list rules and export-fit flags (apps/mdvae/npz_inputs.cc and
-# export_fit_flags.cc need only common/, gflags and runtime/).
+# It shares the CLI's input-list rules, export-fit and inference-setting flags (apps/mdvae/
+# npz_inputs.cc, export_fit_flags.cc and inference_flags.cc need only common/, config/, gflags
+# and runtime/).
 mdvae_executable(mdvae-denoise LEAN ${MDVAE_RUNTIME_APP_SOURCES} ${PROJECT_SOURCE_DIR}/apps/mdvae/npz_inputs.cc
-                 ${PROJECT_SOURCE_DIR}/apps/mdvae/export_fit_flags.cc LIBS mdvae_runtime mdvae_bvh gflags)
+                 ${PROJECT_SOURCE_DIR}/apps/mdvae/export_fit_flags.cc ${PROJECT_SOURCE_DIR}/apps/mdvae/inference_flags.cc
+                 LIBS mdvae_runtime mdvae_bvh gflags)
 target_include_directories(mdvae-denoise PRIVATE ${PROJECT_SOURCE_DIR}/apps/mdvae)
 set_target_properties(mdvae-denoise PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

@@ -32,6 +32,7 @@
 #include "common/heap_pages.h"
 #include "config/inference_options.h"
 #include "export_fit_flags.h"
+#include "inference_flags.h"
 #include "io/npz.h"
 #include "npz_inputs.h"
 #include "runtime/result_parts_writer.h"
@@ -46,12 +47,6 @@ DEFINE_string(model, "", "Trained model folder");
 DEFINE_int32(seed, 0, "Random seed (unused by regression)");
 DEFINE_int32(threads, 0, "OpenBLAS threads (0: OpenBLAS's default)");
 DEFINE_bool(progress, true, "Unused (regression shows no progress bar)");
-DEFINE_double(decoder_variance_cm2, 0.0, "denoise: override the model's sigma_x^2 of Eq. 11 in cm^2 (0: the model's)");
-DEFINE_double(canonical_sigma_frames, -1.0, "denoise: override the model's canonical-frame smoothing (-1: the model's)");
-DEFINE_double(fusion_observation_sigma_frames, -1.0, "denoise: override the temporal fusion's observation width (-1: the model's)");
-DEFINE_double(fusion_decoder_sigma_frames, -1.0, "denoise: override the temporal fusion's decoder width (-1: the model's)");
-DEFINE_double(fusion_decoder_sharp_speed_m_s, -1.0,
-              "denoise: override the joint speed (m/s) at which the fusion's decoder smoothing is half undone (-1: the model's)");
 DEFINE_string(mode, "regression", "denoise: only 'regression' runs here (the other modes need mdvae denoise)");
 DEFINE_int32(denoise_stride, 15, "denoise: frames between window starts (overlaps are cross-faded)");
 DEFINE_int32(regression_workers, 0, "denoise: accepted for mdvae's command lines; the runtime runs one pipeline");
@@ -110,13 +105,7 @@ RuntimeDenoiseOptions OptionsFromFlags() {
 }
 
 InferenceOptions InferenceFromFlags(const RuntimeModel& model) {
-  InferenceOverrides o;
-  o.decoder_variance_cm2 = FLAGS_decoder_variance_cm2;
-  o.canonical_sigma_frames = FLAGS_canonical_sigma_frames;
-  o.fusion_observation_sigma_frames = FLAGS_fusion_observation_sigma_frames;
-  o.fusion_decoder_sigma_frames = FLAGS_fusion_decoder_sigma_frames;
-  o.fusion_decoder_sharp_speed_m_s = FLAGS_fusion_decoder_sharp_speed_m_s;
-  return WithInferenceOverrides(InferenceOptionsOf(model.config), o);
+  return WithInferenceOverrides(InferenceOptionsOf(model.config), app::InferenceOverridesFromFlags());
 }
 
 // One input's denoised result: whole in memory, or (a clip longer than a segment) already in

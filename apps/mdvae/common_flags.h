@@ -4,7 +4,7 @@
 
 #include <gflags/gflags.h>
 
-#include "config/inference_options.h"
+#include "inference_flags.h"  // the inference-setting flags (finetune, denoise, stream)
 
 DECLARE_string(o);          // output file or folder
 DECLARE_string(body);       // SMPL-family body model .npz (default data/body/neutral.npz)
@@ -17,15 +17,8 @@ DECLARE_bool(progress);     // progress bars on stderr
 DECLARE_bool(resume);       // train, finetune: continue the output folder's checkpoint.npz
 DECLARE_double(time_budget_minutes);  // train, finetune: wall-time budget of this invocation
 DECLARE_string(noisy);      // noisy observations (finetune: folders; evaluate: file or folder)
-DECLARE_double(decoder_variance_cm2);  // sigma_x^2 of Eq. 11 (finetune stores, denoise overrides)
-DECLARE_double(fusion_observation_sigma_frames);  // temporal fusion widths (finetune stores, denoise overrides)
-DECLARE_double(fusion_decoder_sigma_frames);
-DECLARE_double(fusion_decoder_sharp_speed_m_s);
-DECLARE_double(canonical_sigma_frames);  // canonical-frame smoothing (finetune stores, denoise overrides)
 
 namespace mdvae::app {
-// The flags above that override a model's denoiser.json (denoise, stream).
-InferenceOverrides InferenceOverridesFromFlags();
 // FLAGS_body, or smpl/default_body.h's DefaultBodyPath(); checks it exists.
 std::string BodyPathFromFlags();
 // Requires FLAGS_o to be set; names the command in the error.
