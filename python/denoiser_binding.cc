@@ -124,6 +124,7 @@ class Denoiser {
     d["fusion_observation_sigma_frames"] = o.fusion_observation_sigma_frames;
     d["fusion_decoder_sigma_frames"] = o.fusion_decoder_sigma_frames;
     d["fusion_decoder_sharp_speed_m_s"] = o.fusion_decoder_sharp_speed_m_s;
+    d["fusion_decoder_sharp_sigma_frames"] = o.fusion_decoder_sharp_sigma_frames;
     return d;
   }
 

@@ -16,8 +16,9 @@
 # "4 9 16 36 64"): sigma_x^2 of Eq. 11 is tuned on val like the smoother's width (lowest
 # regression MPJPE of the fused joints) and used for every mode on test; unset: the model's.
 # $FUSION_GRID (e.g. "0:0 3:3 4:3 3:2:1.5"): pairs OBS:DEC of --fusion_observation_sigma_frames and
-# --fusion_decoder_sigma_frames, or triples OBS:DEC:SHARP with --fusion_decoder_sharp_speed_m_s
-# (temporal fusion, docs/denoising.md), tuned on val jointly with
+# --fusion_decoder_sigma_frames, triples OBS:DEC:SHARP with --fusion_decoder_sharp_speed_m_s, or
+# OBS:DEC:SHARP:LIGHT with --fusion_decoder_sharp_sigma_frames LIGHT as well (temporal fusion,
+# docs/denoising.md), tuned on val jointly with
 # $DECODER_VARIANCES the same way; unset: the model's. $TUNE_ACCEL_LIMIT: "smoother" (the tuned
 # smoother's val accel err) or a number (m/s^2): that tuning keeps the lowest MPJPE among the
 # settings whose val accel err is at most the limit (scripts/pick_tuned_setting.py); unset: the
@@ -142,12 +143,16 @@ for p in ${PROTOCOLS:-joints-gaussian estimator}; do
         flags="" note="" tag="v${v}_f${g//:/-}"
         if [[ "$v" != model ]]; then flags="--decoder_variance_cm2 $v"; note="sigma_x^2 $v cm^2"; fi
         if [[ "$g" != model ]]; then
-          IFS=: read -r g_obs g_dec g_sharp <<< "$g"
+          IFS=: read -r g_obs g_dec g_sharp g_light <<< "$g"
           flags="$flags --fusion_observation_sigma_frames $g_obs --fusion_decoder_sigma_frames $g_dec"
           note="${note:+$note, }fusion widths $g_obs/$g_dec frames"
           if [[ -n "$g_sharp" ]]; then
             flags="$flags --fusion_decoder_sharp_speed_m_s $g_sharp"
             note="$note, sharp speed $g_sharp m/s"
+          fi
+          if [[ -n "$g_light" ]]; then
+            flags="$flags --fusion_decoder_sharp_sigma_frames $g_light"
+            note="$note, sharp sigma $g_light frames"
           fi
         fi
         rm -rf "$dir/val_regression_$tag"

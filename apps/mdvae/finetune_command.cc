@@ -93,6 +93,9 @@ MDVAE_COMMAND(finetune, "finetune",
   config.fusion_decoder_sigma_frames = FLAGS_fusion_decoder_sigma_frames == -1.0 ? kFinetuneFusionDecoderSigmaFrames
                                                                                  : FLAGS_fusion_decoder_sigma_frames;
   if (FLAGS_fusion_decoder_sharp_speed_m_s != -1.0) config.fusion_decoder_sharp_speed_m_s = FLAGS_fusion_decoder_sharp_speed_m_s;
+  if (FLAGS_fusion_decoder_sharp_sigma_frames != -1.0) {
+    config.fusion_decoder_sharp_sigma_frames = FLAGS_fusion_decoder_sharp_sigma_frames;
+  }
   config.window = dvae->config().window;
   config.stride = FLAGS_finetune_stride;
   config.prior_config = DvaeConfigToJson(dvae->config());

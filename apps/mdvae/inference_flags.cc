@@ -20,6 +20,9 @@ DEFINE_double(fusion_decoder_sharp_speed_m_s, -1.0,
               "Temporal fusion: joint speed (m/s) at which the decoded motion's smoothing is half undone, "
               "so that fast limbs keep the decoder's acceleration (0: smooth everywhere). finetune stores "
               "it (-1: 0); denoise overrides the model's (-1: keep)");
+DEFINE_double(fusion_decoder_sharp_sigma_frames, -1.0,
+              "Temporal fusion: Gaussian sigma (frames at 30 Hz) of the decoded motion those fast limbs get "
+              "(0: the raw decoded motion). finetune stores it (-1: 0); denoise overrides the model's (-1: keep)");
 
 namespace mdvae::app {
 
@@ -30,6 +33,7 @@ InferenceOverrides InferenceOverridesFromFlags() {
   o.fusion_observation_sigma_frames = FLAGS_fusion_observation_sigma_frames;
   o.fusion_decoder_sigma_frames = FLAGS_fusion_decoder_sigma_frames;
   o.fusion_decoder_sharp_speed_m_s = FLAGS_fusion_decoder_sharp_speed_m_s;
+  o.fusion_decoder_sharp_sigma_frames = FLAGS_fusion_decoder_sharp_sigma_frames;
   return o;
 }
 

@@ -12,6 +12,7 @@ DECLARE_double(canonical_sigma_frames);           // canonical-frame smoothing
 DECLARE_double(fusion_observation_sigma_frames);  // temporal fusion widths
 DECLARE_double(fusion_decoder_sigma_frames);
 DECLARE_double(fusion_decoder_sharp_speed_m_s);
+DECLARE_double(fusion_decoder_sharp_sigma_frames);
 
 namespace mdvae::app {
 // The flags above as overrides of a model's denoiser.json (denoise, stream, mdvae-denoise).

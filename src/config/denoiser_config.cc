@@ -34,6 +34,7 @@ std::string DenoiserConfigToJson(const DenoiserConfig& c) {
   j["fusion_observation_sigma_frames"] = c.fusion_observation_sigma_frames;
   j["fusion_decoder_sigma_frames"] = c.fusion_decoder_sigma_frames;
   j["fusion_decoder_sharp_speed_m_s"] = c.fusion_decoder_sharp_speed_m_s;
+  j["fusion_decoder_sharp_sigma_frames"] = c.fusion_decoder_sharp_sigma_frames;
   j["full_elbo"] = c.full_elbo;
   j["alpha_floor"] = c.alpha_floor;
   j["window"] = c.window;
@@ -59,6 +60,7 @@ DenoiserConfig DenoiserConfigFromJson(const std::string& text, const std::string
       else if (key == "fusion_observation_sigma_frames") c.fusion_observation_sigma_frames = value.get<double>();
       else if (key == "fusion_decoder_sigma_frames") c.fusion_decoder_sigma_frames = value.get<double>();
       else if (key == "fusion_decoder_sharp_speed_m_s") c.fusion_decoder_sharp_speed_m_s = value.get<double>();
+      else if (key == "fusion_decoder_sharp_sigma_frames") c.fusion_decoder_sharp_sigma_frames = value.get<double>();
       else if (key == "alpha_floor") c.alpha_floor = value.get<double>();
       else if (key == "window") c.window = value.get<int>();
       else if (key == "stride") c.stride = value.get<int>();

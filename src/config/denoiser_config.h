@@ -47,6 +47,9 @@ struct DenoiserConfig {
   // Joint speed (m/s) at which the decoded motion's smoothing is half undone (InferenceOptions::
   // fusion_decoder_sharp_speed_m_s); 0: off (also denoiser.json files written before the key).
   double fusion_decoder_sharp_speed_m_s = 0.0;
+  // Frames of smoothing those fast joints keep (InferenceOptions::fusion_decoder_sharp_sigma_frames);
+  // 0: the raw decoded motion (also denoiser.json files written before the key).
+  double fusion_decoder_sharp_sigma_frames = 0.0;
   bool full_elbo = true;     // keep +0.5 E[log v] in the data term (the seed drops it)
   double alpha_floor = 1e-3; // alpha = 1 + floor + softplus(.), beta = floor + softplus(.)
   int window = 30;           // T (frames after x0)

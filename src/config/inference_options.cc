@@ -14,7 +14,7 @@ void InferenceOptions::Validate(const std::string& where) const {
   if (!(canonical_sigma_frames >= 0) || !std::isfinite(canonical_sigma_frames)) {
     throw MakeError(where, "canonical_sigma_frames must be >= 0, got ", canonical_sigma_frames);
   }
-  for (double w : {fusion_observation_sigma_frames, fusion_decoder_sigma_frames}) {
+  for (double w : {fusion_observation_sigma_frames, fusion_decoder_sigma_frames, fusion_decoder_sharp_sigma_frames}) {
     if (!(w >= 0) || !std::isfinite(w)) throw MakeError(where, "fusion kernel widths must be >= 0, got ", w);
   }
   if (!(fusion_decoder_sharp_speed_m_s >= 0) || !std::isfinite(fusion_decoder_sharp_speed_m_s)) {
@@ -29,6 +29,7 @@ InferenceOptions InferenceOptionsOf(const DenoiserConfig& config) {
   o.fusion_observation_sigma_frames = config.fusion_observation_sigma_frames;
   o.fusion_decoder_sigma_frames = config.fusion_decoder_sigma_frames;
   o.fusion_decoder_sharp_speed_m_s = config.fusion_decoder_sharp_speed_m_s;
+  o.fusion_decoder_sharp_sigma_frames = config.fusion_decoder_sharp_sigma_frames;
   return o;
 }
 
@@ -38,6 +39,7 @@ void SetInferenceOptions(const InferenceOptions& options, DenoiserConfig* config
   config->fusion_observation_sigma_frames = options.fusion_observation_sigma_frames;
   config->fusion_decoder_sigma_frames = options.fusion_decoder_sigma_frames;
   config->fusion_decoder_sharp_speed_m_s = options.fusion_decoder_sharp_speed_m_s;
+  config->fusion_decoder_sharp_sigma_frames = options.fusion_decoder_sharp_sigma_frames;
 }
 
 TemporalFusionOptions FusionOptionsOf(const InferenceOptions& options) {
@@ -45,6 +47,7 @@ TemporalFusionOptions FusionOptionsOf(const InferenceOptions& options) {
   o.observation_sigma_frames = options.fusion_observation_sigma_frames;
   o.decoder_sigma_frames = options.fusion_decoder_sigma_frames;
   o.decoder_sharp_speed = options.fusion_decoder_sharp_speed_m_s / kInferenceFramesPerSecond;  // metres per frame
+  o.decoder_sharp_sigma_frames = options.fusion_decoder_sharp_sigma_frames;
   o.local_linear = options.fusion_local_linear;
   o.decoder_variance = options.decoder_variance_cm2 / (kStateUnitsPerMetre * kStateUnitsPerMetre);
   return o;
@@ -64,6 +67,8 @@ InferenceOptions WithInferenceOverrides(InferenceOptions base, const InferenceOv
       "--fusion_decoder_sigma_frames");
   set(&InferenceOptions::fusion_decoder_sharp_speed_m_s, overrides.fusion_decoder_sharp_speed_m_s, -1.0,
       "--fusion_decoder_sharp_speed_m_s");
+  set(&InferenceOptions::fusion_decoder_sharp_sigma_frames, overrides.fusion_decoder_sharp_sigma_frames, -1.0,
+      "--fusion_decoder_sharp_sigma_frames");
   return base;
 }
 

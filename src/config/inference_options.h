@@ -30,6 +30,9 @@ struct InferenceOptions {
   // Joint speed (m/s at 30 Hz) at which that smoothing is half undone, towards the raw decoded
   // motion where a joint moves fast (TemporalFusionOptions::decoder_sharp_speed); 0: off.
   double fusion_decoder_sharp_speed_m_s = 0.0;
+  // What those fast joints get: the decoded motion smoothed by this many frames (at 30 Hz;
+  // TemporalFusionOptions::decoder_sharp_sigma_frames); 0: the raw decoded motion.
+  double fusion_decoder_sharp_sigma_frames = 0.0;
   // Fit a line rather than a constant to the residuals near each frame (TemporalFusionOptions::
   // local_linear). Not part of denoiser.json; off by default everywhere, the streaming
   // denoiser's newest frames included (StreamingDenoiserOptions::local_linear_fusion).
@@ -52,6 +55,7 @@ struct InferenceOverrides {
   double fusion_observation_sigma_frames = -1.0;
   double fusion_decoder_sigma_frames = -1.0;
   double fusion_decoder_sharp_speed_m_s = -1.0;
+  double fusion_decoder_sharp_sigma_frames = -1.0;
 };
 
 // `base` with the overrides applied, each validated under its flag's name.

@@ -109,9 +109,10 @@ std::vector<double> LocalDecoderVariance(const Residuals& r, const double* pv, i
   return out;
 }
 
-// base <- base + a (decoded - base) per joint and frame, a = s^2 / (s^2 + s_h^2) with s the speed
-// of the joint in `base` (central differences, one-sided at the clip's ends).
-void KeepFastDecodedMotion(const double* decoded, int64_t n, int64_t joints, double sharp_speed, double* base) {
+// base <- base + a (sharp - base) per joint and frame, a = s^2 / (s^2 + s_h^2) with s the speed
+// of the joint in `base` (central differences, one-sided at the clip's ends); `sharp` is the
+// decoded motion raw or lightly smoothed (decoder_sharp_sigma_frames).
+void KeepFastDecodedMotion(const double* sharp, int64_t n, int64_t joints, double sharp_speed, double* base) {
   if (n < 2) return;
   const int64_t c = joints * 3;
   std::vector<double> blend(static_cast<size_t>(n * joints));
@@ -126,7 +127,7 @@ void KeepFastDecodedMotion(const double* decoded, int64_t n, int64_t joints, dou
       blend[t * joints + j] = s2 / (s2 + sharp_speed * sharp_speed);
     }
   }
-  for (int64_t i = 0; i < n * c; ++i) base[i] += blend[i / 3] * (decoded[i] - base[i]);
+  for (int64_t i = 0; i < n * c; ++i) base[i] += blend[i / 3] * (sharp[i] - base[i]);
 }
 
 }  // namespace
@@ -137,8 +138,9 @@ void CheckTemporalFusionOptions(const TemporalFusionOptions& o) {
     throw MakeError(kWhere, "kernel widths must be finite and >= 0, got ", o.observation_sigma_frames, " and ",
                     o.decoder_sigma_frames);
   }
-  if (!ok(o.decoder_sharp_speed)) {
-    throw MakeError(kWhere, "decoder_sharp_speed must be finite and >= 0, got ", o.decoder_sharp_speed);
+  if (!ok(o.decoder_sharp_speed) || !ok(o.decoder_sharp_sigma_frames)) {
+    throw MakeError(kWhere, "decoder_sharp_speed and decoder_sharp_sigma_frames must be finite and >= 0, got ",
+                    o.decoder_sharp_speed, " and ", o.decoder_sharp_sigma_frames);
   }
   if (!(o.decoder_variance > 0) || !std::isfinite(o.decoder_variance) || !(o.truncate > 0)) {
     throw MakeError(kWhere, "decoder_variance and truncate must be finite and > 0, got ", o.decoder_variance,
@@ -155,7 +157,15 @@ void TemporalFusionFrames(const double* decoded, const double* observed, const d
   std::vector<double> base(decoded, decoded + n * c);
   if (options.decoder_sigma_frames > 0) {
     GaussianSmoothRows(decoded, n, c, options.decoder_sigma_frames, options.truncate, base.data());
-    if (options.decoder_sharp_speed > 0) KeepFastDecodedMotion(decoded, n, joints, options.decoder_sharp_speed, base.data());
+    if (options.decoder_sharp_speed > 0) {
+      std::vector<double> light;
+      if (options.decoder_sharp_sigma_frames > 0) {
+        light.resize(static_cast<size_t>(n * c));
+        GaussianSmoothRows(decoded, n, c, options.decoder_sharp_sigma_frames, options.truncate, light.data());
+      }
+      KeepFastDecodedMotion(light.empty() ? decoded : light.data(), n, joints, options.decoder_sharp_speed,
+                            base.data());
+    }
   }
   const Residuals r = MakeResiduals(observed, mask, noise_variance, n, joints, base, options.bridge_gaps);
   const double adapt_sigma = 2.0 * options.observation_sigma_frames;

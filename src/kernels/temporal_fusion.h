@@ -30,6 +30,10 @@
 //    speed (units per frame). The smoothing is there for the decoder's jitter on slow joints; on
 //    a fast limb it takes the true acceleration too (sigma_d = 2 frames keeps ~45% of a 3 Hz
 //    swing's), and the decoded motion alone has about the ground truth's there.
+//  - decoder_sharp_sigma_frames sigma_s: what a fast joint gives way to is S_s(d), a lighter
+//    smoothing of sigma_s frames, rather than the raw d (0): the fast limb keeps most of its
+//    acceleration without the decoder's frame-to-frame jitter (the raw form's acceleration error
+//    on fast motion, docs/results/2026-12-25_fusion_sharp_sigma.md).
 // With sigma_o = sigma_d = 0 and no refinement this is Eq. 11 exactly. S_d is a Gaussian
 // smoother of sigma_d frames (0 = off) that removes the decoded motion's own jitter. Both widths
 // are in frames of the clip (30 Hz in the pipeline) and tuned on a validation split
@@ -46,6 +50,7 @@ struct TemporalFusionOptions {
   double decoder_variance = 1.0;          // sigma_x^2, in the squared units of the joints
   double truncate = 3.0;                  // kernel half-width in sigmas
   double decoder_sharp_speed = 0.0;       // s_h (units per frame); 0 = S_d everywhere
+  double decoder_sharp_sigma_frames = 0.0;  // sigma_s, what fast joints get; 0 = the raw decoded motion
   bool adapt_decoder_variance = true;     // s_t^2 from the local residual power (>= decoder_variance)
   bool bridge_gaps = true;                // interpolate the residual across unobserved frames
   bool local_linear = false;              // fit a line, not a constant, to the residuals near t

@@ -78,19 +78,23 @@ TEST(InferenceOptions, TheConfigsSettingsRoundTripAndBadValuesAreRefused) {
   c.fusion_observation_sigma_frames = 1.5;
   c.fusion_decoder_sigma_frames = 0.5;
   c.fusion_decoder_sharp_speed_m_s = 1.5;
+  c.fusion_decoder_sharp_sigma_frames = 0.75;
   const InferenceOptions o = InferenceOptionsOf(c);
   EXPECT_DOUBLE_EQ(o.decoder_variance_cm2, 9.0);
   EXPECT_DOUBLE_EQ(o.canonical_sigma_frames, 2.0);
   EXPECT_DOUBLE_EQ(o.fusion_observation_sigma_frames, 1.5);
   EXPECT_DOUBLE_EQ(o.fusion_decoder_sigma_frames, 0.5);
   EXPECT_DOUBLE_EQ(o.fusion_decoder_sharp_speed_m_s, 1.5);
+  EXPECT_DOUBLE_EQ(o.fusion_decoder_sharp_sigma_frames, 0.75);
   DenoiserConfig back = TinyDenoiserConfig();
   SetInferenceOptions(o, &back);
   EXPECT_EQ(DenoiserConfigToJson(back), DenoiserConfigToJson(c));
   // Metres for the fusion, which works on DenoiseResult's joints.
   EXPECT_DOUBLE_EQ(FusionOptionsOf(o).decoder_variance, 9.0 / 1e4);
   EXPECT_DOUBLE_EQ(FusionOptionsOf(o).decoder_sharp_speed, 1.5 / 30.0);  // metres per frame at 30 Hz
+  EXPECT_DOUBLE_EQ(FusionOptionsOf(o).decoder_sharp_sigma_frames, 0.75);  // frames, as given
   EXPECT_EQ(DenoiserConfigFromJson(DenoiserConfigToJson(c), "j").fusion_decoder_sharp_speed_m_s, 1.5);
+  EXPECT_EQ(DenoiserConfigFromJson(DenoiserConfigToJson(c), "j").fusion_decoder_sharp_sigma_frames, 0.75);
   InferenceOptions bad = o;
   bad.decoder_variance_cm2 = -1;
   EXPECT_EQ(ErrorOf([&] { bad.Validate("--decoder_variance_cm2"); }),
@@ -106,9 +110,14 @@ TEST(InferenceOptions, TheConfigsSettingsRoundTripAndBadValuesAreRefused) {
   EXPECT_EQ(ErrorOf([&] { WithInferenceOverrides(o, sharp); }),
             "--fusion_decoder_sharp_speed_m_s: fusion_decoder_sharp_speed_m_s must be >= 0, got -2");
   sharp.fusion_decoder_sharp_speed_m_s = 0.0;
+  sharp.fusion_decoder_sharp_sigma_frames = -0.5;
+  EXPECT_EQ(ErrorOf([&] { WithInferenceOverrides(o, sharp); }),
+            "--fusion_decoder_sharp_sigma_frames: fusion kernel widths must be >= 0, got -0.5");
+  sharp.fusion_decoder_sharp_sigma_frames = 1.0;
   sharp.fusion_observation_sigma_frames = 4.0;
   const InferenceOptions overridden = WithInferenceOverrides(o, sharp);
   EXPECT_EQ(overridden.fusion_decoder_sharp_speed_m_s, 0.0);
+  EXPECT_EQ(overridden.fusion_decoder_sharp_sigma_frames, 1.0);
   EXPECT_EQ(overridden.fusion_observation_sigma_frames, 4.0);
   EXPECT_EQ(overridden.fusion_decoder_sigma_frames, 0.5);  // -1: the model's
   EXPECT_EQ(overridden.decoder_variance_cm2, 9.0);         // 0: the model's

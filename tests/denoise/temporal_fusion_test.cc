@@ -223,7 +223,55 @@ TEST(TemporalFusion, SharpSpeedGivesFastJointsBackTheirRawDecodedMotion) {
   EXPECT_LT(jitter(smoothed, 1), 1e-3);
   o.decoder_sharp_speed = NAN;
   EXPECT_EQ(ErrorOf([&] { TemporalFusion(d, y, mask, v, o); }),
-            "TemporalFusion: decoder_sharp_speed must be finite and >= 0, got nan");
+            "TemporalFusion: decoder_sharp_speed and decoder_sharp_sigma_frames must be finite and >= 0, got nan "
+            "and 0");
+}
+
+TEST(TemporalFusion, SharpSigmaGivesFastJointsALighterSmoothingInstead) {
+  // The same clip: with decoder_sharp_sigma_frames sigma_s the fast joints give way to S_s(d),
+  // so the base is S_d(d) + a (S_s(d) - S_d(d)), a from the speed of S_d(d) as before. With
+  // nothing observed the estimate is the base, and a plain fusion of sigma_d = sigma_s is S_s(d).
+  const int64_t n = 24;
+  auto d = torch::zeros({n, 2, 3}, kF64);
+  for (int64_t t = 0; t < n; ++t) {
+    const double jitter = t % 2 == 0 ? 0.01 : -0.01;
+    d[t][0][1] = jitter;
+    d[t][1][0] = static_cast<double>(t);
+    d[t][1][1] = jitter;
+  }
+  const auto y = torch::full({n, 2, 3}, NAN, kF64);
+  const auto mask = torch::zeros({n, 2}, torch::kBool);
+  const auto v = torch::ones({n, 2}, kF64);
+  TemporalFusionOptions o;
+  o.observation_sigma_frames = 3.0;
+  o.decoder_sigma_frames = 0.7;
+  const auto light = TemporalFusion(d, y, mask, v, o);
+  o.decoder_sigma_frames = 2.0;
+  const auto smoothed = TemporalFusion(d, y, mask, v, o);
+  o.decoder_sharp_speed = 0.05;
+  const auto raw = TemporalFusion(d, y, mask, v, o);
+  o.decoder_sharp_sigma_frames = 0.7;
+  const auto sharp = TemporalFusion(d, y, mask, v, o);
+  for (int64_t t = 0; t < n; ++t) {
+    const int64_t lo = std::max<int64_t>(0, t - 1), hi = std::min<int64_t>(n - 1, t + 1);
+    for (int64_t j = 0; j < 2; ++j) {
+      const auto velocity = (smoothed[hi][j] - smoothed[lo][j]) / static_cast<double>(hi - lo);
+      const double s2 = velocity.pow(2).sum().item<double>();
+      const double a = s2 / (s2 + 0.05 * 0.05);
+      const auto want = smoothed[t][j] + a * (light[t][j] - smoothed[t][j]);
+      EXPECT_LT((sharp[t][j] - want).abs().max().item<double>(), 1e-12) << "frame " << t << " joint " << j;
+    }
+  }
+  // The running joint keeps some of its jitter, less than the raw form leaves it.
+  const auto jitter = [](const torch::Tensor& x, int64_t j) {
+    return x.narrow(0, 6, 12).select(1, j).select(1, 1).abs().max().item<double>();
+  };
+  EXPECT_GT(jitter(sharp, 1), jitter(smoothed, 1) + 1e-4);
+  EXPECT_LT(jitter(sharp, 1), jitter(raw, 1) - 1e-3);
+  o.decoder_sharp_sigma_frames = -1;
+  EXPECT_EQ(ErrorOf([&] { TemporalFusion(d, y, mask, v, o); }),
+            "TemporalFusion: decoder_sharp_speed and decoder_sharp_sigma_frames must be finite and >= 0, got 0.05 "
+            "and -1");
 }
 
 TEST(TemporalFusion, RejectsBadInput) {
