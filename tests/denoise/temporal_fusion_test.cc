@@ -183,21 +183,45 @@ TEST(TemporalFusion, UnobservedEntriesAreNeverReadAndGapsAreBridged) {
             1e-12);
 }
 
-TEST(TemporalFusion, SharpSpeedGivesFastJointsBackTheirRawDecodedMotion) {
-  // Nothing observed, so the estimate is the base itself: S_d(d) + a (d - S_d(d)) with
-  // a = s^2 / (s^2 + s_h^2), s the speed of S_d(d). Joint 0 jitters about a fixed point, joint 1
-  // runs at 1 unit per frame with the same jitter.
-  const int64_t n = 24;
-  auto d = torch::zeros({n, 2, 3}, kF64);
-  for (int64_t t = 0; t < n; ++t) {
-    const double jitter = t % 2 == 0 ? 0.01 : -0.01;
-    d[t][0][1] = jitter;
-    d[t][1][0] = static_cast<double>(t);
-    d[t][1][1] = jitter;
+// 24 frames of two joints, nothing observed (so the estimate is the fusion's base itself):
+// joint 0 jitters by +-0.01 about a fixed point, joint 1 runs at 1 unit per frame with the same
+// jitter.
+struct RestAndRunClip {
+  static constexpr int64_t n = 24;
+  torch::Tensor d = torch::zeros({n, 2, 3}, kF64);
+  torch::Tensor y = torch::full({n, 2, 3}, NAN, kF64);
+  torch::Tensor mask = torch::zeros({n, 2}, torch::kBool);
+  torch::Tensor v = torch::ones({n, 2}, kF64);
+  RestAndRunClip() {
+    for (int64_t t = 0; t < n; ++t) {
+      const double jitter = t % 2 == 0 ? 0.01 : -0.01;
+      d[t][0][1] = jitter;
+      d[t][1][0] = static_cast<double>(t);
+      d[t][1][1] = jitter;
+    }
   }
-  const auto y = torch::full({n, 2, 3}, NAN, kF64);
-  const auto mask = torch::zeros({n, 2}, torch::kBool);
-  const auto v = torch::ones({n, 2}, kF64);
+};
+
+// The joint's speed a = s^2 / (s^2 + s_h^2) of KeepFastDecodedMotion, s from central differences
+// of `smoothed` (one-sided at the ends).
+double SharpBlend(const torch::Tensor& smoothed, int64_t t, int64_t j, double sharp_speed) {
+  const int64_t n = smoothed.size(0);
+  const int64_t lo = std::max<int64_t>(0, t - 1), hi = std::min<int64_t>(n - 1, t + 1);
+  const auto velocity = (smoothed[hi][j] - smoothed[lo][j]) / static_cast<double>(hi - lo);
+  const double s2 = velocity.pow(2).sum().item<double>();
+  return s2 / (s2 + sharp_speed * sharp_speed);
+}
+
+// The largest |y| of joint j over frames 6..17 (its jitter: y is 0 but for the jitter).
+double JitterOf(const torch::Tensor& x, int64_t j) {
+  return x.narrow(0, 6, 12).select(1, j).select(1, 1).abs().max().item<double>();
+}
+
+TEST(TemporalFusion, SharpSpeedGivesFastJointsBackTheirRawDecodedMotion) {
+  // The estimate is the base: S_d(d) + a (d - S_d(d)), a = s^2 / (s^2 + s_h^2), s the speed of S_d(d).
+  const RestAndRunClip clip;
+  const int64_t n = RestAndRunClip::n;
+  const torch::Tensor &d = clip.d, &y = clip.y, &mask = clip.mask, &v = clip.v;
   TemporalFusionOptions o;
   o.observation_sigma_frames = 3.0;
   o.decoder_sigma_frames = 2.0;
@@ -205,22 +229,15 @@ TEST(TemporalFusion, SharpSpeedGivesFastJointsBackTheirRawDecodedMotion) {
   o.decoder_sharp_speed = 0.05;
   const auto sharp = TemporalFusion(d, y, mask, v, o);
   for (int64_t t = 0; t < n; ++t) {
-    const int64_t lo = std::max<int64_t>(0, t - 1), hi = std::min<int64_t>(n - 1, t + 1);
     for (int64_t j = 0; j < 2; ++j) {
-      const auto velocity = (smoothed[hi][j] - smoothed[lo][j]) / static_cast<double>(hi - lo);
-      const double s2 = velocity.pow(2).sum().item<double>();
-      const double a = s2 / (s2 + 0.05 * 0.05);
-      const auto want = smoothed[t][j] + a * (d[t][j] - smoothed[t][j]);
+      const auto want = smoothed[t][j] + SharpBlend(smoothed, t, j, 0.05) * (d[t][j] - smoothed[t][j]);
       EXPECT_LT((sharp[t][j] - want).abs().max().item<double>(), 1e-12) << "frame " << t << " joint " << j;
     }
   }
   // The resting joint keeps its smoothing (its jitter stays removed), the running one its jitter.
-  const auto jitter = [](const torch::Tensor& x, int64_t j) {
-    return (x.narrow(0, 6, 12).select(1, j).select(1, 1) - 0.0).abs().max().item<double>();
-  };
-  EXPECT_LT(jitter(sharp, 0), 1e-3);
-  EXPECT_GT(jitter(sharp, 1), 0.0099);
-  EXPECT_LT(jitter(smoothed, 1), 1e-3);
+  EXPECT_LT(JitterOf(sharp, 0), 1e-3);
+  EXPECT_GT(JitterOf(sharp, 1), 0.0099);
+  EXPECT_LT(JitterOf(smoothed, 1), 1e-3);
   o.decoder_sharp_speed = NAN;
   EXPECT_EQ(ErrorOf([&] { TemporalFusion(d, y, mask, v, o); }),
             "TemporalFusion: decoder_sharp_speed and decoder_sharp_sigma_frames must be finite and >= 0, got nan "
@@ -228,20 +245,11 @@ TEST(TemporalFusion, SharpSpeedGivesFastJointsBackTheirRawDecodedMotion) {
 }
 
 TEST(TemporalFusion, SharpSigmaGivesFastJointsALighterSmoothingInstead) {
-  // The same clip: with decoder_sharp_sigma_frames sigma_s the fast joints give way to S_s(d),
-  // so the base is S_d(d) + a (S_s(d) - S_d(d)), a from the speed of S_d(d) as before. With
-  // nothing observed the estimate is the base, and a plain fusion of sigma_d = sigma_s is S_s(d).
-  const int64_t n = 24;
-  auto d = torch::zeros({n, 2, 3}, kF64);
-  for (int64_t t = 0; t < n; ++t) {
-    const double jitter = t % 2 == 0 ? 0.01 : -0.01;
-    d[t][0][1] = jitter;
-    d[t][1][0] = static_cast<double>(t);
-    d[t][1][1] = jitter;
-  }
-  const auto y = torch::full({n, 2, 3}, NAN, kF64);
-  const auto mask = torch::zeros({n, 2}, torch::kBool);
-  const auto v = torch::ones({n, 2}, kF64);
+  // With decoder_sharp_sigma_frames sigma_s the fast joints give way to S_s(d): the base is
+  // S_d(d) + a (S_s(d) - S_d(d)), a as above; a plain fusion of sigma_d = sigma_s gives S_s(d).
+  const RestAndRunClip clip;
+  const int64_t n = RestAndRunClip::n;
+  const torch::Tensor &d = clip.d, &y = clip.y, &mask = clip.mask, &v = clip.v;
   TemporalFusionOptions o;
   o.observation_sigma_frames = 3.0;
   o.decoder_sigma_frames = 0.7;
@@ -253,21 +261,14 @@ TEST(TemporalFusion, SharpSigmaGivesFastJointsALighterSmoothingInstead) {
   o.decoder_sharp_sigma_frames = 0.7;
   const auto sharp = TemporalFusion(d, y, mask, v, o);
   for (int64_t t = 0; t < n; ++t) {
-    const int64_t lo = std::max<int64_t>(0, t - 1), hi = std::min<int64_t>(n - 1, t + 1);
     for (int64_t j = 0; j < 2; ++j) {
-      const auto velocity = (smoothed[hi][j] - smoothed[lo][j]) / static_cast<double>(hi - lo);
-      const double s2 = velocity.pow(2).sum().item<double>();
-      const double a = s2 / (s2 + 0.05 * 0.05);
-      const auto want = smoothed[t][j] + a * (light[t][j] - smoothed[t][j]);
+      const auto want = smoothed[t][j] + SharpBlend(smoothed, t, j, 0.05) * (light[t][j] - smoothed[t][j]);
       EXPECT_LT((sharp[t][j] - want).abs().max().item<double>(), 1e-12) << "frame " << t << " joint " << j;
     }
   }
   // The running joint keeps some of its jitter, less than the raw form leaves it.
-  const auto jitter = [](const torch::Tensor& x, int64_t j) {
-    return x.narrow(0, 6, 12).select(1, j).select(1, 1).abs().max().item<double>();
-  };
-  EXPECT_GT(jitter(sharp, 1), jitter(smoothed, 1) + 1e-4);
-  EXPECT_LT(jitter(sharp, 1), jitter(raw, 1) - 1e-3);
+  EXPECT_GT(JitterOf(sharp, 1), JitterOf(smoothed, 1) + 1e-4);
+  EXPECT_LT(JitterOf(sharp, 1), JitterOf(raw, 1) - 1e-3);
   o.decoder_sharp_sigma_frames = -1;
   EXPECT_EQ(ErrorOf([&] { TemporalFusion(d, y, mask, v, o); }),
             "TemporalFusion: decoder_sharp_speed and decoder_sharp_sigma_frames must be finite and >= 0, got 0.05 "
