@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(mdvae VERSION 0.26.0 LANGUAGES CXX)
+project(mdvae VERSION 0.27.0 LANGUAGES CXX)
 
 # Release by default: every speed figure in the README assumes an optimised build.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
