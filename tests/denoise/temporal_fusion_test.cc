@@ -202,14 +202,22 @@ struct RestAndRunClip {
   }
 };
 
-// The joint's speed a = s^2 / (s^2 + s_h^2) of KeepFastDecodedMotion, s from central differences
-// of `smoothed` (one-sided at the ends).
-double SharpBlend(const torch::Tensor& smoothed, int64_t t, int64_t j, double sharp_speed) {
+// Expects got = smoothed + a (target - smoothed) per frame and joint, the blend of
+// KeepFastDecodedMotion: a = s^2 / (s^2 + s_h^2), s the joint's speed in `smoothed` (central
+// differences, one-sided at the clip's ends).
+void ExpectFastJointBlend(const torch::Tensor& got, const torch::Tensor& smoothed, const torch::Tensor& target,
+                          double sharp_speed) {
   const int64_t n = smoothed.size(0);
-  const int64_t lo = std::max<int64_t>(0, t - 1), hi = std::min<int64_t>(n - 1, t + 1);
-  const auto velocity = (smoothed[hi][j] - smoothed[lo][j]) / static_cast<double>(hi - lo);
-  const double s2 = velocity.pow(2).sum().item<double>();
-  return s2 / (s2 + sharp_speed * sharp_speed);
+  for (int64_t t = 0; t < n; ++t) {
+    const int64_t lo = std::max<int64_t>(0, t - 1), hi = std::min<int64_t>(n - 1, t + 1);
+    for (int64_t j = 0; j < smoothed.size(1); ++j) {
+      const auto velocity = (smoothed[hi][j] - smoothed[lo][j]) / static_cast<double>(hi - lo);
+      const double s2 = velocity.pow(2).sum().item<double>();
+      const double a = s2 / (s2 + sharp_speed * sharp_speed);
+      const auto want = smoothed[t][j] + a * (target[t][j] - smoothed[t][j]);
+      EXPECT_LT((got[t][j] - want).abs().max().item<double>(), 1e-12) << "frame " << t << " joint " << j;
+    }
+  }
 }
 
 // The largest |y| of joint j over frames 6..17 (its jitter: y is 0 but for the jitter).
@@ -220,7 +228,6 @@ double JitterOf(const torch::Tensor& x, int64_t j) {
 TEST(TemporalFusion, SharpSpeedGivesFastJointsBackTheirRawDecodedMotion) {
   // The estimate is the base: S_d(d) + a (d - S_d(d)), a = s^2 / (s^2 + s_h^2), s the speed of S_d(d).
   const RestAndRunClip clip;
-  const int64_t n = RestAndRunClip::n;
   const torch::Tensor &d = clip.d, &y = clip.y, &mask = clip.mask, &v = clip.v;
   TemporalFusionOptions o;
   o.observation_sigma_frames = 3.0;
@@ -228,12 +235,7 @@ TEST(TemporalFusion, SharpSpeedGivesFastJointsBackTheirRawDecodedMotion) {
   const auto smoothed = TemporalFusion(d, y, mask, v, o);
   o.decoder_sharp_speed = 0.05;
   const auto sharp = TemporalFusion(d, y, mask, v, o);
-  for (int64_t t = 0; t < n; ++t) {
-    for (int64_t j = 0; j < 2; ++j) {
-      const auto want = smoothed[t][j] + SharpBlend(smoothed, t, j, 0.05) * (d[t][j] - smoothed[t][j]);
-      EXPECT_LT((sharp[t][j] - want).abs().max().item<double>(), 1e-12) << "frame " << t << " joint " << j;
-    }
-  }
+  ExpectFastJointBlend(sharp, smoothed, d, 0.05);
   // The resting joint keeps its smoothing (its jitter stays removed), the running one its jitter.
   EXPECT_LT(JitterOf(sharp, 0), 1e-3);
   EXPECT_GT(JitterOf(sharp, 1), 0.0099);
@@ -248,7 +250,6 @@ TEST(TemporalFusion, SharpSigmaGivesFastJointsALighterSmoothingInstead) {
   // With decoder_sharp_sigma_frames sigma_s the fast joints give way to S_s(d): the base is
   // S_d(d) + a (S_s(d) - S_d(d)), a as above; a plain fusion of sigma_d = sigma_s gives S_s(d).
   const RestAndRunClip clip;
-  const int64_t n = RestAndRunClip::n;
   const torch::Tensor &d = clip.d, &y = clip.y, &mask = clip.mask, &v = clip.v;
   TemporalFusionOptions o;
   o.observation_sigma_frames = 3.0;
@@ -260,12 +261,7 @@ TEST(TemporalFusion, SharpSigmaGivesFastJointsALighterSmoothingInstead) {
   const auto raw = TemporalFusion(d, y, mask, v, o);
   o.decoder_sharp_sigma_frames = 0.7;
   const auto sharp = TemporalFusion(d, y, mask, v, o);
-  for (int64_t t = 0; t < n; ++t) {
-    for (int64_t j = 0; j < 2; ++j) {
-      const auto want = smoothed[t][j] + SharpBlend(smoothed, t, j, 0.05) * (light[t][j] - smoothed[t][j]);
-      EXPECT_LT((sharp[t][j] - want).abs().max().item<double>(), 1e-12) << "frame " << t << " joint " << j;
-    }
-  }
+  ExpectFastJointBlend(sharp, smoothed, light, 0.05);
   // The running joint keeps some of its jitter, less than the raw form leaves it.
   EXPECT_GT(JitterOf(sharp, 1), JitterOf(smoothed, 1) + 1e-4);
   EXPECT_LT(JitterOf(sharp, 1), JitterOf(raw, 1) - 1e-3);
